@@ -1,0 +1,68 @@
+//! Typed errors. Library code returns these; only `main` turns them into messages and exit codes.
+
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Bad input: names the file, the field and what was expected.
+#[derive(Debug, Error)]
+pub enum InputError {
+    #[error("{file}: cannot read the file: {reason}")]
+    Unreadable { file: PathBuf, reason: String },
+    #[error("{file}: not a valid file of this kind: {reason}")]
+    Syntax { file: PathBuf, reason: String },
+    #[error("{file}: field `{field}`: expected {expected}, got {got}")]
+    Field {
+        file: PathBuf,
+        field: String,
+        expected: String,
+        got: String,
+    },
+    #[error("{source_name}: field `{field}`: expected {expected}, got {got}")]
+    Flag {
+        source_name: String,
+        field: String,
+        expected: String,
+        got: String,
+    },
+}
+
+impl InputError {
+    pub fn field(
+        file: &std::path::Path,
+        field: impl Into<String>,
+        expected: impl Into<String>,
+        got: impl std::fmt::Display,
+    ) -> Self {
+        InputError::Field {
+            file: file.to_path_buf(),
+            field: field.into(),
+            expected: expected.into(),
+            got: got.to_string(),
+        }
+    }
+}
+
+/// A simulation that cannot go on.
+#[derive(Debug, Error)]
+pub enum SimError {
+    #[error("simulation became non-finite at t = {t_s:.6} s: {what}")]
+    NonFinite { t_s: f64, what: String },
+    #[error("step size underflow at t = {t_s:.6} s (h = {h_s:e} s): {what}")]
+    StepUnderflow { t_s: f64, h_s: f64, what: String },
+    #[error("the model left its domain at t = {t_s:.6} s: {what}")]
+    Domain { t_s: f64, what: String },
+    #[error("the Rapier body was disabled at t = {t_s:.6} s: {what}")]
+    Quarantined { t_s: f64, what: String },
+}
+
+#[derive(Debug, Error)]
+pub enum Error {
+    #[error(transparent)]
+    Input(#[from] InputError),
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    #[error("{0}")]
+    Io(String),
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,762 @@
+//! Validation of a `BoomerangFile` and compilation into the immutable `Boomerang`.
+
+use super::file::{BoomerangFile, MassOverrideFile, ProfileFile, SectionFile};
+use super::geometry::{self, Piece2d};
+use super::profile::{HessProfile, PolarTable, Profile};
+use crate::error::InputError;
+use nalgebra::{Matrix3, Point2, Vector2, Vector3};
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+const DEG: f64 = PI / 180.0;
+pub const DEFAULT_ELEMENTS_PER_ARM: usize = 24;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Handedness {
+    Right,
+    Left,
+}
+
+impl Handedness {
+    /// Sign of the working spin about the body 3-axis (the lift side): + for right-handed.
+    pub fn spin_sign(self) -> f64 {
+        match self {
+            Handedness::Right => 1.0,
+            Handedness::Left => -1.0,
+        }
+    }
+}
+
+/// One blade element, in principal-axis body coordinates relative to the c.m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BladeElement {
+    /// Quarter-chord point at mid-span of the element.
+    pub pos_body_m: Vector3<f64>,
+    /// Unit vector along the arm, root to tip.
+    pub span_dir_body: Vector3<f64>,
+    /// Unit vector in the plane toward the leading edge (direction of motion in working spin).
+    pub chord_dir_body: Vector3<f64>,
+    pub chord_m: f64,
+    pub span_m: f64,
+    pub zero_lift_rad: f64,
+    pub reversed_zero_lift_rad: f64,
+    pub profile: usize,
+    pub reversed_profile: usize,
+    pub arm: usize,
+}
+
+/// The aerodynamic description used by the blade-element kernel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AeroModel {
+    pub elements: Vec<BladeElement>,
+    pub profiles: Vec<Profile>,
+}
+
+/// A convex piece of material in body coordinates (for colliders and ground contact).
+#[derive(Debug, Clone)]
+pub struct BodyPiece {
+    pub vertices_body_m: Vec<Vector3<f64>>,
+}
+
+#[derive(Debug, Clone)]
+pub struct Boomerang {
+    pub name: String,
+    pub source: Option<String>,
+    pub file: PathBuf,
+    pub handedness: Handedness,
+    pub arm_count: usize,
+    pub mass_kg: f64,
+    /// Density of the material (uniform), as used for the pieces.
+    pub density_kg_m3: f64,
+    /// c.m. in the file's drawing coordinates.
+    pub com_drawing_m: Vector3<f64>,
+    /// I1 ≤ I2 ≤ I3 about the c.m.
+    pub inertia_principal_kg_m2: Vector3<f64>,
+    /// Columns: body axes 1, 2, 3 in drawing coordinates.
+    pub principal_axes_drawing: Matrix3<f64>,
+    /// Hess's a: largest in-plane distance of material from the c.m.
+    pub radius_m: f64,
+    pub area_m2: f64,
+    /// True when `[mass_override]` replaced the computed mass properties.
+    pub mass_overridden: bool,
+    pub pieces: Vec<BodyPiece>,
+    /// Ballast spheres: (centre in body coordinates, radius, mass).
+    pub ballast_body: Vec<(Vector3<f64>, f64, f64)>,
+    pub aero: AeroModel,
+}
+
+impl Boomerang {
+    /// Hess's λ = I3/(m a²).
+    pub fn lambda(&self) -> f64 {
+        self.inertia_principal_kg_m2.z / (self.mass_kg * self.radius_m * self.radius_m)
+    }
+    /// (I3 − I2)/I3: how far the body is from the I2 = I3 limit of obtuse arms.
+    pub fn inertia_gap(&self) -> f64 {
+        let i = self.inertia_principal_kg_m2;
+        (i.z - i.y) / i.z
+    }
+    pub fn i3(&self) -> f64 {
+        self.inertia_principal_kg_m2.z
+    }
+
+    /// Read, validate and compile a boomerang file.
+    pub fn load(path: &Path) -> Result<Boomerang, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| InputError::Unreadable {
+            file: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        Self::from_toml_str(&text, path)
+    }
+
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Boomerang, InputError> {
+        if text.trim().is_empty() {
+            return Err(InputError::Syntax {
+                file: path.to_path_buf(),
+                reason: "the file is empty; expected a boomerang description in TOML".into(),
+            });
+        }
+        let parsed: BoomerangFile = toml::from_str(text).map_err(|e| InputError::Syntax {
+            file: path.to_path_buf(),
+            reason: e.to_string().trim().replace('\n', " "),
+        })?;
+        compile(&parsed, path)
+    }
+}
+
+struct Check<'a> {
+    file: &'a Path,
+}
+
+impl Check<'_> {
+    fn err(&self, field: &str, expected: &str, got: impl std::fmt::Display) -> InputError {
+        InputError::field(self.file, field, expected, got)
+    }
+    fn positive(&self, field: &str, x: f64) -> Result<f64, InputError> {
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(field, "a positive finite number", x))
+        }
+    }
+    fn finite(&self, field: &str, x: f64) -> Result<f64, InputError> {
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.err(field, "a finite number", x))
+        }
+    }
+    fn non_negative(&self, field: &str, x: f64) -> Result<f64, InputError> {
+        if x.is_finite() && x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(self.err(field, "a finite number ≥ 0", x))
+        }
+    }
+    fn angle(&self, field: &str, deg: f64) -> Result<f64, InputError> {
+        if deg.is_finite() && deg.abs() < 90.0 {
+            Ok(deg * DEG)
+        } else {
+            Err(self.err(field, "an angle in degrees with |angle| < 90", deg))
+        }
+    }
+}
+
+fn compile_profile(c: &Check, name: &str, p: &ProfileFile) -> Result<Profile, InputError> {
+    let f = |k: &str| format!("profiles.{name}.{k}");
+    match p {
+        ProfileFile::Hess {
+            lift_slope_per_deg,
+            cl1,
+            cl2,
+            cl3,
+            cl4,
+            cd_min,
+            drag_slope_per_deg,
+        } => {
+            let slope = c.positive(&f("lift_slope_per_deg"), *lift_slope_per_deg)?;
+            for (k, v) in [("cl1", cl1), ("cl2", cl2), ("cl3", cl3), ("cl4", cl4)] {
+                c.finite(&f(k), *v)?;
+            }
+            if cl1 >= cl2 {
+                return Err(c.err(&f("cl2"), "CL2 (maximum lift) greater than CL1", cl2));
+            }
+            if cl3 > cl4 {
+                return Err(c.err(&f("cl4"), "CL4 ≥ CL3", cl4));
+            }
+            Ok(Profile::Hess(HessProfile {
+                lift_slope_per_rad: slope / DEG,
+                cl1: *cl1,
+                cl2: *cl2,
+                cl3: *cl3,
+                cl4: *cl4,
+                cd_min: c.non_negative(&f("cd_min"), *cd_min)?,
+                drag_slope_per_rad: c.non_negative(&f("drag_slope_per_deg"), *drag_slope_per_deg)?
+                    / DEG,
+            }))
+        }
+        ProfileFile::Polar { alpha_deg, cl, cd } => {
+            if alpha_deg.len() < 2 {
+                return Err(c.err(&f("alpha_deg"), "at least two angles", alpha_deg.len()));
+            }
+            if cl.len() != alpha_deg.len() || cd.len() != alpha_deg.len() {
+                return Err(c.err(
+                    &f("cl"),
+                    &format!("cl and cd with {} values each, like alpha_deg", alpha_deg.len()),
+                    format!("{} and {}", cl.len(), cd.len()),
+                ));
+            }
+            for (i, a) in alpha_deg.iter().enumerate() {
+                c.finite(&format!("{}[{i}]", f("alpha_deg")), *a)?;
+                c.finite(&format!("{}[{i}]", f("cl")), cl[i])?;
+                c.non_negative(&format!("{}[{i}]", f("cd")), cd[i])?;
+                if i > 0 && *a <= alpha_deg[i - 1] {
+                    return Err(c.err(
+                        &format!("{}[{i}]", f("alpha_deg")),
+                        "strictly increasing angles",
+                        format!("{a} after {}", alpha_deg[i - 1]),
+                    ));
+                }
+            }
+            let (first, last) = (alpha_deg[0], *alpha_deg.last().unwrap());
+            if (first + 180.0).abs() > 1e-9 || (last - 180.0).abs() > 1e-9 {
+                return Err(c.err(
+                    &f("alpha_deg"),
+                    "angles covering −180° … 180° (first −180, last 180)",
+                    format!("{first} … {last}"),
+                ));
+            }
+            Ok(Profile::Polar(PolarTable {
+                alpha_rad: alpha_deg.iter().map(|a| a * DEG).collect(),
+                cl: cl.clone(),
+                cd: cd.clone(),
+            }))
+        }
+    }
+}
+
+/// One arm in the drawing frame, before mirroring.
+struct ArmGeom {
+    root: Point2<f64>,
+    dir: Vector2<f64>,
+    length_m: f64,
+    chord_root_m: f64,
+    chord_tip_m: f64,
+    t_root_m: f64,
+    t_tip_m: f64,
+    zero_lift: (f64, f64),
+    reversed_zero_lift: (f64, f64),
+    profile: usize,
+    reversed_profile: usize,
+    /// Planform when it is not the plain trapezoid (a mitred V arm).
+    polygon: Option<Vec<Point2<f64>>>,
+}
+
+impl ArmGeom {
+    fn lead_normal(&self) -> Vector2<f64> {
+        Vector2::new(-self.dir.y, self.dir.x)
+    }
+    /// Corners: root LE, tip LE, tip TE, root TE (counter-clockwise for a right-handed arm).
+    fn corners(&self) -> [Point2<f64>; 4] {
+        let n = self.lead_normal();
+        let tip = self.root + self.dir * self.length_m;
+        [
+            self.root + n * (0.25 * self.chord_root_m),
+            tip + n * (0.25 * self.chord_tip_m),
+            tip - n * (0.75 * self.chord_tip_m),
+            self.root - n * (0.75 * self.chord_root_m),
+        ]
+    }
+    /// Planform polygon, counter-clockwise, with the thickness at each vertex.
+    fn planform(&self) -> (Vec<Point2<f64>>, Vec<f64>) {
+        match &self.polygon {
+            Some(p) => {
+                let t = p
+                    .iter()
+                    .map(|q| {
+                        let x = ((q - self.root).dot(&self.dir) / self.length_m).clamp(0.0, 1.0);
+                        self.t_root_m + (self.t_tip_m - self.t_root_m) * x
+                    })
+                    .collect();
+                (p.clone(), t)
+            }
+            None => (
+                self.corners().to_vec(),
+                vec![self.t_root_m, self.t_tip_m, self.t_tip_m, self.t_root_m],
+            ),
+        }
+    }
+    fn root_edge(&self) -> (Point2<f64>, Point2<f64>) {
+        let c = self.corners();
+        (c[0], c[3])
+    }
+}
+
+struct Section {
+    chord: (f64, f64),
+    thickness: (f64, f64),
+    zero_lift: (f64, f64),
+    reversed_zero_lift: (f64, f64),
+    profile: usize,
+    reversed_profile: usize,
+}
+
+fn compile_section(
+    c: &Check,
+    prefix: &str,
+    s: &SectionFile,
+    default_thickness: f64,
+    names: &BTreeMap<String, usize>,
+    profiles: &[Profile],
+) -> Result<Section, InputError> {
+    let f = |k: &str| format!("{prefix}.{k}");
+    let chord = (
+        c.positive(&f("root_chord_m"), s.root_chord_m)?,
+        c.positive(&f("tip_chord_m"), s.tip_chord_m)?,
+    );
+    let thickness = (
+        c.positive(&f("root_thickness_m"), s.root_thickness_m.unwrap_or(default_thickness))?,
+        c.positive(&f("tip_thickness_m"), s.tip_thickness_m.unwrap_or(default_thickness))?,
+    );
+    let zero_lift = (
+        c.angle(&f("root_zero_lift_deg"), s.root_zero_lift_deg)?,
+        c.angle(&f("tip_zero_lift_deg"), s.tip_zero_lift_deg)?,
+    );
+    let lookup = |field: &str, name: &str| {
+        names.get(name).copied().ok_or_else(|| {
+            c.err(
+                &f(field),
+                &format!(
+                    "the name of a profile under [profiles] ({})",
+                    names.keys().cloned().collect::<Vec<_>>().join(", ")
+                ),
+                format!("\"{name}\""),
+            )
+        })
+    };
+    let profile = lookup("profile", &s.profile)?;
+    let (reversed_profile, reversed_zero_lift) = if profiles[profile].is_polar() {
+        for (k, present) in [
+            ("reversed_profile", s.reversed_profile.is_some()),
+            ("reversed_root_zero_lift_deg", s.reversed_root_zero_lift_deg.is_some()),
+            ("reversed_tip_zero_lift_deg", s.reversed_tip_zero_lift_deg.is_some()),
+        ] {
+            if present {
+                return Err(c.err(
+                    &f(k),
+                    "no reversed-flow fields with a polar profile (the polar covers ±180°)",
+                    "a value",
+                ));
+            }
+        }
+        (profile, zero_lift)
+    } else {
+        let need = |k: &str, v: Option<f64>| {
+            v.ok_or_else(|| c.err(&f(k), "a value (required with a Hess profile)", "nothing"))
+        };
+        let name = s.reversed_profile.as_deref().ok_or_else(|| {
+            c.err(&f("reversed_profile"), "a profile name (required with a Hess profile)", "nothing")
+        })?;
+        let rp = lookup("reversed_profile", name)?;
+        if profiles[rp].is_polar() {
+            return Err(c.err(&f("reversed_profile"), "a Hess profile", format!("polar \"{name}\"")));
+        }
+        (
+            rp,
+            (
+                c.angle(&f("reversed_root_zero_lift_deg"), need("reversed_root_zero_lift_deg", s.reversed_root_zero_lift_deg)?)?,
+                c.angle(&f("reversed_tip_zero_lift_deg"), need("reversed_tip_zero_lift_deg", s.reversed_tip_zero_lift_deg)?)?,
+            ),
+        )
+    };
+    Ok(Section {
+        chord,
+        thickness,
+        zero_lift,
+        reversed_zero_lift,
+        profile,
+        reversed_profile,
+    })
+}
+
+fn lerp(a: (f64, f64), t: f64) -> f64 {
+    a.0 + (a.1 - a.0) * t
+}
+
+fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
+    let c = Check { file: path };
+    if bf.name.trim().is_empty() {
+        return Err(c.err("name", "a non-empty name", "\"\""));
+    }
+    let handedness = match bf.handedness.as_deref().unwrap_or("right") {
+        "right" => Handedness::Right,
+        "left" => Handedness::Left,
+        other => return Err(c.err("handedness", "\"right\" or \"left\"", format!("\"{other}\""))),
+    };
+    let thickness = c.positive("thickness_m", bf.thickness_m)?;
+    let n_elem = bf.elements_per_arm.unwrap_or(DEFAULT_ELEMENTS_PER_ARM);
+    if n_elem == 0 || n_elem > 10_000 {
+        return Err(c.err("elements_per_arm", "a whole number from 1 to 10000", n_elem));
+    }
+    if bf.profiles.is_empty() {
+        return Err(c.err("profiles", "at least one named profile", "none"));
+    }
+    let mut names = BTreeMap::new();
+    let mut profiles = Vec::new();
+    for (name, p) in &bf.profiles {
+        names.insert(name.clone(), profiles.len());
+        profiles.push(compile_profile(&c, name, p)?);
+    }
+
+    // Arms in the drawing frame (right-handed sense; mirrored at the end for left-handed).
+    let mut arms: Vec<ArmGeom> = Vec::new();
+    let mut hub_override: Option<Vec<Point2<f64>>> = None;
+    match (&bf.v_shape, bf.arms.is_empty()) {
+        (Some(_), false) => {
+            return Err(c.err("v_shape", "either [v_shape] or [[arms]], not both", "both"))
+        }
+        (None, true) => {
+            return Err(c.err("arms", "at least two [[arms]] (or a [v_shape])", "none"))
+        }
+        (Some(v), true) => {
+            let s = compile_section(&c, "v_shape", &v.section(), thickness, &names, &profiles)?;
+            let length = c.positive("v_shape.arm_length_m", v.arm_length_m)?;
+            let elbow = v.elbow_angle_deg;
+            if !(elbow.is_finite() && elbow >= 30.0 && elbow <= 180.0) {
+                return Err(c.err("v_shape.elbow_angle_deg", "an angle from 30 to 180 degrees", elbow));
+            }
+            let (arm_a, arm_b, hub) = v_arms(length, elbow * DEG, &s).ok_or_else(|| {
+                c.err("v_shape.root_chord_m", "chords small enough for arms that meet at the elbow", s.chord.0)
+            })?;
+            arms.push(arm_a);
+            arms.push(arm_b);
+            hub_override = Some(hub);
+        }
+        (None, false) => {
+            if bf.arms.len() < 2 {
+                return Err(c.err("arms", "at least two [[arms]]", bf.arms.len()));
+            }
+            for (i, a) in bf.arms.iter().enumerate() {
+                let p = format!("arms[{i}]");
+                let s = compile_section(&c, &p, &a.section(), thickness, &names, &profiles)?;
+                let dir_deg = c.finite(&format!("{p}.direction_deg"), a.direction_deg)?;
+                let dir = Vector2::new((dir_deg * DEG).cos(), (dir_deg * DEG).sin());
+                let lead = Vector2::new(-dir.y, dir.x);
+                let forms = [a.eccentricity_m.is_some(), a.root_m.is_some(), a.root_radius_m.is_some()];
+                if forms.iter().filter(|x| **x).count() != 1 {
+                    return Err(c.err(
+                        &p,
+                        "exactly one of eccentricity_m, root_m, root_radius_m",
+                        format!("{} of them", forms.iter().filter(|x| **x).count()),
+                    ));
+                }
+                let root = if let Some(e) = a.eccentricity_m {
+                    // Hess: the line passes at signed distance e from the c.m.; the arm
+                    // starts at the foot of the perpendicular.
+                    Point2::from(-lead * c.finite(&format!("{p}.eccentricity_m"), e)?)
+                } else if let Some(r) = a.root_m {
+                    Point2::new(
+                        c.finite(&format!("{p}.root_m[0]"), r[0])?,
+                        c.finite(&format!("{p}.root_m[1]"), r[1])?,
+                    )
+                } else {
+                    let r0 = c.non_negative(&format!("{p}.root_radius_m"), a.root_radius_m.unwrap())?;
+                    Point2::from(dir * r0)
+                };
+                arms.push(ArmGeom {
+                    root,
+                    dir,
+                    length_m: c.positive(&format!("{p}.length_m"), a.length_m)?,
+                    chord_root_m: s.chord.0,
+                    chord_tip_m: s.chord.1,
+                    t_root_m: s.thickness.0,
+                    t_tip_m: s.thickness.1,
+                    zero_lift: s.zero_lift,
+                    reversed_zero_lift: s.reversed_zero_lift,
+                    profile: s.profile,
+                    reversed_profile: s.reversed_profile,
+                    polygon: None,
+                });
+            }
+        }
+    }
+
+    let hub = match hub_override {
+        Some(h) => h,
+        None => hub_polygon(&c, &arms)?,
+    };
+    let mirror = handedness == Handedness::Left;
+    let m2 = |p: Point2<f64>| if mirror { Point2::new(p.x, -p.y) } else { p };
+    let mut pieces2d = Vec::new();
+    for a in &arms {
+        let (k, mut t) = a.planform();
+        let mut poly: Vec<Point2<f64>> = k.iter().map(|p| m2(*p)).collect();
+        if mirror {
+            poly.reverse();
+            t.reverse();
+        }
+        pieces2d.push(Piece2d { polygon: poly, thickness_m: t });
+    }
+    if geometry::polygon_area(&hub).abs() > 1e-12 {
+        let mut poly: Vec<Point2<f64>> = hub.iter().map(|p| m2(*p)).collect();
+        if mirror {
+            poly.reverse();
+        }
+        // The centre piece has the boomerang's default thickness.
+        let t_hub = thickness;
+        pieces2d.push(Piece2d { thickness_m: vec![t_hub; poly.len()], polygon: poly });
+    }
+
+    // Mass properties from the pieces and the ballast.
+    let mut ballast = Vec::new();
+    for (i, bl) in bf.ballast.iter().enumerate() {
+        let f = |k: &str| format!("ballast[{i}].{k}");
+        let p = Point2::new(c.finite(&f("position_m[0]"), bl.position_m[0])?, c.finite(&f("position_m[1]"), bl.position_m[1])?);
+        ballast.push(geometry::Ballast {
+            mass_kg: c.positive(&f("mass_kg"), bl.mass_kg)?,
+            position_m: m2(p),
+            radius_m: c.positive(&f("radius_m"), bl.radius_m.unwrap_or(0.5 * thickness))?,
+        });
+    }
+    let ballast_kg: f64 = ballast.iter().map(|b| b.mass_kg).sum();
+    let volume = geometry::volume_m3(&pieces2d);
+    let density = match (bf.mass_kg, bf.density_kg_m3) {
+        (Some(m), None) => {
+            let m = c.positive("mass_kg", m)?;
+            if m <= ballast_kg {
+                return Err(c.err("mass_kg", "a total mass greater than the ballast", m));
+            }
+            (m - ballast_kg) / volume
+        }
+        (None, Some(d)) => c.positive("density_kg_m3", d)?,
+        (Some(_), Some(_)) => {
+            return Err(c.err("mass_kg", "either mass_kg or density_kg_m3, not both", "both"))
+        }
+        (None, None) => return Err(c.err("mass_kg", "mass_kg or density_kg_m3", "neither")),
+    };
+    let (mass, com, inertia) = geometry::mass_properties(&pieces2d, density, &ballast);
+    let (mut moments, axes) = geometry::principal_axes(&inertia);
+    let to_body = |p: Vector3<f64>| axes.transpose() * (p - com);
+    let dir_body = |d: Vector3<f64>| axes.transpose() * d;
+    let mut radius = pieces2d
+        .iter()
+        .flat_map(|p| p.polygon.iter())
+        .map(|p| (Vector2::new(p.x, p.y) - com.xy()).norm())
+        .fold(0.0, f64::max);
+    let area: f64 = pieces2d.iter().map(|p| p.area_m2()).sum();
+    let mut mass_final = mass;
+    if let Some(o) = &bf.mass_override {
+        let (m, r, i) = compile_override(&c, o, moments)?;
+        mass_final = m;
+        if let Some(r) = r {
+            radius = r;
+        }
+        moments = i;
+    }
+
+    // Blade elements: equal spans along each arm's quarter-chord line.
+    let mut elements = Vec::with_capacity(arms.len() * n_elem);
+    for (ia, a) in arms.iter().enumerate() {
+        let lead = a.lead_normal();
+        for k in 0..n_elem {
+            let t = (k as f64 + 0.5) / n_elem as f64;
+            let p = m2(a.root + a.dir * (t * a.length_m));
+            let (dir, lead) = if mirror {
+                (Vector2::new(a.dir.x, -a.dir.y), Vector2::new(lead.x, -lead.y))
+            } else {
+                (a.dir, lead)
+            };
+            elements.push(BladeElement {
+                pos_body_m: to_body(Vector3::new(p.x, p.y, 0.0)),
+                span_dir_body: dir_body(Vector3::new(dir.x, dir.y, 0.0)),
+                chord_dir_body: dir_body(Vector3::new(lead.x, lead.y, 0.0)),
+                chord_m: a.chord_root_m + (a.chord_tip_m - a.chord_root_m) * t,
+                span_m: a.length_m / n_elem as f64,
+                zero_lift_rad: lerp(a.zero_lift, t),
+                reversed_zero_lift_rad: lerp(a.reversed_zero_lift, t),
+                profile: a.profile,
+                reversed_profile: a.reversed_profile,
+                arm: ia,
+            });
+        }
+    }
+    let pieces = pieces2d
+        .iter()
+        .map(|p| BodyPiece {
+            vertices_body_m: p.vertices_3d().into_iter().map(to_body).collect(),
+        })
+        .collect();
+    Ok(Boomerang {
+        name: bf.name.clone(),
+        source: bf.source.clone(),
+        file: path.to_path_buf(),
+        handedness,
+        arm_count: arms.len(),
+        mass_kg: mass_final,
+        density_kg_m3: density,
+        com_drawing_m: com,
+        inertia_principal_kg_m2: moments,
+        principal_axes_drawing: axes,
+        radius_m: radius,
+        area_m2: area,
+        mass_overridden: bf.mass_override.is_some(),
+        pieces,
+        ballast_body: ballast
+            .iter()
+            .map(|bl| (to_body(Vector3::new(bl.position_m.x, bl.position_m.y, 0.0)), bl.radius_m, bl.mass_kg))
+            .collect(),
+        aero: AeroModel { elements, profiles },
+    })
+}
+
+fn compile_override(
+    c: &Check,
+    o: &MassOverrideFile,
+    geometric: Vector3<f64>,
+) -> Result<(f64, Option<f64>, Vector3<f64>), InputError> {
+    let m = c.positive("mass_override.mass_kg", o.mass_kg)?;
+    let r = match o.radius_m {
+        Some(r) => Some(c.positive("mass_override.radius_m", r)?),
+        None => None,
+    };
+    let i = match (o.inertia_principal_kg_m2, o.i3_kg_m2) {
+        (Some(i), None) => {
+            for (k, v) in i.iter().enumerate() {
+                c.positive(&format!("mass_override.inertia_principal_kg_m2[{k}]"), *v)?;
+            }
+            Vector3::new(i[0], i[1], i[2])
+        }
+        (None, Some(i3)) => geometric * (c.positive("mass_override.i3_kg_m2", i3)? / geometric.z),
+        _ => {
+            return Err(c.err(
+                "mass_override",
+                "exactly one of inertia_principal_kg_m2 and i3_kg_m2",
+                "both or neither",
+            ))
+        }
+    };
+    if !(i.x <= i.y && i.y <= i.z) {
+        return Err(c.err(
+            "mass_override.inertia_principal_kg_m2",
+            "I1 ≤ I2 ≤ I3",
+            format!("[{}, {}, {}]", i.x, i.y, i.z),
+        ));
+    }
+    if i.x + i.y < i.z * (1.0 - 1e-12) {
+        return Err(c.err(
+            "mass_override.inertia_principal_kg_m2",
+            "I1 + I2 ≥ I3 (the triangle inequality of a real body)",
+            format!("I1 + I2 = {} < I3 = {}", i.x + i.y, i.z),
+        ));
+    }
+    Ok((m, r, i))
+}
+
+/// Two arms of a V, mitred: centre lines from the elbow (origin) at ±elbow/2 about +x,
+/// chords symmetric about them, both arms cut on the bisector (no centre piece). The
+/// blade elements run along each arm's quarter-chord line from the elbow to the tip.
+fn v_arms(length: f64, elbow: f64, s: &Section) -> Option<(ArmGeom, ArmGeom, Vec<Point2<f64>>)> {
+    let half = elbow / 2.0;
+    let k = (s.chord.1 - s.chord.0) / length;
+    // Where the inner (+) and outer (−) edges cross the bisector, as distances along the
+    // centre line: s sin(E/2) = ±c(s)/2 cos(E/2), with c(s) = c_r + k s.
+    let (sn, cs) = (half.sin(), half.cos());
+    let s_inner = 0.5 * s.chord.0 * cs / (sn - 0.5 * k * cs);
+    let s_outer = -0.5 * s.chord.0 * cs / (sn + 0.5 * k * cs);
+    if !(s_inner.is_finite() && s_outer.is_finite() && s_inner.abs() < 0.5 * length && s_outer.abs() < 0.5 * length) {
+        return None;
+    }
+    let make = |d: Vector2<f64>, n_inner: Vector2<f64>| {
+        let lead = Vector2::new(-d.y, d.x);
+        let chord_at = |x: f64| s.chord.0 + k * x;
+        let inner = Point2::from(d * s_inner + n_inner * (0.5 * chord_at(s_inner)));
+        let outer = Point2::from(d * s_outer - n_inner * (0.5 * chord_at(s_outer)));
+        let tip = Point2::from(d * length);
+        let tip_in = tip + n_inner * (0.5 * s.chord.1);
+        let tip_out = tip - n_inner * (0.5 * s.chord.1);
+        // Counter-clockwise order.
+        let mut poly = vec![inner, outer, tip_out, tip_in];
+        if geometry::polygon_area(&poly) < 0.0 {
+            poly.reverse();
+        }
+        ArmGeom {
+            root: Point2::origin() + lead * (0.25 * s.chord.0),
+            dir: d,
+            length_m: length,
+            chord_root_m: s.chord.0,
+            chord_tip_m: s.chord.1,
+            t_root_m: s.thickness.0,
+            t_tip_m: s.thickness.1,
+            zero_lift: s.zero_lift,
+            reversed_zero_lift: s.reversed_zero_lift,
+            profile: s.profile,
+            reversed_profile: s.reversed_profile,
+            polygon: Some(poly),
+        }
+    };
+    let d_a = Vector2::new(half.cos(), -half.sin());
+    let d_b = Vector2::new(half.cos(), half.sin());
+    // Inner sides face the bisector (+x axis).
+    let a = make(d_a, Vector2::new(half.sin(), half.cos()));
+    let b = make(d_b, Vector2::new(half.sin(), -half.cos()));
+    Some((a, b, Vec::new()))
+}
+
+/// The centre piece joining the arm roots: the convex hull of the root edges. Each root
+/// edge must be an edge of it, arms must not overlap, and roots must be close (arms meet).
+fn hub_polygon(c: &Check, arms: &[ArmGeom]) -> Result<Vec<Point2<f64>>, InputError> {
+    let pts: Vec<Point2<f64>> = arms.iter().flat_map(|a| {
+        let (p, q) = a.root_edge();
+        [p, q]
+    }).collect();
+    let hull = geometry::convex_hull(&pts);
+    let max_chord = arms.iter().map(|a| a.chord_root_m).fold(0.0, f64::max);
+    let on_hull = |p: Point2<f64>| hull.iter().position(|h| (h - p).norm() < 1e-9);
+    for (i, a) in arms.iter().enumerate() {
+        let (p, q) = a.root_edge();
+        let (ip, iq) = (on_hull(p), on_hull(q));
+        let adjacent = match (ip, iq) {
+            (Some(x), Some(y)) => (x + 1) % hull.len() == y || (y + 1) % hull.len() == x,
+            _ => false,
+        };
+        // The arm must lie outside the centre piece.
+        let outside = hull.iter().all(|h| (h - p).dot(&a.dir) <= 1e-9);
+        if !adjacent || !outside {
+            return Err(c.err(
+                &format!("arms[{i}]"),
+                "arms whose roots lie on the outline of the centre piece (arms must not cross or overlap)",
+                "an arm root inside the centre or overlapping another arm",
+            ));
+        }
+    }
+    for i in 0..arms.len() {
+        for j in i + 1..arms.len() {
+            if geometry::convex_overlap(&arms[i].corners(), &arms[j].corners(), 1e-9) {
+                return Err(c.err(
+                    &format!("arms[{j}]"),
+                    &format!("an arm that does not overlap arms[{i}]"),
+                    "overlapping arms",
+                ));
+            }
+        }
+    }
+    // Arms meet: every edge of the centre piece that is not a root edge is at most two
+    // root chords long; a longer one would be a plate joining separate bodies.
+    let n = hull.len();
+    for k in 0..n {
+        let (p, q) = (hull[k], hull[(k + 1) % n]);
+        let is_root = arms.iter().any(|a| {
+            let (r, s) = a.root_edge();
+            ((r - p).norm() < 1e-9 && (s - q).norm() < 1e-9) || ((r - q).norm() < 1e-9 && (s - p).norm() < 1e-9)
+        });
+        let gap = (q - p).norm();
+        if !is_root && gap > 2.0 * max_chord {
+            return Err(c.err(
+                "arms",
+                &format!("arms that meet: roots at most two root chords ({:.4} m) apart", 2.0 * max_chord),
+                format!("a gap of {gap:.4} m between arm roots"),
+            ));
+        }
+    }
+    Ok(hull)
+}

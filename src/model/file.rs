@@ -1,0 +1,177 @@
+//! The boomerang file format `boomerangs/NAME.toml` as its own serde type.
+//! Nothing here is validated beyond syntax: `compile` checks ranges and builds the model.
+
+use serde::Deserialize;
+use std::collections::BTreeMap;
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoomerangFile {
+    pub name: String,
+    /// Where the numbers come from (free text, shown by `inspect`).
+    #[serde(default)]
+    pub source: Option<String>,
+    /// "right" (default) or "left": a left-handed boomerang is the mirror image of the
+    /// arms as described.
+    #[serde(default)]
+    pub handedness: Option<String>,
+    /// Default thickness of arms and centre piece.
+    pub thickness_m: f64,
+    /// Exactly one of `mass_kg` and `density_kg_m3`.
+    #[serde(default)]
+    pub mass_kg: Option<f64>,
+    #[serde(default)]
+    pub density_kg_m3: Option<f64>,
+    /// Blade elements per arm (default 24).
+    #[serde(default)]
+    pub elements_per_arm: Option<usize>,
+    /// Named section profiles, referred to by the arms.
+    pub profiles: BTreeMap<String, ProfileFile>,
+    /// Arms described one by one ...
+    #[serde(default)]
+    pub arms: Vec<ArmFile>,
+    /// ... or two equal arms at an elbow angle.
+    #[serde(default)]
+    pub v_shape: Option<VShapeFile>,
+    /// Added masses (lead, coins, batteries), modelled as small solid spheres.
+    #[serde(default)]
+    pub ballast: Vec<BallastFile>,
+    #[serde(default)]
+    pub mass_override: Option<MassOverrideFile>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BallastFile {
+    pub mass_kg: f64,
+    /// Position in the drawing plane.
+    pub position_m: [f64; 2],
+    /// Radius of the sphere (default: half the boomerang's thickness).
+    #[serde(default)]
+    pub radius_m: Option<f64>,
+}
+
+/// A section profile: Hess's piecewise profile (9.4)/(9.5) or a polar table.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum ProfileFile {
+    Hess {
+        lift_slope_per_deg: f64,
+        cl1: f64,
+        cl2: f64,
+        cl3: f64,
+        cl4: f64,
+        cd_min: f64,
+        drag_slope_per_deg: f64,
+    },
+    Polar {
+        /// Angle of the flow to the chord, −180…180°, strictly increasing.
+        alpha_deg: Vec<f64>,
+        cl: Vec<f64>,
+        cd: Vec<f64>,
+    },
+}
+
+/// Defines a struct with the section fields of an arm (chords, thickness, twist, profiles)
+/// plus the given position fields. Written out, not `serde(flatten)`, because flatten
+/// disables `deny_unknown_fields`.
+macro_rules! with_section {
+    ($(#[$m:meta])* $name:ident { $($(#[$fm:meta])* $field:ident : $ty:ty),* $(,)? }) => {
+        $(#[$m])*
+        #[derive(Debug, Clone, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            $($(#[$fm])* pub $field: $ty,)*
+            pub root_chord_m: f64,
+            pub tip_chord_m: f64,
+            #[serde(default)]
+            pub root_thickness_m: Option<f64>,
+            #[serde(default)]
+            pub tip_thickness_m: Option<f64>,
+            /// Hess's α0r, α0t: angle of incidence relative to zero lift (for a polar
+            /// profile: the chord's incidence to the disk plane).
+            pub root_zero_lift_deg: f64,
+            pub tip_zero_lift_deg: f64,
+            pub profile: String,
+            /// Profile and twist for flow arriving trailing edge first (Hess profiles only:
+            /// a polar table covers reversed flow itself).
+            #[serde(default)]
+            pub reversed_profile: Option<String>,
+            #[serde(default)]
+            pub reversed_root_zero_lift_deg: Option<f64>,
+            #[serde(default)]
+            pub reversed_tip_zero_lift_deg: Option<f64>,
+        }
+        impl $name {
+            pub fn section(&self) -> SectionFile {
+                SectionFile {
+                    root_chord_m: self.root_chord_m,
+                    tip_chord_m: self.tip_chord_m,
+                    root_thickness_m: self.root_thickness_m,
+                    tip_thickness_m: self.tip_thickness_m,
+                    root_zero_lift_deg: self.root_zero_lift_deg,
+                    tip_zero_lift_deg: self.tip_zero_lift_deg,
+                    profile: self.profile.clone(),
+                    reversed_profile: self.reversed_profile.clone(),
+                    reversed_root_zero_lift_deg: self.reversed_root_zero_lift_deg,
+                    reversed_tip_zero_lift_deg: self.reversed_tip_zero_lift_deg,
+                }
+            }
+        }
+    };
+}
+
+/// The section of an arm, as `compile` sees it.
+#[derive(Debug, Clone)]
+pub struct SectionFile {
+    pub root_chord_m: f64,
+    pub tip_chord_m: f64,
+    pub root_thickness_m: Option<f64>,
+    pub tip_thickness_m: Option<f64>,
+    pub root_zero_lift_deg: f64,
+    pub tip_zero_lift_deg: f64,
+    pub profile: String,
+    pub reversed_profile: Option<String>,
+    pub reversed_root_zero_lift_deg: Option<f64>,
+    pub reversed_tip_zero_lift_deg: Option<f64>,
+}
+
+with_section! {
+    /// One arm. Its quarter-chord line is given either Hess's way (eccentricity e of the
+    /// line from the origin, which is meant to be the c.m.; the arm starts at the foot of
+    /// the perpendicular), or by its root point, or by a root radius (a radial arm).
+    ArmFile {
+        #[serde(default)]
+        eccentricity_m: Option<f64>,
+        #[serde(default)]
+        root_m: Option<[f64; 2]>,
+        #[serde(default)]
+        root_radius_m: Option<f64>,
+        direction_deg: f64,
+        length_m: f64,
+    }
+}
+
+with_section! {
+    /// Two equal arms whose centre lines meet at the elbow, mitred on the bisector.
+    VShapeFile {
+        /// Length of each centre line, from the elbow to the tip (the arms are mitred).
+        arm_length_m: f64,
+        elbow_angle_deg: f64,
+    }
+}
+
+/// For boomerangs known only by m, a, I3 (Hess's 9102): replaces the computed values.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassOverrideFile {
+    pub mass_kg: f64,
+    #[serde(default)]
+    pub radius_m: Option<f64>,
+    /// Either all three principal moments ...
+    #[serde(default)]
+    pub inertia_principal_kg_m2: Option<[f64; 3]>,
+    /// ... or only I3, with I1, I2 scaled from the geometry by the same factor.
+    #[serde(default)]
+    pub i3_kg_m2: Option<f64>,
+}
