@@ -1,12 +1,20 @@
 //! Command-line front end. Parses flags into the library's config types, runs, and maps
 //! errors to exit codes: 2 for bad input, 1 for a failed simulation or I/O.
 
-use boomerang::{Boomerang, Error};
-use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
+use boomerang::smoothed::{CoefficientSource, SmoothedModel};
+use boomerang::tables::{AeroTables, DEFAULT_ALPHA_DEG, DEFAULT_REDUCED_SPIN};
+use boomerang::vassberg::VassbergBlades;
+use boomerang::{Boomerang, Error, InputError};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::{Path, PathBuf};
 
 #[derive(Parser)]
-#[command(name = "boomerang", version, about = "Boomerang flight dynamics: Hess's smoothed theory beside a full rigid body")]
+#[command(
+    name = "boomerang",
+    version,
+    about = "Boomerang flight dynamics: Hess's smoothed theory beside a full rigid body"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -21,6 +29,136 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Phase-averaged coefficient tables F0, T0 over (α, Ω), as CSV.
+    Tables {
+        file: PathBuf,
+        /// Comma-separated angles of incidence (default Hess's −5,0,5,10,15,20,30,45).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        alpha_deg: Option<Vec<f64>>,
+        /// Comma-separated reduced spins Ω = ωa/v (default 0.5,1,1.5,2,3,4).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        reduced_spin: Option<Vec<f64>>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Fly one launch and print a summary; the path goes to --out as CSV.
+    Fly(FlyArgs),
+    /// Benchmark figures: table build time, time and RHS evaluations per smoothed flight.
+    Bench {
+        #[arg(default_value = "boomerangs/hess-6402.toml")]
+        file: PathBuf,
+        #[arg(long, default_value_t = 200)]
+        repeats: usize,
+    },
+    /// Trim angle of incidence (Hess (5.2)/(5.7)/(5.8)), its stability (5.3), path radius (5.13).
+    Trim {
+        file: PathBuf,
+        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+        reduced_spin: f64,
+        #[arg(long, default_value_t = 90.0, allow_hyphen_values = true)]
+        theta_deg: f64,
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        psi_deg: f64,
+        /// Needed for the gravity term when θ ≠ 90°.
+        #[arg(long, default_value_t = 28.0, allow_hyphen_values = true)]
+        speed_m_s: f64,
+        #[arg(long, value_enum, default_value_t = ModelName::Smoothed)]
+        model: ModelName,
+        #[arg(long)]
+        tables: Option<PathBuf>,
+    },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ModelName {
+    /// Hess's smoothed equations with phase-averaged blade-element tables.
+    Smoothed,
+    /// Hess's smoothed equations with Vassberg's closed-form coefficients.
+    Vassberg,
+}
+
+#[derive(Args)]
+struct FlyArgs {
+    file: PathBuf,
+    /// Launch file (default: Hess's θ = 90°, ψ = −20° case).
+    #[arg(long)]
+    launch: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = ModelName::Smoothed)]
+    model: ModelName,
+    /// Coefficient tables CSV (format of `boomerang tables`) instead of computing them.
+    #[arg(long)]
+    tables: Option<PathBuf>,
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    launch_flags: LaunchFlags,
+}
+
+/// Every launch key as a flag of the same name.
+#[derive(Args, Default)]
+struct LaunchFlags {
+    #[arg(long, allow_hyphen_values = true)]
+    spin_rev_s: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    speed_m_s: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    alpha_deg: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    theta_deg: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    phi_deg: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    psi_deg: Option<f64>,
+    /// x,y,z in metres.
+    #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
+    position_m: Option<Vec<f64>>,
+    #[arg(long, allow_hyphen_values = true)]
+    t_max_s: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    output_interval_s: Option<f64>,
+    /// [wind] speed_m_s
+    #[arg(long, allow_hyphen_values = true)]
+    wind_speed_m_s: Option<f64>,
+    /// [wind] gradient_per_s
+    #[arg(long, allow_hyphen_values = true)]
+    wind_gradient_per_s: Option<f64>,
+    /// [wind] direction_deg
+    #[arg(long, allow_hyphen_values = true)]
+    wind_direction_deg: Option<f64>,
+    /// [air] density_kg_m3
+    #[arg(long, allow_hyphen_values = true)]
+    density_kg_m3: Option<f64>,
+    /// [air] gravity_m_s2
+    #[arg(long, allow_hyphen_values = true)]
+    gravity_m_s2: Option<f64>,
+    /// Turn aerodynamics off (gravity only).
+    #[arg(long)]
+    no_aero: bool,
+}
+
+impl LaunchFlags {
+    fn as_launch_file(&self) -> LaunchFile {
+        LaunchFile {
+            spin_rev_s: self.spin_rev_s,
+            speed_m_s: self.speed_m_s,
+            alpha_deg: self.alpha_deg,
+            theta_deg: self.theta_deg,
+            phi_deg: self.phi_deg,
+            psi_deg: self.psi_deg,
+            position_m: self.position_m.as_ref().map(|p| [p[0], p[1], p[2]]),
+            t_max_s: self.t_max_s,
+            output_interval_s: self.output_interval_s,
+            wind: Some(WindFile {
+                speed_m_s: self.wind_speed_m_s,
+                gradient_per_s: self.wind_gradient_per_s,
+                direction_deg: self.wind_direction_deg,
+            }),
+            air: Some(AirFile {
+                density_kg_m3: self.density_kg_m3,
+                gravity_m_s2: self.gravity_m_s2,
+            }),
+        }
+    }
 }
 
 pub fn run() -> i32 {
@@ -34,6 +172,31 @@ pub fn run() -> i32 {
     };
     let result = match cli.command {
         Command::Inspect { file, json } => inspect(&file, json),
+        Command::Tables {
+            file,
+            alpha_deg,
+            reduced_spin,
+            out,
+        } => tables(&file, alpha_deg, reduced_spin, out),
+        Command::Fly(args) => fly(&args),
+        Command::Bench { file, repeats } => bench(&file, repeats),
+        Command::Trim {
+            file,
+            reduced_spin,
+            theta_deg,
+            psi_deg,
+            speed_m_s,
+            model,
+            tables,
+        } => trim(
+            &file,
+            reduced_spin,
+            theta_deg,
+            psi_deg,
+            speed_m_s,
+            model,
+            tables.as_deref(),
+        ),
     };
     match result {
         Ok(()) => 0,
@@ -92,7 +255,10 @@ fn inspect(file: &PathBuf, json: bool) -> Result<(), Error> {
         "c.m. (drawing)   [{:.6}, {:.6}, {:.6}] m",
         b.com_drawing_m.x, b.com_drawing_m.y, b.com_drawing_m.z
     );
-    println!("I1, I2, I3       {:.6e}, {:.6e}, {:.6e} kg m²", i.x, i.y, i.z);
+    println!(
+        "I1, I2, I3       {:.6e}, {:.6e}, {:.6e} kg m²",
+        i.x, i.y, i.z
+    );
     for k in 0..3 {
         println!(
             "axis {}           [{:+.6}, {:+.6}, {:+.6}]",
@@ -110,6 +276,256 @@ fn inspect(file: &PathBuf, json: bool) -> Result<(), Error> {
         "blade elements   {} ({} per arm)",
         b.aero.elements.len(),
         b.aero.elements.len() / b.arm_count
+    );
+    Ok(())
+}
+
+fn flag_error(field: &str, expected: &str, got: impl std::fmt::Display) -> Error {
+    Error::Input(InputError::Flag {
+        source_name: "command line".into(),
+        field: field.into(),
+        expected: expected.into(),
+        got: got.to_string(),
+    })
+}
+
+fn check_mesh(field: &str, v: &[f64], positive: bool) -> Result<(), Error> {
+    if v.len() < 2 {
+        return Err(flag_error(field, "at least two values", v.len()));
+    }
+    for w in v.windows(2) {
+        if !(w[1] > w[0]) {
+            return Err(flag_error(
+                field,
+                "strictly increasing finite values",
+                format!("{} then {}", w[0], w[1]),
+            ));
+        }
+    }
+    if v.iter().any(|x| !x.is_finite() || (positive && *x <= 0.0)) {
+        return Err(flag_error(
+            field,
+            if positive {
+                "finite values > 0"
+            } else {
+                "finite values"
+            },
+            format!("{v:?}"),
+        ));
+    }
+    Ok(())
+}
+
+fn tables(
+    file: &Path,
+    alpha_deg: Option<Vec<f64>>,
+    spin: Option<Vec<f64>>,
+    out: Option<PathBuf>,
+) -> Result<(), Error> {
+    let b = Boomerang::load(file)?;
+    let alpha = alpha_deg.unwrap_or_else(|| DEFAULT_ALPHA_DEG.to_vec());
+    let spin = spin.unwrap_or_else(|| DEFAULT_REDUCED_SPIN.to_vec());
+    check_mesh("--alpha-deg", &alpha, false)?;
+    if alpha.iter().any(|a| a.abs() >= 90.0) {
+        return Err(flag_error(
+            "--alpha-deg",
+            "angles with |α| < 90°",
+            format!("{alpha:?}"),
+        ));
+    }
+    check_mesh("--reduced-spin", &spin, true)?;
+    let a: Vec<f64> = alpha.iter().map(|d| d.to_radians()).collect();
+    let t = AeroTables::compute(&b, &a, &spin);
+    write_output(out.as_deref(), |w| t.write_csv(w))
+}
+
+/// Write to a file only once everything is computed (no partial output), or to stdout.
+fn write_output(
+    out: Option<&Path>,
+    f: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<(), Error> {
+    match out {
+        None => f(&mut std::io::stdout().lock()).map_err(|e| Error::Io(e.to_string())),
+        Some(p) => {
+            let mut buf = Vec::new();
+            f(&mut buf).map_err(|e| Error::Io(e.to_string()))?;
+            std::fs::write(p, buf).map_err(|e| Error::Io(format!("{}: {e}", p.display())))
+        }
+    }
+}
+
+fn coefficient_source(
+    b: &Boomerang,
+    model: ModelName,
+    tables: Option<&Path>,
+) -> Result<CoefficientSource, Error> {
+    Ok(match (model, tables) {
+        (ModelName::Vassberg, None) => {
+            CoefficientSource::Vassberg(VassbergBlades::from_boomerang(b, None))
+        }
+        (ModelName::Vassberg, Some(_)) => {
+            return Err(flag_error(
+                "--tables",
+                "no tables with --model vassberg (its coefficients are closed forms)",
+                "a file",
+            ))
+        }
+        (ModelName::Smoothed, Some(p)) => CoefficientSource::Tables(AeroTables::read_csv(p)?),
+        (ModelName::Smoothed, None) => CoefficientSource::Tables(AeroTables::default_mesh(b)),
+    })
+}
+
+fn resolve_launch(launch: Option<&Path>, flags: &LaunchFlags) -> Result<Launch, Error> {
+    let (base, source) = match launch {
+        Some(p) => (LaunchFile::load(p)?, p.to_path_buf()),
+        None => (
+            hess_default(),
+            PathBuf::from("(default launch + command line)"),
+        ),
+    };
+    Ok(Launch::resolve(
+        &base.overridden_by(&flags.as_launch_file()),
+        &source,
+    )?)
+}
+
+fn fly(args: &FlyArgs) -> Result<(), Error> {
+    let b = Boomerang::load(&args.file)?;
+    let launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
+    let mut model = SmoothedModel::new(
+        &b,
+        coefficient_source(&b, args.model, args.tables.as_deref())?,
+    );
+    model.aero = !args.launch_flags.no_aero;
+    let mut flight = model.fly(&launch)?;
+    if args.model == ModelName::Vassberg {
+        flight.model = "vassberg".into();
+    }
+    if let Some(out) = &args.out {
+        write_output(Some(out), |w| flight.write_csv(w))?;
+    }
+    print!("boomerang               {}\n{}", b.name, flight.summary());
+    Ok(())
+}
+
+fn trim(
+    file: &Path,
+    reduced_spin: f64,
+    theta_deg: f64,
+    psi_deg: f64,
+    speed: f64,
+    model: ModelName,
+    tables: Option<&Path>,
+) -> Result<(), Error> {
+    if !(reduced_spin.is_finite() && reduced_spin > 0.0) {
+        return Err(flag_error(
+            "--reduced-spin",
+            "a reduced spin > 0",
+            reduced_spin,
+        ));
+    }
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(flag_error("--speed-m-s", "a speed > 0 m/s", speed));
+    }
+    if !(0.0..=180.0).contains(&theta_deg) {
+        return Err(flag_error("--theta-deg", "θ from 0° to 180°", theta_deg));
+    }
+    let b = Boomerang::load(file)?;
+    let src = coefficient_source(&b, model, tables)?;
+    let vassberg = if let CoefficientSource::Vassberg(v) = &src {
+        Some(*v)
+    } else {
+        None
+    };
+    let m = SmoothedModel::new(&b, src);
+    let (rho, g) = (boomerang::RHO_AIR_KG_M3, boomerang::G_M_S2);
+    let trims = boomerang::trim::find_trims(
+        &m,
+        reduced_spin,
+        speed,
+        theta_deg.to_radians(),
+        psi_deg.to_radians(),
+        rho,
+        g,
+    );
+    println!("boomerang {}  Ω = {reduced_spin}  θ = {theta_deg}°  ψ = {psi_deg}°  v = {speed} m/s  λ = {:.4}", b.name, b.lambda());
+    // (5.8): T0ξ/F0ζ = λΩ, gravity-free small-α form, for comparison.
+    let lam_omega = b.lambda() * reduced_spin;
+    println!("(5.8) target T0ξ/F0ζ = λΩ = {lam_omega:.5}");
+    if trims.is_empty() {
+        println!("no trim angle of incidence in −5° … 45°");
+    }
+    for t in &trims {
+        let c = m.coeffs(reduced_spin, t.alpha_rad);
+        println!(
+            "trim α = {:.4}°  d(F1/mv)/dα = {:.5} /s  d(Tξ/I3ω)/dα = {:.5} /s  {}  T0ξ/F0ζ = {:.5}  radius (5.13) = {:.3} m",
+            t.alpha_rad.to_degrees(),
+            t.slope_force,
+            t.slope_torque,
+            if t.stable { "stable" } else { "unstable" },
+            c[3] / c[2],
+            t.radius_m
+        );
+        if let Some(v) = vassberg {
+            let chi = reduced_spin * v.radius_m / b.radius_m;
+            let (dk, ok) = v.stability(chi, t.alpha_rad);
+            println!(
+                "  Vassberg (35): ∂κ/∂α = {dk:.5} → {}",
+                if ok { "stable" } else { "unstable" }
+            );
+        }
+    }
+    Ok(())
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
+    use std::time::Instant;
+    let b = Boomerang::load(file)?;
+    let repeats = repeats.max(3);
+    let build: Vec<f64> = (0..repeats.min(21))
+        .map(|_| {
+            let t0 = Instant::now();
+            std::hint::black_box(AeroTables::default_mesh(&b));
+            t0.elapsed().as_secs_f64()
+        })
+        .collect();
+    let model = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
+    let launch = resolve_launch(None, &LaunchFlags::default())?;
+    let mut evals = 0;
+    let fly: Vec<f64> = (0..repeats)
+        .map(|_| {
+            let t0 = Instant::now();
+            let f = model.fly(&launch).expect("default flight");
+            evals = f.rhs_evals_total;
+            t0.elapsed().as_secs_f64()
+        })
+        .collect();
+    println!(
+        "machine: {} logical cores, {} {}",
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    );
+    println!(
+        "boomerang {}: {} blade elements; default launch θ = 90°, ψ = −20°",
+        b.name,
+        b.aero.elements.len()
+    );
+    println!(
+        "default tables (8 × 6), median of {}: {:.3} ms",
+        build.len(),
+        1e3 * median(build)
+    );
+    println!(
+        "smoothed flight, median of {repeats}: {:.1} µs, {evals} RHS evaluations",
+        1e6 * median(fly)
     );
     Ok(())
 }

@@ -1,1 +1,164 @@
-//! todo
+//! A flight's output: rows at output times plus the landing row, the CSV writer, and the
+//! summary. Shared by every model so that their CSVs line up column for column.
+
+use std::io::Write;
+
+/// Why a flight stopped (a typed value, as diffsol/ode_solvers report it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StopReason {
+    /// The boomerang reached the ground (z = 0 for the c.m. in the smoothed model, the
+    /// lowest point of the body in the rigid model).
+    Landed,
+    TimeLimit,
+    /// Rapier flight after landing: the body came to rest.
+    AtRest,
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(match self {
+            StopReason::Landed => "landed",
+            StopReason::TimeLimit => "time limit",
+            StopReason::AtRest => "at rest",
+        })
+    }
+}
+
+/// One output row. Angles in degrees, spin in rev/s at this edge only.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Row {
+    pub t_s: f64,
+    pub pos_m: [f64; 3],
+    pub speed_m_s: f64,
+    pub spin_rev_s: f64,
+    pub reduced_spin: f64,
+    pub alpha_deg: f64,
+    pub theta_deg: f64,
+    pub phi_deg: f64,
+    pub psi_deg: f64,
+    pub range_m: f64,
+    pub e_rot_j: f64,
+    pub e_trans_j: f64,
+    pub e_pot_j: f64,
+    /// Hess's column 1: RHS evaluations in the last output interval (smoothed models).
+    pub rhs_evals: Option<u64>,
+    /// Rigid-body extras: body angular velocity, nutation, contact.
+    pub rigid: Option<RigidExtras>,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct RigidExtras {
+    pub omega_body_rad_s: [f64; 3],
+    pub nutation_deg: f64,
+    pub contact: bool,
+}
+
+impl Row {
+    pub fn e_total_j(&self) -> f64 {
+        self.e_rot_j + self.e_trans_j + self.e_pot_j
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct Flight {
+    pub model: String,
+    pub rows: Vec<Row>,
+    pub stop: StopReason,
+    pub rhs_evals_total: u64,
+    pub start_m: [f64; 3],
+}
+
+pub const CSV_COLUMNS: &str = "t_s,x_m,y_m,z_m,speed_m_s,spin_rev_s,reduced_spin,alpha_deg,theta_deg,phi_deg,psi_deg,range_m,e_rot_j,e_trans_j,e_pot_j,e_total_j";
+
+impl Flight {
+    pub fn landing(&self) -> &Row {
+        self.rows.last().expect("a flight has rows")
+    }
+    pub fn max_range_m(&self) -> f64 {
+        self.rows.iter().map(|r| r.range_m).fold(0.0, f64::max)
+    }
+    pub fn max_height_m(&self) -> f64 {
+        self.rows
+            .iter()
+            .map(|r| r.pos_m[2])
+            .fold(f64::MIN, f64::max)
+    }
+    /// Horizontal distance of the last point from the launch point.
+    pub fn distance_from_thrower_m(&self) -> f64 {
+        let l = self.landing();
+        ((l.pos_m[0] - self.start_m[0]).powi(2) + (l.pos_m[1] - self.start_m[1]).powi(2)).sqrt()
+    }
+
+    /// CSV with units in every header; 12 significant digits.
+    pub fn write_csv(&self, w: impl Write) -> std::io::Result<()> {
+        let mut w = std::io::BufWriter::new(w);
+        let smoothed = self.rows.iter().any(|r| r.rhs_evals.is_some());
+        let rigid = self.rows.iter().any(|r| r.rigid.is_some());
+        write!(w, "{CSV_COLUMNS}")?;
+        if smoothed {
+            write!(w, ",rhs_evals")?;
+        }
+        if rigid {
+            write!(
+                w,
+                ",omega1_rad_s,omega2_rad_s,omega3_rad_s,nutation_deg,contact"
+            )?;
+        }
+        writeln!(w)?;
+        for r in &self.rows {
+            let v = [
+                r.t_s,
+                r.pos_m[0],
+                r.pos_m[1],
+                r.pos_m[2],
+                r.speed_m_s,
+                r.spin_rev_s,
+                r.reduced_spin,
+                r.alpha_deg,
+                r.theta_deg,
+                r.phi_deg,
+                r.psi_deg,
+                r.range_m,
+                r.e_rot_j,
+                r.e_trans_j,
+                r.e_pot_j,
+                r.e_total_j(),
+            ];
+            let s: Vec<String> = v.iter().map(|x| format!("{x:.12e}")).collect();
+            write!(w, "{}", s.join(","))?;
+            if smoothed {
+                write!(w, ",{}", r.rhs_evals.unwrap_or(0))?;
+            }
+            if rigid {
+                let x = r.rigid.unwrap_or_default();
+                write!(
+                    w,
+                    ",{:.12e},{:.12e},{:.12e},{:.12e},{}",
+                    x.omega_body_rad_s[0],
+                    x.omega_body_rad_s[1],
+                    x.omega_body_rad_s[2],
+                    x.nutation_deg,
+                    x.contact as u8
+                )?;
+            }
+            writeln!(w)?;
+        }
+        w.flush()
+    }
+
+    pub fn summary(&self) -> String {
+        let l = self.landing();
+        format!(
+            "model                   {}\nflight time             {:.3} s\nlanding point           ({:.3}, {:.3}, {:.3}) m\ndistance from thrower   {:.3} m\nmaximum range           {:.3} m\nmaximum height          {:.3} m\nstopped because         {}\nRHS evaluations         {}\n",
+            self.model, l.t_s, l.pos_m[0], l.pos_m[1], l.pos_m[2], self.distance_from_thrower_m(), self.max_range_m(), self.max_height_m(), self.stop, self.rhs_evals_total
+        )
+    }
+}
+
+/// Unwrap an angle (degrees) to be continuous with the previous value.
+pub fn unwrap_deg(prev: Option<f64>, a: f64) -> f64 {
+    match prev {
+        None => a,
+        Some(p) => a + 360.0 * ((p - a) / 360.0).round(),
+    }
+}

@@ -1,1 +1,252 @@
-//! todo
+//! Launch files (`boomerangs/launches/*.toml`) and flag overrides, resolved to SI.
+
+use crate::error::InputError;
+use serde::Deserialize;
+use std::f64::consts::PI;
+use std::path::Path;
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindFile {
+    pub speed_m_s: Option<f64>,
+    pub gradient_per_s: Option<f64>,
+    pub direction_deg: Option<f64>,
+}
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AirFile {
+    pub density_kg_m3: Option<f64>,
+    pub gravity_m_s2: Option<f64>,
+}
+
+/// A launch as written in a file or given by flags; every key optional here so that
+/// flags can fill or override any of them. Missing keys take Hess's default launch.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LaunchFile {
+    pub spin_rev_s: Option<f64>,
+    pub speed_m_s: Option<f64>,
+    pub alpha_deg: Option<f64>,
+    pub theta_deg: Option<f64>,
+    pub phi_deg: Option<f64>,
+    pub psi_deg: Option<f64>,
+    pub position_m: Option<[f64; 3]>,
+    pub t_max_s: Option<f64>,
+    pub output_interval_s: Option<f64>,
+    pub wind: Option<WindFile>,
+    pub air: Option<AirFile>,
+}
+
+impl LaunchFile {
+    pub fn load(path: &Path) -> Result<Self, InputError> {
+        let text = std::fs::read_to_string(path).map_err(|e| InputError::Unreadable {
+            file: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        toml::from_str(&text).map_err(|e| InputError::Syntax {
+            file: path.to_path_buf(),
+            reason: e.to_string().trim().replace('\n', " "),
+        })
+    }
+
+    /// Keys present in `over` replace those here.
+    pub fn overridden_by(mut self, over: &LaunchFile) -> Self {
+        macro_rules! take {
+            ($($f:ident),*) => { $( if over.$f.is_some() { self.$f = over.$f; } )* };
+        }
+        take!(
+            spin_rev_s,
+            speed_m_s,
+            alpha_deg,
+            theta_deg,
+            phi_deg,
+            psi_deg,
+            position_m,
+            t_max_s,
+            output_interval_s
+        );
+        let mut wind = self.wind.take().unwrap_or_default();
+        if let Some(w) = &over.wind {
+            if w.speed_m_s.is_some() {
+                wind.speed_m_s = w.speed_m_s;
+            }
+            if w.gradient_per_s.is_some() {
+                wind.gradient_per_s = w.gradient_per_s;
+            }
+            if w.direction_deg.is_some() {
+                wind.direction_deg = w.direction_deg;
+            }
+        }
+        self.wind = Some(wind);
+        let mut air = self.air.take().unwrap_or_default();
+        if let Some(a) = &over.air {
+            if a.density_kg_m3.is_some() {
+                air.density_kg_m3 = a.density_kg_m3;
+            }
+            if a.gravity_m_s2.is_some() {
+                air.gravity_m_s2 = a.gravity_m_s2;
+            }
+        }
+        self.air = Some(air);
+        self
+    }
+}
+
+/// Hess (10.1): w(z) = (w0 + w1 z)(cos β, sin β, 0), blowing *to* direction β.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wind {
+    pub speed_m_s: f64,
+    pub gradient_per_s: f64,
+    pub direction_rad: f64,
+}
+
+impl Wind {
+    #[inline]
+    pub fn at(&self, z_m: f64) -> nalgebra::Vector3<f64> {
+        let w = self.speed_m_s + self.gradient_per_s * z_m;
+        nalgebra::Vector3::new(
+            w * self.direction_rad.cos(),
+            w * self.direction_rad.sin(),
+            0.0,
+        )
+    }
+    pub fn is_calm(&self) -> bool {
+        self.speed_m_s == 0.0 && self.gradient_per_s == 0.0
+    }
+}
+
+/// A resolved launch in SI units (radians, rad/s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Launch {
+    /// Spin in the boomerang's working sense (> 0).
+    pub spin_rad_s: f64,
+    pub speed_m_s: f64,
+    pub alpha_rad: f64,
+    pub theta_rad: f64,
+    pub phi_rad: f64,
+    pub psi_rad: f64,
+    pub position_m: [f64; 3],
+    pub t_max_s: f64,
+    pub output_interval_s: f64,
+    pub wind: Wind,
+    pub density_kg_m3: f64,
+    pub gravity_m_s2: f64,
+}
+
+/// Hess's default case: 12 rev/s, 28 m/s, α = 0, θ = 90°, φ = 0, ψ = −20°, from z = 2 m.
+pub fn hess_default() -> LaunchFile {
+    LaunchFile {
+        spin_rev_s: Some(12.0),
+        speed_m_s: Some(28.0),
+        alpha_deg: Some(0.0),
+        theta_deg: Some(90.0),
+        phi_deg: Some(0.0),
+        psi_deg: Some(-20.0),
+        position_m: Some([0.0, 0.0, 2.0]),
+        ..Default::default()
+    }
+}
+
+impl Launch {
+    /// Validate and resolve. `source` names the file (or "flags") in errors.
+    pub fn resolve(f: &LaunchFile, source: &Path) -> Result<Launch, InputError> {
+        let d = hess_default();
+        let err = |k: &str, exp: &str, got: f64| InputError::field(source, k, exp, got);
+        let get = |k: &str, v: Option<f64>, dv: Option<f64>| -> Result<f64, InputError> {
+            let x = v.or(dv).unwrap_or(0.0);
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(err(k, "a finite number", x))
+            }
+        };
+        let spin = get("spin_rev_s", f.spin_rev_s, d.spin_rev_s)?;
+        if spin <= 0.0 {
+            return Err(err(
+                "spin_rev_s",
+                "a spin > 0 rev/s in the boomerang's working sense",
+                spin,
+            ));
+        }
+        let speed = get("speed_m_s", f.speed_m_s, d.speed_m_s)?;
+        if speed <= 0.0 {
+            return Err(err("speed_m_s", "a speed > 0 m/s", speed));
+        }
+        let alpha = get("alpha_deg", f.alpha_deg, d.alpha_deg)?;
+        if alpha.abs() >= 90.0 {
+            return Err(err(
+                "alpha_deg",
+                "an angle of incidence with |α| < 90°",
+                alpha,
+            ));
+        }
+        let theta = get("theta_deg", f.theta_deg, d.theta_deg)?;
+        if !(0.0..=180.0).contains(&theta) {
+            return Err(err("theta_deg", "θ from 0° to 180°", theta));
+        }
+        let phi = get("phi_deg", f.phi_deg, d.phi_deg)?;
+        let psi = get("psi_deg", f.psi_deg, d.psi_deg)?;
+        let p = f.position_m.or(d.position_m).unwrap();
+        for (k, x) in p.iter().enumerate() {
+            if !x.is_finite() {
+                return Err(err(&format!("position_m[{k}]"), "a finite number", *x));
+            }
+        }
+        if p[2] < 0.0 {
+            return Err(err("position_m[2]", "a height z ≥ 0 m", p[2]));
+        }
+        let t_max = get("t_max_s", f.t_max_s, Some(30.0))?;
+        if t_max <= 0.0 {
+            return Err(err("t_max_s", "a time > 0 s", t_max));
+        }
+        let dt_out = get("output_interval_s", f.output_interval_s, Some(0.1))?;
+        if dt_out <= 0.0 {
+            return Err(err("output_interval_s", "an interval > 0 s", dt_out));
+        }
+        let w = f.wind.clone().unwrap_or_default();
+        let a = f.air.clone().unwrap_or_default();
+        let rho = get(
+            "air.density_kg_m3",
+            a.density_kg_m3,
+            Some(crate::RHO_AIR_KG_M3),
+        )?;
+        if rho < 0.0 {
+            return Err(err("air.density_kg_m3", "a density ≥ 0 kg/m³", rho));
+        }
+        let g = get("air.gravity_m_s2", a.gravity_m_s2, Some(crate::G_M_S2))?;
+        if g < 0.0 {
+            return Err(err("air.gravity_m_s2", "gravity ≥ 0 m/s²", g));
+        }
+        Ok(Launch {
+            spin_rad_s: 2.0 * PI * spin,
+            speed_m_s: speed,
+            alpha_rad: alpha.to_radians(),
+            theta_rad: theta.to_radians(),
+            phi_rad: phi.to_radians(),
+            psi_rad: psi.to_radians(),
+            position_m: p,
+            t_max_s: t_max,
+            output_interval_s: dt_out,
+            wind: Wind {
+                speed_m_s: get("wind.speed_m_s", w.speed_m_s, Some(0.0))?,
+                gradient_per_s: get("wind.gradient_per_s", w.gradient_per_s, Some(0.0))?,
+                direction_rad: get("wind.direction_deg", w.direction_deg, Some(0.0))?.to_radians(),
+            },
+            density_kg_m3: rho,
+            gravity_m_s2: g,
+        })
+    }
+
+    /// The physical launch of a left-handed boomerang: a left-hander's throw is the mirror
+    /// image (y → −y) of the same numbers thrown right-handed. Reflection maps the Euler
+    /// angles as φ → π − φ, θ → θ, ψ → −π − ψ, and the wind direction β → −β.
+    pub fn mirrored(&self) -> Launch {
+        let mut m = self.clone();
+        m.phi_rad = PI - self.phi_rad;
+        m.psi_rad = -PI - self.psi_rad;
+        m.position_m[1] = -self.position_m[1];
+        m.wind.direction_rad = -self.wind.direction_rad;
+        m
+    }
+}

@@ -1,1 +1,255 @@
-//! todo
+//! Dormand–Prince 5(4) with Shampine's dense output and event location.
+//!
+//! Written by hand (about 150 lines) rather than taken from `ode_solvers` because the
+//! models need, in one loop: fixed-size array states with no allocation per step, events
+//! located by root finding on the dense output (landing), per-step statistics (Hess's
+//! RHS-evaluation counts per output interval), and a typed reason for stopping. The
+//! method is tested on problems with known solutions (tests/ode.rs).
+
+/// Tolerances and limits.
+#[derive(Debug, Clone, Copy)]
+pub struct Tolerance {
+    pub rtol: f64,
+    pub atol: f64,
+    pub h_max: f64,
+    pub h_init: f64,
+}
+
+/// One accepted step, with what the dense output needs.
+pub struct Step<const N: usize> {
+    pub t0: f64,
+    pub h: f64,
+    pub y0: [f64; N],
+    pub y1: [f64; N],
+    rcont: [[f64; N]; 5],
+}
+
+impl<const N: usize> Step<N> {
+    /// Dense output at t in [t0, t0 + h] (4th order, Hairer's contd5).
+    pub fn dense(&self, t: f64) -> [f64; N] {
+        let th = (t - self.t0) / self.h;
+        let th1 = 1.0 - th;
+        let r = &self.rcont;
+        let mut y = [0.0; N];
+        for i in 0..N {
+            y[i] = r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])));
+        }
+        y
+    }
+    pub fn t1(&self) -> f64 {
+        self.t0 + self.h
+    }
+}
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+#[inline]
+fn comb<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    let mut out = *y;
+    for (c, k) in terms {
+        for i in 0..N {
+            out[i] += h * c * k[i];
+        }
+    }
+    out
+}
+
+/// The integrator's state between steps.
+pub struct Dopri5<const N: usize> {
+    pub t: f64,
+    pub y: [f64; N],
+    pub h: f64,
+    k1: [f64; N],
+    pub tol: Tolerance,
+    pub rhs_evals: u64,
+    pub rejected: u64,
+}
+
+impl<const N: usize> Dopri5<N> {
+    pub fn new<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+        t0: f64,
+        y0: [f64; N],
+        tol: Tolerance,
+        f: &mut F,
+    ) -> Self {
+        let k1 = f(t0, &y0);
+        Self {
+            t: t0,
+            y: y0,
+            h: tol.h_init,
+            k1,
+            tol,
+            rhs_evals: 1,
+            rejected: 0,
+        }
+    }
+
+    /// Take one accepted step (retrying with smaller h as needed), never beyond `t_limit`.
+    /// Err(h) when the step size underflows or the RHS is not finite.
+    pub fn step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+        &mut self,
+        f: &mut F,
+        t_limit: f64,
+    ) -> Result<Step<N>, f64> {
+        loop {
+            let h = self.h.min(self.tol.h_max).min(t_limit - self.t);
+            if !(h > 1e-14 * self.t.abs().max(1.0)) {
+                return Err(h);
+            }
+            let (t, y, k1) = (self.t, self.y, self.k1);
+            let k2 = f(t + C2 * h, &comb(&y, h, &[(A21, &k1)]));
+            let k3 = f(t + C3 * h, &comb(&y, h, &[(A31, &k1), (A32, &k2)]));
+            let k4 = f(
+                t + C4 * h,
+                &comb(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
+            );
+            let k5 = f(
+                t + C5 * h,
+                &comb(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+            );
+            let k6 = f(
+                t + h,
+                &comb(
+                    &y,
+                    h,
+                    &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+                ),
+            );
+            let y1 = comb(
+                &y,
+                h,
+                &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+            );
+            let k7 = f(t + h, &y1);
+            self.rhs_evals += 6;
+            let mut err2 = 0.0;
+            for i in 0..N {
+                let e = h
+                    * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+                let sc = self.tol.atol + self.tol.rtol * y[i].abs().max(y1[i].abs());
+                err2 += (e / sc) * (e / sc);
+            }
+            let err = (err2 / N as f64).sqrt();
+            if !err.is_finite() {
+                // Non-finite RHS: shrink hard; if it persists the caller sees underflow.
+                self.h = h * 0.1;
+                self.rejected += 1;
+                if self.h < 1e-12 {
+                    return Err(self.h);
+                }
+                continue;
+            }
+            let fac = (0.9 * err.powf(-0.2)).clamp(0.2, 5.0);
+            if err <= 1.0 {
+                let mut rcont = [[0.0; N]; 5];
+                for i in 0..N {
+                    let ydiff = y1[i] - y[i];
+                    let bspl = h * k1[i] - ydiff;
+                    rcont[0][i] = y[i];
+                    rcont[1][i] = ydiff;
+                    rcont[2][i] = bspl;
+                    rcont[3][i] = ydiff - h * k7[i] - bspl;
+                    rcont[4][i] = h
+                        * (D1 * k1[i]
+                            + D3 * k3[i]
+                            + D4 * k4[i]
+                            + D5 * k5[i]
+                            + D6 * k6[i]
+                            + D7 * k7[i]);
+                }
+                self.t += h;
+                self.y = y1;
+                self.k1 = k7;
+                self.h = h * fac.min(if self.rejected > 0 { 1.0 } else { 5.0 });
+                self.rejected = 0;
+                return Ok(Step {
+                    t0: t,
+                    h,
+                    y0: y,
+                    y1,
+                    rcont,
+                });
+            }
+            self.h = h * fac.min(1.0);
+            self.rejected += 1;
+        }
+    }
+
+    /// Restart after the state was changed by hand (e.g. renormalised quaternion).
+    pub fn reset_state<F: FnMut(f64, &[f64; N]) -> [f64; N]>(&mut self, y: [f64; N], f: &mut F) {
+        self.y = y;
+        self.k1 = f(self.t, &y);
+        self.rhs_evals += 1;
+    }
+}
+
+/// First root of g on [step.t0, step.t1] given g(t0) > 0 ≥ g(t1): bisection/secant
+/// (Illinois) on the dense output, to |Δt| ≤ 1e-12 s.
+pub fn locate_event<const N: usize>(step: &Step<N>, g: impl Fn(&[f64; N]) -> f64) -> f64 {
+    let (mut a, mut b) = (step.t0, step.t1());
+    let (mut ga, mut gb) = (g(&step.y0), g(&step.y1));
+    let mut side = 0;
+    for _ in 0..200 {
+        if (b - a).abs() <= 1e-12 {
+            break;
+        }
+        let c = if (ga - gb).abs() > 0.0 {
+            (a * gb - b * ga) / (gb - ga)
+        } else {
+            0.5 * (a + b)
+        };
+        let c = if c <= a || c >= b { 0.5 * (a + b) } else { c };
+        let gc = g(&step.dense(c));
+        if gc > 0.0 {
+            a = c;
+            ga = gc;
+            if side == 1 {
+                gb *= 0.5;
+            }
+            side = 1;
+        } else {
+            b = c;
+            gb = gc;
+            if side == -1 {
+                ga *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    b
+}

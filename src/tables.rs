@@ -1,1 +1,346 @@
-//! todo
+//! Hess's dimensionless coefficient tables F0 = F/(ρ v² a²), T0 = T/(ρ v² a³) in the
+//! (ξ, η, ζ) frame, by exact phase averaging of the blade-element kernel over one revolution
+//! at fixed reduced spin Ω = |ω| a / v and angle of incidence α; and their splines.
+//!
+//! Edge policy (JSBSim habit): outside the mesh the splines extrapolate linearly (Hess §8).
+
+use crate::aero::element_wrench;
+use crate::error::InputError;
+use crate::model::boomerang::AeroModel;
+use crate::model::Boomerang;
+use crate::spline::DoublyCubicSpline;
+use nalgebra::{Rotation3, Vector3};
+use std::f64::consts::PI;
+use std::path::Path;
+
+pub const CSV_HEADER: &str = "alpha_deg,reduced_spin,f_xi,f_eta,f_zeta,t_xi,t_eta,t_zeta";
+pub const DEFAULT_ALPHA_DEG: [f64; 8] = [-5.0, 0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0];
+pub const DEFAULT_REDUCED_SPIN: [f64; 6] = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0];
+
+/// Six dimensionless components [f_xi, f_eta, f_zeta, t_xi, t_eta, t_zeta].
+pub type Coeffs = [f64; 6];
+
+/// Gauss–Legendre nodes and weights on [−1, 1], 10 points.
+const GL_X: [f64; 5] = [
+    0.148_874_338_981_631_2,
+    0.433_395_394_129_247_2,
+    0.679_409_568_299_024_4,
+    0.865_063_366_688_984_5,
+    0.973_906_528_517_171_7,
+];
+const GL_W: [f64; 5] = [
+    0.295_524_224_714_752_9,
+    0.269_266_719_309_996_4,
+    0.219_086_362_515_982_0,
+    0.149_451_349_150_580_6,
+    0.066_671_344_308_688_1,
+];
+
+/// Averages the kernel's wrench over the spin phase φ1 ∈ [0, 2π) and returns F0, T0.
+///
+/// With the frame rates neglected (Hess (4.3)) an element's chordwise air speed is
+/// u_c(φ1) = v_ξ cos(φ1 + β) + B and its normal speed is constant, so every kink of the
+/// profiles (stall, drag bucket, flow reversal) sits at an analytic φ1; Gauss–Legendre on
+/// the smooth pieces between them converges to round-off.
+pub fn phase_average(
+    aero: &AeroModel,
+    radius_m: f64,
+    spin_sign: f64,
+    reduced_spin: f64,
+    alpha_rad: f64,
+) -> Coeffs {
+    let v = 1.0;
+    let omega = spin_sign * reduced_spin * v / radius_m;
+    let (v_xi, v_zeta) = (-v * alpha_rad.cos(), -v * alpha_rad.sin());
+    let omega_body = Vector3::new(0.0, 0.0, omega);
+    let mut total = [0.0; 6];
+    let mut kinks = Vec::new();
+    let mut cuts = Vec::new();
+    for el in &aero.elements {
+        let c = el.chord_dir_body;
+        let beta = c.y.atan2(c.x);
+        let b = omega_body.cross(&el.pos_body_m).dot(&c);
+        // Chordwise speeds at which a coefficient has a kink: α* = κ − α0 for each kink κ
+        // of either profile, and u_c = 0 (reversal). Spurious extra cuts are harmless.
+        kinks.clear();
+        aero.profiles[el.profile].kink_angles(&mut kinks);
+        let n_normal = kinks.len();
+        aero.profiles[el.reversed_profile].kink_angles(&mut kinks);
+        cuts.clear();
+        cuts.push(0.0);
+        cuts.push(2.0 * PI);
+        let roots = |uc: f64| -> Option<[f64; 2]> {
+            if v_xi.abs() == 0.0 {
+                return None;
+            }
+            let cosv = (uc - b) / v_xi;
+            (cosv.abs() <= 1.0).then(|| {
+                let x = cosv.acos();
+                [
+                    (x - beta).rem_euclid(2.0 * PI),
+                    (-x - beta).rem_euclid(2.0 * PI),
+                ]
+            })
+        };
+        // Flow reversal (u_c = 0). Next to it the integrand has complex singularities at a
+        // distance δ ≈ |u_n|/|v_ξ| from the real axis (where u_c = ±i u_n): grade the cuts
+        // geometrically toward each reversal point so Gauss–Legendre stays at round-off.
+        if let Some(rs) = roots(0.0) {
+            let delta = (v_zeta.abs() / v_xi.abs()).max(1e-9);
+            for r in rs {
+                cuts.push(r);
+                let mut d = 0.5 * delta;
+                while d < 0.5 {
+                    cuts.push((r + d).rem_euclid(2.0 * PI));
+                    cuts.push((r - d).rem_euclid(2.0 * PI));
+                    d *= 2.0;
+                }
+            }
+        }
+        for (k, kappa) in kinks.iter().enumerate() {
+            let twist = if k < n_normal {
+                el.zero_lift_rad
+            } else {
+                el.reversed_zero_lift_rad
+            };
+            let t = (kappa - twist).tan();
+            if t != 0.0 && t.is_finite() {
+                let m = (v_zeta / t).abs();
+                for uc in [m, -m] {
+                    if let Some(rs) = roots(uc) {
+                        cuts.extend_from_slice(&rs);
+                    }
+                }
+            }
+        }
+        // Pieces no wider than 0.25 rad.
+        for k in 1..26 {
+            cuts.push(2.0 * PI * k as f64 / 26.0);
+        }
+        cuts.sort_by(f64::total_cmp);
+        for w in cuts.windows(2) {
+            let (lo, hi) = (w[0], w[1]);
+            if hi - lo < 1e-15 {
+                continue;
+            }
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            for k in 0..10 {
+                let (x, wt) = if k < 5 {
+                    (GL_X[k], GL_W[k])
+                } else {
+                    (-GL_X[k - 5], GL_W[k - 5])
+                };
+                let phi = mid + half * x;
+                let rot = Rotation3::from_axis_angle(&Vector3::z_axis(), phi);
+                let vel_body = rot.inverse() * Vector3::new(v_xi, 0.0, v_zeta);
+                let wr = element_wrench(el, &aero.profiles, &vel_body, &omega_body, 1.0);
+                let f = rot * wr.force_n;
+                let t = rot * wr.torque_nm;
+                let s = wt * half;
+                for i in 0..3 {
+                    total[i] += s * f[i];
+                    total[i + 3] += s * t[i];
+                }
+            }
+        }
+    }
+    let scale_f = 1.0 / (2.0 * PI * v * v * radius_m * radius_m);
+    let scale_t = scale_f / radius_m;
+    [
+        total[0] * scale_f,
+        total[1] * scale_f,
+        total[2] * scale_f,
+        total[3] * scale_t,
+        total[4] * scale_t,
+        total[5] * scale_t,
+    ]
+}
+
+/// The same average by the plain rectangle rule over `n` equal phases (a check).
+pub fn phase_average_brute(
+    aero: &AeroModel,
+    radius_m: f64,
+    spin_sign: f64,
+    reduced_spin: f64,
+    alpha_rad: f64,
+    n: usize,
+) -> Coeffs {
+    let omega_body = Vector3::new(0.0, 0.0, spin_sign * reduced_spin / radius_m);
+    let v_frame = Vector3::new(-alpha_rad.cos(), 0.0, -alpha_rad.sin());
+    let mut total = [0.0; 6];
+    for k in 0..n {
+        let rot =
+            Rotation3::from_axis_angle(&Vector3::z_axis(), 2.0 * PI * (k as f64 + 0.5) / n as f64);
+        let w =
+            crate::aero::blade_element_wrench(aero, &(rot.inverse() * v_frame), &omega_body, 1.0);
+        let (f, t) = (rot * w.force_n, rot * w.torque_nm);
+        for i in 0..3 {
+            total[i] += f[i] / n as f64;
+            total[i + 3] += t[i] / n as f64;
+        }
+    }
+    let a2 = radius_m * radius_m;
+    [
+        total[0] / a2,
+        total[1] / a2,
+        total[2] / a2,
+        total[3] / (a2 * radius_m),
+        total[4] / (a2 * radius_m),
+        total[5] / (a2 * radius_m),
+    ]
+}
+
+/// A rectangular table of the six coefficients over (α, Ω), with its splines.
+#[derive(Debug, Clone)]
+pub struct AeroTables {
+    pub alpha_rad: Vec<f64>,
+    pub reduced_spin: Vec<f64>,
+    /// values[i * n_spin + j] = coefficients at (alpha[i], spin[j]).
+    pub values: Vec<Coeffs>,
+    splines: Vec<DoublyCubicSpline>,
+}
+
+impl AeroTables {
+    pub fn new(alpha_rad: Vec<f64>, reduced_spin: Vec<f64>, values: Vec<Coeffs>) -> Self {
+        let splines = (0..6)
+            .map(|c| {
+                let f: Vec<f64> = values.iter().map(|v| v[c]).collect();
+                DoublyCubicSpline::new(&alpha_rad, &reduced_spin, &f)
+            })
+            .collect();
+        Self {
+            alpha_rad,
+            reduced_spin,
+            values,
+            splines,
+        }
+    }
+
+    /// Phase-averaged tables of a boomerang on the given mesh.
+    pub fn compute(b: &Boomerang, alpha_rad: &[f64], reduced_spin: &[f64]) -> Self {
+        let mut values = Vec::with_capacity(alpha_rad.len() * reduced_spin.len());
+        for &a in alpha_rad {
+            for &s in reduced_spin {
+                values.push(phase_average(
+                    &b.aero,
+                    b.radius_m,
+                    b.handedness.spin_sign(),
+                    s,
+                    a,
+                ));
+            }
+        }
+        Self::new(alpha_rad.to_vec(), reduced_spin.to_vec(), values)
+    }
+
+    pub fn default_mesh(b: &Boomerang) -> Self {
+        let a: Vec<f64> = DEFAULT_ALPHA_DEG.iter().map(|d| d.to_radians()).collect();
+        Self::compute(b, &a, &DEFAULT_REDUCED_SPIN)
+    }
+
+    /// Interpolated F0, T0 at (Ω, α). Allocation-free.
+    #[inline]
+    pub fn eval(&self, reduced_spin: f64, alpha_rad: f64) -> Coeffs {
+        let mut out = [0.0; 6];
+        for (o, s) in out.iter_mut().zip(&self.splines) {
+            *o = s.eval(alpha_rad, reduced_spin);
+        }
+        out
+    }
+
+    pub fn write_csv(&self, w: impl std::io::Write) -> std::io::Result<()> {
+        use std::io::Write;
+        let mut w = std::io::BufWriter::new(w);
+        writeln!(w, "{CSV_HEADER}")?;
+        for (i, a) in self.alpha_rad.iter().enumerate() {
+            for (j, s) in self.reduced_spin.iter().enumerate() {
+                let v = self.values[i * self.reduced_spin.len() + j];
+                writeln!(
+                    w,
+                    "{},{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e}",
+                    (a.to_degrees() * 1e9).round() / 1e9,
+                    s,
+                    v[0],
+                    v[1],
+                    v[2],
+                    v[3],
+                    v[4],
+                    v[5]
+                )?;
+            }
+        }
+        w.flush()
+    }
+
+    /// Read a table CSV (the format `boomerang tables` writes): a full rectangular mesh.
+    pub fn read_csv(path: &Path) -> Result<Self, InputError> {
+        let err = |field: &str, expected: &str, got: String| {
+            InputError::field(path, field, expected, got)
+        };
+        let mut rdr = csv::Reader::from_path(path).map_err(|e| InputError::Unreadable {
+            file: path.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        let header = rdr
+            .headers()
+            .map_err(|e| err("header", CSV_HEADER, e.to_string()))?
+            .clone();
+        let got: Vec<&str> = header.iter().collect();
+        if got.join(",") != CSV_HEADER {
+            return Err(err("header", CSV_HEADER, got.join(",")));
+        }
+        let mut rows: Vec<[f64; 8]> = Vec::new();
+        for (n, rec) in rdr.records().enumerate() {
+            let rec =
+                rec.map_err(|e| err(&format!("row {}", n + 2), "8 numbers", e.to_string()))?;
+            let mut row = [0.0; 8];
+            for (k, name) in CSV_HEADER.split(',').enumerate() {
+                let s = rec.get(k).unwrap_or("");
+                row[k] = s
+                    .trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| {
+                        err(
+                            &format!("row {} column {name}", n + 2),
+                            "a finite number",
+                            format!("\"{s}\""),
+                        )
+                    })?;
+            }
+            rows.push(row);
+        }
+        let mut alphas: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+        let mut spins: Vec<f64> = rows.iter().map(|r| r[1]).collect();
+        for v in [&mut alphas, &mut spins] {
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+        }
+        if alphas.len() < 2 || spins.len() < 2 || rows.len() != alphas.len() * spins.len() {
+            return Err(err(
+                "rows",
+                "one row for every (alpha_deg, reduced_spin) of a rectangular mesh of at least 2 × 2",
+                format!("{} rows for {} angles × {} spins", rows.len(), alphas.len(), spins.len()),
+            ));
+        }
+        let mut values = vec![[f64::NAN; 6]; rows.len()];
+        for r in &rows {
+            let i = alphas.iter().position(|a| *a == r[0]).unwrap();
+            let j = spins.iter().position(|s| *s == r[1]).unwrap();
+            values[i * spins.len() + j].copy_from_slice(&r[2..8]);
+        }
+        if values.iter().any(|v| v[0].is_nan()) {
+            return Err(err(
+                "rows",
+                "each mesh point exactly once",
+                "a repeated point".into(),
+            ));
+        }
+        Ok(Self::new(
+            alphas.iter().map(|a| a.to_radians()).collect(),
+            spins,
+            values,
+        ))
+    }
+}

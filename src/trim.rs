@@ -1,1 +1,88 @@
-//! todo
+//! Hess §5: the trim angle of incidence, where α̇ = 0 (5.2), its stability (5.3) and the
+//! path radius (5.13), for any coefficient source.
+
+use crate::smoothed::SmoothedModel;
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrimPoint {
+    pub alpha_rad: f64,
+    /// d/dα (F1/(m v)) and d/dα (T_ξ/(I3 ω)) at the trim (5.3), 1/s per rad.
+    pub slope_force: f64,
+    pub slope_torque: f64,
+    pub stable: bool,
+    /// (5.13): R = m/(ρ a² F0ζ).
+    pub radius_m: f64,
+}
+
+/// h(α) = F1/(m v) − T_ξ/(I3 ω) with F1 from (5.4); zero at trim.
+pub fn alpha_rate_balance(
+    m: &SmoothedModel,
+    reduced_spin: f64,
+    speed: f64,
+    theta: f64,
+    psi: f64,
+    rho: f64,
+    g: f64,
+    alpha: f64,
+) -> (f64, f64) {
+    let c = m.coeffs(reduced_spin, alpha);
+    let a = m.radius_m;
+    let q = rho * speed * speed * a * a;
+    let (ca, sa) = (alpha.cos(), alpha.sin());
+    let f1 = q * c[2] * ca - q * c[0] * sa - m.mass_kg * g * theta.cos() * ca
+        + m.mass_kg * g * theta.sin() * psi.sin() * sa;
+    let omega = m.spin_sign * reduced_spin * speed / a;
+    let t_xi = q * a * c[3];
+    (f1 / (m.mass_kg * speed), t_xi / (m.i3_kg_m2 * omega))
+}
+
+/// All trims in α ∈ [−5°, 45°] (the table range), stable or not.
+pub fn find_trims(
+    m: &SmoothedModel,
+    reduced_spin: f64,
+    speed: f64,
+    theta: f64,
+    psi: f64,
+    rho: f64,
+    g: f64,
+) -> Vec<TrimPoint> {
+    let h = |al: f64| {
+        let (f, t) = alpha_rate_balance(m, reduced_spin, speed, theta, psi, rho, g, al);
+        f - t
+    };
+    let (lo, hi, n) = (-5f64.to_radians(), 45f64.to_radians(), 400);
+    let mut out = Vec::new();
+    let mut prev = (lo, h(lo));
+    for k in 1..=n {
+        let x = lo + (hi - lo) * k as f64 / n as f64;
+        let hx = h(x);
+        if prev.1 == 0.0 || prev.1.signum() != hx.signum() {
+            let (mut a, mut b, mut ha) = (prev.0, x, prev.1);
+            for _ in 0..100 {
+                let c = 0.5 * (a + b);
+                let hc = h(c);
+                if hc.signum() == ha.signum() {
+                    a = c;
+                    ha = hc;
+                } else {
+                    b = c;
+                }
+            }
+            let al = 0.5 * (a + b);
+            let d = 1e-5;
+            let (fp, tp) = alpha_rate_balance(m, reduced_spin, speed, theta, psi, rho, g, al + d);
+            let (fm, tm) = alpha_rate_balance(m, reduced_spin, speed, theta, psi, rho, g, al - d);
+            let (sf, st) = ((fp - fm) / (2.0 * d), (tp - tm) / (2.0 * d));
+            let f0z = m.coeffs(reduced_spin, al)[2];
+            out.push(TrimPoint {
+                alpha_rad: al,
+                slope_force: sf,
+                slope_torque: st,
+                stable: sf > st,
+                radius_m: m.mass_kg / (rho * m.radius_m * m.radius_m * f0z),
+            });
+        }
+        prev = (x, hx);
+    }
+    out
+}

@@ -1,1 +1,164 @@
-//! todo
+//! Vassberg (2012) as explained by Jävergård (2018), reference.md Part B: exact unified
+//! averaged blade-element coefficients C̄L, C̄M (per blade), C̄P = 0, the trim angle and the
+//! stability criterion (35); plus the drag and spin-down torque his model lacks, derived here
+//! by the same averaging from a constant profile drag coefficient.
+
+use std::f64::consts::PI;
+
+/// Straight radial blades of constant chord, linear lift C_l = C_l0 + C_lα α_e.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VassbergBlades {
+    pub blades: f64,
+    pub chord_m: f64,
+    pub radius_m: f64,
+    pub cl0: f64,
+    pub cl_alpha_per_rad: f64,
+    /// Constant profile drag coefficient (our addition; 0 = Vassberg's model).
+    pub cd0: f64,
+}
+
+/// C̄L per blade, normalised by ½ρV²RC (exact unified form, §B4).
+pub fn cl_bar(chi: f64, alpha: f64, cl0: f64, cla: f64) -> f64 {
+    let ch = chi.min(1.0);
+    let f = 2.0 / PI * ch.asin();
+    cl0 * (0.5 + chi * chi / 3.0)
+        + alpha
+            * cla
+            * ((chi / 2.0 + 1.0 / (4.0 * chi)) * f + 3.0 / (2.0 * PI) * (1.0 - ch * ch).sqrt())
+}
+
+/// C̄M (rolling, advancing side up) per blade, normalised by ½ρV²R²C (§B5).
+pub fn cm_bar(chi: f64, alpha: f64, cl0: f64, cla: f64) -> f64 {
+    let ch = chi.min(1.0);
+    let f = 2.0 / PI * ch.asin();
+    cl0 * chi / 3.0
+        + alpha
+            * cla
+            * ((0.25 - 1.0 / (16.0 * chi * chi)) * f
+                + (1.0 - ch * ch).sqrt() / (4.0 * PI) * (ch + 1.0 / (2.0 * ch)))
+}
+
+/// ⟨∫₀¹ |a+bη|(a+bη) cos ψ dη⟩ and ⟨∫₀¹ |a+bη|(a+bη) η dη⟩ over ψ, a = cos ψ, b = χ:
+/// the in-plane drag along the flight path and the spin-down moment of a constant C_D.
+/// Inner integrals in closed form; the ψ average by Gauss–Legendre on the smooth pieces
+/// (kinks at cos ψ = 0 and cos ψ = −χ).
+pub fn drag_averages(chi: f64) -> (f64, f64) {
+    let big_f = |u: f64| u * u * u.abs() / 3.0; // ∫ u|u| du
+    let big_g = |u: f64| u * u * u * u.abs() / 4.0; // ∫ u²|u| du
+    let inner = |psi: f64| {
+        let (a, b) = (psi.cos(), chi);
+        let i0 = (big_f(a + b) - big_f(a)) / b;
+        let i1 = ((big_g(a + b) - big_g(a)) - a * (big_f(a + b) - big_f(a))) / (b * b);
+        (i0 * psi.cos(), i1)
+    };
+    let mut cuts = vec![0.0, PI / 2.0, PI];
+    if chi < 1.0 {
+        cuts.push((-chi).acos());
+    }
+    cuts.sort_by(f64::total_cmp);
+    let (gx, gw) = gauss_legendre_20();
+    let (mut s0, mut s1) = (0.0, 0.0);
+    for w in cuts.windows(2) {
+        let (mid, half) = (0.5 * (w[0] + w[1]), 0.5 * (w[1] - w[0]));
+        for (x, wt) in gx.iter().zip(&gw) {
+            let (p, q) = inner(mid + half * x);
+            s0 += wt * half * p;
+            s1 += wt * half * q;
+        }
+    }
+    (s0 / PI, s1 / PI) // average over ψ ∈ [0, π] (symmetric)
+}
+
+fn gauss_legendre_20() -> (Vec<f64>, Vec<f64>) {
+    // Newton iteration on Legendre P_20: nodes and weights to round-off.
+    let n = 20;
+    let mut x = Vec::with_capacity(n);
+    let mut w = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        for _ in 0..100 {
+            let (mut p0, mut p1) = (1.0, z);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            let dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
+            let dz = p1 / dp;
+            z -= dz;
+            if dz.abs() < 1e-16 {
+                let dp = {
+                    let (mut p0, mut p1) = (1.0, z);
+                    for k in 2..=n {
+                        let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+                        p0 = p1;
+                        p1 = p2;
+                    }
+                    n as f64 * (z * p1 - p0) / (z * z - 1.0)
+                };
+                x.push(z);
+                w.push(2.0 / ((1.0 - z * z) * dp * dp));
+                break;
+            }
+        }
+    }
+    (x, w)
+}
+
+impl VassbergBlades {
+    /// Hess's F0, T0 from the closed forms (§B8): F0ζ = N C/(2a) C̄L, T0ξ = N C/(2a) C̄M,
+    /// T0η = 0; drag F0ξ and spin torque T0ζ from the constant C_D; F0η = 0.
+    /// `a` is Hess's radius used for normalisation; R = radius_m is the blade length.
+    pub fn coefficients(
+        &self,
+        reduced_spin_a: f64,
+        alpha: f64,
+        a: f64,
+        spin_sign: f64,
+    ) -> [f64; 6] {
+        let r = self.radius_m;
+        let chi = reduced_spin_a * r / a; // ω R / v
+        let k = self.blades * self.chord_m / 2.0;
+        let (d0, d1) = drag_averages(chi);
+        // Lift per blade ½ρV²RC C̄L → F0ζ = N (R C/2) C̄L / a²; likewise with R² for moments.
+        let f_zeta = k * r / (a * a) * cl_bar(chi, alpha, self.cl0, self.cl_alpha_per_rad);
+        let t_xi = spin_sign * k * r * r / (a * a * a)
+            * cm_bar(chi, alpha, self.cl0, self.cl_alpha_per_rad);
+        let f_xi = k * r / (a * a) * self.cd0 * d0;
+        let t_zeta = -spin_sign * k * r * r / (a * a * a) * self.cd0 * d1;
+        [f_xi, 0.0, f_zeta, t_xi, 0.0, t_zeta]
+    }
+
+    /// κ = C̄M/C̄L and Vassberg's stability criterion ∂κ/∂α < 0 (35), by central difference.
+    pub fn stability(&self, chi: f64, alpha: f64) -> (f64, bool) {
+        let kappa = |a: f64| {
+            cm_bar(chi, a, self.cl0, self.cl_alpha_per_rad)
+                / cl_bar(chi, a, self.cl0, self.cl_alpha_per_rad)
+        };
+        let h = 1e-6;
+        let dk = (kappa(alpha + h) - kappa(alpha - h)) / (2.0 * h);
+        (dk, dk < 0.0)
+    }
+
+    /// Equivalent blades of a compiled boomerang: mean chord, arm length as R, and the
+    /// linear lift of its normal profile at the mean zero-lift angle.
+    pub fn from_boomerang(b: &crate::Boomerang, cd0: Option<f64>) -> Self {
+        use crate::model::Profile;
+        let els = &b.aero.elements;
+        let span: f64 = els.iter().map(|e| e.span_m).sum();
+        let chord = els.iter().map(|e| e.chord_m * e.span_m).sum::<f64>() / span;
+        let zero_lift = els.iter().map(|e| e.zero_lift_rad * e.span_m).sum::<f64>() / span;
+        let (cla, cd_min) = match &b.aero.profiles[els[0].profile] {
+            Profile::Hess(p) => (p.lift_slope_per_rad, p.cd_min),
+            Profile::Polar(_) => (2.0 * PI, 0.02),
+        };
+        VassbergBlades {
+            blades: b.arm_count as f64,
+            chord_m: chord,
+            radius_m: b.radius_m,
+            cl0: cla * zero_lift,
+            cl_alpha_per_rad: cla,
+            cd0: cd0.unwrap_or(cd_min),
+        }
+    }
+}

@@ -7,12 +7,22 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn shipped(name: &str) -> Boomerang {
-    Boomerang::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs").join(name)).unwrap()
+    Boomerang::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("boomerangs")
+            .join(name),
+    )
+    .unwrap()
 }
 
 fn rect(x0: f64, y0: f64, x1: f64, y1: f64, t: f64) -> Piece2d {
     Piece2d {
-        polygon: vec![Point2::new(x0, y0), Point2::new(x1, y0), Point2::new(x1, y1), Point2::new(x0, y1)],
+        polygon: vec![
+            Point2::new(x0, y0),
+            Point2::new(x1, y0),
+            Point2::new(x1, y1),
+            Point2::new(x0, y1),
+        ],
         thickness_m: vec![t; 4],
     }
 }
@@ -37,7 +47,11 @@ fn rectangular_plate_matches_closed_form() {
 fn rod_like_arm_tends_to_ml2_over_12() {
     // A long thin arm: I about its middle, across it, → m L²/12 (+ m w²/12 in-plane).
     let (l, w, t) = (0.5, 0.002, 0.001);
-    let (m, _, i) = mass_properties(&[rect(-l / 2.0, -w / 2.0, l / 2.0, w / 2.0, t)], 1000.0, &[]);
+    let (m, _, i) = mass_properties(
+        &[rect(-l / 2.0, -w / 2.0, l / 2.0, w / 2.0, t)],
+        1000.0,
+        &[],
+    );
     let (moments, _) = principal_axes(&i);
     assert!(rel(moments.z, m * (l * l + w * w) / 12.0) < 1e-6);
     assert!(rel(moments.y, m * (l * l + t * t) / 12.0) < 1e-6);
@@ -51,7 +65,10 @@ fn v_of_two_arms_by_parallel_axis_theorem() {
     let b = rect(0.0, w, w, l, t);
     let (m, com, i) = mass_properties(&[a, b], rho, &[]);
     // Closed form by hand: each rectangle about its own c.m., shifted.
-    let parts = [(l, w, l / 2.0, w / 2.0), (w, l - w, w / 2.0, w + (l - w) / 2.0)];
+    let parts = [
+        (l, w, l / 2.0, w / 2.0),
+        (w, l - w, w / 2.0, w + (l - w) / 2.0),
+    ];
     let mut mt = 0.0;
     let (mut sx, mut sy) = (0.0, 0.0);
     for (dx, dy, cx, cy) in parts {
@@ -77,12 +94,25 @@ fn v_of_two_arms_by_parallel_axis_theorem() {
 #[test]
 fn perpendicular_axis_theorem_up_to_thickness_term() {
     // Uniform thickness: I1 + I2 − I3 = 2∫z² dm = m t²/6 exactly.
-    for name in ["classic-090.toml", "classic-130.toml", "classic-170.toml", "tri-blade.toml"] {
+    for name in [
+        "classic-090.toml",
+        "classic-130.toml",
+        "classic-170.toml",
+        "tri-blade.toml",
+    ] {
         let b = shipped(name);
         let i = b.inertia_principal_kg_m2;
-        let t = b.pieces[0].vertices_body_m.iter().map(|v| v.z).fold(f64::MIN, f64::max) * 2.0;
+        let t = b.pieces[0]
+            .vertices_body_m
+            .iter()
+            .map(|v| v.z)
+            .fold(f64::MIN, f64::max)
+            * 2.0;
         let excess = i.x + i.y - i.z;
-        assert!(rel(excess, b.mass_kg * t * t / 6.0) < 1e-6, "{name}: {excess}");
+        assert!(
+            rel(excess, b.mass_kg * t * t / 6.0) < 1e-6,
+            "{name}: {excess}"
+        );
     }
 }
 
@@ -174,10 +204,14 @@ fn left_handed_is_the_mirror_image() {
 // ---- bad input: a catalogue of malformed files, through the real binary ----
 
 fn base_text() -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/classic-110.toml")).unwrap()
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/classic-110.toml"),
+    )
+    .unwrap()
 }
 fn arms_text() -> String {
-    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/hess-6402.toml")).unwrap()
+    std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/hess-6402.toml"))
+        .unwrap()
 }
 
 fn run_inspect(text: Option<&str>) -> (i32, String, String, PathBuf) {
@@ -202,7 +236,10 @@ fn assert_refused(text: Option<&str>, field: &str) {
     let (code, stdout, stderr, path) = run_inspect(text);
     assert_eq!(code, 2, "exit code for {field}: stderr {stderr}");
     assert!(stdout.is_empty(), "nothing on stdout for {field}");
-    assert!(stderr.contains(path.to_str().unwrap()), "file named: {stderr}");
+    assert!(
+        stderr.contains(path.to_str().unwrap()),
+        "file named: {stderr}"
+    );
     assert!(stderr.contains(field), "field `{field}` named: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
@@ -244,8 +281,14 @@ fn malformed_files_are_refused_with_file_field_and_expectation() {
 }
 
 fn polar_file(b: &str, alpha: &str, cl: &str, cd: &str) -> String {
-    let polar = format!("[profiles.plate]\nkind = \"polar\"\nalpha_deg = {alpha}\ncl = {cl}\ncd = {cd}\n\n");
-    let mut t = b.replacen("[profiles.hess-normal]", &format!("{polar}[profiles.hess-normal]"), 1);
+    let polar = format!(
+        "[profiles.plate]\nkind = \"polar\"\nalpha_deg = {alpha}\ncl = {cl}\ncd = {cd}\n\n"
+    );
+    let mut t = b.replacen(
+        "[profiles.hess-normal]",
+        &format!("{polar}[profiles.hess-normal]"),
+        1,
+    );
     t = t.replace("profile = \"hess-normal\"\nreversed_profile = \"hess-reversed\"\nreversed_root_zero_lift_deg = 2.0\nreversed_tip_zero_lift_deg = -2.0", "profile = \"plate\"");
     t
 }
@@ -253,12 +296,24 @@ fn polar_file(b: &str, alpha: &str, cl: &str, cd: &str) -> String {
 #[test]
 fn inspect_json_has_the_contract_keys() {
     let out = Command::new(env!("CARGO_BIN_EXE_boomerang"))
-        .args(["inspect", concat!(env!("CARGO_MANIFEST_DIR"), "/boomerangs/hess-6402.toml"), "--json"])
+        .args([
+            "inspect",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/boomerangs/hess-6402.toml"),
+            "--json",
+        ])
         .output()
         .unwrap();
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for k in ["mass_kg", "com_m", "inertia_principal_kg_m2", "radius_m", "lambda", "area_m2", "elements"] {
+    for k in [
+        "mass_kg",
+        "com_m",
+        "inertia_principal_kg_m2",
+        "radius_m",
+        "lambda",
+        "area_m2",
+        "elements",
+    ] {
         assert!(v.get(k).is_some(), "missing {k}");
     }
     assert_eq!(v["inertia_principal_kg_m2"].as_array().unwrap().len(), 3);

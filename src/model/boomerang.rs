@@ -191,7 +191,8 @@ fn compile_profile(c: &Check, name: &str, p: &ProfileFile) -> Result<Profile, In
                 cl3: *cl3,
                 cl4: *cl4,
                 cd_min: c.non_negative(&f("cd_min"), *cd_min)?,
-                drag_slope_per_rad: c.non_negative(&f("drag_slope_per_deg"), *drag_slope_per_deg)?
+                drag_slope_per_rad: c
+                    .non_negative(&f("drag_slope_per_deg"), *drag_slope_per_deg)?
                     / DEG,
             }))
         }
@@ -202,7 +203,10 @@ fn compile_profile(c: &Check, name: &str, p: &ProfileFile) -> Result<Profile, In
             if cl.len() != alpha_deg.len() || cd.len() != alpha_deg.len() {
                 return Err(c.err(
                     &f("cl"),
-                    &format!("cl and cd with {} values each, like alpha_deg", alpha_deg.len()),
+                    &format!(
+                        "cl and cd with {} values each, like alpha_deg",
+                        alpha_deg.len()
+                    ),
                     format!("{} and {}", cl.len(), cd.len()),
                 ));
             }
@@ -315,8 +319,14 @@ fn compile_section(
         c.positive(&f("tip_chord_m"), s.tip_chord_m)?,
     );
     let thickness = (
-        c.positive(&f("root_thickness_m"), s.root_thickness_m.unwrap_or(default_thickness))?,
-        c.positive(&f("tip_thickness_m"), s.tip_thickness_m.unwrap_or(default_thickness))?,
+        c.positive(
+            &f("root_thickness_m"),
+            s.root_thickness_m.unwrap_or(default_thickness),
+        )?,
+        c.positive(
+            &f("tip_thickness_m"),
+            s.tip_thickness_m.unwrap_or(default_thickness),
+        )?,
     );
     let zero_lift = (
         c.angle(&f("root_zero_lift_deg"), s.root_zero_lift_deg)?,
@@ -338,8 +348,14 @@ fn compile_section(
     let (reversed_profile, reversed_zero_lift) = if profiles[profile].is_polar() {
         for (k, present) in [
             ("reversed_profile", s.reversed_profile.is_some()),
-            ("reversed_root_zero_lift_deg", s.reversed_root_zero_lift_deg.is_some()),
-            ("reversed_tip_zero_lift_deg", s.reversed_tip_zero_lift_deg.is_some()),
+            (
+                "reversed_root_zero_lift_deg",
+                s.reversed_root_zero_lift_deg.is_some(),
+            ),
+            (
+                "reversed_tip_zero_lift_deg",
+                s.reversed_tip_zero_lift_deg.is_some(),
+            ),
         ] {
             if present {
                 return Err(c.err(
@@ -355,17 +371,31 @@ fn compile_section(
             v.ok_or_else(|| c.err(&f(k), "a value (required with a Hess profile)", "nothing"))
         };
         let name = s.reversed_profile.as_deref().ok_or_else(|| {
-            c.err(&f("reversed_profile"), "a profile name (required with a Hess profile)", "nothing")
+            c.err(
+                &f("reversed_profile"),
+                "a profile name (required with a Hess profile)",
+                "nothing",
+            )
         })?;
         let rp = lookup("reversed_profile", name)?;
         if profiles[rp].is_polar() {
-            return Err(c.err(&f("reversed_profile"), "a Hess profile", format!("polar \"{name}\"")));
+            return Err(c.err(
+                &f("reversed_profile"),
+                "a Hess profile",
+                format!("polar \"{name}\""),
+            ));
         }
         (
             rp,
             (
-                c.angle(&f("reversed_root_zero_lift_deg"), need("reversed_root_zero_lift_deg", s.reversed_root_zero_lift_deg)?)?,
-                c.angle(&f("reversed_tip_zero_lift_deg"), need("reversed_tip_zero_lift_deg", s.reversed_tip_zero_lift_deg)?)?,
+                c.angle(
+                    &f("reversed_root_zero_lift_deg"),
+                    need("reversed_root_zero_lift_deg", s.reversed_root_zero_lift_deg)?,
+                )?,
+                c.angle(
+                    &f("reversed_tip_zero_lift_deg"),
+                    need("reversed_tip_zero_lift_deg", s.reversed_tip_zero_lift_deg)?,
+                )?,
             ),
         )
     };
@@ -391,7 +421,13 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
     let handedness = match bf.handedness.as_deref().unwrap_or("right") {
         "right" => Handedness::Right,
         "left" => Handedness::Left,
-        other => return Err(c.err("handedness", "\"right\" or \"left\"", format!("\"{other}\""))),
+        other => {
+            return Err(c.err(
+                "handedness",
+                "\"right\" or \"left\"",
+                format!("\"{other}\""),
+            ))
+        }
     };
     let thickness = c.positive("thickness_m", bf.thickness_m)?;
     let n_elem = bf.elements_per_arm.unwrap_or(DEFAULT_ELEMENTS_PER_ARM);
@@ -423,10 +459,18 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
             let length = c.positive("v_shape.arm_length_m", v.arm_length_m)?;
             let elbow = v.elbow_angle_deg;
             if !(elbow.is_finite() && elbow >= 30.0 && elbow <= 180.0) {
-                return Err(c.err("v_shape.elbow_angle_deg", "an angle from 30 to 180 degrees", elbow));
+                return Err(c.err(
+                    "v_shape.elbow_angle_deg",
+                    "an angle from 30 to 180 degrees",
+                    elbow,
+                ));
             }
             let (arm_a, arm_b, hub) = v_arms(length, elbow * DEG, &s).ok_or_else(|| {
-                c.err("v_shape.root_chord_m", "chords small enough for arms that meet at the elbow", s.chord.0)
+                c.err(
+                    "v_shape.root_chord_m",
+                    "chords small enough for arms that meet at the elbow",
+                    s.chord.0,
+                )
             })?;
             arms.push(arm_a);
             arms.push(arm_b);
@@ -442,7 +486,11 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
                 let dir_deg = c.finite(&format!("{p}.direction_deg"), a.direction_deg)?;
                 let dir = Vector2::new((dir_deg * DEG).cos(), (dir_deg * DEG).sin());
                 let lead = Vector2::new(-dir.y, dir.x);
-                let forms = [a.eccentricity_m.is_some(), a.root_m.is_some(), a.root_radius_m.is_some()];
+                let forms = [
+                    a.eccentricity_m.is_some(),
+                    a.root_m.is_some(),
+                    a.root_radius_m.is_some(),
+                ];
                 if forms.iter().filter(|x| **x).count() != 1 {
                     return Err(c.err(
                         &p,
@@ -460,7 +508,8 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
                         c.finite(&format!("{p}.root_m[1]"), r[1])?,
                     )
                 } else {
-                    let r0 = c.non_negative(&format!("{p}.root_radius_m"), a.root_radius_m.unwrap())?;
+                    let r0 =
+                        c.non_negative(&format!("{p}.root_radius_m"), a.root_radius_m.unwrap())?;
                     Point2::from(dir * r0)
                 };
                 arms.push(ArmGeom {
@@ -495,7 +544,10 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
             poly.reverse();
             t.reverse();
         }
-        pieces2d.push(Piece2d { polygon: poly, thickness_m: t });
+        pieces2d.push(Piece2d {
+            polygon: poly,
+            thickness_m: t,
+        });
     }
     if geometry::polygon_area(&hub).abs() > 1e-12 {
         let mut poly: Vec<Point2<f64>> = hub.iter().map(|p| m2(*p)).collect();
@@ -504,14 +556,20 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
         }
         // The centre piece has the boomerang's default thickness.
         let t_hub = thickness;
-        pieces2d.push(Piece2d { thickness_m: vec![t_hub; poly.len()], polygon: poly });
+        pieces2d.push(Piece2d {
+            thickness_m: vec![t_hub; poly.len()],
+            polygon: poly,
+        });
     }
 
     // Mass properties from the pieces and the ballast.
     let mut ballast = Vec::new();
     for (i, bl) in bf.ballast.iter().enumerate() {
         let f = |k: &str| format!("ballast[{i}].{k}");
-        let p = Point2::new(c.finite(&f("position_m[0]"), bl.position_m[0])?, c.finite(&f("position_m[1]"), bl.position_m[1])?);
+        let p = Point2::new(
+            c.finite(&f("position_m[0]"), bl.position_m[0])?,
+            c.finite(&f("position_m[1]"), bl.position_m[1])?,
+        );
         ballast.push(geometry::Ballast {
             mass_kg: c.positive(&f("mass_kg"), bl.mass_kg)?,
             position_m: m2(p),
@@ -530,7 +588,11 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
         }
         (None, Some(d)) => c.positive("density_kg_m3", d)?,
         (Some(_), Some(_)) => {
-            return Err(c.err("mass_kg", "either mass_kg or density_kg_m3, not both", "both"))
+            return Err(c.err(
+                "mass_kg",
+                "either mass_kg or density_kg_m3, not both",
+                "both",
+            ))
         }
         (None, None) => return Err(c.err("mass_kg", "mass_kg or density_kg_m3", "neither")),
     };
@@ -562,7 +624,10 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
             let t = (k as f64 + 0.5) / n_elem as f64;
             let p = m2(a.root + a.dir * (t * a.length_m));
             let (dir, lead) = if mirror {
-                (Vector2::new(a.dir.x, -a.dir.y), Vector2::new(lead.x, -lead.y))
+                (
+                    Vector2::new(a.dir.x, -a.dir.y),
+                    Vector2::new(lead.x, -lead.y),
+                )
             } else {
                 (a.dir, lead)
             };
@@ -603,7 +668,13 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
         pieces,
         ballast_body: ballast
             .iter()
-            .map(|bl| (to_body(Vector3::new(bl.position_m.x, bl.position_m.y, 0.0)), bl.radius_m, bl.mass_kg))
+            .map(|bl| {
+                (
+                    to_body(Vector3::new(bl.position_m.x, bl.position_m.y, 0.0)),
+                    bl.radius_m,
+                    bl.mass_kg,
+                )
+            })
             .collect(),
         aero: AeroModel { elements, profiles },
     })
@@ -663,7 +734,11 @@ fn v_arms(length: f64, elbow: f64, s: &Section) -> Option<(ArmGeom, ArmGeom, Vec
     let (sn, cs) = (half.sin(), half.cos());
     let s_inner = 0.5 * s.chord.0 * cs / (sn - 0.5 * k * cs);
     let s_outer = -0.5 * s.chord.0 * cs / (sn + 0.5 * k * cs);
-    if !(s_inner.is_finite() && s_outer.is_finite() && s_inner.abs() < 0.5 * length && s_outer.abs() < 0.5 * length) {
+    if !(s_inner.is_finite()
+        && s_outer.is_finite()
+        && s_inner.abs() < 0.5 * length
+        && s_outer.abs() < 0.5 * length)
+    {
         return None;
     }
     let make = |d: Vector2<f64>, n_inner: Vector2<f64>| {
@@ -705,10 +780,13 @@ fn v_arms(length: f64, elbow: f64, s: &Section) -> Option<(ArmGeom, ArmGeom, Vec
 /// The centre piece joining the arm roots: the convex hull of the root edges. Each root
 /// edge must be an edge of it, arms must not overlap, and roots must be close (arms meet).
 fn hub_polygon(c: &Check, arms: &[ArmGeom]) -> Result<Vec<Point2<f64>>, InputError> {
-    let pts: Vec<Point2<f64>> = arms.iter().flat_map(|a| {
-        let (p, q) = a.root_edge();
-        [p, q]
-    }).collect();
+    let pts: Vec<Point2<f64>> = arms
+        .iter()
+        .flat_map(|a| {
+            let (p, q) = a.root_edge();
+            [p, q]
+        })
+        .collect();
     let hull = geometry::convex_hull(&pts);
     let max_chord = arms.iter().map(|a| a.chord_root_m).fold(0.0, f64::max);
     let on_hull = |p: Point2<f64>| hull.iter().position(|h| (h - p).norm() < 1e-9);
@@ -747,13 +825,17 @@ fn hub_polygon(c: &Check, arms: &[ArmGeom]) -> Result<Vec<Point2<f64>>, InputErr
         let (p, q) = (hull[k], hull[(k + 1) % n]);
         let is_root = arms.iter().any(|a| {
             let (r, s) = a.root_edge();
-            ((r - p).norm() < 1e-9 && (s - q).norm() < 1e-9) || ((r - q).norm() < 1e-9 && (s - p).norm() < 1e-9)
+            ((r - p).norm() < 1e-9 && (s - q).norm() < 1e-9)
+                || ((r - q).norm() < 1e-9 && (s - p).norm() < 1e-9)
         });
         let gap = (q - p).norm();
         if !is_root && gap > 2.0 * max_chord {
             return Err(c.err(
                 "arms",
-                &format!("arms that meet: roots at most two root chords ({:.4} m) apart", 2.0 * max_chord),
+                &format!(
+                    "arms that meet: roots at most two root chords ({:.4} m) apart",
+                    2.0 * max_chord
+                ),
                 format!("a gap of {gap:.4} m between arm roots"),
             ));
         }

@@ -60,7 +60,9 @@ pub fn convex_hull(points: &[Point2<f64>]) -> Vec<Point2<f64>> {
             Box::new(pts.iter().rev())
         };
         for &p in iter {
-            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 1e-15 {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 1e-15
+            {
                 hull.pop();
             }
             hull.push(p);
@@ -79,10 +81,11 @@ pub fn convex_overlap(a: &[Point2<f64>], b: &[Point2<f64>], tol_m: f64) -> bool 
             let e = poly[(i + 1) % n] - poly[i];
             let axis = Vector2::new(-e.y, e.x).normalize();
             let proj = |q: &[Point2<f64>]| {
-                q.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                    let d = p.coords.dot(&axis);
-                    (lo.min(d), hi.max(d))
-                })
+                q.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        let d = p.coords.dot(&axis);
+                        (lo.min(d), hi.max(d))
+                    })
             };
             let (a0, a1) = proj(a);
             let (b0, b1) = proj(b);

@@ -1,0 +1,614 @@
+//! Issue 3: blade-element aerodynamics, tables, spline and the smoothed Hess/Vassberg model.
+
+use boomerang::launch::{hess_default, Launch, LaunchFile, Wind};
+use boomerang::model::boomerang::{AeroModel, BladeElement};
+use boomerang::model::profile::{HessProfile, Profile};
+use boomerang::ode::Tolerance;
+use boomerang::smoothed::{euler_angles, euler_matrix, CoefficientSource, SmoothedModel};
+use boomerang::spline::DoublyCubicSpline;
+use boomerang::tables::{phase_average, phase_average_brute, AeroTables};
+use boomerang::vassberg::{cl_bar, cm_bar};
+use boomerang::Boomerang;
+use nalgebra::{DMatrix, DVector, Vector3};
+use std::path::Path;
+use std::process::Command;
+
+const TIGHT: Tolerance = Tolerance {
+    rtol: 1e-11,
+    atol: 1e-11,
+    h_max: 0.1,
+    h_init: 1e-4,
+};
+
+fn shipped(name: &str) -> Boomerang {
+    Boomerang::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("boomerangs")
+            .join(name),
+    )
+    .unwrap()
+}
+fn launch(f: LaunchFile) -> Launch {
+    Launch::resolve(&hess_default().overridden_by(&f), Path::new("test")).unwrap()
+}
+fn model(name: &str) -> SmoothedModel {
+    let b = shipped(name);
+    SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)))
+}
+
+// ---------- spline ----------
+
+/// Independent 1-D natural spline: dense solve of the full system, textbook evaluation,
+/// linear extension with the end slopes.
+fn natural_spline_1d(x: &[f64], f: &[f64], at: f64) -> f64 {
+    let n = x.len();
+    let mut a = DMatrix::zeros(n, n);
+    let mut rhs = DVector::zeros(n);
+    a[(0, 0)] = 1.0;
+    a[(n - 1, n - 1)] = 1.0;
+    for i in 1..n - 1 {
+        let (h0, h1) = (x[i] - x[i - 1], x[i + 1] - x[i]);
+        a[(i, i - 1)] = h0 / 6.0;
+        a[(i, i)] = (h0 + h1) / 3.0;
+        a[(i, i + 1)] = h1 / 6.0;
+        rhs[i] = (f[i + 1] - f[i]) / h1 - (f[i] - f[i - 1]) / h0;
+    }
+    let m = a.lu().solve(&rhs).unwrap();
+    let piece = |i: usize, t: f64| {
+        let h = x[i + 1] - x[i];
+        let (u, w) = (x[i + 1] - t, t - x[i]);
+        m[i] * u.powi(3) / (6.0 * h)
+            + m[i + 1] * w.powi(3) / (6.0 * h)
+            + (f[i] / h - m[i] * h / 6.0) * u
+            + (f[i + 1] / h - m[i + 1] * h / 6.0) * w
+    };
+    let slope = |i: usize, t: f64| {
+        let h = x[i + 1] - x[i];
+        -m[i] * (x[i + 1] - t).powi(2) / (2.0 * h)
+            + m[i + 1] * (t - x[i]).powi(2) / (2.0 * h)
+            + (f[i + 1] - f[i]) / h
+            - (m[i + 1] - m[i]) * h / 6.0
+    };
+    if at < x[0] {
+        return f[0] + (at - x[0]) * slope(0, x[0]);
+    }
+    if at > x[n - 1] {
+        return f[n - 1] + (at - x[n - 1]) * slope(n - 2, x[n - 1]);
+    }
+    let i = (0..n - 1).find(|&i| at <= x[i + 1]).unwrap();
+    piece(i, at)
+}
+
+fn pseudo_random(k: usize) -> f64 {
+    ((k as f64 * 12.9898).sin() * 43758.5453).fract()
+}
+
+#[test]
+fn hess_spline_equals_tensor_product_of_natural_splines() {
+    let x = [-5.0, 0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0];
+    let y = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0];
+    let f: Vec<f64> = (0..48).map(pseudo_random).collect();
+    let s = DoublyCubicSpline::new(&x, &y, &f);
+    let mut worst: f64 = 0.0;
+    for i in 0..60 {
+        for j in 0..40 {
+            let (px, py) = (-12.0 + 65.0 * i as f64 / 59.0, 0.1 + 5.0 * j as f64 / 39.0);
+            // Along y for each x node, then along x.
+            let col: Vec<f64> = (0..8)
+                .map(|k| natural_spline_1d(&y, &f[k * 6..k * 6 + 6], py))
+                .collect();
+            let reference = natural_spline_1d(&x, &col, px);
+            worst = worst.max((s.eval(px, py) - reference).abs());
+        }
+    }
+    assert!(worst < 1e-12, "worst {worst}");
+    // Nodes reproduced exactly.
+    for k in 0..8 {
+        for l in 0..6 {
+            assert_eq!(s.eval(x[k], y[l]), f[k * 6 + l]);
+        }
+    }
+    // Linear outside: second differences vanish.
+    for py in [0.7, 2.5] {
+        let (a, b, c) = (s.eval(-20.0, py), s.eval(-15.0, py), s.eval(-10.0, py));
+        assert!((a - 2.0 * b + c).abs() < 1e-12);
+        let (a, b, c) = (s.eval(50.0, py), s.eval(60.0, py), s.eval(70.0, py));
+        assert!((a - 2.0 * b + c).abs() < 1e-12);
+    }
+}
+
+// ---------- phase average ----------
+
+#[test]
+fn exact_phase_average_agrees_with_brute_force() {
+    let b = shipped("hess-6402.toml");
+    for (spin, alpha_deg) in [(0.5, 10.0), (1.0, 0.0), (2.0, 30.0), (4.0, -5.0)] {
+        let a = f64::to_radians(alpha_deg);
+        let exact = phase_average(&b.aero, b.radius_m, 1.0, spin, a);
+        let brute = phase_average_brute(&b.aero, b.radius_m, 1.0, spin, a, 200_000);
+        let scale = exact.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for k in 0..6 {
+            assert!(
+                (exact[k] - brute[k]).abs() < 2e-6 * scale,
+                "Ω {spin} α {alpha_deg} comp {k}: {} vs {}",
+                exact[k],
+                brute[k]
+            );
+        }
+    }
+}
+
+fn vassberg_blades(n_el: usize, chord: f64, r: f64, zero_lift: f64, slope: f64) -> AeroModel {
+    let linear = Profile::Hess(HessProfile {
+        lift_slope_per_rad: slope,
+        cl1: -1e9,
+        cl2: 1e9,
+        cl3: -1e9,
+        cl4: 1e9,
+        cd_min: 0.0,
+        drag_slope_per_rad: 0.0,
+    });
+    let mut elements = Vec::new();
+    for (arm, dir) in [Vector3::x(), -Vector3::x()].into_iter().enumerate() {
+        for k in 0..n_el {
+            let s = (k as f64 + 0.5) / n_el as f64 * r;
+            elements.push(BladeElement {
+                pos_body_m: dir * s,
+                span_dir_body: dir,
+                chord_dir_body: Vector3::z().cross(&dir),
+                chord_m: chord,
+                span_m: r / n_el as f64,
+                zero_lift_rad: zero_lift,
+                reversed_zero_lift_rad: zero_lift,
+                profile: 0,
+                reversed_profile: 0,
+                arm,
+            });
+        }
+    }
+    AeroModel {
+        elements,
+        profiles: vec![linear],
+    }
+}
+
+#[test]
+fn blade_element_average_equals_vassberg_closed_forms() {
+    let (r, c, a0, slope) = (0.3, 0.05, 0.05, 2.0 * std::f64::consts::PI);
+    let aero = vassberg_blades(1500, c, r, a0, slope);
+    let norm = 2.0 * c / (2.0 * r); // N C/(2a), a = R
+    let da = 1e-3;
+    for chi in [0.3, 0.5, 0.7, 0.85, 1.0, 1.5, 2.0, 3.0] {
+        let f0 = phase_average(&aero, r, 1.0, chi, 0.0);
+        let fp = phase_average(&aero, r, 1.0, chi, da);
+        let fm = phase_average(&aero, r, 1.0, chi, -da);
+        let cl0 = slope * a0;
+        let (lift0, roll0) = (f0[2] / norm, f0[3] / norm);
+        assert!(
+            (lift0 - cl_bar(chi, 0.0, cl0, slope)).abs() < 1e-4 * cl_bar(chi, 0.0, cl0, slope),
+            "χ {chi}: lift {lift0}"
+        );
+        assert!(
+            (roll0 - cm_bar(chi, 0.0, cl0, slope)).abs() < 1e-4 * cm_bar(chi, 0.0, cl0, slope),
+            "χ {chi}: roll {roll0}"
+        );
+        let dlift = (fp[2] - fm[2]) / (2.0 * da) / norm;
+        let droll = (fp[3] - fm[3]) / (2.0 * da) / norm;
+        let (el, em) = (cl_bar(chi, 1.0, 0.0, slope), cm_bar(chi, 1.0, 0.0, slope));
+        assert!(
+            (dlift - el).abs() < 1e-4 * el,
+            "χ {chi}: dCL/dα {dlift} vs {el}"
+        );
+        assert!(
+            (droll - em).abs() < 1e-4 * em.abs(),
+            "χ {chi}: dCM/dα {droll} vs {em}"
+        );
+        // C̄P = 0: no pitching (laying-down) moment in this BET.
+        assert!(f0[4].abs() < 1e-9, "χ {chi}: T0η {}", f0[4]);
+    }
+}
+
+// ---------- the smoothed model ----------
+
+#[test]
+fn gravity_only_is_an_exact_parabola_with_constant_energy() {
+    let mut m = model("hess-6402.toml");
+    m.aero = false;
+    m.tolerance = TIGHT;
+    let l = launch(LaunchFile {
+        psi_deg: Some(-40.0),
+        ..Default::default()
+    });
+    let f = m.fly(&l).unwrap();
+    let r = euler_matrix(l.phi_rad, l.theta_rad, l.psi_rad);
+    let v0 = r * Vector3::new(
+        -l.speed_m_s * l.alpha_rad.cos(),
+        0.0,
+        -l.speed_m_s * l.alpha_rad.sin(),
+    );
+    let e0 = f.rows[0].e_total_j();
+    for row in &f.rows {
+        let t = row.t_s;
+        let exact = [v0.x * t, v0.y * t, 2.0 + v0.z * t - 0.5 * 9.8 * t * t];
+        for k in 0..3 {
+            assert!(
+                (row.pos_m[k] - exact[k]).abs() < 1e-8,
+                "t {t}: {:?} vs {exact:?}",
+                row.pos_m
+            );
+        }
+        assert!((row.e_total_j() - e0).abs() < 1e-8 * e0);
+    }
+    // Landing found by root finding: the exact parabola's root.
+    let t_land = (v0.z + (v0.z * v0.z + 2.0 * 9.8 * 2.0).sqrt()) / 9.8;
+    assert!((f.landing().t_s - t_land).abs() < 1e-9);
+}
+
+/// A still-air launch and the same air-relative launch in a uniform wind W.
+#[test]
+fn uniform_wind_adds_w_times_t_galilean() {
+    let mut m = model("hess-6402.toml");
+    m.tolerance = TIGHT;
+    let still = launch(LaunchFile {
+        t_max_s: Some(0.8),
+        ..Default::default()
+    });
+    let wind = Vector3::new(2.0, -1.5, 0.0);
+    // Ground-relative state: same ζ, velocity V_air + W; rebuild (v, α, ψ) from it.
+    let r = euler_matrix(still.phi_rad, still.theta_rad, still.psi_rad);
+    let zeta = r.column(2).into_owned();
+    let v_air = r * Vector3::new(
+        -still.speed_m_s * still.alpha_rad.cos(),
+        0.0,
+        -still.speed_m_s * still.alpha_rad.sin(),
+    );
+    let vg = v_air + wind;
+    let v_perp = vg - zeta * vg.dot(&zeta);
+    let xi = -v_perp.normalize();
+    let eta = zeta.cross(&xi);
+    let rg = nalgebra::Matrix3::from_columns(&[xi, eta, zeta]);
+    let (phi, theta, psi) = euler_angles(&rg);
+    let mut windy = still.clone();
+    windy.speed_m_s = vg.norm();
+    windy.alpha_rad = (-vg.dot(&zeta)).atan2(v_perp.norm());
+    windy.phi_rad = phi;
+    windy.theta_rad = theta;
+    windy.psi_rad = psi;
+    windy.wind = Wind {
+        speed_m_s: wind.norm(),
+        gradient_per_s: 0.0,
+        direction_rad: wind.y.atan2(wind.x),
+    };
+    let fs = m.fly(&still).unwrap();
+    let fw = m.fly(&windy).unwrap();
+    for (a, b) in fs.rows.iter().zip(&fw.rows).filter(|(a, _)| a.t_s <= 0.8) {
+        assert!((a.t_s - b.t_s).abs() < 1e-12);
+        for k in 0..3 {
+            let expect = a.pos_m[k] + wind[k] * a.t_s;
+            assert!(
+                (b.pos_m[k] - expect).abs() < 1e-7,
+                "t {} axis {k}: {} vs {expect}",
+                a.t_s,
+                b.pos_m[k]
+            );
+        }
+    }
+}
+
+/// Hess §4, table 4.2: scale path dimensions by f with a ∝ f^p; flights reproduce
+/// f × path at √f × t. Columns p = 0 (Hess's worked example) and p = 1.
+#[test]
+fn hess_scaling_law_two_columns() {
+    let base = model("hess-6402.toml");
+    let l0 = launch(LaunchFile {
+        t_max_s: Some(0.9),
+        output_interval_s: Some(0.05),
+        ..Default::default()
+    });
+    let f = 2.0f64;
+    for p in [0.0, 1.0] {
+        let mut m = base.clone();
+        m.tolerance = TIGHT;
+        let mut reference = base.clone();
+        reference.tolerance = TIGHT;
+        let a_scale = f.powf(p);
+        m.radius_m *= a_scale;
+        m.mass_kg *= f.powf(1.0 + 2.0 * p);
+        m.i3_kg_m2 *= f.powf(1.0 + 4.0 * p);
+        let mut l = l0.clone();
+        l.speed_m_s *= f.sqrt();
+        l.spin_rad_s *= f.powf(0.5 - p);
+        l.position_m = [0.0, 0.0, 2.0 * f];
+        l.t_max_s *= f.sqrt();
+        l.output_interval_s *= f.sqrt();
+        let fr = reference.fly(&l0).unwrap();
+        let fs = m.fly(&l).unwrap();
+        for (a, b) in fr.rows.iter().zip(&fs.rows).take(18) {
+            assert!((b.t_s - f.sqrt() * a.t_s).abs() < 1e-9);
+            for k in 0..3 {
+                assert!(
+                    (b.pos_m[k] - f * a.pos_m[k]).abs() < 1e-7 * f,
+                    "p {p} t {}: {} vs {}",
+                    a.t_s,
+                    b.pos_m[k],
+                    f * a.pos_m[k]
+                );
+            }
+            assert!((b.alpha_deg - a.alpha_deg).abs() < 1e-7);
+        }
+    }
+}
+
+#[test]
+fn at_stationary_alpha_hess_5_7_holds() {
+    // Where α̇ = 0 (α at its maximum) Hess's (5.2) with gravity (5.4) holds; (5.8) is its
+    // θ = 90°, small-α limit and is reported beside it.
+    let m = model("hess-6402.toml");
+    let l = launch(LaunchFile {
+        output_interval_s: Some(0.001),
+        ..Default::default()
+    });
+    let f = m.fly(&l).unwrap();
+    let k = (1..f.rows.len() - 1)
+        .max_by(|&i, &j| f.rows[i].alpha_deg.total_cmp(&f.rows[j].alpha_deg))
+        .unwrap();
+    assert!(k > 2 && k < f.rows.len() - 3, "an interior maximum of α");
+    let r = &f.rows[k];
+    let (alpha, theta, psi) = (
+        r.alpha_deg.to_radians(),
+        r.theta_deg.to_radians(),
+        r.psi_deg.to_radians(),
+    );
+    let (f1, tx) = boomerang::trim::alpha_rate_balance(
+        &m,
+        r.reduced_spin,
+        r.speed_m_s,
+        theta,
+        psi,
+        1.2,
+        9.8,
+        alpha,
+    );
+    assert!(
+        (f1 - tx).abs() < 2e-3 * tx.abs(),
+        "(5.2): F1/mv = {f1}, Tξ/I3ω = {tx}"
+    );
+}
+
+#[test]
+fn default_tolerance_keeps_positions_within_a_centimetre() {
+    let m = model("hess-6402.toml");
+    let mut tight = m.clone();
+    tight.tolerance = TIGHT;
+    for psi in [-10.0, -30.0] {
+        let l = launch(LaunchFile {
+            psi_deg: Some(psi),
+            output_interval_s: Some(0.01),
+            ..Default::default()
+        });
+        let (a, b) = (m.fly(&l).unwrap(), tight.fly(&l).unwrap());
+        for (x, y) in a.rows.iter().zip(&b.rows) {
+            let d = ((x.pos_m[0] - y.pos_m[0]).powi(2)
+                + (x.pos_m[1] - y.pos_m[1]).powi(2)
+                + (x.pos_m[2] - y.pos_m[2]).powi(2))
+            .sqrt();
+            assert!(d < 0.01, "ψ {psi} t {}: {d} m", x.t_s);
+        }
+    }
+}
+
+#[test]
+fn quaternion_frame_agrees_with_hess_euler_form_and_passes_theta_zero() {
+    let mut m = model("hess-6402.toml");
+    m.tolerance = TIGHT;
+    let l = launch(LaunchFile {
+        theta_deg: Some(60.0),
+        phi_deg: Some(20.0),
+        t_max_s: Some(0.7),
+        ..Default::default()
+    });
+    // Integrate Hess's literal Euler form with the same integrator.
+    let y0q = m.initial_state(&l);
+    let mut y = [
+        y0q[0],
+        y0q[1],
+        y0q[2],
+        l.theta_rad,
+        l.phi_rad,
+        l.psi_rad,
+        y0q[7],
+        y0q[8],
+        y0q[9],
+    ];
+    let mut rhs = |_t: f64, s: &[f64; 9]| m.euler_rhs(s, &l, 1e-9);
+    let mut ode = boomerang::ode::Dopri5::new(0.0, y, TIGHT, &mut rhs);
+    while ode.t < 0.7 {
+        ode.step(&mut rhs, 0.7).unwrap();
+    }
+    y = ode.y;
+    let fq = m.fly(&l).unwrap();
+    let last = fq.rows.iter().find(|r| (r.t_s - 0.7).abs() < 1e-9).unwrap();
+    for k in 0..3 {
+        assert!((last.pos_m[k] - y[6 + k]).abs() < 1e-7);
+    }
+    assert!((last.theta_deg - y[3].to_degrees()).abs() < 1e-6);
+    // A launch exactly at θ = 0 (disk flat) flies through the Euler singularity.
+    let flat = launch(LaunchFile {
+        theta_deg: Some(0.0),
+        psi_deg: Some(0.0),
+        alpha_deg: Some(5.0),
+        t_max_s: Some(1.0),
+        output_interval_s: Some(0.01),
+        ..Default::default()
+    });
+    let ff = m.fly(&flat).unwrap();
+    for w in ff.rows.windows(2) {
+        // No jumps: the disk tilts at up to ~170°/s here, so 0.01 s steps stay below 3°.
+        assert!(
+            (w[1].theta_deg - w[0].theta_deg).abs() < 3.0,
+            "θ continuous through 0"
+        );
+        assert!(w[1].pos_m.iter().all(|x| x.is_finite()));
+    }
+    assert!(
+        ff.rows.last().unwrap().theta_deg > 0.5,
+        "the disk tilts away from θ = 0"
+    );
+}
+
+#[test]
+fn left_handed_flight_is_the_mirror_image() {
+    let (mut r, mut l) = (model("classic-110.toml"), model("lefty-110.toml"));
+    r.tolerance = TIGHT;
+    l.tolerance = TIGHT;
+    let la = launch(LaunchFile::default());
+    let (fr, fl) = (r.fly(&la).unwrap(), l.fly(&la).unwrap());
+    assert_eq!(fr.rows.len(), fl.rows.len());
+    for (a, b) in fr.rows.iter().zip(&fl.rows) {
+        assert!(
+            (a.pos_m[0] - b.pos_m[0]).abs() < 1e-6
+                && (a.pos_m[1] + b.pos_m[1]).abs() < 1e-6
+                && (a.pos_m[2] - b.pos_m[2]).abs() < 1e-6
+        );
+        assert!(
+            (a.spin_rev_s - b.spin_rev_s).abs() < 1e-9 && (a.alpha_deg - b.alpha_deg).abs() < 1e-6
+        );
+    }
+}
+
+#[test]
+fn non_finite_coefficients_stop_with_an_error_giving_the_time() {
+    let b = shipped("hess-6402.toml");
+    let mut t = AeroTables::default_mesh(&b);
+    for v in t.values.iter_mut() {
+        v[3] *= 1e300;
+    }
+    let t = AeroTables::new(
+        t.alpha_rad.clone(),
+        t.reduced_spin.clone(),
+        t.values.clone(),
+    );
+    let m = SmoothedModel::new(&b, CoefficientSource::Tables(t));
+    let err = m
+        .fly(&launch(LaunchFile::default()))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("t = "), "{err}");
+}
+
+#[test]
+fn tables_csv_round_trips_and_drives_a_flight() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("t.csv");
+    let bin = env!("CARGO_BIN_EXE_boomerang");
+    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/boomerangs/hess-6402.toml");
+    let out = Command::new(bin)
+        .args(["tables", file, "--out", csv.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "alpha_deg,reduced_spin,f_xi,f_eta,f_zeta,t_xi,t_eta,t_zeta"
+    );
+    assert_eq!(text.lines().count(), 1 + 48);
+    let t = AeroTables::read_csv(&csv).unwrap();
+    let b = shipped("hess-6402.toml");
+    let direct = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
+    let read = SmoothedModel::new(&b, CoefficientSource::Tables(t));
+    let l = launch(LaunchFile::default());
+    let (a, c) = (direct.fly(&l).unwrap(), read.fly(&l).unwrap());
+    assert!((a.landing().pos_m[0] - c.landing().pos_m[0]).abs() < 1e-6);
+}
+
+#[test]
+fn fly_writes_the_contract_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("f.csv");
+    let out = Command::new(env!("CARGO_BIN_EXE_boomerang"))
+        .args([
+            "fly",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/boomerangs/hess-6402.toml"),
+            "--out",
+            csv.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    for k in [
+        "flight time",
+        "landing point",
+        "distance from thrower",
+        "maximum range",
+        "maximum height",
+        "stopped because",
+    ] {
+        assert!(stdout.contains(k), "{k}");
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "t_s,x_m,y_m,z_m,speed_m_s,spin_rev_s,reduced_spin,alpha_deg,theta_deg,phi_deg,psi_deg,range_m,e_rot_j,e_trans_j,e_pot_j,e_total_j,rhs_evals"
+    );
+    let last = text.lines().last().unwrap();
+    let z: f64 = last.split(',').nth(3).unwrap().parse().unwrap();
+    assert_eq!(z, 0.0, "landing row at z = 0");
+}
+
+#[test]
+fn bad_launch_input_is_refused_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/boomerangs/launches/hess-default.toml"
+    ))
+    .unwrap();
+    let cases = [
+        (
+            good.replace("speed_m_s = 28.0", "speed_m_s = -28.0"),
+            "speed_m_s",
+        ),
+        (
+            good.replace("spin_rev_s = 12.0", "spin_rev_s = 0.0"),
+            "spin_rev_s",
+        ),
+        (
+            good.replace("alpha_deg = 0.0", "alpha_deg = 90.0"),
+            "alpha_deg",
+        ),
+        (
+            good.replace("theta_deg = 90.0", "theta_deg = nan"),
+            "theta_deg",
+        ),
+        (format!("{good}\ncolour = \"red\"\n"), "colour"),
+    ];
+    for (text, key) in cases {
+        let lf = dir.path().join("launch.toml");
+        let csv = dir.path().join("out.csv");
+        std::fs::write(&lf, text).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_boomerang"))
+            .args([
+                "fly",
+                concat!(env!("CARGO_MANIFEST_DIR"), "/boomerangs/hess-6402.toml"),
+                "--launch",
+                lf.to_str().unwrap(),
+                "--out",
+                csv.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{key}: {err}");
+        assert!(
+            err.contains(lf.to_str().unwrap()) && err.contains(key),
+            "{key}: {err}"
+        );
+        assert!(!csv.exists(), "no CSV for {key}");
+    }
+}
