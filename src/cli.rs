@@ -439,15 +439,15 @@ fn trim(
     };
     let m = SmoothedModel::new(&b, src);
     let (rho, g) = (boomerang::RHO_AIR_KG_M3, boomerang::G_M_S2);
-    let trims = boomerang::trim::find_trims(
-        &m,
+    let condition = boomerang::trim::TrimCondition {
         reduced_spin,
-        speed,
-        theta_deg.to_radians(),
-        psi_deg.to_radians(),
-        rho,
-        g,
-    );
+        speed_m_s: speed,
+        theta_rad: theta_deg.to_radians(),
+        psi_rad: psi_deg.to_radians(),
+        density_kg_m3: rho,
+        gravity_m_s2: g,
+    };
+    let trims = boomerang::trim::find_trims(&m, &condition);
     println!("boomerang {}  Ω = {reduced_spin}  θ = {theta_deg}°  ψ = {psi_deg}°  v = {speed} m/s  λ = {:.4}", b.name, b.lambda());
     // (5.8): T0ξ/F0ζ = λΩ, gravity-free small-α form, for comparison.
     let lam_omega = b.lambda() * reduced_spin;

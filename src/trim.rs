@@ -14,40 +14,42 @@ pub struct TrimPoint {
     pub radius_m: f64,
 }
 
-/// h(α) = F1/(m v) − T_ξ/(I3 ω) with F1 from (5.4); zero at trim.
-pub fn alpha_rate_balance(
-    m: &SmoothedModel,
-    reduced_spin: f64,
-    speed: f64,
-    theta: f64,
-    psi: f64,
-    rho: f64,
-    g: f64,
-    alpha: f64,
-) -> (f64, f64) {
-    let c = m.coeffs(reduced_spin, alpha);
+/// The flight condition at which a trim is sought (SI, radians).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimCondition {
+    pub reduced_spin: f64,
+    pub speed_m_s: f64,
+    pub theta_rad: f64,
+    pub psi_rad: f64,
+    pub density_kg_m3: f64,
+    pub gravity_m_s2: f64,
+}
+
+/// (F1/(m v), T_ξ/(I3 ω)) with F1 from (5.4); the two are equal at trim (5.2).
+pub fn alpha_rate_balance(m: &SmoothedModel, c: &TrimCondition, alpha: f64) -> (f64, f64) {
+    let TrimCondition {
+        reduced_spin,
+        speed_m_s: speed,
+        theta_rad: theta,
+        psi_rad: psi,
+        density_kg_m3: rho,
+        gravity_m_s2: g,
+    } = *c;
+    let k = m.coeffs(reduced_spin, alpha);
     let a = m.radius_m;
     let q = rho * speed * speed * a * a;
     let (ca, sa) = (alpha.cos(), alpha.sin());
-    let f1 = q * c[2] * ca - q * c[0] * sa - m.mass_kg * g * theta.cos() * ca
+    let f1 = q * k[2] * ca - q * k[0] * sa - m.mass_kg * g * theta.cos() * ca
         + m.mass_kg * g * theta.sin() * psi.sin() * sa;
     let omega = m.spin_sign * reduced_spin * speed / a;
-    let t_xi = q * a * c[3];
+    let t_xi = q * a * k[3];
     (f1 / (m.mass_kg * speed), t_xi / (m.i3_kg_m2 * omega))
 }
 
 /// All trims in α ∈ [−5°, 45°] (the table range), stable or not.
-pub fn find_trims(
-    m: &SmoothedModel,
-    reduced_spin: f64,
-    speed: f64,
-    theta: f64,
-    psi: f64,
-    rho: f64,
-    g: f64,
-) -> Vec<TrimPoint> {
+pub fn find_trims(m: &SmoothedModel, c: &TrimCondition) -> Vec<TrimPoint> {
     let h = |al: f64| {
-        let (f, t) = alpha_rate_balance(m, reduced_spin, speed, theta, psi, rho, g, al);
+        let (f, t) = alpha_rate_balance(m, c, al);
         f - t
     };
     let (lo, hi, n) = (-5f64.to_radians(), 45f64.to_radians(), 400);
@@ -70,16 +72,16 @@ pub fn find_trims(
             }
             let al = 0.5 * (a + b);
             let d = 1e-5;
-            let (fp, tp) = alpha_rate_balance(m, reduced_spin, speed, theta, psi, rho, g, al + d);
-            let (fm, tm) = alpha_rate_balance(m, reduced_spin, speed, theta, psi, rho, g, al - d);
+            let (fp, tp) = alpha_rate_balance(m, c, al + d);
+            let (fm, tm) = alpha_rate_balance(m, c, al - d);
             let (sf, st) = ((fp - fm) / (2.0 * d), (tp - tm) / (2.0 * d));
-            let f0z = m.coeffs(reduced_spin, al)[2];
+            let f0z = m.coeffs(c.reduced_spin, al)[2];
             out.push(TrimPoint {
                 alpha_rad: al,
                 slope_force: sf,
                 slope_torque: st,
                 stable: sf > st,
-                radius_m: m.mass_kg / (rho * m.radius_m * m.radius_m * f0z),
+                radius_m: m.mass_kg / (c.density_kg_m3 * m.radius_m * m.radius_m * f0z),
             });
         }
         prev = (x, hx);

@@ -359,16 +359,15 @@ fn at_stationary_alpha_hess_5_7_holds() {
         r.theta_deg.to_radians(),
         r.psi_deg.to_radians(),
     );
-    let (f1, tx) = boomerang::trim::alpha_rate_balance(
-        &m,
-        r.reduced_spin,
-        r.speed_m_s,
-        theta,
-        psi,
-        1.2,
-        9.8,
-        alpha,
-    );
+    let condition = boomerang::trim::TrimCondition {
+        reduced_spin: r.reduced_spin,
+        speed_m_s: r.speed_m_s,
+        theta_rad: theta,
+        psi_rad: psi,
+        density_kg_m3: 1.2,
+        gravity_m_s2: 9.8,
+    };
+    let (f1, tx) = boomerang::trim::alpha_rate_balance(&m, &condition, alpha);
     assert!(
         (f1 - tx).abs() < 2e-3 * tx.abs(),
         "(5.2): F1/mv = {f1}, Tξ/I3ω = {tx}"
