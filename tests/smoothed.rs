@@ -611,3 +611,62 @@ fn bad_launch_input_is_refused_and_writes_nothing() {
         assert!(!csv.exists(), "no CSV for {key}");
     }
 }
+
+/// Hess (5.16)–(5.18): with coefficients of the simple model (T_ξ, F_ξ ∝ ωv, no T_η, T_ζ,
+/// F_η) and F0ζ = T0ξ/(λΩ) (the force of constraint (5.18)), α stays 0 and, gravity off,
+/// the path curvature m v²/F_ζ is independent of ω0 and v0, as Hess states.
+#[test]
+fn alpha_identically_zero_reduces_to_the_simple_model() {
+    let b = shipped("hess-6402.toml");
+    let lambda = b.lambda();
+    let (ct, cd, k) = (0.02, 0.004, 0.5);
+    let alpha: Vec<f64> = [-5.0f64, 0.0, 5.0, 10.0]
+        .iter()
+        .map(|d| d.to_radians())
+        .collect();
+    let spin = vec![0.5, 1.0, 2.0, 4.0];
+    let mut values = Vec::new();
+    for &a in &alpha {
+        for &s in &spin {
+            // Linear in Ω and α: reproduced exactly by the natural spline.
+            values.push([cd * s, 0.0, ct / lambda + k * a, ct * s, 0.0, 0.0]);
+        }
+    }
+    let mut m = SmoothedModel::new(
+        &b,
+        CoefficientSource::Tables(AeroTables::new(alpha, spin, values)),
+    );
+    m.tolerance = TIGHT;
+    let radius_of = |spin_rev_s: f64, speed: f64| {
+        let l = launch(LaunchFile {
+            spin_rev_s: Some(spin_rev_s),
+            speed_m_s: Some(speed),
+            psi_deg: Some(0.0),
+            t_max_s: Some(0.5),
+            output_interval_s: Some(0.01),
+            air: Some(boomerang::launch::AirFile {
+                density_kg_m3: None,
+                gravity_m_s2: Some(0.0),
+            }),
+            ..Default::default()
+        });
+        let f = m.fly(&l).unwrap();
+        for r in &f.rows {
+            assert!(r.alpha_deg.abs() < 1e-8, "α stays 0: {}", r.alpha_deg);
+        }
+        // Curvature from three successive points of the horizontal path.
+        let p: Vec<[f64; 3]> = f.rows.iter().take(3).map(|r| r.pos_m).collect();
+        let (a, b2, c) = (p[0], p[1], p[2]);
+        let d = |u: [f64; 3], w: [f64; 3]| ((u[0] - w[0]).powi(2) + (u[1] - w[1]).powi(2)).sqrt();
+        let area2 = ((b2[0] - a[0]) * (c[1] - a[1]) - (b2[1] - a[1]) * (c[0] - a[0])).abs();
+        d(a, b2) * d(b2, c) * d(a, c) / (2.0 * area2)
+    };
+    let expected = b.mass_kg * lambda / (1.2 * b.radius_m * b.radius_m * ct);
+    for (s, v) in [(12.0, 28.0), (8.0, 20.0), (15.0, 35.0)] {
+        let r = radius_of(s, v);
+        assert!(
+            (r - expected).abs() < 1e-3 * expected,
+            "ω0 {s} rev/s, v0 {v}: R = {r} vs {expected}"
+        );
+    }
+}
