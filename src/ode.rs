@@ -209,13 +209,6 @@ impl<const N: usize> Dopri5<N> {
             self.rejected += 1;
         }
     }
-
-    /// Restart after the state was changed by hand (e.g. renormalised quaternion).
-    pub fn reset_state<F: FnMut(f64, &[f64; N]) -> [f64; N]>(&mut self, y: [f64; N], f: &mut F) {
-        self.y = y;
-        self.k1 = f(self.t, &y);
-        self.rhs_evals += 1;
-    }
 }
 
 /// First root of g on [step.t0, step.t1] given g(t0) > 0 ≥ g(t1): bisection/secant

@@ -70,37 +70,33 @@ pub fn drag_averages(chi: f64) -> (f64, f64) {
 }
 
 fn gauss_legendre_20() -> (Vec<f64>, Vec<f64>) {
-    // Newton iteration on Legendre P_20: nodes and weights to round-off.
+    // Newton iteration on the Legendre polynomial P_20: nodes and weights to round-off.
     let n = 20;
+    // (P_n(z), P_n'(z)) by the three-term recurrence.
+    let legendre = |z: f64| {
+        let (mut p0, mut p1) = (1.0, z);
+        for k in 2..=n {
+            let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+            p0 = p1;
+            p1 = p2;
+        }
+        (p1, n as f64 * (z * p1 - p0) / (z * z - 1.0))
+    };
     let mut x = Vec::with_capacity(n);
     let mut w = Vec::with_capacity(n);
     for i in 0..n {
         let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
         for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, z);
-            for k in 2..=n {
-                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            let dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
-            let dz = p1 / dp;
+            let (p, dp) = legendre(z);
+            let dz = p / dp;
             z -= dz;
             if dz.abs() < 1e-16 {
-                let dp = {
-                    let (mut p0, mut p1) = (1.0, z);
-                    for k in 2..=n {
-                        let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
-                        p0 = p1;
-                        p1 = p2;
-                    }
-                    n as f64 * (z * p1 - p0) / (z * z - 1.0)
-                };
-                x.push(z);
-                w.push(2.0 / ((1.0 - z * z) * dp * dp));
                 break;
             }
         }
+        let (_, dp) = legendre(z);
+        x.push(z);
+        w.push(2.0 / ((1.0 - z * z) * dp * dp));
     }
     (x, w)
 }
