@@ -487,13 +487,21 @@ fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
     use std::time::Instant;
     let b = Boomerang::load(file)?;
     let repeats = repeats.max(3);
-    let build: Vec<f64> = (0..repeats.min(21))
-        .map(|_| {
-            let t0 = Instant::now();
-            std::hint::black_box(AeroTables::default_mesh(&b));
-            t0.elapsed().as_secs_f64()
-        })
-        .collect();
+    let time_tables = || -> Vec<f64> {
+        (0..repeats.min(21))
+            .map(|_| {
+                let t0 = Instant::now();
+                std::hint::black_box(AeroTables::default_mesh(&b));
+                t0.elapsed().as_secs_f64()
+            })
+            .collect()
+    };
+    let build = time_tables();
+    let build_one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| Error::Io(e.to_string()))?
+        .install(time_tables);
     let model = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
     let launch = resolve_launch(None, &LaunchFlags::default())?;
     let mut evals = 0;
@@ -519,9 +527,11 @@ fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
         b.aero.elements.len()
     );
     println!(
-        "default tables (8 × 6), median of {}: {:.3} ms",
+        "default tables (8 × 6), median of {}: {:.3} ms on {} threads, {:.3} ms on one",
         build.len(),
-        1e3 * median(build)
+        1e3 * median(build),
+        rayon::current_num_threads(),
+        1e3 * median(build_one)
     );
     println!(
         "smoothed flight, median of {repeats}: {:.1} µs, {evals} RHS evaluations",

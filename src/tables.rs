@@ -20,20 +20,26 @@ pub const DEFAULT_REDUCED_SPIN: [f64; 6] = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0];
 /// Six dimensionless components [f_xi, f_eta, f_zeta, t_xi, t_eta, t_zeta].
 pub type Coeffs = [f64; 6];
 
-/// Gauss–Legendre nodes and weights on [−1, 1], 10 points.
-const GL_X: [f64; 5] = [
-    0.148_874_338_981_631_2,
-    0.433_395_394_129_247_2,
-    0.679_409_568_299_024_4,
-    0.865_063_366_688_984_5,
-    0.973_906_528_517_171_7,
+/// Gauss–Legendre (node, weight) pairs on [−1, 1], 10 points.
+const GL10: [(f64, f64); 10] = [
+    (-0.973_906_528_517_171_7, 0.066_671_344_308_688_1),
+    (-0.865_063_366_688_984_5, 0.149_451_349_150_580_6),
+    (-0.679_409_568_299_024_4, 0.219_086_362_515_982_0),
+    (-0.433_395_394_129_247_2, 0.269_266_719_309_996_4),
+    (-0.148_874_338_981_631_2, 0.295_524_224_714_752_9),
+    (0.148_874_338_981_631_2, 0.295_524_224_714_752_9),
+    (0.433_395_394_129_247_2, 0.269_266_719_309_996_4),
+    (0.679_409_568_299_024_4, 0.219_086_362_515_982_0),
+    (0.865_063_366_688_984_5, 0.149_451_349_150_580_6),
+    (0.973_906_528_517_171_7, 0.066_671_344_308_688_1),
 ];
-const GL_W: [f64; 5] = [
-    0.295_524_224_714_752_9,
-    0.269_266_719_309_996_4,
-    0.219_086_362_515_982_0,
-    0.149_451_349_150_580_6,
-    0.066_671_344_308_688_1,
+/// 5 points.
+const GL5: [(f64, f64); 5] = [
+    (-0.906_179_845_938_664_0, 0.236_926_885_056_189_1),
+    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (0.0, 0.568_888_888_888_888_9),
+    (0.538_469_310_105_683_1, 0.478_628_670_499_366_5),
+    (0.906_179_845_938_664_0, 0.236_926_885_056_189_1),
 ];
 
 /// Averages the kernel's wrench over the spin phase φ1 ∈ [0, 2π) and returns F0, T0.
@@ -49,6 +55,57 @@ pub fn phase_average(
     reduced_spin: f64,
     alpha_rad: f64,
 ) -> Coeffs {
+    phase_average_with(
+        aero,
+        radius_m,
+        spin_sign,
+        reduced_spin,
+        alpha_rad,
+        &Quadrature::DEFAULT,
+    )
+}
+
+/// How the phase φ1 is cut into pieces, each given one 10-point Gauss–Legendre rule.
+#[derive(Debug, Clone, Copy)]
+pub struct Quadrature {
+    /// Widest smooth piece (rad).
+    pub max_piece_rad: f64,
+    /// First graded cut next to a flow reversal, in units of δ = |u_n|/|v_ξ|.
+    pub grade_start: f64,
+    /// Growth factor of the graded cuts.
+    pub grade_ratio: f64,
+    /// Pieces narrower than this (rad) get 5 Gauss–Legendre points instead of 10.
+    pub narrow_piece_rad: f64,
+}
+
+impl Quadrature {
+    /// Measured on the shipped boomerangs over α −5…80°, Ω 0.3…6: within 1e-10 of `FINE`
+    /// (tests/smoothed.rs holds it to 1e-9); `boomerang bench` prints its cost.
+    pub const DEFAULT: Quadrature = Quadrature {
+        max_piece_rad: 1.6,
+        grade_start: 1.0,
+        grade_ratio: 4.0,
+        narrow_piece_rad: 0.3,
+    };
+    /// A much finer cut, for convergence checks.
+    pub const FINE: Quadrature = Quadrature {
+        max_piece_rad: 0.05,
+        grade_start: 0.25,
+        grade_ratio: 1.5,
+        narrow_piece_rad: 0.0,
+    };
+}
+
+/// `phase_average` with explicit quadrature settings (for convergence checks).
+pub fn phase_average_with(
+    aero: &AeroModel,
+    radius_m: f64,
+    spin_sign: f64,
+    reduced_spin: f64,
+    alpha_rad: f64,
+    quadrature: &Quadrature,
+) -> Coeffs {
+    let max_piece_rad = quadrature.max_piece_rad;
     let v = 1.0;
     let omega = spin_sign * reduced_spin * v / radius_m;
     let (v_xi, v_zeta) = (-v * alpha_rad.cos(), -v * alpha_rad.sin());
@@ -85,15 +142,20 @@ pub fn phase_average(
         // Flow reversal (u_c = 0). Next to it the integrand has complex singularities at a
         // distance δ ≈ |u_n|/|v_ξ| from the real axis (where u_c = ±i u_n): grade the cuts
         // geometrically toward each reversal point so Gauss–Legendre stays at round-off.
+        // At u_n = 0 (α = 0) the reversal is a plain kink: one cut, no grading.
         if let Some(rs) = roots(0.0) {
-            let delta = (v_zeta.abs() / v_xi.abs()).max(1e-9);
+            let delta = v_zeta.abs() / v_xi.abs();
             for r in rs {
                 cuts.push(r);
-                let mut d = 0.5 * delta;
+                let mut d = if delta > 0.0 {
+                    quadrature.grade_start * delta
+                } else {
+                    1.0
+                };
                 while d < 0.5 {
                     cuts.push((r + d).rem_euclid(2.0 * PI));
                     cuts.push((r - d).rem_euclid(2.0 * PI));
-                    d *= 2.0;
+                    d *= quadrature.grade_ratio;
                 }
             }
         }
@@ -113,33 +175,38 @@ pub fn phase_average(
                 }
             }
         }
-        // Pieces no wider than 0.25 rad.
-        for k in 1..26 {
-            cuts.push(2.0 * PI * k as f64 / 26.0);
-        }
         cuts.sort_by(f64::total_cmp);
         for w in cuts.windows(2) {
             let (lo, hi) = (w[0], w[1]);
             if hi - lo < 1e-15 {
                 continue;
             }
-            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
-            for k in 0..10 {
-                let (x, wt) = if k < 5 {
-                    (GL_X[k], GL_W[k])
+            // Between kinks the integrand is analytic; split wide pieces so each is at
+            // most `max_piece_rad` (Gauss–Legendre's error falls geometrically with it).
+            let n_sub = ((hi - lo) / max_piece_rad).ceil().max(1.0) as usize;
+            let width = (hi - lo) / n_sub as f64;
+            for sub in 0..n_sub {
+                let mid = lo + width * (sub as f64 + 0.5);
+                let half = 0.5 * width;
+                // Narrow pieces (between close kinks) need fewer nodes for the same error.
+                let rule: &[(f64, f64)] = if width < quadrature.narrow_piece_rad {
+                    &GL5
                 } else {
-                    (-GL_X[k - 5], GL_W[k - 5])
+                    &GL10
                 };
-                let phi = mid + half * x;
-                let rot = Rotation3::from_axis_angle(&Vector3::z_axis(), phi);
-                let vel_body = rot.inverse() * Vector3::new(v_xi, 0.0, v_zeta);
-                let wr = element_wrench(el, &aero.profiles, &vel_body, &omega_body, 1.0);
-                let f = rot * wr.force_n;
-                let t = rot * wr.torque_nm;
-                let s = wt * half;
-                for i in 0..3 {
-                    total[i] += s * f[i];
-                    total[i + 3] += s * t[i];
+                for &(x, wt) in rule {
+                    let (sin_p, cos_p) = (mid + half * x).sin_cos();
+                    // Frame → body is a rotation by −φ1 about ζ.
+                    let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
+                    let wr = element_wrench(el, &aero.profiles, &vel_body, &omega_body, 1.0);
+                    let s = wt * half;
+                    let (f, t) = (wr.force_n, wr.torque_nm);
+                    total[0] += s * (cos_p * f.x - sin_p * f.y);
+                    total[1] += s * (sin_p * f.x + cos_p * f.y);
+                    total[2] += s * f.z;
+                    total[3] += s * (cos_p * t.x - sin_p * t.y);
+                    total[4] += s * (sin_p * t.x + cos_p * t.y);
+                    total[5] += s * t.z;
                 }
             }
         }
@@ -218,18 +285,16 @@ impl AeroTables {
 
     /// Phase-averaged tables of a boomerang on the given mesh.
     pub fn compute(b: &Boomerang, alpha_rad: &[f64], reduced_spin: &[f64]) -> Self {
-        let mut values = Vec::with_capacity(alpha_rad.len() * reduced_spin.len());
-        for &a in alpha_rad {
-            for &s in reduced_spin {
-                values.push(phase_average(
-                    &b.aero,
-                    b.radius_m,
-                    b.handedness.spin_sign(),
-                    s,
-                    a,
-                ));
-            }
-        }
+        use rayon::prelude::*;
+        let points: Vec<(f64, f64)> = alpha_rad
+            .iter()
+            .flat_map(|&a| reduced_spin.iter().map(move |&s| (a, s)))
+            .collect();
+        // Mesh points are independent: spread them over rayon's pool (collect keeps order).
+        let values = points
+            .par_iter()
+            .map(|&(a, s)| phase_average(&b.aero, b.radius_m, b.handedness.spin_sign(), s, a))
+            .collect();
         Self::new(alpha_rad.to_vec(), reduced_spin.to_vec(), values)
     }
 

@@ -2,11 +2,13 @@
 
 use boomerang::launch::{hess_default, Launch, LaunchFile, Wind};
 use boomerang::model::boomerang::{AeroModel, BladeElement};
-use boomerang::model::profile::{HessProfile, Profile};
+use boomerang::model::profile::{HessProfile, PolarTable, Profile};
 use boomerang::ode::Tolerance;
 use boomerang::smoothed::{euler_angles, euler_matrix, CoefficientSource, SmoothedModel};
 use boomerang::spline::DoublyCubicSpline;
-use boomerang::tables::{phase_average, phase_average_brute, AeroTables};
+use boomerang::tables::{
+    phase_average, phase_average_brute, phase_average_with, AeroTables, Quadrature,
+};
 use boomerang::vassberg::{cl_bar, cm_bar};
 use boomerang::Boomerang;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -135,6 +137,43 @@ fn exact_phase_average_agrees_with_brute_force() {
                 brute[k]
             );
         }
+    }
+}
+
+/// The default quadrature against a far finer one, on Hess's profile and on a polar table
+/// with a kink every 5°, over a wider mesh than the default one.
+#[test]
+fn default_phase_quadrature_has_converged() {
+    let hess = shipped("hess-6402.toml");
+    let mut polar = hess.clone();
+    let alpha_rad: Vec<f64> = (-36..=36)
+        .map(|k| f64::to_radians(5.0 * k as f64))
+        .collect();
+    let (cl, cd): (Vec<f64>, Vec<f64>) = alpha_rad
+        .iter()
+        .map(|&a| hess.aero.profiles[0].coefficients(a.clamp(-0.7, 0.7)))
+        .map(|(cl, cd)| (cl, cd + 0.3))
+        .unzip();
+    for p in polar.aero.profiles.iter_mut() {
+        *p = Profile::Polar(PolarTable {
+            alpha_rad: alpha_rad.clone(),
+            cl: cl.clone(),
+            cd: cd.clone(),
+        });
+    }
+    for b in [&hess, &polar] {
+        let mut worst = 0.0f64;
+        for alpha_deg in [-5.0, -1.0, 0.0, 0.3, 2.0, 5.0, 10.0, 20.0, 45.0, 80.0] {
+            for spin in [0.3, 0.5, 1.0, 2.0, 4.0, 6.0] {
+                let a = f64::to_radians(alpha_deg);
+                let d = phase_average(&b.aero, b.radius_m, 1.0, spin, a);
+                let f = phase_average_with(&b.aero, b.radius_m, 1.0, spin, a, &Quadrature::FINE);
+                for k in 0..6 {
+                    worst = worst.max((d[k] - f[k]).abs());
+                }
+            }
+        }
+        assert!(worst < 1e-9, "default vs fine quadrature: {worst:e}");
     }
 }
 
