@@ -52,7 +52,7 @@ fn rod_like_arm_tends_to_ml2_over_12() {
         1000.0,
         &[],
     );
-    let (moments, _) = principal_axes(&i);
+    let (moments, _) = principal_axes(&i, false);
     assert!(rel(moments.z, m * (l * l + w * w) / 12.0) < 1e-6);
     assert!(rel(moments.y, m * (l * l + t * t) / 12.0) < 1e-6);
 }
@@ -198,6 +198,10 @@ fn left_handed_is_the_mirror_image() {
         let mr = z.cross(&er.pos_body_m).dot(&er.chord_dir_body);
         assert!((ml - mr).abs() < 1e-12, "{ml} vs {mr}");
         assert!((el.pos_body_m.norm() - er.pos_body_m.norm()).abs() < 1e-12);
+        // The body frames are mirror images: body coordinates differ by y → −y.
+        let m = nalgebra::Vector3::new(1.0, -1.0, 1.0);
+        assert!((el.pos_body_m - er.pos_body_m.component_mul(&m)).norm() < 1e-12);
+        assert!((el.chord_dir_body - er.chord_dir_body.component_mul(&m)).norm() < 1e-12);
     }
 }
 

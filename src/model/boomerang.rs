@@ -597,7 +597,7 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
         (None, None) => return Err(c.err("mass_kg", "mass_kg or density_kg_m3", "neither")),
     };
     let (mass, com, inertia) = geometry::mass_properties(&pieces2d, density, &ballast);
-    let (mut moments, axes) = geometry::principal_axes(&inertia);
+    let (mut moments, axes) = geometry::principal_axes(&inertia, mirror);
     let to_body = |p: Vector3<f64>| axes.transpose() * (p - com);
     let dir_body = |d: Vector3<f64>| axes.transpose() * d;
     let mut radius = pieces2d

@@ -1,10 +1,7 @@
-//! Planform → convex pieces → mass properties. Parry (glam types) is used here only;
-//! everything leaving this module is nalgebra.
+//! Planform → convex pieces → mass properties (by exact tetrahedral integration; see
+//! `mass_properties` for why not parry's).
 
 use nalgebra::{Matrix3, Point2, Vector2, Vector3};
-use parry3d_f64::mass_properties::MassProperties;
-use parry3d_f64::math::Vector as PVec;
-use parry3d_f64::shape::{ConvexPolyhedron, Shape};
 
 /// One convex piece of material: a planform polygon extruded symmetrically about z = 0,
 /// with a thickness per vertex (so tapered arms stay convex).
@@ -107,39 +104,75 @@ pub struct Ballast {
 
 /// Mass properties of the pieces at a uniform density plus ballast:
 /// (mass, c.m., inertia about the c.m.).
+///
+/// Written here rather than taken from parry: parry3d-f64 0.31.1's
+/// `ConvexPolyhedron::mass_properties` returned correct principal moments but a wrong
+/// inertia tensor for a box turned 0.1 rad about z (9 % off) when its corners came in
+/// another order (the tests below keep the measurement); sums of pieces inherit that.
 pub fn mass_properties(
     pieces: &[Piece2d],
     density_kg_m3: f64,
     ballast: &[Ballast],
 ) -> (f64, Vector3<f64>, Matrix3<f64>) {
-    let balls = ballast.iter().map(|b| {
-        let volume = 4.0 / 3.0 * std::f64::consts::PI * b.radius_m.powi(3);
-        let mut mp = MassProperties::from_ball(b.mass_kg / volume, b.radius_m);
-        mp.local_com = PVec::new(b.position_m.x, b.position_m.y, 0.0);
-        mp
-    });
-    let total: MassProperties = pieces
-        .iter()
-        .map(|p| {
-            let pts: Vec<PVec> = p
-                .vertices_3d()
-                .iter()
-                .map(|v| PVec::new(v.x, v.y, v.z))
-                .collect();
-            ConvexPolyhedron::from_convex_hull(&pts)
-                .expect("validated pieces have positive volume")
-                .mass_properties(density_kg_m3)
-        })
-        .chain(balls)
-        .sum();
-    let c = total.local_com;
-    let m = total.reconstruct_inertia_matrix();
-    let cols = m.to_cols_array();
-    (
-        total.mass(),
-        Vector3::new(c.x, c.y, c.z),
-        Matrix3::from_column_slice(&cols),
-    )
+    // Σ mass, Σ first moments, Σ second moments ∫ x xᵀ dm about the origin.
+    let mut mass = 0.0;
+    let mut first = Vector3::zeros();
+    let mut second = Matrix3::zeros();
+    for p in pieces {
+        let (v, f, s) = piece_moments(p);
+        mass += density_kg_m3 * v;
+        first += density_kg_m3 * f;
+        second += density_kg_m3 * s;
+    }
+    for b in ballast {
+        let c = Vector3::new(b.position_m.x, b.position_m.y, 0.0);
+        mass += b.mass_kg;
+        first += b.mass_kg * c;
+        // Solid sphere: ∫ x xᵀ dm = m c cᵀ + (m r²/5) 1.
+        second += b.mass_kg * (c * c.transpose())
+            + Matrix3::identity() * (0.2 * b.mass_kg * b.radius_m * b.radius_m);
+    }
+    let com = first / mass;
+    let second_com = second - mass * (com * com.transpose());
+    let inertia = Matrix3::identity() * second_com.trace() - second_com;
+    (mass, com, inertia)
+}
+
+/// Volume, first moment and second moment ∫ x xᵀ dV of one piece, by signed tetrahedra
+/// from the origin over its closed triangulated surface (top and bottom fans, side quads).
+pub fn piece_moments(p: &Piece2d) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let n = p.polygon.len();
+    let ccw = polygon_area(&p.polygon) > 0.0;
+    let idx = |i: usize| if ccw { i % n } else { (n - i % n) % n };
+    let top = |i: usize| {
+        let k = idx(i);
+        Vector3::new(p.polygon[k].x, p.polygon[k].y, 0.5 * p.thickness_m[k])
+    };
+    let bot = |i: usize| {
+        let k = idx(i);
+        Vector3::new(p.polygon[k].x, p.polygon[k].y, -0.5 * p.thickness_m[k])
+    };
+    let mut vol = 0.0;
+    let mut first = Vector3::zeros();
+    let mut second = Matrix3::zeros();
+    let mut tet = |a: Vector3<f64>, b: Vector3<f64>, c: Vector3<f64>| {
+        let v = a.dot(&b.cross(&c)) / 6.0;
+        let sum = a + b + c;
+        vol += v;
+        first += v * sum / 4.0;
+        second += (v / 20.0)
+            * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+    };
+    for i in 1..n - 1 {
+        tet(top(0), top(i), top(i + 1));
+        tet(bot(0), bot(i + 1), bot(i));
+    }
+    for i in 0..n {
+        let j = i + 1;
+        tet(bot(i), bot(j), top(j));
+        tet(bot(i), top(j), top(i));
+    }
+    (vol, first, second)
 }
 
 /// Volume of the pieces (mass at unit density).
@@ -148,7 +181,9 @@ pub fn volume_m3(pieces: &[Piece2d]) -> f64 {
 }
 
 /// Principal moments sorted I1 ≤ I2 ≤ I3 and axes as columns (right-handed, 3-axis toward +z).
-pub fn principal_axes(inertia: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+/// `mirrored`: the drawing is a mirror image (y → −y); the sign of the 1-axis is then chosen
+/// so that the body frame is the mirror of the twin's (body coordinates differ by y → −y).
+pub fn principal_axes(inertia: &Matrix3<f64>, mirrored: bool) -> (Vector3<f64>, Matrix3<f64>) {
     let eig = nalgebra::SymmetricEigen::new(*inertia);
     let mut idx = [0usize, 1, 2];
     idx.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
@@ -162,10 +197,112 @@ pub fn principal_axes(inertia: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
     if e3.z < 0.0 {
         e3 = -e3;
     }
-    // Deterministic sign for e1: along +x where it can be, else +y.
-    if e1.x < -1e-9 || (e1.x.abs() <= 1e-9 && e1.y < 0.0) {
+    // Deterministic sign for e1: along +x where it can be, else +y (−y when mirrored).
+    let y_sign = if mirrored { -1.0 } else { 1.0 };
+    if e1.x < -1e-9 || (e1.x.abs() <= 1e-9 && y_sign * e1.y < 0.0) {
         e1 = -e1;
     }
     let e2 = e3.cross(&e1);
     (moments, Matrix3::from_columns(&[e1, e2, e3]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Rotation3;
+
+    fn turned_box(a: f64, b: f64, t: f64, angle: f64) -> (Piece2d, Matrix3<f64>) {
+        let r = Rotation3::from_axis_angle(&Vector3::z_axis(), angle);
+        let polygon = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+            .iter()
+            .map(|(sx, sy)| {
+                let v = r * Vector3::new(sx * a / 2.0, sy * b / 2.0, 0.0);
+                Point2::new(v.x + 0.3, v.y - 0.1)
+            })
+            .collect();
+        let m = a * b * t;
+        let d = Matrix3::from_diagonal(&Vector3::new(
+            m * (b * b + t * t) / 12.0,
+            m * (a * a + t * t) / 12.0,
+            m * (a * a + b * b) / 12.0,
+        ));
+        let piece = Piece2d {
+            polygon,
+            thickness_m: vec![t; 4],
+        };
+        (piece, r.matrix() * d * r.matrix().transpose())
+    }
+
+    #[test]
+    fn turned_box_matches_the_rotated_closed_form() {
+        for angle in [0.0, 0.1, 0.68, 1.2, -2.0] {
+            let (p, exact) = turned_box(0.3, 0.05, 0.01, angle);
+            let (m, c, i) = mass_properties(std::slice::from_ref(&p), 1.0, &[]);
+            assert!((m - 0.3 * 0.05 * 0.01).abs() < 1e-18);
+            assert!((c - Vector3::new(0.3, -0.1, 0.0)).norm() < 1e-15);
+            let err = (i - exact).abs().max() / exact.abs().max();
+            assert!(err < 1e-12, "angle {angle}: relative error {err:e}");
+        }
+    }
+
+    #[test]
+    fn clockwise_polygon_gives_the_same_moments() {
+        let (mut p, exact) = turned_box(0.2, 0.04, 0.008, 0.4);
+        p.polygon.reverse();
+        let (_, _, i) = mass_properties(&[p], 1.0, &[]);
+        assert!((i - exact).abs().max() / exact.abs().max() < 1e-12);
+    }
+
+    /// Parry as an independent implementation: its principal moments of a tapered, turned
+    /// piece agree with ours.
+    #[test]
+    fn parry_principal_moments_agree() {
+        use parry3d_f64::math::Vector as PVec;
+        use parry3d_f64::shape::{ConvexPolyhedron, Shape};
+        let (mut p, _) = turned_box(0.3, 0.05, 0.01, 0.5);
+        p.thickness_m = vec![0.010, 0.009, 0.009, 0.010];
+        let (_, _, i) = mass_properties(std::slice::from_ref(&p), 700.0, &[]);
+        let (ours, _) = principal_axes(&i, false);
+        let pts: Vec<PVec> = p
+            .vertices_3d()
+            .iter()
+            .map(|v| PVec::new(v.x, v.y, v.z))
+            .collect();
+        let mp = ConvexPolyhedron::from_convex_hull(&pts)
+            .unwrap()
+            .mass_properties(700.0);
+        let mut theirs = mp.principal_inertia().to_array();
+        theirs.sort_by(f64::total_cmp);
+        for k in 0..3 {
+            let (a, b) = (ours[k], theirs[k]);
+            assert!((a - b).abs() < 1e-12 * ours[2], "moment {k}: {a} vs {b}");
+        }
+    }
+
+    /// The measurement behind not using parry's tensor: the same turned box given as its
+    /// eight corners in another order comes back with a wrong tensor (right eigenvalues).
+    /// If this starts failing, parry has been fixed.
+    #[test]
+    fn parry_tensor_of_a_turned_box_depends_on_point_order() {
+        use parry3d_f64::math::Vector as PVec;
+        use parry3d_f64::shape::{ConvexPolyhedron, Shape};
+        let (a, b, t, angle) = (0.3, 0.05, 0.01, 0.1);
+        let (_, exact) = turned_box(a, b, t, angle);
+        let r = Rotation3::from_axis_angle(&Vector3::z_axis(), angle);
+        let mut pts = Vec::new();
+        for sx in [-1.0, 1.0] {
+            for sy in [-1.0, 1.0] {
+                for sz in [-1.0, 1.0] {
+                    let v = r * Vector3::new(sx * a / 2.0, sy * b / 2.0, sz * t / 2.0);
+                    pts.push(PVec::new(v.x, v.y, v.z));
+                }
+            }
+        }
+        let mp = ConvexPolyhedron::from_convex_hull(&pts)
+            .unwrap()
+            .mass_properties(1.0);
+        let got = Matrix3::from_column_slice(&mp.reconstruct_inertia_matrix().to_cols_array());
+        let err = (got - exact).abs().max() / exact.abs().max();
+        assert!(err > 0.01, "parry's tensor now agrees to {err:e}");
+    }
 }
