@@ -1,7 +1,10 @@
 //! Command-line front end. Parses flags into the library's config types, runs, and maps
 //! errors to exit codes: 2 for bad input, 1 for a failed simulation or I/O.
 
+use boomerang::flight::Flight;
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
+use boomerang::rapier_model::{self, ForceApplication, GyroMode, RapierOptions};
+use boomerang::rigid::{self, Environment, RigidBoomerang};
 use boomerang::smoothed::{CoefficientSource, SmoothedModel};
 use boomerang::tables::{AeroTables, DEFAULT_ALPHA_DEG, DEFAULT_REDUCED_SPIN};
 use boomerang::vassberg::VassbergBlades;
@@ -75,6 +78,24 @@ enum ModelName {
     Smoothed,
     /// Hess's smoothed equations with Vassberg's closed-form coefficients.
     Vassberg,
+    /// Full rigid body, reference integrator (DOPRI5 on all 13 states); stops at first contact.
+    Rigid,
+    /// Full rigid body in Rapier, with ground contact after landing.
+    Rapier,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum GyroName {
+    /// Rotation integrated accurately outside Rapier and fed to it (default).
+    Accurate,
+    /// Rapier's own gyroscopic step (to show its drift).
+    Native,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ForceName {
+    Summed,
+    PerElement,
 }
 
 #[derive(Args)]
@@ -92,6 +113,90 @@ struct FlyArgs {
     out: Option<PathBuf>,
     #[command(flatten)]
     launch_flags: LaunchFlags,
+    #[command(flatten)]
+    rapier: RapierFlags,
+}
+
+/// Options of `--model rapier`.
+#[derive(Args, Default)]
+struct RapierFlags {
+    /// Rapier: how rotation is integrated.
+    #[arg(long, value_enum)]
+    rapier_gyro: Option<GyroName>,
+    /// Rapier: physics time step in seconds (default 5e-4, chosen by measurement).
+    #[arg(long, allow_hyphen_values = true)]
+    dt_s: Option<f64>,
+    /// Rapier: seconds simulated after the first ground contact (default 3; 0 stops there).
+    #[arg(long, allow_hyphen_values = true)]
+    after_landing_s: Option<f64>,
+    /// Rapier: ground and body friction coefficient (default 0.5).
+    #[arg(long, allow_hyphen_values = true)]
+    friction: Option<f64>,
+    /// Rapier: restitution (default 0).
+    #[arg(long, allow_hyphen_values = true)]
+    restitution: Option<f64>,
+    /// Rapier: apply the blade-element forces summed or one per element.
+    #[arg(long, value_enum)]
+    force_application: Option<ForceName>,
+    /// Rapier: continuous collision detection on (default off: the ground is a halfspace).
+    #[arg(long)]
+    ccd: bool,
+}
+
+impl RapierFlags {
+    fn any(&self) -> bool {
+        self.rapier_gyro.is_some()
+            || self.dt_s.is_some()
+            || self.after_landing_s.is_some()
+            || self.friction.is_some()
+            || self.restitution.is_some()
+            || self.force_application.is_some()
+            || self.ccd
+    }
+
+    fn options(&self) -> Result<RapierOptions, Error> {
+        let mut o = RapierOptions {
+            ccd: self.ccd,
+            ..RapierOptions::default()
+        };
+        if let Some(dt) = self.dt_s {
+            if !(dt.is_finite() && dt > 0.0 && dt <= 0.01) {
+                return Err(flag_error("--dt-s", "a time step in (0, 0.01] s", dt));
+            }
+            o.dt_s = dt;
+        }
+        if let Some(t) = self.after_landing_s {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(flag_error("--after-landing-s", "a time ≥ 0 s", t));
+            }
+            o.after_landing_s = t;
+        }
+        if let Some(f) = self.friction {
+            if !(f.is_finite() && f >= 0.0) {
+                return Err(flag_error("--friction", "a coefficient ≥ 0", f));
+            }
+            o.friction = f;
+        }
+        if let Some(r) = self.restitution {
+            if !(0.0..=1.0).contains(&r) {
+                return Err(flag_error("--restitution", "a coefficient in [0, 1]", r));
+            }
+            o.restitution = r;
+        }
+        if let Some(g) = self.rapier_gyro {
+            o.gyro = match g {
+                GyroName::Accurate => GyroMode::Accurate,
+                GyroName::Native => GyroMode::Native,
+            };
+        }
+        if let Some(f) = self.force_application {
+            o.force_application = match f {
+                ForceName::Summed => ForceApplication::Summed,
+                ForceName::PerElement => ForceApplication::PerElement,
+            };
+        }
+        Ok(o)
+    }
 }
 
 /// Every launch key as a flag of the same name.
@@ -110,7 +215,7 @@ struct LaunchFlags {
     #[arg(long, allow_hyphen_values = true)]
     psi_deg: Option<f64>,
     /// x,y,z in metres.
-    #[arg(long, value_delimiter = ',', num_args = 3, allow_hyphen_values = true)]
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_hyphen_values = true)]
     position_m: Option<Vec<f64>>,
     #[arg(long, allow_hyphen_values = true)]
     t_max_s: Option<f64>,
@@ -131,23 +236,42 @@ struct LaunchFlags {
     /// [air] gravity_m_s2
     #[arg(long, allow_hyphen_values = true)]
     gravity_m_s2: Option<f64>,
+    /// Rigid models: body angular velocity at release, w1,w2,w3 in rad/s (principal axes).
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_hyphen_values = true)]
+    omega_body_rad_s: Option<Vec<f64>>,
+    /// Rigid models: azimuth of the body 1-axis from ξ at release, degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    spin_phase_deg: Option<f64>,
     /// Turn aerodynamics off (gravity only).
     #[arg(long)]
     no_aero: bool,
 }
 
 impl LaunchFlags {
-    fn as_launch_file(&self) -> LaunchFile {
-        LaunchFile {
+    fn as_launch_file(&self) -> Result<LaunchFile, Error> {
+        let triple = |name: &str, v: &Option<Vec<f64>>| -> Result<Option<[f64; 3]>, Error> {
+            match v {
+                None => Ok(None),
+                Some(v) if v.len() == 3 => Ok(Some([v[0], v[1], v[2]])),
+                Some(v) => Err(flag_error(
+                    name,
+                    "three comma-separated numbers",
+                    format!("{} values", v.len()),
+                )),
+            }
+        };
+        Ok(LaunchFile {
             spin_rev_s: self.spin_rev_s,
             speed_m_s: self.speed_m_s,
             alpha_deg: self.alpha_deg,
             theta_deg: self.theta_deg,
             phi_deg: self.phi_deg,
             psi_deg: self.psi_deg,
-            position_m: self.position_m.as_ref().map(|p| [p[0], p[1], p[2]]),
+            position_m: triple("--position-m", &self.position_m)?,
             t_max_s: self.t_max_s,
             output_interval_s: self.output_interval_s,
+            omega_body_rad_s: triple("--omega-body-rad-s", &self.omega_body_rad_s)?,
+            spin_phase_deg: self.spin_phase_deg,
             wind: Some(WindFile {
                 speed_m_s: self.wind_speed_m_s,
                 gradient_per_s: self.wind_gradient_per_s,
@@ -157,7 +281,7 @@ impl LaunchFlags {
                 density_kg_m3: self.density_kg_m3,
                 gravity_m_s2: self.gravity_m_s2,
             }),
-        }
+        })
     }
 }
 
@@ -372,6 +496,13 @@ fn coefficient_source(
         }
         (ModelName::Smoothed, Some(p)) => CoefficientSource::Tables(AeroTables::read_csv(p)?),
         (ModelName::Smoothed, None) => CoefficientSource::Tables(AeroTables::default_mesh(b)),
+        (ModelName::Rigid | ModelName::Rapier, _) => {
+            return Err(flag_error(
+                "--model",
+                "smoothed or vassberg (trim and coefficient tables belong to the smoothed theory)",
+                "a rigid model",
+            ))
+        }
     })
 }
 
@@ -384,7 +515,7 @@ fn resolve_launch(launch: Option<&Path>, flags: &LaunchFlags) -> Result<Launch, 
         ),
     };
     Ok(Launch::resolve(
-        &base.overridden_by(&flags.as_launch_file()),
+        &base.overridden_by(&flags.as_launch_file()?),
         &source,
     )?)
 }
@@ -392,20 +523,75 @@ fn resolve_launch(launch: Option<&Path>, flags: &LaunchFlags) -> Result<Launch, 
 fn fly(args: &FlyArgs) -> Result<(), Error> {
     let b = Boomerang::load(&args.file)?;
     let launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
-    let mut model = SmoothedModel::new(
-        &b,
-        coefficient_source(&b, args.model, args.tables.as_deref())?,
-    );
-    model.aero = !args.launch_flags.no_aero;
-    let mut flight = model.fly(&launch)?;
-    if args.model == ModelName::Vassberg {
-        flight.model = "vassberg".into();
-    }
+    let flight = fly_model(&b, &launch, args)?;
     if let Some(out) = &args.out {
         write_output(Some(out), |w| flight.write_csv(w))?;
     }
     print!("boomerang               {}\n{}", b.name, flight.summary());
     Ok(())
+}
+
+/// One flight in the model the flags name.
+fn fly_model(b: &Boomerang, launch: &Launch, args: &FlyArgs) -> Result<Flight, Error> {
+    let aero = !args.launch_flags.no_aero;
+    let rigid_model = matches!(args.model, ModelName::Rigid | ModelName::Rapier);
+    if !rigid_model && launch.omega_body_rad_s.is_some() {
+        return Err(flag_error(
+            "omega_body_rad_s",
+            "no body angular velocity for the smoothed models (they carry the spin only); use --model rigid or rapier",
+            "a vector",
+        ));
+    }
+    if args.model != ModelName::Rapier && args.rapier.any() {
+        return Err(flag_error(
+            "--model",
+            "rapier when Rapier options (--dt-s, --rapier-gyro, --after-landing-s, --friction, --restitution, --force-application, --ccd) are given",
+            "another model",
+        ));
+    }
+    if rigid_model && args.tables.is_some() {
+        return Err(flag_error(
+            "--tables",
+            "no tables with the rigid models (they apply the blade elements at every step)",
+            "a file",
+        ));
+    }
+    if rigid_model {
+        let rb = RigidBoomerang::new(b);
+        let clearance = rigid::clearance_m(&rb, launch);
+        if clearance <= 0.0 {
+            return Err(flag_error(
+                "position_m[2]",
+                &format!(
+                    "a height at which the whole body clears the ground (its lowest point is {:.4} m below z = 0 at this attitude)",
+                    -clearance
+                ),
+                launch.position_m[2],
+            ));
+        }
+    }
+    let env = Environment::from_launch(launch, aero);
+    Ok(match args.model {
+        ModelName::Smoothed | ModelName::Vassberg => {
+            let mut model = SmoothedModel::new(
+                b,
+                coefficient_source(b, args.model, args.tables.as_deref())?,
+            );
+            model.aero = aero;
+            let mut flight = model.fly(launch)?;
+            if args.model == ModelName::Vassberg {
+                flight.model = "vassberg".into();
+            }
+            flight
+        }
+        ModelName::Rigid => rigid::fly_reference(
+            &RigidBoomerang::new(b),
+            launch,
+            &env,
+            rigid::REFERENCE_TOLERANCE,
+        )?,
+        ModelName::Rapier => rapier_model::fly(b, launch, &env, &args.rapier.options()?)?,
+    })
 }
 
 fn trim(

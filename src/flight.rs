@@ -12,6 +12,8 @@ pub enum StopReason {
     TimeLimit,
     /// Rapier flight after landing: the body came to rest.
     AtRest,
+    /// Rapier flight after landing: `after_landing_s` elapsed before the body rested.
+    AfterLandingLimit,
 }
 
 impl std::fmt::Display for StopReason {
@@ -20,6 +22,7 @@ impl std::fmt::Display for StopReason {
             StopReason::Landed => "landed",
             StopReason::TimeLimit => "time limit",
             StopReason::AtRest => "at rest",
+            StopReason::AfterLandingLimit => "after-landing time elapsed",
         })
     }
 }
@@ -66,6 +69,32 @@ pub struct Flight {
     pub stop: StopReason,
     pub rhs_evals_total: u64,
     pub start_m: [f64; 3],
+    /// Ground contact record (Rapier model).
+    pub impact: Option<Impact>,
+}
+
+/// What happened at and after the first ground contact (Rapier model).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Impact {
+    /// Interpolated within the step from the lowest point of the body.
+    pub first_contact_t_s: Option<f64>,
+    pub first_contact_point_m: Option<[f64; 3]>,
+    /// Centre of mass at the first contact.
+    pub first_contact_cm_m: Option<[f64; 3]>,
+    /// Separate contacts (bounces count again).
+    pub contacts: u32,
+    /// Deepest any point of the body went below z = 0.
+    pub max_penetration_m: f64,
+    pub rest_t_s: Option<f64>,
+    pub rest_position_m: Option<[f64; 3]>,
+    /// Largest kinetic-energy change of one contact impulse (J; ≤ 0: impacts only
+    /// dissipate). Accurate-rotation mode only (0 with Rapier's native gyroscopic step).
+    pub max_energy_gain_in_contact_j: f64,
+    /// Potential energy added by Rapier pushing penetrations out (moving the body without
+    /// a velocity), summed over the flight (J).
+    pub position_correction_j: f64,
+    /// Physics steps taken.
+    pub steps: u64,
 }
 
 pub const CSV_COLUMNS: &str = "t_s,x_m,y_m,z_m,speed_m_s,spin_rev_s,reduced_spin,alpha_deg,theta_deg,phi_deg,psi_deg,range_m,e_rot_j,e_trans_j,e_pot_j,e_total_j";
@@ -148,10 +177,32 @@ impl Flight {
 
     pub fn summary(&self) -> String {
         let l = self.landing();
-        format!(
+        let mut out = format!(
             "model                   {}\nflight time             {:.3} s\nlanding point           ({:.3}, {:.3}, {:.3}) m\ndistance from thrower   {:.3} m\nmaximum range           {:.3} m\nmaximum height          {:.3} m\nstopped because         {}\nRHS evaluations         {}\n",
             self.model, l.t_s, l.pos_m[0], l.pos_m[1], l.pos_m[2], self.distance_from_thrower_m(), self.max_range_m(), self.max_height_m(), self.stop, self.rhs_evals_total
-        )
+        );
+        if let Some(i) = &self.impact {
+            let fmt3 = |p: Option<[f64; 3]>| match p {
+                Some(p) => format!("({:.3}, {:.3}, {:.3}) m", p[0], p[1], p[2]),
+                None => "none".into(),
+            };
+            let fmt_t = |t: Option<f64>| match t {
+                Some(t) => format!("{t:.4} s"),
+                None => "none".into(),
+            };
+            out += &format!(
+                "first contact           {} at {}\nseparate contacts       {}\nmax penetration         {:.3} mm\npush-out energy         {:.3e} J\nat rest                 {} at {}\nphysics steps           {}\n",
+                fmt_t(i.first_contact_t_s),
+                fmt3(i.first_contact_point_m),
+                i.contacts,
+                1e3 * i.max_penetration_m,
+                i.position_correction_j,
+                fmt_t(i.rest_t_s),
+                fmt3(i.rest_position_m),
+                i.steps
+            );
+        }
+        out
     }
 }
 

@@ -34,6 +34,11 @@ pub struct LaunchFile {
     pub position_m: Option<[f64; 3]>,
     pub t_max_s: Option<f64>,
     pub output_interval_s: Option<f64>,
+    /// Rigid models only: start from this body angular velocity [ω1, ω2, ω3] (principal
+    /// axes, rad/s, taken literally) instead of the spin about the 3-axis.
+    pub omega_body_rad_s: Option<[f64; 3]>,
+    /// Rigid models only: azimuth of the body 1-axis from ξ about ζ at release.
+    pub spin_phase_deg: Option<f64>,
     pub wind: Option<WindFile>,
     pub air: Option<AirFile>,
 }
@@ -64,7 +69,9 @@ impl LaunchFile {
             psi_deg,
             position_m,
             t_max_s,
-            output_interval_s
+            output_interval_s,
+            omega_body_rad_s,
+            spin_phase_deg
         );
         let mut wind = self.wind.take().unwrap_or_default();
         if let Some(w) = &over.wind {
@@ -129,6 +136,10 @@ pub struct Launch {
     pub position_m: [f64; 3],
     pub t_max_s: f64,
     pub output_interval_s: f64,
+    /// Rigid models: body angular velocity at release (principal axes), if given.
+    pub omega_body_rad_s: Option<[f64; 3]>,
+    /// Rigid models: azimuth of the body 1-axis from ξ about ζ at release.
+    pub spin_phase_rad: f64,
     pub wind: Wind,
     pub density_kg_m3: f64,
     pub gravity_m_s2: f64,
@@ -204,6 +215,22 @@ impl Launch {
         if dt_out <= 0.0 {
             return Err(err("output_interval_s", "an interval > 0 s", dt_out));
         }
+        let omega_body = match f.omega_body_rad_s {
+            Some(w) => {
+                for (k, x) in w.iter().enumerate() {
+                    if !x.is_finite() {
+                        return Err(err(
+                            &format!("omega_body_rad_s[{k}]"),
+                            "a finite number",
+                            *x,
+                        ));
+                    }
+                }
+                Some(w)
+            }
+            None => None,
+        };
+        let spin_phase = get("spin_phase_deg", f.spin_phase_deg, Some(0.0))?;
         let w = f.wind.clone().unwrap_or_default();
         let a = f.air.clone().unwrap_or_default();
         let rho = get(
@@ -228,6 +255,8 @@ impl Launch {
             position_m: p,
             t_max_s: t_max,
             output_interval_s: dt_out,
+            omega_body_rad_s: omega_body,
+            spin_phase_rad: spin_phase.to_radians(),
             wind: Wind {
                 speed_m_s: get("wind.speed_m_s", w.speed_m_s, Some(0.0))?,
                 gradient_per_s: get("wind.gradient_per_s", w.gradient_per_s, Some(0.0))?,
@@ -240,9 +269,11 @@ impl Launch {
 
     /// The physical launch of a left-handed boomerang: a left-hander's throw is the mirror
     /// image (y → −y) of the same numbers thrown right-handed. Reflection maps the Euler
-    /// angles as φ → π − φ, θ → θ, ψ → −π − ψ, and the wind direction β → −β.
+    /// angles as φ → π − φ, θ → θ, ψ → −π − ψ, and the wind direction β → −β; the spin
+    /// phase as −phase (the drawing is mirrored too). `omega_body_rad_s` is kept literal.
     pub fn mirrored(&self) -> Launch {
         let mut m = self.clone();
+        m.spin_phase_rad = -self.spin_phase_rad;
         m.phi_rad = PI - self.phi_rad;
         m.psi_rad = -PI - self.psi_rad;
         m.position_m[1] = -self.position_m[1];

@@ -11,6 +11,8 @@ pub mod flight;
 pub mod launch;
 pub mod model;
 pub mod ode;
+pub mod rapier_model;
+pub mod rigid;
 pub mod smoothed;
 pub mod spline;
 pub mod tables;

@@ -284,6 +284,7 @@ impl SmoothedModel {
             stop,
             rhs_evals_total: ode.rhs_evals,
             start_m: l.position_m,
+            impact: None,
         })
     }
 }

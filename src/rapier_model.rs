@@ -1,0 +1,570 @@
+//! The Rapier model (`--model rapier`): the boomerang as a `rapier3d-f64` rigid body above a
+//! halfspace ground. The only module that imports Rapier (its math types are glam; the
+//! conversions live at the bottom of this file).
+//!
+//! Scheme (default, `GyroMode::Accurate`): Rapier's gyroscopic step is off and no torque is
+//! given to it. Each step we evaluate the blade-element wrench at the current state and
+//! kick Rapier's velocity with the force (Rapier's symplectic Euler is then leapfrog: its
+//! `linvel` is the half-step velocity); Rapier moves the c.m. and solves the contacts with
+//! the true angular velocity. Afterwards the change Rapier made to `angvel` (a contact
+//! impulse) is applied to the body angular velocity, and attitude and angular velocity are
+//! carried over the step by classical RK4 on Euler's equations (the wrench recomputed at
+//! every stage); the RK4 attitude replaces Rapier's. Impulse first, then free rotation:
+//! contacts stay dissipative. (rapier-notes.md's variant, which sets a secant angular
+//! velocity instead, let contacts see the wrong angular velocity and gain energy.)
+//! `GyroMode::Native` leaves rotation to Rapier (gyroscopic forces on), to show its artefact.
+
+use crate::aero::{element_wrench, Wrench};
+use crate::error::SimError;
+use crate::flight::{Flight, Impact, Row, StopReason};
+use crate::launch::Launch;
+use crate::model::Boomerang;
+use crate::rigid::{
+    body_wrench, initial_state, omega_dot, physical_launch, quaternion_dot, row, BodyState,
+    Environment, RigidBoomerang,
+};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use rapier3d_f64::glamx::{DQuat, DVec3};
+use rapier3d_f64::prelude::{
+    ColliderBuilder, MassProperties, PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle,
+};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GyroMode {
+    /// Rotation integrated accurately outside Rapier (RK4), fed to Rapier each step.
+    Accurate,
+    /// Rapier's own gyroscopic step (shows its drift).
+    Native,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceApplication {
+    /// The summed force at the c.m. (and, in native mode, the summed torque).
+    Summed,
+    /// One `add_force_at_point` per blade element. In accurate mode the torque this puts
+    /// into Rapier is cancelled with `add_torque`, since rotation is integrated here.
+    PerElement,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct RapierOptions {
+    pub dt_s: f64,
+    pub gyro: GyroMode,
+    pub force_application: ForceApplication,
+    /// Flight time allowed after the first contact (0: stop at first contact).
+    pub after_landing_s: f64,
+    pub friction: f64,
+    pub restitution: f64,
+    pub ccd: bool,
+}
+
+/// Chosen by measurement on Hess's θ = 90°, ψ = −20° launch of hess-6402 (c.m. at first
+/// contact against the reference integrator): 15.7 mm at 1e-3 s, 8.8 mm at 5e-4 s, 3.5 mm
+/// at 2.5e-4 s, 2.6 mm at 1.25e-4 s. 2.5e-4 s keeps a factor 3 inside the 1 cm goal.
+pub const DEFAULT_DT_S: f64 = 2.5e-4;
+/// Off by default: the ground is a halfspace, which cannot be tunnelled through, and CCD
+/// doubled the cost of a step (measured 12 → 5 µs without aerodynamics).
+const CCD_DEFAULT: bool = false;
+
+impl Default for RapierOptions {
+    fn default() -> Self {
+        RapierOptions {
+            dt_s: DEFAULT_DT_S,
+            gyro: GyroMode::Accurate,
+            force_application: ForceApplication::Summed,
+            after_landing_s: 3.0,
+            friction: 0.5,
+            restitution: 0.0,
+            ccd: CCD_DEFAULT,
+        }
+    }
+}
+
+/// Below these for `REST_WINDOW_S` after landing the body is at rest.
+const REST_SPEED_M_S: f64 = 5e-3;
+const REST_OMEGA_RAD_S: f64 = 5e-2;
+const REST_WINDOW_S: f64 = 0.1;
+
+/// The boomerang in a Rapier world.
+pub struct RapierWorld {
+    world: PhysicsWorld,
+    body: RigidBodyHandle,
+}
+
+impl RapierWorld {
+    /// Body from the foundation's convex pieces and ballast spheres (the contact shapes).
+    /// The colliders are massless and the model's mass properties are given explicitly in
+    /// the body (= principal) frame: Rapier sums collider mass properties with parry, whose
+    /// inertia tensors we measured to be unreliable (model/geometry.rs), and a mass
+    /// override has to be explicit anyway. Rapier's mass and inertia then equal the model's.
+    pub fn new(b: &Boomerang, s: &BodyState, gravity_m_s2: f64, opts: &RapierOptions) -> Self {
+        let mut world = PhysicsWorld::new();
+        world.gravity = DVec3::new(0.0, 0.0, -gravity_m_s2);
+        let ip = &mut world.integration_parameters;
+        ip.dt = opts.dt_s;
+        ip.num_solver_iterations = 1; // one substep: forces are recomputed every step
+        ip.max_ccd_substeps = if opts.ccd { 1 } else { 0 };
+        ip.normalized_max_linear_velocity = 1e6;
+        let mut builder = RigidBodyBuilder::dynamic()
+            .pose(Pose::from_parts(to_glam(&s.pos_m), to_glam_q(&s.attitude)))
+            .linvel(to_glam(&s.vel_m_s))
+            .angvel(to_glam(&s.attitude.transform_vector(&s.omega_body_rad_s)))
+            .linear_damping(0.0)
+            .angular_damping(0.0)
+            .can_sleep(false)
+            .allow_fast_rotation(true)
+            .ccd_enabled(opts.ccd)
+            .gyroscopic_forces_enabled(opts.gyro == GyroMode::Native);
+        let i = b.inertia_principal_kg_m2;
+        builder = builder.additional_mass_properties(MassProperties::new(
+            DVec3::ZERO,
+            b.mass_kg,
+            DVec3::new(i.x, i.y, i.z),
+        ));
+        let body = world.bodies.insert(builder.build());
+        let density = 0.0;
+        for p in &b.pieces {
+            let pts: Vec<DVec3> = p.vertices_body_m.iter().map(to_glam).collect();
+            let c = ColliderBuilder::convex_hull(&pts)
+                .expect("validated pieces have positive volume")
+                .density(density)
+                .friction(opts.friction)
+                .restitution(opts.restitution)
+                .build();
+            world
+                .colliders
+                .insert_with_parent(c, body, &mut world.bodies);
+        }
+        for &(pos, radius, _mass) in &b.ballast_body {
+            let c = ColliderBuilder::ball(radius)
+                .translation(to_glam(&pos))
+                .density(density)
+                .friction(opts.friction)
+                .restitution(opts.restitution)
+                .build();
+            world
+                .colliders
+                .insert_with_parent(c, body, &mut world.bodies);
+        }
+        let bodies = &mut world.bodies;
+        bodies[body].recompute_mass_properties_from_colliders(&world.colliders);
+        world.colliders.insert(
+            ColliderBuilder::halfspace(rapier3d_f64::na::Unit::new_unchecked(DVec3::Z))
+                .friction(opts.friction)
+                .restitution(opts.restitution)
+                .build(),
+        );
+        RapierWorld { world, body }
+    }
+
+    /// Rapier's inertia tensor about its c.m., body frame (row-major 3×3).
+    pub fn inertia_tensor_body(&self) -> [[f64; 3]; 3] {
+        let rb = &self.world.bodies[self.body];
+        let m = rb
+            .mass_properties()
+            .local_mprops
+            .reconstruct_inertia_matrix();
+        let c = m.to_cols_array_2d();
+        [
+            [c[0][0], c[1][0], c[2][0]],
+            [c[0][1], c[1][1], c[2][1]],
+            [c[0][2], c[1][2], c[2][2]],
+        ]
+    }
+
+    /// Rapier's mass and principal moments (sorted), for checking against the model.
+    pub fn mass_properties(&self) -> (f64, Vector3<f64>) {
+        let rb = &self.world.bodies[self.body];
+        let mp = &rb.mass_properties().local_mprops;
+        let i = mp.principal_inertia();
+        let mut m = [i.x, i.y, i.z];
+        m.sort_by(f64::total_cmp);
+        (mp.mass(), Vector3::new(m[0], m[1], m[2]))
+    }
+
+    /// Rapier quietly disables ("quarantines") a body whose pose or velocity went
+    /// non-finite: turn that into an error with the time.
+    fn check_enabled(&self, t_s: f64) -> Result<(), SimError> {
+        if self.world.bodies[self.body].is_enabled() {
+            Ok(())
+        } else {
+            Err(SimError::Quarantined {
+                t_s,
+                what: "Rapier disabled the body (a non-finite pose or velocity)".into(),
+            })
+        }
+    }
+
+    fn pose(&self) -> (Vector3<f64>, UnitQuaternion<f64>) {
+        let rb = &self.world.bodies[self.body];
+        (from_glam(&rb.center_of_mass()), from_glam_q(rb.rotation()))
+    }
+}
+
+/// RK4 over one step for attitude and body angular velocity, the translation advanced
+/// along v + a s meanwhile. Returns the new attitude and body angular velocity.
+fn rotate_rk4(
+    b: &RigidBoomerang,
+    env: &Environment,
+    s: &BodyState,
+    w1: &Wrench,
+    acc_world: &Vector3<f64>,
+    h: f64,
+    evals: &mut u64,
+) -> (UnitQuaternion<f64>, Vector3<f64>) {
+    let i = &b.inertia_kg_m2;
+    let q0 = *s.attitude.quaternion();
+    let w0 = s.omega_body_rad_s;
+    let stage = |q: Quaternion<f64>, w: Vector3<f64>, dt: f64, evals: &mut u64| {
+        let st = BodyState {
+            pos_m: s.pos_m + s.vel_m_s * dt + 0.5 * acc_world * dt * dt,
+            vel_m_s: s.vel_m_s + acc_world * dt,
+            attitude: UnitQuaternion::from_quaternion(q),
+            omega_body_rad_s: w,
+        };
+        *evals += 1;
+        let tq = body_wrench(b, &st, env).torque_nm;
+        (quaternion_dot(&q, &w), omega_dot(i, &w, &tq))
+    };
+    let k1 = (quaternion_dot(&q0, &w0), omega_dot(i, &w0, &w1.torque_nm));
+    let k2 = stage(q0 + k1.0 * (0.5 * h), w0 + k1.1 * (0.5 * h), 0.5 * h, evals);
+    let k3 = stage(q0 + k2.0 * (0.5 * h), w0 + k2.1 * (0.5 * h), 0.5 * h, evals);
+    let k4 = stage(q0 + k3.0 * h, w0 + k3.1 * h, h, evals);
+    let q = q0 + (k1.0 + k2.0 * 2.0 + k3.0 * 2.0 + k4.0) * (h / 6.0);
+    let w = w0 + (k1.1 + k2.1 * 2.0 + k3.1 * 2.0 + k4.1) * (h / 6.0);
+    (UnitQuaternion::from_quaternion(q), w)
+}
+
+fn check_finite(t_s: f64, what: &str, v: &Vector3<f64>) -> Result<(), SimError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(SimError::NonFinite {
+            t_s,
+            what: format!("{what} is [{}, {}, {}]", v.x, v.y, v.z),
+        })
+    }
+}
+
+/// Fly a launch in Rapier until the body rests after landing, `after_landing_s` has passed
+/// since the first contact, or t_max.
+pub fn fly(
+    b: &Boomerang,
+    launch: &Launch,
+    env: &Environment,
+    opts: &RapierOptions,
+) -> Result<Flight, SimError> {
+    let rb_model = RigidBoomerang::new(b);
+    let model = &rb_model;
+    let l = physical_launch(model, launch);
+    let h = opts.dt_s;
+    let s0 = initial_state(model, &l);
+    let mut rw = RapierWorld::new(b, &s0, env.gravity_m_s2, opts);
+    let start = l.position_m;
+    let gravity = Vector3::new(0.0, 0.0, -env.gravity_m_s2);
+    let mut evals: u64 = 0;
+
+    // State at step start. In accurate mode `s.vel_m_s` is the full-step velocity estimate
+    // and Rapier holds the half-step one.
+    let mut s = s0;
+    let w0 = body_wrench(model, &s, env);
+    evals += 1;
+    check_finite(0.0, "the aerodynamic force", &w0.force_n)?;
+    let mut acc = s.attitude.transform_vector(&w0.force_n) / model.mass_kg + gravity;
+    if opts.gyro == GyroMode::Accurate {
+        let rb = &mut rw.world.bodies[rw.body];
+        rb.set_linvel(to_glam(&(s.vel_m_s - 0.5 * h * acc)), true);
+    }
+
+    let mut rows = vec![row(model, 0.0, &s, env, &start, None, false)];
+    let dt_out = l.output_interval_s;
+    let mut next_out = dt_out;
+    let mut impact = Impact::default();
+    let mut was_in_contact = false;
+    let mut rest_since: Option<f64> = None;
+    let mut step: u64 = 0;
+    let mut step_end_t: Option<f64> = None;
+    let stop;
+    loop {
+        let t = step as f64 * h;
+        let s_before = s;
+        // Wrench at the step start (the first RK4 stage).
+        let w1 = if step == 0 {
+            w0
+        } else {
+            evals += 1;
+            body_wrench(model, &s, env)
+        };
+        check_finite(t, "the aerodynamic force", &w1.force_n)?;
+        check_finite(t, "the aerodynamic torque", &w1.torque_nm)?;
+        let r = s.attitude;
+        let force_world = r.transform_vector(&w1.force_n);
+        acc = force_world / model.mass_kg + gravity;
+        let acc_before = acc;
+
+        let angvel_set = {
+            let rb = &mut rw.world.bodies[rw.body];
+            rb.reset_forces(true);
+            rb.reset_torques(true);
+            match opts.force_application {
+                ForceApplication::Summed => {
+                    rb.add_force(to_glam(&force_world), true);
+                    if opts.gyro == GyroMode::Native {
+                        rb.add_torque(to_glam(&r.transform_vector(&w1.torque_nm)), true);
+                    }
+                }
+                ForceApplication::PerElement => {
+                    let vel_air = r.inverse_transform_vector(&(s.vel_m_s - env.wind.at(s.pos_m.z)));
+                    if env.aero {
+                        for el in &model.aero.elements {
+                            let we = element_wrench(
+                                el,
+                                &model.aero.profiles,
+                                &vel_air,
+                                &s.omega_body_rad_s,
+                                env.density_kg_m3,
+                            );
+                            let p = s.pos_m + r.transform_vector(&el.pos_body_m);
+                            rb.add_force_at_point(
+                                to_glam(&r.transform_vector(&we.force_n)),
+                                to_glam(&p),
+                                true,
+                            );
+                        }
+                    }
+                    let extra = env.extra_torque_world.map(|f| f(&s)).unwrap_or_default();
+                    if opts.gyro == GyroMode::Accurate {
+                        // Rotation is integrated here: take the element torques back out.
+                        let aero_torque = r.transform_vector(&w1.torque_nm) - extra;
+                        rb.add_torque(to_glam(&(-aero_torque)), true);
+                    } else {
+                        rb.add_torque(to_glam(&extra), true);
+                    }
+                }
+            }
+            match opts.gyro {
+                GyroMode::Accurate => {
+                    // Rapier sees the true angular velocity (for contacts); the attitude it
+                    // computes is replaced after the step.
+                    let set = r.transform_vector(&s.omega_body_rad_s);
+                    rb.set_angvel(to_glam(&set), true);
+                    Some(set)
+                }
+                GyroMode::Native => None,
+            }
+        };
+
+        let linvel_expected = from_glam(&rw.world.bodies[rw.body].linvel()) + acc * h;
+        rw.world.step();
+        step += 1;
+        let t1 = step as f64 * h;
+
+        rw.check_enabled(t1)?;
+        let rb = &rw.world.bodies[rw.body];
+        let (pos, att) = rw.pose();
+        let linvel = from_glam(&rb.linvel());
+        let angvel = from_glam(&rb.angvel());
+        check_finite(t1, "the Rapier position", &pos)?;
+        check_finite(t1, "the Rapier velocity", &linvel)?;
+        s.pos_m = pos;
+        s.attitude = att;
+        let mut omega_after_impulse = s_before.omega_body_rad_s;
+        match angvel_set {
+            Some(set) => {
+                // Impulse first, then free rotation (a splitting that keeps contacts
+                // dissipative): contact impulses changed Rapier's angular velocity by
+                // (angvel − set) at the step start; RK4 carries the result over the step.
+                let kick = angvel - set;
+                let mut start_state = s_before;
+                let mut w_start = w1;
+                if kick.norm() > 1e-12 * (1.0 + set.norm()) {
+                    start_state.omega_body_rad_s += r.inverse_transform_vector(&kick);
+                    omega_after_impulse = start_state.omega_body_rad_s;
+                    evals += 1;
+                    w_start = body_wrench(model, &start_state, env);
+                }
+                let (q1, w_next) =
+                    rotate_rk4(model, env, &start_state, &w_start, &acc, h, &mut evals);
+                rw.world.bodies[rw.body].set_rotation(to_glam_q(&q1), true);
+                s.attitude = q1;
+                s.omega_body_rad_s = w_next;
+                s.vel_m_s = linvel + 0.5 * h * acc;
+            }
+            None => {
+                s.omega_body_rad_s = att.inverse_transform_vector(&angvel);
+                s.vel_m_s = linvel;
+            }
+        }
+        check_finite(t1, "the body angular velocity", &s.omega_body_rad_s)?;
+
+        let lowest = model.lowest_point(&s.pos_m, &s.attitude);
+        // In contact = a contact impulse acted in this step (the velocity is not the free
+        // kick). Rapier's narrow-phase pairs alone would say so up to its prediction
+        // distance (2 cm) before touching.
+        let contact = (linvel - linvel_expected).norm() > 1e-9 * (1.0 + linvel.norm());
+        impact.max_penetration_m = impact.max_penetration_m.max(-lowest.z);
+        // The first contact is where the undisturbed flight from the last contact-free state
+        // first reaches z = 0 (t + δ, by bisection on its lowest point): the reference
+        // integrator's landing event, independent of how early Rapier's contact acts.
+        let gap = |d: f64| {
+            let f = free_flight(&s_before, &acc_before, d);
+            model.lowest_point(&f.pos_m, &f.attitude)
+        };
+        if impact.first_contact_t_s.is_none() && (contact || lowest.z <= 0.0) {
+            // Rapier's contact can act up to about a step before the touch: search the
+            // undisturbed flight up to four steps ahead.
+            let reach = 4.0 * h;
+            let delta = if gap(reach).z > 0.0 {
+                h
+            } else {
+                let (mut lo, mut hi) = (0.0, reach);
+                for _ in 0..50 {
+                    let mid = 0.5 * (lo + hi);
+                    if gap(mid).z > 0.0 {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                hi
+            };
+            let s_land = free_flight(&s_before, &acc_before, delta);
+            let p = gap(delta);
+            impact.first_contact_t_s = Some(t + delta);
+            impact.first_contact_point_m = Some([p.x, p.y, 0.0]);
+            impact.first_contact_cm_m = Some([s_land.pos_m.x, s_land.pos_m.y, s_land.pos_m.z]);
+            let r = row(model, t + delta, &s_land, env, &start, rows.last(), true);
+            rows.push(r);
+            if opts.after_landing_s == 0.0 {
+                stop = StopReason::Landed;
+                s = s_land;
+                step_end_t = Some(t + delta);
+                break;
+            }
+        }
+        if contact && !was_in_contact {
+            impact.contacts += 1;
+        }
+        // Rapier pushes penetrations out by moving the body, not through its velocity: the
+        // displacement not explained by the velocity. Its potential energy is booked apart.
+        let push = (s.pos_m - s_before.pos_m) - h * linvel;
+        let push_energy = model.mass_kg * env.gravity_m_s2 * push.z;
+        if push.z > 0.0 {
+            impact.position_correction_j += push_energy;
+        }
+        if contact {
+            // The impulse acts on the velocities Rapier saw (its half-step velocity after
+            // the force kick, and the angular velocity at the step start), at a fixed pose.
+            let e_rot = |w: &Vector3<f64>| 0.5 * w.dot(&model.inertia_kg_m2.component_mul(w));
+            let kinetic = |v: &Vector3<f64>| 0.5 * model.mass_kg * v.norm_squared();
+            let gain = kinetic(&linvel) + e_rot(&omega_after_impulse)
+                - kinetic(&linvel_expected)
+                - e_rot(&s_before.omega_body_rad_s);
+            impact.max_energy_gain_in_contact_j = impact.max_energy_gain_in_contact_j.max(gain);
+        }
+        was_in_contact = contact;
+
+        let landed_at = impact.first_contact_t_s;
+        let new_row =
+            |rows: &Vec<Row>, t_row: f64| row(model, t_row, &s, env, &start, rows.last(), contact);
+        if t1 + 0.5 * h >= next_out {
+            let r = new_row(&rows, t1);
+            rows.push(r);
+            while next_out <= t1 + 0.5 * h {
+                next_out += dt_out;
+            }
+        }
+        if let Some(tl) = landed_at {
+            let at_rest =
+                s.vel_m_s.norm() < REST_SPEED_M_S && s.omega_body_rad_s.norm() < REST_OMEGA_RAD_S;
+            rest_since = if at_rest {
+                rest_since.or(Some(t1))
+            } else {
+                None
+            };
+            if let Some(tr) = rest_since.filter(|tr| t1 - tr >= REST_WINDOW_S) {
+                impact.rest_t_s = Some(tr);
+                impact.rest_position_m = Some([s.pos_m.x, s.pos_m.y, s.pos_m.z]);
+                stop = StopReason::AtRest;
+                break;
+            }
+            if t1 - tl >= opts.after_landing_s {
+                stop = StopReason::AfterLandingLimit;
+                break;
+            }
+        }
+        if t1 >= l.t_max_s - 0.5 * h {
+            stop = StopReason::TimeLimit;
+            break;
+        }
+    }
+    let t_end = step_end_t.unwrap_or(step as f64 * h);
+    if rows.last().map(|r| r.t_s) != Some(t_end) {
+        let r = row(model, t_end, &s, env, &start, rows.last(), was_in_contact);
+        rows.push(r);
+    }
+    impact.steps = step;
+    Ok(Flight {
+        model: match opts.gyro {
+            GyroMode::Accurate => "rapier".into(),
+            GyroMode::Native => "rapier-native".into(),
+        },
+        rows,
+        stop,
+        rhs_evals_total: evals,
+        start_m: start,
+        impact: Some(impact),
+    })
+}
+
+/// The state `dt` after `s` in free flight: constant acceleration, rotation at the current
+/// angular velocity (used only inside one step, to place the first contact).
+fn free_flight(s: &BodyState, acc: &Vector3<f64>, dt: f64) -> BodyState {
+    BodyState {
+        pos_m: s.pos_m + s.vel_m_s * dt + 0.5 * acc * dt * dt,
+        vel_m_s: s.vel_m_s + acc * dt,
+        attitude: s.attitude * UnitQuaternion::from_scaled_axis(s.omega_body_rad_s * dt),
+        omega_body_rad_s: s.omega_body_rad_s,
+    }
+}
+
+// ---- glam ↔ nalgebra, in one place ----
+
+fn to_glam(v: &Vector3<f64>) -> DVec3 {
+    DVec3::new(v.x, v.y, v.z)
+}
+fn from_glam(v: &DVec3) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
+}
+fn to_glam_q(q: &UnitQuaternion<f64>) -> DQuat {
+    DQuat::from_xyzw(q.i, q.j, q.k, q.w)
+}
+fn from_glam_q(q: &DQuat) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(q.w, q.x, q.y, q.z))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::launch::{hess_default, Launch};
+
+    /// A non-finite velocity handed to Rapier gets the body quarantined; the check the
+    /// flight loop runs after every step reports it with the time.
+    #[test]
+    fn a_quarantined_body_is_reported() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/hess-6402.toml");
+        let b = Boomerang::load(&path).unwrap();
+        let l = Launch::resolve(&hess_default(), std::path::Path::new("test")).unwrap();
+        let s = initial_state(&RigidBoomerang::new(&b), &l);
+        let mut rw = RapierWorld::new(&b, &s, 9.8, &RapierOptions::default());
+        rw.world.step();
+        assert!(rw.check_enabled(0.1).is_ok());
+        rw.world.bodies[rw.body].set_linvel(DVec3::new(f64::NAN, 0.0, 0.0), true);
+        rw.world.step();
+        match rw.check_enabled(0.2) {
+            Err(SimError::Quarantined { t_s, .. }) => assert_eq!(t_s, 0.2),
+            other => panic!("expected a quarantine error, got {other:?}"),
+        }
+    }
+}

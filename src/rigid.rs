@@ -1,0 +1,396 @@
+//! The full rigid body, model side, and the reference integrator (`--model rigid`).
+//!
+//! Pure kernels shared with the Rapier model: Newton's and Euler's equations in principal
+//! axes with the blade-element wrench recomputed from the instantaneous state, the launch →
+//! body-state map, the lowest point of the body, and the state → output-row map.
+//! The reference integrator is DOPRI5 on all 13 states with the landing (lowest point at
+//! z = 0) found on the dense output.
+
+use crate::aero::{blade_element_wrench, Wrench};
+use crate::error::SimError;
+use crate::flight::{unwrap_deg, Flight, RigidExtras, Row, StopReason};
+use crate::launch::Launch;
+use crate::model::boomerang::AeroModel;
+use crate::model::Boomerang;
+use crate::ode::{locate_event, Dopri5, Tolerance};
+use crate::smoothed::{euler_angles, euler_quaternion};
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+use std::f64::consts::PI;
+
+/// What the rigid models need to know about a boomerang (the model, never the state).
+#[derive(Debug, Clone)]
+pub struct RigidBoomerang {
+    pub name: String,
+    pub mass_kg: f64,
+    /// I1 ≤ I2 ≤ I3 about the principal axes (the body frame).
+    pub inertia_kg_m2: Vector3<f64>,
+    pub radius_m: f64,
+    /// +1 right-handed, −1 left-handed (spins clockwise seen from the top).
+    pub spin_sign: f64,
+    pub aero: AeroModel,
+    /// Vertices of the convex pieces, body frame.
+    pub hull_points_body_m: Vec<Vector3<f64>>,
+    /// Ballast spheres (centre in the body frame, radius).
+    pub spheres_body_m: Vec<(Vector3<f64>, f64)>,
+}
+
+impl RigidBoomerang {
+    pub fn new(b: &Boomerang) -> Self {
+        RigidBoomerang {
+            name: b.name.clone(),
+            mass_kg: b.mass_kg,
+            inertia_kg_m2: b.inertia_principal_kg_m2,
+            radius_m: b.radius_m,
+            spin_sign: b.handedness.spin_sign(),
+            aero: b.aero.clone(),
+            hull_points_body_m: b
+                .pieces
+                .iter()
+                .flat_map(|p| p.vertices_body_m.iter().copied())
+                .collect(),
+            spheres_body_m: b.ballast_body.iter().map(|&(p, r, _)| (p, r)).collect(),
+        }
+    }
+
+    /// Lowest point of the body (world frame) for a c.m. position and attitude.
+    pub fn lowest_point(&self, pos_m: &Vector3<f64>, att: &UnitQuaternion<f64>) -> Vector3<f64> {
+        let r = att.to_rotation_matrix();
+        let mut best = Vector3::new(0.0, 0.0, f64::INFINITY);
+        for v in &self.hull_points_body_m {
+            let p = pos_m + r * v;
+            if p.z < best.z {
+                best = p;
+            }
+        }
+        for (c, rad) in &self.spheres_body_m {
+            let p = pos_m + r * c - Vector3::new(0.0, 0.0, *rad);
+            if p.z < best.z {
+                best = p;
+            }
+        }
+        best
+    }
+}
+
+/// What the body is doing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    pub pos_m: Vector3<f64>,
+    pub vel_m_s: Vector3<f64>,
+    /// Body (principal axes) → world.
+    pub attitude: UnitQuaternion<f64>,
+    pub omega_body_rad_s: Vector3<f64>,
+}
+
+/// External conditions and switches of one flight.
+#[derive(Debug, Clone, Copy)]
+pub struct Environment {
+    pub gravity_m_s2: f64,
+    pub density_kg_m3: f64,
+    pub wind: crate::launch::Wind,
+    pub aero: bool,
+    /// An extra torque (world frame) as a function of the state, for experiments and tests
+    /// (e.g. the constant-torque precession check).
+    pub extra_torque_world: Option<fn(&BodyState) -> Vector3<f64>>,
+}
+
+impl Environment {
+    pub fn from_launch(l: &Launch, aero: bool) -> Self {
+        Environment {
+            gravity_m_s2: l.gravity_m_s2,
+            density_kg_m3: l.density_kg_m3,
+            wind: l.wind,
+            aero,
+            extra_torque_world: None,
+        }
+    }
+}
+
+/// Aerodynamic (+ extra) wrench in the body frame at a state. Pure.
+#[inline]
+pub fn body_wrench(b: &RigidBoomerang, s: &BodyState, env: &Environment) -> Wrench {
+    let mut w = if env.aero {
+        let vel_air_world = s.vel_m_s - env.wind.at(s.pos_m.z);
+        let vel_air_body = s.attitude.inverse_transform_vector(&vel_air_world);
+        blade_element_wrench(
+            &b.aero,
+            &vel_air_body,
+            &s.omega_body_rad_s,
+            env.density_kg_m3,
+        )
+    } else {
+        Wrench::default()
+    };
+    if let Some(f) = env.extra_torque_world {
+        w.torque_nm += s.attitude.inverse_transform_vector(&f(s));
+    }
+    w
+}
+
+/// Euler's equations in principal axes: I ω̇ = τ − ω × I ω. Pure.
+#[inline]
+pub fn omega_dot(
+    inertia: &Vector3<f64>,
+    omega: &Vector3<f64>,
+    torque: &Vector3<f64>,
+) -> Vector3<f64> {
+    let l = inertia.component_mul(omega);
+    (torque - omega.cross(&l)).component_div(inertia)
+}
+
+/// q̇ = ½ q ⊗ (0, ω_body). Pure.
+#[inline]
+pub fn quaternion_dot(q: &Quaternion<f64>, omega_body: &Vector3<f64>) -> Quaternion<f64> {
+    q * Quaternion::from_imag(*omega_body) * 0.5
+}
+
+/// State packing for the ODE: [x, y, z, vx, vy, vz, qw, qi, qj, qk, ω1, ω2, ω3].
+pub fn pack(s: &BodyState) -> [f64; 13] {
+    let q = s.attitude.quaternion();
+    [
+        s.pos_m.x,
+        s.pos_m.y,
+        s.pos_m.z,
+        s.vel_m_s.x,
+        s.vel_m_s.y,
+        s.vel_m_s.z,
+        q.w,
+        q.i,
+        q.j,
+        q.k,
+        s.omega_body_rad_s.x,
+        s.omega_body_rad_s.y,
+        s.omega_body_rad_s.z,
+    ]
+}
+
+pub fn unpack(y: &[f64; 13]) -> BodyState {
+    BodyState {
+        pos_m: Vector3::new(y[0], y[1], y[2]),
+        vel_m_s: Vector3::new(y[3], y[4], y[5]),
+        attitude: UnitQuaternion::from_quaternion(Quaternion::new(y[6], y[7], y[8], y[9])),
+        omega_body_rad_s: Vector3::new(y[10], y[11], y[12]),
+    }
+}
+
+/// The full equations of motion. Pure.
+pub fn rhs(b: &RigidBoomerang, y: &[f64; 13], env: &Environment) -> [f64; 13] {
+    let s = unpack(y);
+    let w = body_wrench(b, &s, env);
+    let acc = s.attitude.transform_vector(&w.force_n) / b.mass_kg
+        - Vector3::new(0.0, 0.0, env.gravity_m_s2);
+    // The raw (not renormalised) quaternion keeps the ODE smooth; its norm drifts at the
+    // integrator tolerance only.
+    let qdot = quaternion_dot(
+        &Quaternion::new(y[6], y[7], y[8], y[9]),
+        &s.omega_body_rad_s,
+    );
+    let wdot = omega_dot(&b.inertia_kg_m2, &s.omega_body_rad_s, &w.torque_nm);
+    [
+        y[3], y[4], y[5], acc.x, acc.y, acc.z, qdot.w, qdot.i, qdot.j, qdot.k, wdot.x, wdot.y,
+        wdot.z,
+    ]
+}
+
+/// Hess's launch mapped to a body state: ζ (body 3-axis) from θ, φ, ψ; the c.m. velocity
+/// (−v cos α, 0, −v sin α) in (ξ, η, ζ); the body 1-axis at `spin_phase` from ξ; spin
+/// about the 3-axis in the working sense unless `omega_body_rad_s` is given.
+/// `l` is the physical launch (already mirrored for a left-handed boomerang).
+pub fn initial_state(b: &RigidBoomerang, l: &Launch) -> BodyState {
+    let frame = euler_quaternion(l.phi_rad, l.theta_rad, l.psi_rad);
+    let attitude = frame * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), l.spin_phase_rad);
+    let v = l.speed_m_s;
+    let vel = frame.transform_vector(&Vector3::new(
+        -v * l.alpha_rad.cos(),
+        0.0,
+        -v * l.alpha_rad.sin(),
+    ));
+    let omega = match l.omega_body_rad_s {
+        Some(w) => Vector3::new(w[0], w[1], w[2]),
+        None => Vector3::new(0.0, 0.0, b.spin_sign * l.spin_rad_s),
+    };
+    BodyState {
+        pos_m: Vector3::from(l.position_m),
+        vel_m_s: vel,
+        attitude,
+        omega_body_rad_s: omega,
+    }
+}
+
+/// A left-handed boomerang flies the mirror image of the launch (as in the smoothed model).
+pub fn physical_launch(b: &RigidBoomerang, launch: &Launch) -> Launch {
+    if b.spin_sign < 0.0 {
+        launch.mirrored()
+    } else {
+        launch.clone()
+    }
+}
+
+/// Hess's variables from an instantaneous state: ζ = body 3-axis, ξ opposite to the
+/// in-plane part of the c.m. velocity (Hess §2), α from the normal part.
+pub fn row(
+    b: &RigidBoomerang,
+    t_s: f64,
+    s: &BodyState,
+    env: &Environment,
+    start_m: &[f64; 3],
+    prev: Option<&Row>,
+    contact: bool,
+) -> Row {
+    let r = s.attitude.to_rotation_matrix().into_inner();
+    let zeta: Vector3<f64> = r.column(2).into();
+    let speed = s.vel_m_s.norm();
+    let v_n = s.vel_m_s.dot(&zeta);
+    let in_plane = s.vel_m_s - zeta * v_n;
+    let xi = if in_plane.norm() > 1e-12 * speed.max(1e-300) && in_plane.norm() > 0.0 {
+        -in_plane.normalize()
+    } else {
+        r.column(0).into()
+    };
+    let eta = zeta.cross(&xi);
+    let frame = Matrix3::from_columns(&[xi, eta, zeta]);
+    let (phi, theta, psi) = euler_angles(&frame);
+    let alpha = if speed > 0.0 {
+        (-v_n / speed).clamp(-1.0, 1.0).asin()
+    } else {
+        0.0
+    };
+    let w = s.omega_body_rad_s;
+    let i = b.inertia_kg_m2;
+    let l = i.component_mul(&w);
+    let nutation = if l.norm() > 0.0 {
+        (b.spin_sign * l.z / l.norm()).clamp(-1.0, 1.0).acos()
+    } else {
+        0.0
+    };
+    let spin = b.spin_sign * w.z;
+    Row {
+        t_s,
+        pos_m: [s.pos_m.x, s.pos_m.y, s.pos_m.z],
+        speed_m_s: speed,
+        spin_rev_s: spin / (2.0 * PI),
+        reduced_spin: if speed > 0.0 {
+            spin * b.radius_m / speed
+        } else {
+            0.0
+        },
+        alpha_deg: alpha.to_degrees(),
+        theta_deg: theta.to_degrees(),
+        phi_deg: unwrap_deg(prev.map(|r| r.phi_deg), phi.to_degrees()),
+        psi_deg: unwrap_deg(prev.map(|r| r.psi_deg), psi.to_degrees()),
+        range_m: ((s.pos_m.x - start_m[0]).powi(2) + (s.pos_m.y - start_m[1]).powi(2)).sqrt(),
+        e_rot_j: 0.5 * w.dot(&l),
+        e_trans_j: 0.5 * b.mass_kg * speed * speed,
+        e_pot_j: b.mass_kg * env.gravity_m_s2 * s.pos_m.z,
+        rhs_evals: None,
+        rigid: Some(RigidExtras {
+            omega_body_rad_s: [w.x, w.y, w.z],
+            nutation_deg: nutation.to_degrees(),
+            contact,
+        }),
+    }
+}
+
+/// Checked before a rigid flight: the body must start clear of the ground.
+pub fn clearance_m(b: &RigidBoomerang, l: &Launch) -> f64 {
+    let s = initial_state(b, &physical_launch(b, l));
+    b.lowest_point(&s.pos_m, &s.attitude).z
+}
+
+/// Default tolerance of the reference integrator. Measured (tests/rigid.rs): the landing
+/// point of Hess's default launch within 0.1 mm of a 1e-12 run.
+pub const REFERENCE_TOLERANCE: Tolerance = Tolerance {
+    rtol: 1e-9,
+    atol: 1e-9,
+    h_max: 0.01,
+    h_init: 1e-4,
+};
+
+/// The reference integrator: fly until the lowest point of the body reaches z = 0 or t_max.
+pub fn fly_reference(
+    b: &RigidBoomerang,
+    launch: &Launch,
+    env: &Environment,
+    tol: Tolerance,
+) -> Result<Flight, SimError> {
+    let l = physical_launch(b, launch);
+    let s0 = initial_state(b, &l);
+    let y0 = pack(&s0);
+    // The first non-finite derivative (its time and component), so that a failing step
+    // reports why rather than a step-size underflow.
+    let bad = std::cell::Cell::new(None::<(f64, usize)>);
+    let mut f = |t: f64, y: &[f64; 13]| {
+        let d = rhs(b, y, env);
+        if bad.get().is_none() {
+            if let Some(i) = d.iter().position(|x| !x.is_finite()) {
+                bad.set(Some((t, i)));
+            }
+        }
+        d
+    };
+    let lowest = |y: &[f64; 13]| {
+        let s = unpack(y);
+        b.lowest_point(&s.pos_m, &s.attitude).z
+    };
+    let mut ode = Dopri5::new(0.0, y0, tol, &mut f);
+    let start = l.position_m;
+    let mut rows = vec![row(b, 0.0, &s0, env, &start, None, false)];
+    let dt_out = l.output_interval_s;
+    let mut next_out = dt_out;
+    let stop;
+    loop {
+        let step = ode.step(&mut f, l.t_max_s).map_err(|h| match bad.get() {
+            Some((t, i)) => SimError::NonFinite {
+                t_s: t,
+                what: format!(
+                    "the equations of motion gave a non-finite derivative (state component {i}): check the forces and torques"
+                ),
+            },
+            None => SimError::StepUnderflow {
+                t_s: ode.t,
+                h_s: h,
+                what: "the rigid-body equations could not be integrated further".into(),
+            },
+        })?;
+        if let Some(i) = step.y1.iter().position(|x| !x.is_finite()) {
+            return Err(SimError::NonFinite {
+                t_s: step.t1(),
+                what: format!("rigid-body state component {i} is {}", step.y1[i]),
+            });
+        }
+        let landed = lowest(&step.y1) <= 0.0 && lowest(&step.y0) > 0.0;
+        let t_land = if landed {
+            locate_event(&step, lowest)
+        } else {
+            f64::INFINITY
+        };
+        while next_out <= step.t1() + 1e-12 && next_out < t_land {
+            let s = unpack(&step.dense(next_out.min(step.t1())));
+            let r = row(b, next_out, &s, env, &start, rows.last(), false);
+            rows.push(r);
+            next_out = (rows.len() as f64) * dt_out;
+        }
+        if landed {
+            let s = unpack(&step.dense(t_land));
+            rows.push(row(b, t_land, &s, env, &start, rows.last(), true));
+            stop = StopReason::Landed;
+            break;
+        }
+        if step.t1() >= l.t_max_s {
+            if rows.last().map(|r| r.t_s) != Some(step.t1()) {
+                let s = unpack(&step.y1);
+                rows.push(row(b, step.t1(), &s, env, &start, rows.last(), false));
+            }
+            stop = StopReason::TimeLimit;
+            break;
+        }
+    }
+    Ok(Flight {
+        model: "rigid".into(),
+        rows,
+        stop,
+        rhs_evals_total: ode.rhs_evals,
+        start_m: start,
+        impact: None,
+    })
+}

@@ -1,0 +1,659 @@
+//! Issue 4: the full rigid body — reference integrator (`rigid`) and Rapier model (`rapier`).
+
+use boomerang::flight::{Flight, StopReason};
+use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile};
+use boomerang::ode::Tolerance;
+use boomerang::rapier_model::{self, ForceApplication, GyroMode, RapierOptions, RapierWorld};
+use boomerang::rigid::{
+    self, fly_reference, initial_state, BodyState, Environment, RigidBoomerang, REFERENCE_TOLERANCE,
+};
+use boomerang::Boomerang;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+use std::path::Path;
+use std::process::Command;
+
+fn shipped(name: &str) -> Boomerang {
+    Boomerang::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("boomerangs")
+            .join(name),
+    )
+    .unwrap()
+}
+fn launch(f: LaunchFile) -> Launch {
+    Launch::resolve(&hess_default().overridden_by(&f), Path::new("test")).unwrap()
+}
+/// No gravity, no ground in reach, body angular velocity given.
+fn free_launch(omega: [f64; 3], t_max: f64, dt_out: f64) -> Launch {
+    launch(LaunchFile {
+        omega_body_rad_s: Some(omega),
+        position_m: Some([0.0, 0.0, 1000.0]),
+        t_max_s: Some(t_max),
+        output_interval_s: Some(dt_out),
+        air: Some(AirFile {
+            gravity_m_s2: Some(0.0),
+            density_kg_m3: None,
+        }),
+        ..Default::default()
+    })
+}
+fn no_aero(l: &Launch) -> Environment {
+    Environment::from_launch(l, false)
+}
+fn rapier(b: &Boomerang, l: &Launch, env: &Environment, o: RapierOptions) -> Flight {
+    rapier_model::fly(b, l, env, &o).unwrap()
+}
+const TIGHT: Tolerance = Tolerance {
+    rtol: 1e-12,
+    atol: 1e-12,
+    h_max: 0.01,
+    h_init: 1e-5,
+};
+
+// ---------- torque-free body: Landau & Lifshitz, Mechanics §37 ----------
+
+/// Complete elliptic integral of the first kind K(m), m = k², by the AGM.
+fn ellip_k(m: f64) -> f64 {
+    let (mut a, mut b) = (1.0f64, (1.0 - m).sqrt());
+    for _ in 0..40 {
+        let (an, bn) = (0.5 * (a + b), (a * b).sqrt());
+        a = an;
+        b = bn;
+    }
+    PI / (2.0 * a)
+}
+
+/// Period of the body angular velocity (LL §37, (37.10)–(37.11)); for M² < 2 E I2 the
+/// roles of axes 1 and 3 are exchanged.
+fn ll_period(i: Vector3<f64>, w: Vector3<f64>) -> f64 {
+    let e2 = w.dot(&i.component_mul(&w)); // 2E
+    let m2 = i.component_mul(&w).norm_squared();
+    let (i1, i2, i3) = if m2 > e2 * i.y {
+        (i.x, i.y, i.z)
+    } else {
+        (i.z, i.y, i.x)
+    };
+    let rate = ((i3 - i2) * (m2 - e2 * i1) / (i1 * i2 * i3)).abs().sqrt();
+    let k2 = ((i2 - i1) * (e2 * i3 - m2) / ((i3 - i2) * (m2 - e2 * i1))).abs();
+    4.0 * ellip_k(k2) / rate
+}
+
+/// Mean spacing of upward zero crossings of ω_k (linear interpolation between rows).
+fn measured_period(f: &Flight, k: usize) -> f64 {
+    let w: Vec<(f64, f64)> = f
+        .rows
+        .iter()
+        .map(|r| (r.t_s, r.rigid.unwrap().omega_body_rad_s[k]))
+        .collect();
+    let ups: Vec<f64> = w
+        .windows(2)
+        .filter(|p| p[0].1 < 0.0 && p[1].1 >= 0.0)
+        .map(|p| p[0].0 + (p[1].0 - p[0].0) * (-p[0].1) / (p[1].1 - p[0].1))
+        .collect();
+    assert!(ups.len() >= 3, "too few crossings: {}", ups.len());
+    (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64
+}
+
+/// Stable spin near the 3-axis (period of ω) and a spin near the intermediate axis (the
+/// flip: ω2 changes sign every half period).
+#[test]
+fn torque_free_periods_match_landau_lifshitz() {
+    let b = shipped("hess-6402.toml");
+    let i = b.inertia_principal_kg_m2;
+    let cases = [([8.0, 0.0, 60.0], 0usize), ([0.3, 20.0, 0.3], 1usize)];
+    for (omega, axis) in cases {
+        let w = Vector3::from(omega);
+        let exact = ll_period(i, w);
+        let l = free_launch(omega, 20.0 * exact, exact / 400.0);
+        let env = no_aero(&l);
+        let rb = RigidBoomerang::new(&b);
+        let rigid = fly_reference(&rb, &l, &env, REFERENCE_TOLERANCE).unwrap();
+        let err = (measured_period(&rigid, axis) / exact - 1.0).abs();
+        assert!(
+            err < 1e-6,
+            "rigid, ω0 {omega:?}: relative period error {err:e}"
+        );
+
+        let o = RapierOptions::default();
+        let l_rapier = Launch {
+            output_interval_s: o.dt_s,
+            ..l.clone()
+        };
+        let accurate = rapier(&b, &l_rapier, &env, o);
+        let err = (measured_period(&accurate, axis) / exact - 1.0).abs();
+        assert!(
+            err < 1e-4,
+            "rapier, ω0 {omega:?}: relative period error {err:e}"
+        );
+
+        // Rapier's own gyroscopic step at the same dt: the check must see it miss.
+        let native = rapier(
+            &b,
+            &l_rapier,
+            &env,
+            RapierOptions {
+                gyro: GyroMode::Native,
+                ..o
+            },
+        );
+        let err = (measured_period(&native, axis) / exact - 1.0).abs();
+        assert!(err > 1e-4, "native gyro unexpectedly exact: {err:e}");
+    }
+}
+
+/// Angular momentum and energy with aerodynamics and gravity off, over 10 s.
+#[test]
+fn torque_free_invariants_are_kept() {
+    let b = shipped("hess-6402.toml");
+    let rb = RigidBoomerang::new(&b);
+    let l = free_launch([3.0, 2.0, 75.0], 10.0, 0.01);
+    let env = no_aero(&l);
+    let invariants = |f: &Flight| -> (f64, f64) {
+        let (mut de, mut dl) = (0.0f64, 0.0f64);
+        let e0 = f.rows[0].e_rot_j;
+        let l0 = momentum_norm(&rb, &f.rows[0]);
+        for r in &f.rows {
+            de = de.max((r.e_rot_j / e0 - 1.0).abs());
+            dl = dl.max((momentum_norm(&rb, r) / l0 - 1.0).abs());
+        }
+        (de, dl)
+    };
+    let (de, dl) = invariants(&fly_reference(&rb, &l, &env, REFERENCE_TOLERANCE).unwrap());
+    assert!(
+        de < 1e-8 && dl < 1e-8,
+        "rigid: energy {de:e}, momentum {dl:e}"
+    );
+    let (de, dl) = invariants(&rapier(&b, &l, &env, RapierOptions::default()));
+    assert!(
+        de < 1e-6 && dl < 1e-6,
+        "rapier: energy {de:e}, momentum {dl:e}"
+    );
+}
+
+/// |L| from a row (the body-frame norm equals the world one).
+fn momentum_norm(rb: &RigidBoomerang, r: &boomerang::flight::Row) -> f64 {
+    let w = Vector3::from(r.rigid.unwrap().omega_body_rad_s);
+    rb.inertia_kg_m2.component_mul(&w).norm()
+}
+
+// ---------- constant torque: precession of a fast symmetric top ----------
+
+const TOP_TORQUE_NM: f64 = 0.05;
+/// c (e_z × ζ): horizontal, perpendicular to the spin axis (a heavy top's torque).
+fn top_torque(s: &BodyState) -> Vector3<f64> {
+    let zeta = s.attitude * Vector3::z();
+    TOP_TORQUE_NM * Vector3::z().cross(&zeta)
+}
+
+#[test]
+fn fast_symmetric_top_precesses_at_torque_over_i3_omega() {
+    let b = shipped("tri-blade.toml");
+    let rb = RigidBoomerang::new(&b);
+    let i = rb.inertia_kg_m2;
+    assert!(
+        (i.x - i.y).abs() < 1e-9 * i.z,
+        "tri-blade is a symmetric top"
+    );
+    let spin = 75.0;
+    let precession = TOP_TORQUE_NM / (i.z * spin);
+    // Start in steady precession: ω = spin ζ + Ω_p e_z (exact for I1 = I2 at θ = 90°).
+    let l0 = launch(LaunchFile {
+        position_m: Some([0.0, 0.0, 1000.0]),
+        theta_deg: Some(90.0),
+        psi_deg: Some(0.0),
+        t_max_s: Some(3.0),
+        output_interval_s: Some(0.01),
+        air: Some(AirFile {
+            gravity_m_s2: Some(0.0),
+            density_kg_m3: None,
+        }),
+        ..Default::default()
+    });
+    let s0 = initial_state(&rb, &l0);
+    let w_body = Vector3::new(0.0, 0.0, spin) + s0.attitude.inverse() * (precession * Vector3::z());
+    let l = Launch {
+        omega_body_rad_s: Some([w_body.x, w_body.y, w_body.z]),
+        ..l0
+    };
+    let env = Environment {
+        extra_torque_world: Some(top_torque),
+        ..no_aero(&l)
+    };
+    let rate = |f: &Flight| {
+        // Azimuth of ζ is Hess's φ (θ stays at 90°); its rate over the flight.
+        let (a, z) = (&f.rows[0], f.landing());
+        (z.phi_deg - a.phi_deg).to_radians() / (z.t_s - a.t_s)
+    };
+    let exact = precession;
+    let r = rate(&fly_reference(&rb, &l, &env, REFERENCE_TOLERANCE).unwrap());
+    assert!((r / exact - 1.0).abs() < 1e-6, "rigid {r} vs {exact}");
+    let r = rate(&rapier(&b, &l, &env, RapierOptions::default()));
+    assert!((r / exact - 1.0).abs() < 1e-4, "rapier {r} vs {exact}");
+}
+
+// ---------- gravity only, force application, convergence ----------
+
+#[test]
+fn gravity_only_is_an_exact_parabola() {
+    let b = shipped("hess-6402.toml");
+    let rb = RigidBoomerang::new(&b);
+    let l = launch(LaunchFile {
+        position_m: Some([0.0, 0.0, 30.0]),
+        t_max_s: Some(1.5),
+        ..Default::default()
+    });
+    let env = no_aero(&l);
+    let s0 = initial_state(&rb, &rigid::physical_launch(&rb, &l));
+    let check = |f: &Flight, tol: f64| {
+        let e0 = f.rows[0].e_total_j();
+        for r in &f.rows {
+            let t = r.t_s;
+            let p =
+                s0.pos_m + s0.vel_m_s * t - Vector3::new(0.0, 0.0, 0.5 * l.gravity_m_s2 * t * t);
+            let d = (Vector3::from(r.pos_m) - p).norm();
+            assert!(d < tol, "{}: t {t}: {d:e} m off the parabola", f.model);
+            assert!(
+                (r.e_total_j() / e0 - 1.0).abs() < tol,
+                "{}: energy",
+                f.model
+            );
+        }
+    };
+    check(
+        &fly_reference(&rb, &l, &env, REFERENCE_TOLERANCE).unwrap(),
+        1e-9,
+    );
+    check(&rapier(&b, &l, &env, RapierOptions::default()), 1e-9);
+}
+
+#[test]
+fn per_element_and_summed_forces_agree() {
+    let b = shipped("hess-6402.toml");
+    let l = launch(LaunchFile {
+        t_max_s: Some(0.3),
+        ..Default::default()
+    });
+    let env = Environment::from_launch(&l, true);
+    for gyro in [GyroMode::Accurate, GyroMode::Native] {
+        let o = RapierOptions {
+            gyro,
+            ..Default::default()
+        };
+        let summed = rapier(&b, &l, &env, o);
+        let each = rapier(
+            &b,
+            &l,
+            &env,
+            RapierOptions {
+                force_application: ForceApplication::PerElement,
+                ..o
+            },
+        );
+        for (a, c) in summed.rows.iter().zip(&each.rows) {
+            let d = (Vector3::from(a.pos_m) - Vector3::from(c.pos_m)).norm();
+            let w = (Vector3::from(a.rigid.unwrap().omega_body_rad_s)
+                - Vector3::from(c.rigid.unwrap().omega_body_rad_s))
+            .norm();
+            assert!(
+                d < 1e-9 && w < 1e-7,
+                "{gyro:?} t {}: {d:e} m, {w:e} rad/s",
+                a.t_s
+            );
+        }
+    }
+}
+
+/// Position at t = 0.5 s of Hess's default flight against the reference, dt halving.
+/// Measured order ≈ 1.5, not the scheme's 2 (without aerodynamics the rotation converges at
+/// order 4 and the translation is exact): the blade force jumps where an element's flow
+/// reverses (Hess's profile keeps C_L beyond stall, so lift does not vanish at α* = ±90°),
+/// and a fixed step that straddles a jump loses order.
+#[test]
+fn rapier_converges_to_the_reference() {
+    let b = shipped("hess-6402.toml");
+    let rb = RigidBoomerang::new(&b);
+    let l = launch(LaunchFile {
+        t_max_s: Some(0.5),
+        ..Default::default()
+    });
+    let env = Environment::from_launch(&l, true);
+    let reference = Vector3::from(fly_reference(&rb, &l, &env, TIGHT).unwrap().landing().pos_m);
+    let errors: Vec<f64> = [1e-3, 5e-4, 2.5e-4, 1.25e-4]
+        .iter()
+        .map(|&dt| {
+            let f = rapier(
+                &b,
+                &l,
+                &env,
+                RapierOptions {
+                    dt_s: dt,
+                    ..Default::default()
+                },
+            );
+            (Vector3::from(f.landing().pos_m) - reference).norm()
+        })
+        .collect();
+    assert!(errors.windows(2).all(|e| e[1] < e[0]), "errors {errors:?}");
+    let order = (errors[0] / errors[3]).log2() / 3.0;
+    assert!(order > 1.2, "observed order {order:.2}, errors {errors:?}");
+    assert!(errors[3] < 1e-4, "errors {errors:?}");
+}
+
+/// The default dt meets its goal: Hess's θ = 90°, ψ = −20° launch lands within 1 cm of the
+/// reference (c.m. at first contact).
+#[test]
+fn default_dt_lands_within_a_centimetre_of_the_reference() {
+    let b = shipped("hess-6402.toml");
+    let rb = RigidBoomerang::new(&b);
+    let l = launch(LaunchFile::default());
+    let env = Environment::from_launch(&l, true);
+    let reference = fly_reference(&rb, &l, &env, REFERENCE_TOLERANCE).unwrap();
+    let f = rapier(
+        &b,
+        &l,
+        &env,
+        RapierOptions {
+            after_landing_s: 0.0,
+            ..Default::default()
+        },
+    );
+    assert_eq!(f.stop, StopReason::Landed);
+    let cm = Vector3::from(f.impact.as_ref().unwrap().first_contact_cm_m.unwrap());
+    let d = (cm - Vector3::from(reference.landing().pos_m)).norm();
+    assert!(d < 0.01, "landing {d} m from the reference");
+    let dt = (f.landing().t_s - reference.landing().t_s).abs();
+    assert!(dt < 2e-3, "landing time differs by {dt} s");
+}
+
+#[test]
+fn rapier_mass_properties_equal_the_model() {
+    for name in ["hess-6402.toml", "hess-9102.toml", "classic-150.toml"] {
+        let b = shipped(name);
+        let rb = RigidBoomerang::new(&b);
+        let s = initial_state(&rb, &launch(LaunchFile::default()));
+        let w = RapierWorld::new(&b, &s, 9.8, &RapierOptions::default());
+        let (m, i) = w.mass_properties();
+        assert!((m / b.mass_kg - 1.0).abs() < 1e-12, "{name}: mass");
+        let d = (i - b.inertia_principal_kg_m2).norm() / b.inertia_principal_kg_m2.z;
+        assert!(d < 1e-12, "{name}: inertia {i:?}");
+    }
+}
+
+// ---------- launch mapping and symmetry ----------
+
+#[test]
+fn launch_maps_to_the_body_state() {
+    let b = shipped("hess-6402.toml");
+    let rb = RigidBoomerang::new(&b);
+    let l = launch(LaunchFile {
+        alpha_deg: Some(10.0),
+        theta_deg: Some(60.0),
+        phi_deg: Some(30.0),
+        psi_deg: Some(-20.0),
+        spin_phase_deg: Some(40.0),
+        ..Default::default()
+    });
+    let s = initial_state(&rb, &l);
+    let env = Environment::from_launch(&l, true);
+    let r = rigid::row(&rb, 0.0, &s, &env, &l.position_m, None, false);
+    assert!((r.alpha_deg - 10.0).abs() < 1e-9);
+    assert!((r.theta_deg - 60.0).abs() < 1e-9);
+    assert!((r.phi_deg - 30.0).abs() < 1e-9);
+    assert!((r.psi_deg + 20.0).abs() < 1e-9);
+    assert!((r.speed_m_s - 28.0).abs() < 1e-12 && (r.spin_rev_s - 12.0).abs() < 1e-12);
+    assert!(r.rigid.unwrap().nutation_deg < 1e-9);
+    // The spin phase turns the arms about ζ and nothing else.
+    let s0 = initial_state(
+        &rb,
+        &Launch {
+            spin_phase_rad: 0.0,
+            ..l.clone()
+        },
+    );
+    let x_body = s.attitude.inverse() * (s0.attitude * Vector3::x());
+    assert!((x_body.y.atan2(x_body.x).to_degrees() + 40.0).abs() < 1e-9);
+}
+
+#[test]
+fn left_handed_rigid_flight_is_the_mirror_image() {
+    let (right, left) = (shipped("classic-110.toml"), shipped("lefty-110.toml"));
+    let l = launch(LaunchFile {
+        t_max_s: Some(0.8),
+        spin_phase_deg: Some(25.0),
+        ..Default::default()
+    });
+    let env = Environment::from_launch(&l, true);
+    // Tight tolerance: the two step sequences differ by rounding only.
+    let fr = fly_reference(&RigidBoomerang::new(&right), &l, &env, TIGHT).unwrap();
+    let fl = fly_reference(&RigidBoomerang::new(&left), &l, &env, TIGHT).unwrap();
+    for (a, c) in fr.rows.iter().zip(&fl.rows) {
+        let d = (a.pos_m[0] - c.pos_m[0]).abs()
+            + (a.pos_m[1] + c.pos_m[1]).abs()
+            + (a.pos_m[2] - c.pos_m[2]).abs();
+        assert!(d < 1e-6, "t {}: {d:e}", a.t_s);
+        assert!(
+            (a.spin_rev_s - c.spin_rev_s).abs() < 1e-6,
+            "{} vs {}",
+            a.spin_rev_s,
+            c.spin_rev_s
+        );
+        assert!((a.rigid.unwrap().nutation_deg - c.rigid.unwrap().nutation_deg).abs() < 1e-6);
+    }
+}
+
+// ---------- ground impact ----------
+
+struct ImpactCase {
+    name: &'static str,
+    launch: LaunchFile,
+}
+
+fn impact_cases() -> Vec<ImpactCase> {
+    vec![
+        ImpactCase {
+            name: "flat drop",
+            launch: LaunchFile {
+                theta_deg: Some(0.0),
+                speed_m_s: Some(1e-3),
+                omega_body_rad_s: Some([0.0, 0.0, 0.0]),
+                position_m: Some([0.0, 0.0, 0.5]),
+                ..Default::default()
+            },
+        },
+        ImpactCase {
+            name: "edge-on at 25 m/s, 12 rev/s",
+            launch: LaunchFile {
+                theta_deg: Some(90.0),
+                psi_deg: Some(45.0),
+                speed_m_s: Some(25.0),
+                spin_rev_s: Some(12.0),
+                position_m: Some([0.0, 0.0, 0.45]),
+                ..Default::default()
+            },
+        },
+        ImpactCase {
+            name: "spin axis vertical",
+            launch: LaunchFile {
+                theta_deg: Some(0.0),
+                alpha_deg: Some(20.0),
+                speed_m_s: Some(15.0),
+                spin_rev_s: Some(10.0),
+                position_m: Some([0.0, 0.0, 0.6]),
+                ..Default::default()
+            },
+        },
+        ImpactCase {
+            name: "grazing",
+            launch: LaunchFile {
+                theta_deg: Some(8.0),
+                alpha_deg: Some(2.0),
+                speed_m_s: Some(20.0),
+                spin_rev_s: Some(10.0),
+                position_m: Some([0.0, 0.0, 0.2]),
+                ..Default::default()
+            },
+        },
+    ]
+}
+
+/// No tunnelling, penetration ≤ 2 mm, mechanical energy never grows through a contact step
+/// (aerodynamics off, so nothing else can add energy), first contact where the reference
+/// lands, and the body comes to rest.
+#[test]
+fn ground_impacts_are_physical() {
+    let b = shipped("hess-6402.toml");
+    let rb = RigidBoomerang::new(&b);
+    for case in impact_cases() {
+        let l = launch(LaunchFile {
+            t_max_s: Some(10.0),
+            ..case.launch
+        });
+        let env = no_aero(&l);
+        let reference = fly_reference(&rb, &l, &env, REFERENCE_TOLERANCE).unwrap();
+        assert_eq!(reference.stop, StopReason::Landed, "{}", case.name);
+        let o = RapierOptions {
+            after_landing_s: 5.0,
+            ..Default::default()
+        };
+        let f = rapier(&b, &l, &env, o);
+        let i = f.impact.clone().unwrap();
+        let name = case.name;
+        assert!(
+            i.max_penetration_m <= 2e-3,
+            "{name}: penetration {}",
+            i.max_penetration_m
+        );
+        assert!(
+            f.rows.iter().all(|r| r.pos_m[2] > -0.01),
+            "{name}: tunnelled"
+        );
+        let e_scale = f.rows[0]
+            .e_total_j()
+            .abs()
+            .max(f.rows[0].e_trans_j + f.rows[0].e_rot_j);
+        assert!(
+            i.max_energy_gain_in_contact_j <= 1e-9 * e_scale,
+            "{name}: energy grew by {} J in a contact step",
+            i.max_energy_gain_in_contact_j
+        );
+        let t_ref = reference.landing().t_s;
+        let t_hit = i.first_contact_t_s.unwrap();
+        assert!(
+            (t_hit - t_ref).abs() < o.dt_s,
+            "{name}: first contact {t_hit} vs {t_ref}"
+        );
+        assert!(i.contacts >= 1);
+        assert_eq!(f.stop, StopReason::AtRest, "{name}: did not come to rest");
+        let rest = i.rest_position_m.unwrap();
+        assert!(
+            rest[2] > 0.0 && rest[2] < 0.02,
+            "{name}: rest height {}",
+            rest[2]
+        );
+    }
+}
+
+// ---------- failures ----------
+
+fn nan_below_10_m(s: &BodyState) -> Vector3<f64> {
+    if s.pos_m.z < 10.0 {
+        Vector3::new(f64::NAN, 0.0, 0.0)
+    } else {
+        Vector3::zeros()
+    }
+}
+
+#[test]
+fn a_non_finite_torque_stops_the_flight_with_the_time() {
+    let b = shipped("hess-6402.toml");
+    let rb = RigidBoomerang::new(&b);
+    // Falls from 15 m: z = 10 m at t = √(2·5/9.8) ≈ 1.01 s.
+    let l = launch(LaunchFile {
+        position_m: Some([0.0, 0.0, 15.0]),
+        speed_m_s: Some(1e-3),
+        ..Default::default()
+    });
+    let env = Environment {
+        extra_torque_world: Some(nan_below_10_m),
+        ..no_aero(&l)
+    };
+    let t_expected = (2.0 * 5.0 / l.gravity_m_s2).sqrt();
+    for err in [
+        fly_reference(&rb, &l, &env, REFERENCE_TOLERANCE).unwrap_err(),
+        rapier_model::fly(&b, &l, &env, &RapierOptions::default()).unwrap_err(),
+    ] {
+        let msg = err.to_string();
+        let t: f64 = msg
+            .split("t = ")
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("no time in {msg}"));
+        assert!((t - t_expected).abs() < 0.02, "{msg}");
+        assert!(msg.contains("non-finite"), "{msg}");
+    }
+}
+
+// ---------- command line ----------
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_boomerang"))
+}
+
+#[test]
+fn cli_rigid_models_write_the_extra_columns_and_refuse_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/hess-6402.toml");
+    for model in ["rigid", "rapier"] {
+        let out = dir.path().join(format!("{model}.csv"));
+        let o = bin()
+            .args([
+                "fly",
+                file.to_str().unwrap(),
+                "--model",
+                model,
+                "--t-max-s",
+                "0.3",
+            ])
+            .args(["--omega-body-rad-s", "1,2,75", "--spin-phase-deg", "30"])
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let header = text.lines().next().unwrap();
+        assert!(header.starts_with(boomerang::flight::CSV_COLUMNS));
+        assert!(header.ends_with(",omega1_rad_s,omega2_rad_s,omega3_rad_s,nutation_deg,contact"));
+        let first: Vec<f64> = text
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let n = first.len();
+        assert_eq!(&first[n - 5..n - 2], &[1.0, 2.0, 75.0]);
+    }
+    let bad: [&[&str]; 4] = [
+        &["--model", "rigid", "--position-m", "0,0,0.05"],
+        &["--model", "smoothed", "--omega-body-rad-s", "0,0,70"],
+        &["--model", "rigid", "--dt-s", "1e-3"],
+        &["--model", "rapier", "--dt-s", "-1"],
+    ];
+    for args in bad {
+        let out = dir.path().join("bad.csv");
+        let o = bin()
+            .args(["fly", file.to_str().unwrap()])
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(!out.exists(), "{args:?} wrote output");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("field"), "{args:?}: {err}");
+    }
+}
