@@ -723,5 +723,88 @@ fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
         "smoothed flight, median of {repeats}: {:.1} µs, {evals} RHS evaluations",
         1e6 * median(fly)
     );
+    bench_rigid(&b, &launch)
+}
+
+/// Full-model figures: time per flight of the default launch for `rigid` and `rapier`,
+/// steps, µs per step split into aerodynamics and the rest, heap allocations.
+fn bench_rigid(b: &Boomerang, launch: &Launch) -> Result<(), Error> {
+    use boomerang::aero::blade_element_wrench;
+    use std::sync::atomic::Ordering::Relaxed;
+    use std::time::Instant;
+    let allocs = || crate::ALLOCATIONS.load(Relaxed);
+    let env = Environment::from_launch(launch, true);
+    let rb = RigidBoomerang::new(b);
+    // One blade-element evaluation (all elements), at the launch state.
+    let s0 = rigid::initial_state(&rb, launch);
+    let n_eval = 20_000;
+    let t0 = Instant::now();
+    for k in 0..n_eval {
+        let w = nalgebra::Vector3::new(0.0, 0.0, 75.0 + 1e-9 * k as f64);
+        std::hint::black_box(blade_element_wrench(&rb.aero, &s0.vel_m_s, &w, 1.2));
+    }
+    let eval_s = t0.elapsed().as_secs_f64() / n_eval as f64;
+    println!(
+        "blade-element wrench ({} elements): {:.2} µs per evaluation",
+        rb.aero.elements.len(),
+        1e6 * eval_s
+    );
+    let repeats = 5;
+    let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| -> Result<(), Error> {
+        let mut times = Vec::new();
+        let mut last = None;
+        let mut alloc_count = 0;
+        for _ in 0..repeats {
+            let a0 = allocs();
+            let t0 = Instant::now();
+            let f = fly()?;
+            times.push(t0.elapsed().as_secs_f64());
+            alloc_count = allocs() - a0;
+            last = Some(f);
+        }
+        let f = last.expect("repeats > 0");
+        let t = median(times);
+        let flight_s = f.landing().t_s;
+        let steps = f.impact.as_ref().map(|i| i.steps);
+        let aero_s = f.rhs_evals_total as f64 * eval_s;
+        println!(
+            "{name}: {:.1} ms per flight of {:.2} s ({:.1} ms per 10 s of flight), {} RHS/wrench evaluations{}",
+            1e3 * t,
+            flight_s,
+            1e3 * t * 10.0 / flight_s,
+            f.rhs_evals_total,
+            steps.map(|n| format!(", {n} steps")).unwrap_or_default()
+        );
+        let per = steps.unwrap_or(f.rhs_evals_total / 6).max(1) as f64;
+        println!(
+            "    per step: {:.2} µs = {:.2} µs aerodynamics + {:.2} µs the rest; {} heap allocations in the flight ({} output rows)",
+            1e6 * t / per,
+            1e6 * aero_s / per,
+            1e6 * (t - aero_s) / per,
+            alloc_count,
+            f.rows.len()
+        );
+        Ok(())
+    };
+    run("rigid (reference, DOPRI5 rtol 1e-9)", &|| {
+        Ok(rigid::fly_reference(
+            &rb,
+            launch,
+            &env,
+            rigid::REFERENCE_TOLERANCE,
+        )?)
+    })?;
+    let o = RapierOptions {
+        after_landing_s: 0.0,
+        ..RapierOptions::default()
+    };
+    run(
+        &format!("rapier (dt {:e} s, to first contact)", o.dt_s),
+        &|| Ok(rapier_model::fly(b, launch, &env, &o)?),
+    )?;
+    let coarse = RapierOptions { dt_s: 1e-3, ..o };
+    run("rapier (dt 1e-3 s, to first contact)", &|| {
+        Ok(rapier_model::fly(b, launch, &env, &coarse)?)
+    })?;
     Ok(())
 }
