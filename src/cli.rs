@@ -53,6 +53,30 @@ enum Command {
         #[arg(long, default_value_t = 200)]
         repeats: usize,
     },
+    /// Run the validation experiments (validation/experiments/*.toml) and write REPORT.md.
+    Validate {
+        /// The quick subset (smaller grids; what `cargo test` runs).
+        #[arg(long)]
+        quick: bool,
+        /// Only the experiment with this id.
+        #[arg(long)]
+        only: Option<String>,
+        /// Store this run's CSVs as the blessed copies in validation/golden/.
+        #[arg(long)]
+        bless: bool,
+        /// Repository root (holds boomerangs/ and validation/).
+        #[arg(long, default_value = ".")]
+        root: PathBuf,
+        /// Output directory (default validation/out, or validation/out-quick with --quick).
+        #[arg(long)]
+        out_dir: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        no_progress: bool,
+        /// Also write a PNG beside every SVG.
+        #[arg(long)]
+        png: bool,
+    },
     /// Trim angle of incidence (Hess (5.2)/(5.7)/(5.8)), its stability (5.3), path radius (5.13).
     Trim {
         file: PathBuf,
@@ -111,6 +135,10 @@ struct FlyArgs {
     tables: Option<PathBuf>,
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Relative and absolute tolerance of the adaptive integrator (smoothed, vassberg,
+    /// rigid; defaults 1e-7 smoothed, 1e-9 rigid).
+    #[arg(long)]
+    rtol: Option<f64>,
     #[command(flatten)]
     launch_flags: LaunchFlags,
     #[command(flatten)]
@@ -304,6 +332,33 @@ pub fn run() -> i32 {
         } => tables(&file, alpha_deg, reduced_spin, out),
         Command::Fly(args) => fly(&args),
         Command::Bench { file, repeats } => bench(&file, repeats),
+        Command::Validate {
+            quick,
+            only,
+            bless,
+            root,
+            out_dir,
+            no_progress,
+            png,
+        } => {
+            let args = crate::validate::ValidateArgs {
+                quick,
+                only,
+                bless,
+                root,
+                out_dir,
+                progress: !no_progress,
+                png,
+            };
+            return match crate::validate::run(&args) {
+                Ok(true) => 0,
+                Ok(false) => 1,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    2
+                }
+            };
+        }
         Command::Trim {
             file,
             reduced_spin,
@@ -570,6 +625,14 @@ fn fly_model(b: &Boomerang, launch: &Launch, args: &FlyArgs) -> Result<Flight, E
             ));
         }
     }
+    if let Some(t) = args.rtol {
+        if args.model == ModelName::Rapier {
+            return Err(flag_error("--rtol", "a model with an adaptive integrator (smoothed, vassberg, rigid); rapier steps with --dt-s", t));
+        }
+        if !(t.is_finite() && t >= 1e-14 && t <= 1e-2) {
+            return Err(flag_error("--rtol", "a tolerance in [1e-14, 1e-2]", t));
+        }
+    }
     let env = Environment::from_launch(launch, aero);
     Ok(match args.model {
         ModelName::Smoothed | ModelName::Vassberg => {
@@ -578,18 +641,24 @@ fn fly_model(b: &Boomerang, launch: &Launch, args: &FlyArgs) -> Result<Flight, E
                 coefficient_source(b, args.model, args.tables.as_deref())?,
             );
             model.aero = aero;
+            if let Some(t) = args.rtol {
+                model.tolerance.rtol = t;
+                model.tolerance.atol = t;
+            }
             let mut flight = model.fly(launch)?;
             if args.model == ModelName::Vassberg {
                 flight.model = "vassberg".into();
             }
             flight
         }
-        ModelName::Rigid => rigid::fly_reference(
-            &RigidBoomerang::new(b),
-            launch,
-            &env,
-            rigid::REFERENCE_TOLERANCE,
-        )?,
+        ModelName::Rigid => {
+            let mut tol = rigid::REFERENCE_TOLERANCE;
+            if let Some(t) = args.rtol {
+                tol.rtol = t;
+                tol.atol = t;
+            }
+            rigid::fly_reference(&RigidBoomerang::new(b), launch, &env, tol)?
+        }
         ModelName::Rapier => rapier_model::fly(b, launch, &env, &args.rapier.options()?)?,
     })
 }

@@ -1,6 +1,8 @@
 //! The `boomerang` command: argument parsing and exit codes only; the work is in the library.
 
 mod cli;
+mod plot;
+mod validate;
 
 /// Counts heap allocations so that `boomerang bench` can show the step loops allocate
 /// nothing (one relaxed atomic add per allocation; otherwise the system allocator).

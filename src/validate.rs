@@ -1,0 +1,2075 @@
+//! `boomerang validate`: experiments as data (validation/experiments/*.toml), run in
+//! parallel over their flights with a progress bar, written to an output directory (CSV,
+//! SVG, summary.md) and gathered into REPORT.md with pass/fail where a tolerance applies.
+//! Blessed CSVs (validation/golden/{quick,full}/<id>/) are compared column by column.
+//!
+//! Application layer: this module (like `cli`) does I/O; the physics stays in the library.
+
+use crate::plot::{self, Series};
+use boomerang::flight::Flight;
+use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
+use boomerang::model::boomerang::{AeroModel, BladeElement};
+use boomerang::model::profile::{HessProfile, Profile};
+use boomerang::ode::Tolerance;
+use boomerang::rapier_model::{self, GyroMode, RapierOptions};
+use boomerang::rigid::{self, BodyState, Environment, RigidBoomerang, REFERENCE_TOLERANCE};
+use boomerang::smoothed::{CoefficientSource, SmoothedModel};
+use boomerang::tables::{phase_average, AeroTables};
+use boomerang::trim::{find_trims, TrimCondition};
+use boomerang::vassberg::{cl_bar, cm_bar, VassbergBlades};
+use boomerang::Boomerang;
+use indicatif::{ProgressBar, ProgressStyle};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+pub struct ValidateArgs {
+    pub quick: bool,
+    pub only: Option<String>,
+    pub bless: bool,
+    pub root: PathBuf,
+    pub out_dir: Option<PathBuf>,
+    pub progress: bool,
+    pub png: bool,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ExperimentFile {
+    id: String,
+    title: String,
+    question: String,
+    method: String,
+    kind: String,
+    #[serde(default)]
+    params: toml::Table,
+    /// Entries that replace `params` in `--quick` runs.
+    #[serde(default)]
+    quick_params: toml::Table,
+    /// Figure name → bounds; a figure outside them fails the experiment.
+    #[serde(default)]
+    checks: BTreeMap<String, Check>,
+    /// CSV file written by the experiment → column → absolute tolerance against the blessed
+    /// copy (columns not listed must match as text).
+    #[serde(default)]
+    golden: BTreeMap<String, BTreeMap<String, f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Check {
+    min: Option<f64>,
+    max: Option<f64>,
+    /// Why this bound (quoted in the report).
+    why: String,
+}
+
+struct Params(toml::Table);
+
+impl Params {
+    fn f(&self, k: &str) -> Result<f64, String> {
+        match self.0.get(k) {
+            Some(toml::Value::Float(x)) => Ok(*x),
+            Some(toml::Value::Integer(x)) => Ok(*x as f64),
+            _ => Err(format!("params.{k}: expected a number")),
+        }
+    }
+    fn s(&self, k: &str) -> Result<String, String> {
+        match self.0.get(k) {
+            Some(toml::Value::String(x)) => Ok(x.clone()),
+            _ => Err(format!("params.{k}: expected a string")),
+        }
+    }
+    fn fs(&self, k: &str) -> Result<Vec<f64>, String> {
+        match self.0.get(k) {
+            Some(toml::Value::Array(a)) => a
+                .iter()
+                .map(|v| match v {
+                    toml::Value::Float(x) => Ok(*x),
+                    toml::Value::Integer(x) => Ok(*x as f64),
+                    _ => Err(format!("params.{k}: expected numbers")),
+                })
+                .collect(),
+            _ => Err(format!("params.{k}: expected an array of numbers")),
+        }
+    }
+    fn ss(&self, k: &str) -> Result<Vec<String>, String> {
+        match self.0.get(k) {
+            Some(toml::Value::Array(a)) => a
+                .iter()
+                .map(|v| {
+                    v.as_str()
+                        .map(str::to_string)
+                        .ok_or(format!("params.{k}: expected strings"))
+                })
+                .collect(),
+            _ => Err(format!("params.{k}: expected an array of strings")),
+        }
+    }
+}
+
+#[derive(Default)]
+struct Outcome {
+    figures: Vec<(String, f64, String)>,
+    tables: Vec<(String, Vec<String>, Vec<Vec<String>>)>,
+    plots: Vec<(String, String)>,
+    csvs: Vec<(String, String)>,
+    findings: Vec<String>,
+}
+
+impl Outcome {
+    fn fig(&mut self, name: impl Into<String>, value: f64, unit: &str) {
+        self.figures.push((name.into(), value, unit.into()));
+    }
+}
+
+#[derive(Clone, Copy)]
+enum ModelSpec {
+    Smoothed,
+    Rigid(Tolerance),
+    Rapier(RapierOptions),
+}
+
+impl ModelSpec {
+    fn name(&self) -> String {
+        match self {
+            ModelSpec::Smoothed => "smoothed".into(),
+            ModelSpec::Rigid(_) => "rigid".into(),
+            ModelSpec::Rapier(o) => match o.gyro {
+                GyroMode::Accurate => "rapier".into(),
+                GyroMode::Native => format!("rapier-native dt {:e}", o.dt_s),
+            },
+        }
+    }
+    fn parse(s: &str) -> Result<ModelSpec, String> {
+        match s {
+            "smoothed" => Ok(ModelSpec::Smoothed),
+            "rigid" => Ok(ModelSpec::Rigid(REFERENCE_TOLERANCE)),
+            "rapier" => Ok(ModelSpec::Rapier(RapierOptions {
+                after_landing_s: 0.0,
+                ..RapierOptions::default()
+            })),
+            _ => Err(format!("unknown model {s}")),
+        }
+    }
+}
+
+#[derive(Clone)]
+struct RunSpec {
+    b: Arc<Boomerang>,
+    launch: Launch,
+    model: ModelSpec,
+    aero: bool,
+    extra_torque: Option<fn(&BodyState) -> Vector3<f64>>,
+}
+
+fn fly_spec(r: &RunSpec) -> Result<Flight, String> {
+    let env = Environment {
+        extra_torque_world: r.extra_torque,
+        ..Environment::from_launch(&r.launch, r.aero)
+    };
+    let out = match r.model {
+        ModelSpec::Smoothed => {
+            let mut m = SmoothedModel::new(
+                &r.b,
+                CoefficientSource::Tables(AeroTables::default_mesh(&r.b)),
+            );
+            m.aero = r.aero;
+            m.fly(&r.launch)
+        }
+        ModelSpec::Rigid(tol) => {
+            rigid::fly_reference(&RigidBoomerang::new(&r.b), &r.launch, &env, tol)
+        }
+        ModelSpec::Rapier(o) => rapier_model::fly(&r.b, &r.launch, &env, &o),
+    };
+    out.map_err(|e| e.to_string())
+}
+
+struct Runner {
+    pb: ProgressBar,
+    root: PathBuf,
+    cache: std::sync::Mutex<BTreeMap<String, Arc<Boomerang>>>,
+}
+
+impl Runner {
+    fn boomerang(&self, name: &str) -> Result<Arc<Boomerang>, String> {
+        let mut c = self.cache.lock().expect("cache");
+        if let Some(b) = c.get(name) {
+            return Ok(b.clone());
+        }
+        let p = self.root.join("boomerangs").join(format!("{name}.toml"));
+        let b = Arc::new(Boomerang::load(&p).map_err(|e| e.to_string())?);
+        c.insert(name.into(), b.clone());
+        Ok(b)
+    }
+
+    /// All flights in parallel (rayon), each counted on the progress bar.
+    fn run(&self, specs: &[RunSpec]) -> Vec<Result<Flight, String>> {
+        self.run_timed(specs).into_iter().map(|r| r.0).collect()
+    }
+
+    /// As `run`, with the wall time of each flight (s).
+    fn run_timed(&self, specs: &[RunSpec]) -> Vec<(Result<Flight, String>, f64)> {
+        self.pb.inc_length(specs.len() as u64);
+        specs
+            .par_iter()
+            .map(|s| {
+                let t0 = std::time::Instant::now();
+                let f = fly_spec(s);
+                self.pb.inc(1);
+                (f, t0.elapsed().as_secs_f64())
+            })
+            .collect()
+    }
+
+    fn launch(&self, f: LaunchFile) -> Result<Launch, String> {
+        Launch::resolve(&hess_default().overridden_by(&f), Path::new("experiment"))
+            .map_err(|e| e.to_string())
+    }
+}
+
+fn ok(f: &Result<Flight, String>) -> Result<&Flight, String> {
+    f.as_ref().map_err(|e| e.clone())
+}
+
+fn g(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e5).contains(&x.abs()) {
+        format!("{x:.4}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+fn path3(f: &Flight) -> Vec<[f64; 3]> {
+    f.rows.iter().map(|r| r.pos_m).collect()
+}
+
+fn launch_note(b: &Boomerang, l: &Launch) -> String {
+    format!(
+        "boomerang {}; launch {:.1} rev/s, {:.1} m/s, α {:.1}°, θ {:.1}°, φ {:.1}°, ψ {:.1}°, from ({:.1}, {:.1}, {:.1}) m; wind {:.1} m/s + {:.2}/s·z toward {:.0}°",
+        b.name,
+        l.spin_rad_s / (2.0 * PI),
+        l.speed_m_s,
+        l.alpha_rad.to_degrees(),
+        l.theta_rad.to_degrees(),
+        l.phi_rad.to_degrees(),
+        l.psi_rad.to_degrees(),
+        l.position_m[0],
+        l.position_m[1],
+        l.position_m[2],
+        l.wind.speed_m_s,
+        l.wind.gradient_per_s,
+        l.wind.direction_rad.to_degrees()
+    )
+}
+
+// ---------------------------------------------------------------- experiments
+
+/// Torque-free body (LL §37) and fast-top precession, against Rapier's own gyroscopic step.
+fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let i = b.inertia_principal_kg_m2;
+    let periods = p.f("periods")?;
+    let native_dts = p.fs("native_dt_s")?;
+    let cases = [
+        ("stable", [8.0, 0.0, 60.0], 0usize),
+        ("flip", [0.3, 20.0, 0.3], 1usize),
+    ];
+    let default_dt = RapierOptions::default().dt_s;
+    let mut rows = Vec::new();
+    for (case, w0, axis) in cases {
+        let w = Vector3::from(w0);
+        let exact = ll_period(i, w);
+        let l = r.launch(LaunchFile {
+            omega_body_rad_s: Some(w0),
+            position_m: Some([0.0, 0.0, 1e4]),
+            t_max_s: Some(periods * exact),
+            output_interval_s: Some(exact / 400.0),
+            air: Some(AirFile {
+                gravity_m_s2: Some(0.0),
+                density_kg_m3: None,
+            }),
+            ..Default::default()
+        })?;
+        let mut models = vec![
+            ModelSpec::Rigid(REFERENCE_TOLERANCE),
+            ModelSpec::Rapier(RapierOptions::default()),
+        ];
+        for &dt in &native_dts {
+            models.push(ModelSpec::Rapier(RapierOptions {
+                gyro: GyroMode::Native,
+                dt_s: dt,
+                ..RapierOptions::default()
+            }));
+        }
+        let specs: Vec<RunSpec> = models
+            .iter()
+            .map(|m| RunSpec {
+                b: b.clone(),
+                launch: Launch {
+                    output_interval_s: match m {
+                        ModelSpec::Rapier(o) => o.dt_s.max(exact / 400.0),
+                        _ => exact / 400.0,
+                    },
+                    ..l.clone()
+                },
+                model: *m,
+                aero: false,
+                extra_torque: None,
+            })
+            .collect();
+        let flights = r.run(&specs);
+        let mut nut = Vec::new();
+        for (m, f) in models.iter().zip(&flights) {
+            let f = ok(f)?;
+            let period_err = (measured_period(f, axis) / exact - 1.0).abs();
+            let e0 = f.rows[0].e_rot_j;
+            let drift = f
+                .rows
+                .iter()
+                .map(|r| (r.e_rot_j / e0 - 1.0).abs())
+                .fold(0.0, f64::max);
+            let n0 = f.rows[0].rigid.unwrap().nutation_deg;
+            let n_max = f
+                .rows
+                .iter()
+                .map(|r| r.rigid.unwrap().nutation_deg)
+                .fold(0.0, f64::max);
+            let key = match m {
+                ModelSpec::Rapier(o) if o.gyro == GyroMode::Native => {
+                    format!("native_{:e}", o.dt_s)
+                }
+                _ => m.name(),
+            };
+            o.fig(format!("{case}_period_error_{key}"), period_err, "relative");
+            o.fig(format!("{case}_energy_drift_{key}"), drift, "relative");
+            let dt = match m {
+                ModelSpec::Rapier(o) => g(o.dt_s),
+                _ => "adaptive".into(),
+            };
+            rows.push(vec![
+                case.into(),
+                m.name(),
+                dt,
+                g(exact),
+                g(period_err),
+                g(drift),
+                g(n0),
+                g(n_max),
+            ]);
+            nut.push(Series {
+                name: m.name(),
+                points: f
+                    .rows
+                    .iter()
+                    .map(|r| (r.t_s, r.rigid.unwrap().nutation_deg))
+                    .collect(),
+            });
+        }
+        let file = format!("nutation-{case}.svg");
+        plot::lines(
+            &out.join(&file),
+            &format!("Torque-free {case} spin: nutation (the closed form is periodic and bounded)"),
+            &[format!("boomerang {}, I = ({:.3e}, {:.3e}, {:.3e}) kg m², ω0 = {:?} rad/s, no gravity, no air; Rapier dt {default_dt:e} s unless named", b.name, i.x, i.y, i.z, w0)],
+            "t (s)",
+            "nutation (deg)",
+            &nut,
+            false,
+            false,
+        )?;
+        o.plots.push((file, format!("Nutation of the torque-free {case} case; the closed form keeps the angle between L and the 3-axis periodic.")));
+    }
+    o.tables.push((
+        "Torque-free body against Landau & Lifshitz §37".into(),
+        [
+            "case",
+            "model",
+            "dt (s)",
+            "closed-form period (s)",
+            "period error",
+            "max energy drift",
+            "nutation at start (deg)",
+            "max nutation (deg)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    ));
+
+    // Precession of a fast symmetric top under c (e_z × ζ).
+    let top = r.boomerang(&p.s("top_boomerang")?)?;
+    let rb = RigidBoomerang::new(&top);
+    let spin = 75.0;
+    let omega_p = TOP_TORQUE_NM / (rb.inertia_kg_m2.z * spin);
+    let l0 = r.launch(LaunchFile {
+        position_m: Some([0.0, 0.0, 1e4]),
+        psi_deg: Some(0.0),
+        t_max_s: Some(p.f("precession_t_s")?),
+        output_interval_s: Some(0.01),
+        air: Some(AirFile {
+            gravity_m_s2: Some(0.0),
+            density_kg_m3: None,
+        }),
+        ..Default::default()
+    })?;
+    let s0 = rigid::initial_state(&rb, &l0);
+    let wb = Vector3::new(0.0, 0.0, spin) + s0.attitude.inverse() * (omega_p * Vector3::z());
+    let l = Launch {
+        omega_body_rad_s: Some([wb.x, wb.y, wb.z]),
+        ..l0
+    };
+    let mut models = vec![
+        ModelSpec::Rigid(REFERENCE_TOLERANCE),
+        ModelSpec::Rapier(RapierOptions::default()),
+    ];
+    for &dt in &native_dts {
+        models.push(ModelSpec::Rapier(RapierOptions {
+            gyro: GyroMode::Native,
+            dt_s: dt,
+            ..RapierOptions::default()
+        }));
+    }
+    let specs: Vec<RunSpec> = models
+        .iter()
+        .map(|m| RunSpec {
+            b: top.clone(),
+            launch: l.clone(),
+            model: *m,
+            aero: false,
+            extra_torque: Some(top_torque),
+        })
+        .collect();
+    let mut rows = Vec::new();
+    for (m, f) in models.iter().zip(r.run(&specs)) {
+        let f = f?;
+        let (a, z) = (&f.rows[0], f.landing());
+        let rate = (z.phi_deg - a.phi_deg).to_radians() / (z.t_s - a.t_s);
+        let err = (rate / omega_p - 1.0).abs();
+        let key = match m {
+            ModelSpec::Rapier(o) if o.gyro == GyroMode::Native => format!("native_{:e}", o.dt_s),
+            _ => m.name(),
+        };
+        o.fig(format!("precession_error_{key}"), err, "relative");
+        rows.push(vec![m.name(), g(omega_p), g(rate), g(err)]);
+    }
+    o.tables.push((
+        format!("Fast symmetric top ({}, I1 = I2) under a constant torque {TOP_TORQUE_NM} N m ⊥ axis: precession T/(I3 ω)", top.name),
+        ["model", "T/(I3 ω) (rad/s)", "measured (rad/s)", "error"].map(String::from).to_vec(),
+        rows,
+    ));
+    Ok(())
+}
+
+const TOP_TORQUE_NM: f64 = 0.05;
+fn top_torque(s: &BodyState) -> Vector3<f64> {
+    TOP_TORQUE_NM * Vector3::z().cross(&(s.attitude * Vector3::z()))
+}
+
+fn ellip_k(m: f64) -> f64 {
+    let (mut a, mut b) = (1.0f64, (1.0 - m).sqrt());
+    for _ in 0..40 {
+        let (an, bn) = (0.5 * (a + b), (a * b).sqrt());
+        a = an;
+        b = bn;
+    }
+    PI / (2.0 * a)
+}
+
+/// LL §37 period of the body angular velocity.
+fn ll_period(i: Vector3<f64>, w: Vector3<f64>) -> f64 {
+    let e2 = w.dot(&i.component_mul(&w));
+    let m2 = i.component_mul(&w).norm_squared();
+    let (i1, i2, i3) = if m2 > e2 * i.y {
+        (i.x, i.y, i.z)
+    } else {
+        (i.z, i.y, i.x)
+    };
+    let rate = ((i3 - i2) * (m2 - e2 * i1) / (i1 * i2 * i3)).abs().sqrt();
+    let k2 = ((i2 - i1) * (e2 * i3 - m2) / ((i3 - i2) * (m2 - e2 * i1))).abs();
+    4.0 * ellip_k(k2) / rate
+}
+
+fn measured_period(f: &Flight, k: usize) -> f64 {
+    let w: Vec<(f64, f64)> = f
+        .rows
+        .iter()
+        .map(|r| (r.t_s, r.rigid.unwrap().omega_body_rad_s[k]))
+        .collect();
+    let ups: Vec<f64> = w
+        .windows(2)
+        .filter(|p| p[0].1 < 0.0 && p[1].1 >= 0.0)
+        .map(|p| p[0].0 + (p[1].0 - p[0].0) * (-p[0].1) / (p[1].1 - p[0].1))
+        .collect();
+    if ups.len() < 2 {
+        return f64::NAN;
+    }
+    (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64
+}
+
+/// Rapier model against the reference as dt shrinks.
+fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let dts = p.fs("dt_s")?;
+    let t_check = p.f("t_check_s")?;
+    let l = r.launch(LaunchFile::default())?;
+    let tight = Tolerance {
+        rtol: 1e-12,
+        atol: 1e-12,
+        h_max: 0.01,
+        h_init: 1e-5,
+    };
+    let mut specs = vec![
+        RunSpec {
+            b: b.clone(),
+            launch: l.clone(),
+            model: ModelSpec::Rigid(REFERENCE_TOLERANCE),
+            aero: true,
+            extra_torque: None,
+        },
+        RunSpec {
+            b: b.clone(),
+            launch: Launch {
+                t_max_s: t_check,
+                ..l.clone()
+            },
+            model: ModelSpec::Rigid(tight),
+            aero: true,
+            extra_torque: None,
+        },
+    ];
+    for &dt in &dts {
+        let ro = RapierOptions {
+            dt_s: dt,
+            after_landing_s: 0.0,
+            ..RapierOptions::default()
+        };
+        specs.push(RunSpec {
+            b: b.clone(),
+            launch: l.clone(),
+            model: ModelSpec::Rapier(ro),
+            aero: true,
+            extra_torque: None,
+        });
+        specs.push(RunSpec {
+            b: b.clone(),
+            launch: Launch {
+                t_max_s: t_check,
+                ..l.clone()
+            },
+            model: ModelSpec::Rapier(ro),
+            aero: true,
+            extra_torque: None,
+        });
+    }
+    let timed = r.run_timed(&specs);
+    let times: Vec<f64> = timed.iter().map(|t| t.1).collect();
+    let flights: Vec<Result<Flight, String>> = timed.into_iter().map(|t| t.0).collect();
+    let reference = ok(&flights[0])?;
+    let ref_land = Vector3::from(reference.landing().pos_m);
+    o.fig("reference_wall_time", times[0], "s");
+    let ref_check = Vector3::from(ok(&flights[1])?.landing().pos_m);
+    let mut rows = Vec::new();
+    let (mut land_pts, mut check_pts) = (Vec::new(), Vec::new());
+    let mut csv =
+        String::from("dt_s,landing_error_m,position_error_at_check_m,landing_time_error_s,steps\n");
+    for (k, &dt) in dts.iter().enumerate() {
+        let f = ok(&flights[2 + 2 * k])?;
+        let c = ok(&flights[3 + 2 * k])?;
+        let cm = Vector3::from(
+            f.impact
+                .as_ref()
+                .and_then(|i| i.first_contact_cm_m)
+                .unwrap_or(f.landing().pos_m),
+        );
+        let e_land = (cm - ref_land).norm();
+        let e_check = (Vector3::from(c.landing().pos_m) - ref_check).norm();
+        let e_t = f.landing().t_s - reference.landing().t_s;
+        let steps = f.impact.as_ref().map(|i| i.steps).unwrap_or(0);
+        o.fig(format!("landing_error_dt_{dt:e}"), e_land, "m");
+        o.fig(format!("check_error_dt_{dt:e}"), e_check, "m");
+        land_pts.push((dt, e_land));
+        check_pts.push((dt, e_check));
+        rows.push(vec![
+            g(dt),
+            g(e_land),
+            g(e_check),
+            g(e_t),
+            steps.to_string(),
+            format!("{:.0}", 1e3 * times[2 + 2 * k]),
+        ]);
+        let _ = writeln!(csv, "{dt:e},{e_land:.6e},{e_check:.6e},{e_t:.6e},{steps}");
+    }
+    if check_pts.len() >= 2 {
+        // Least-squares slope of log error against log dt (the errors scatter: the force
+        // jumps at flow reversal fall at a different place in the step for each dt).
+        let pts: Vec<(f64, f64)> = check_pts.iter().map(|(d, e)| (d.ln(), e.ln())).collect();
+        let n = pts.len() as f64;
+        let (mx, my) = (
+            pts.iter().map(|p| p.0).sum::<f64>() / n,
+            pts.iter().map(|p| p.1).sum::<f64>() / n,
+        );
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+        o.fig("observed_order_at_check", sxy / sxx, "");
+    }
+    let default_dt = RapierOptions::default().dt_s;
+    if let Some(k) = dts.iter().position(|d| (*d - default_dt).abs() < 1e-15) {
+        o.fig("landing_error_default_dt", land_pts[k].1, "m");
+    }
+    o.tables.push((
+        format!("Rapier model against the reference (c.m. at first contact; position at t = {t_check} s against a 1e-12 reference)"),
+        ["dt (s)", "landing error (m)", "error at check time (m)", "landing time error (s)", "steps", "wall time (ms, 2 runs in parallel)"].map(String::from).to_vec(),
+        rows,
+    ));
+    o.csvs.push(("convergence.csv".into(), csv));
+    let slope = |order: f64, k: f64| -> Series {
+        Series {
+            name: format!("slope {order}"),
+            points: dts
+                .iter()
+                .map(|d| (*d, k * (d / dts[0]).powf(order)))
+                .collect(),
+        }
+    };
+    let file = "convergence.svg".to_string();
+    plot::lines(
+        &out.join(&file),
+        "Rapier model: error against the reference integrator",
+        &[launch_note(&b, &l)],
+        "dt (s)",
+        "error (m)",
+        &[
+            Series {
+                name: "landing point (c.m. at first contact)".into(),
+                points: land_pts.clone(),
+            },
+            Series {
+                name: format!("position at t = {t_check} s"),
+                points: check_pts.clone(),
+            },
+            slope(1.0, check_pts[0].1),
+            slope(2.0, check_pts[0].1),
+        ],
+        true,
+        true,
+    )?;
+    o.plots.push((
+        file,
+        "Errors against dt on log axes, with slopes 1 and 2 for reference.".into(),
+    ));
+    Ok(())
+}
+
+/// Hess §4 scaling with a fixed (p = 0): density × f, v0 and ω0 × √f: path × f at √f t.
+fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let factors = p.fs("factors")?;
+    let models: Vec<ModelSpec> = p
+        .ss("models")?
+        .iter()
+        .map(|m| ModelSpec::parse(m))
+        .collect::<Result<_, _>>()?;
+    let base = r.launch(LaunchFile {
+        output_interval_s: Some(0.05),
+        ..Default::default()
+    })?;
+    let mut specs = Vec::new();
+    for m in &models {
+        specs.push(RunSpec {
+            b: b.clone(),
+            launch: base.clone(),
+            model: *m,
+            aero: true,
+            extra_torque: None,
+        });
+        for &f in &factors {
+            let mut bs = (*b).clone();
+            bs.mass_kg *= f;
+            bs.density_kg_m3 *= f;
+            bs.inertia_principal_kg_m2 *= f;
+            let sf = f.sqrt();
+            let l = Launch {
+                speed_m_s: base.speed_m_s * sf,
+                spin_rad_s: base.spin_rad_s * sf,
+                position_m: base.position_m.map(|x| x * f),
+                t_max_s: base.t_max_s * sf,
+                output_interval_s: base.output_interval_s * sf,
+                ..base.clone()
+            };
+            specs.push(RunSpec {
+                b: Arc::new(bs),
+                launch: l,
+                model: *m,
+                aero: true,
+                extra_torque: None,
+            });
+        }
+    }
+    let flights = r.run(&specs);
+    let mut rows = Vec::new();
+    let mut k = 0;
+    let mut top = Vec::new();
+    for m in &models {
+        let f0 = ok(&flights[k])?;
+        k += 1;
+        let size = f0.max_range_m().max(1.0);
+        for &f in &factors {
+            let fs = ok(&flights[k])?;
+            k += 1;
+            // Rows at the same index are at t and √f t; the landing rows are left out (the
+            // rigid landing is on the unscaled body's lowest point).
+            let n = (f0.rows.len().min(fs.rows.len())).saturating_sub(1);
+            let dev = (0..n)
+                .map(|i| {
+                    (Vector3::from(fs.rows[i].pos_m) / f - Vector3::from(f0.rows[i].pos_m)).norm()
+                })
+                .fold(0.0, f64::max)
+                / size;
+            let t_ratio = fs.landing().t_s / (f0.landing().t_s * f.sqrt());
+            o.fig(
+                format!("deviation_{}_f{f}", m.name()),
+                dev,
+                "of flight size",
+            );
+            rows.push(vec![m.name(), g(f), g(dev), g(t_ratio)]);
+            if f == factors[factors.len() - 1] {
+                top.push(Series {
+                    name: format!("{} base", m.name()),
+                    points: f0.rows.iter().map(|r| (r.pos_m[0], r.pos_m[1])).collect(),
+                });
+                top.push(Series {
+                    name: format!("{} scaled f = {f}, ÷ f", m.name()),
+                    points: fs
+                        .rows
+                        .iter()
+                        .map(|r| (r.pos_m[0] / f, r.pos_m[1] / f))
+                        .collect(),
+                });
+            }
+        }
+    }
+    o.tables.push((
+        "Scaled flights (density × f, v0 and ω0 × √f) against f × the base path at √f t".into(),
+        [
+            "model",
+            "f",
+            "largest deviation / max range",
+            "landing time / (√f × base)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    ));
+    let file = "scaling-top-view.svg".to_string();
+    plot::lines(
+        &out.join(&file),
+        "Scaling law: base and scaled paths (top view, scaled ÷ f)",
+        &[launch_note(&b, &base)],
+        "x (m)",
+        "y (m)",
+        &top,
+        false,
+        false,
+    )?;
+    o.plots.push((
+        file,
+        "Top views of the base flight and the largest scaled flight divided by f.".into(),
+    ));
+    o.findings.push("In the smoothed model the law is exact (Ω, α and the path shape are invariant). The full rigid body keeps Ω = ωa/v but turns f times as many revolutions per flight, so its wobble (and everything that depends on the spin phase) does not scale: the deviation measures that.".into());
+    Ok(())
+}
+
+fn vassberg_blades(n_el: usize, chord: f64, r: f64, zero_lift: f64, slope: f64) -> AeroModel {
+    let linear = Profile::Hess(HessProfile {
+        lift_slope_per_rad: slope,
+        cl1: -1e9,
+        cl2: 1e9,
+        cl3: -1e9,
+        cl4: 1e9,
+        cd_min: 0.0,
+        drag_slope_per_rad: 0.0,
+    });
+    let mut elements = Vec::new();
+    for (arm, dir) in [Vector3::x(), -Vector3::x()].into_iter().enumerate() {
+        for k in 0..n_el {
+            let s = (k as f64 + 0.5) / n_el as f64 * r;
+            elements.push(BladeElement {
+                pos_body_m: dir * s,
+                span_dir_body: dir,
+                chord_dir_body: Vector3::z().cross(&dir),
+                chord_m: chord,
+                span_m: r / n_el as f64,
+                zero_lift_rad: zero_lift,
+                reversed_zero_lift_rad: zero_lift,
+                profile: 0,
+                reversed_profile: 0,
+                arm,
+            });
+        }
+    }
+    AeroModel {
+        elements,
+        profiles: vec![linear],
+    }
+}
+
+/// BET phase average against Vassberg's closed forms; trims and stability from both sources.
+fn vassberg(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let (rad, c, a0, slope) = (0.3, 0.05, 0.05, 2.0 * PI);
+    let aero = vassberg_blades(p.f("elements")? as usize, c, rad, a0, slope);
+    let norm = 2.0 * c / (2.0 * rad);
+    let chis = p.fs("chi")?;
+    let (mut e_cl, mut e_cm) = (0.0f64, 0.0f64);
+    let mut rows = Vec::new();
+    let (mut bet_cl, mut v_cl, mut bet_cm, mut v_cm) = (vec![], vec![], vec![], vec![]);
+    for &chi in &chis {
+        for alpha_deg in [0.0, 5.0] {
+            let al = f64::to_radians(alpha_deg);
+            let f = phase_average(&aero, rad, 1.0, chi, al);
+            let (cl, cm) = (f[2] / norm, f[3] / norm);
+            let (clv, cmv) = (
+                cl_bar(chi, al, slope * a0, slope),
+                cm_bar(chi, al, slope * a0, slope),
+            );
+            // Vassberg linearises in α: compare at α = 0; α = 5° rows show the nonlinearity.
+            if alpha_deg == 0.0 {
+                e_cl = e_cl.max(((cl - clv) / clv).abs());
+                e_cm = e_cm.max(((cm - cmv) / cmv).abs());
+            } else {
+                o.fig(
+                    format!("alpha5_difference_cm_chi{chi}"),
+                    (cm - cmv) / cmv,
+                    "relative",
+                );
+            }
+            rows.push(vec![
+                g(chi),
+                g(alpha_deg),
+                g(cl),
+                g(clv),
+                g(cm),
+                g(cmv),
+                g(f[4] / norm),
+            ]);
+            if alpha_deg == 0.0 {
+                bet_cl.push((chi, cl));
+                v_cl.push((chi, clv));
+                bet_cm.push((chi, cm));
+                v_cm.push((chi, cmv));
+            }
+        }
+    }
+    o.fig("max_relative_error_cl", e_cl, "relative");
+    o.fig("max_relative_error_cm", e_cm, "relative");
+    o.tables.push((
+        "Phase-averaged blade elements (straight radial blades, constant chord, linear lift, no drag) against Vassberg's C̄L, C̄M".into(),
+        ["χ = ωR/V", "α (deg)", "C̄L BET", "C̄L Vassberg", "C̄M BET", "C̄M Vassberg", "C̄P BET"].map(String::from).to_vec(),
+        rows,
+    ));
+    let file = "vassberg-coefficients.svg".to_string();
+    plot::lines(
+        &out.join(&file),
+        "Vassberg's closed forms against the phase-averaged blade elements (α = 0)",
+        &[format!(
+            "two blades, R = {rad} m, C = {c} m, C_l = 2π (α + {a0}), no drag, no stall"
+        )],
+        "χ = ωR/V",
+        "coefficient",
+        &[
+            Series {
+                name: "C̄L blade elements".into(),
+                points: bet_cl,
+            },
+            Series {
+                name: "C̄L Vassberg".into(),
+                points: v_cl,
+            },
+            Series {
+                name: "C̄M blade elements".into(),
+                points: bet_cm,
+            },
+            Series {
+                name: "C̄M Vassberg".into(),
+                points: v_cm,
+            },
+        ],
+        false,
+        false,
+    )?;
+    o.plots.push((
+        file,
+        "Lift and rolling-moment coefficients against the advance ratio.".into(),
+    ));
+
+    // Trims of a real boomerang from both sources.
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let tables = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
+    let vb = VassbergBlades::from_boomerang(&b, None);
+    let vas = SmoothedModel::new(&b, CoefficientSource::Vassberg(vb.clone()));
+    let mut rows = Vec::new();
+    for &om in &p.fs("reduced_spin")? {
+        let cond = TrimCondition {
+            reduced_spin: om,
+            speed_m_s: 28.0,
+            theta_rad: PI / 2.0,
+            psi_rad: 0.0,
+            density_kg_m3: 1.2,
+            gravity_m_s2: 9.8,
+        };
+        let show = |m: &SmoothedModel| -> String {
+            let t = find_trims(m, &cond);
+            if t.is_empty() {
+                "none in −5…45°".into()
+            } else {
+                t.iter()
+                    .map(|t| {
+                        format!(
+                            "{:.2}° ({})",
+                            t.alpha_rad.to_degrees(),
+                            if t.stable { "stable" } else { "unstable" }
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
+        };
+        let vt = find_trims(&vas, &cond);
+        let chi = om * vb.radius_m / b.radius_m;
+        let v35 = vt
+            .first()
+            .map(|t| {
+                let (dk, st) = vb.stability(chi, t.alpha_rad);
+                format!(
+                    "dκ/dα = {dk:.3} ({})",
+                    if st { "stable" } else { "unstable" }
+                )
+            })
+            .unwrap_or_else(|| "—".into());
+        rows.push(vec![g(om), show(&tables), show(&vas), v35]);
+    }
+    o.tables.push((
+        format!("Trim angle of incidence of {} at θ = 90° (Hess (5.2)/(5.4)): tables against Vassberg's coefficients, and Vassberg's stability (35)", b.name),
+        ["Ω", "tables (BET average)", "Vassberg", "Vassberg (35)"].map(String::from).to_vec(),
+        rows,
+    ));
+    Ok(())
+}
+
+fn hess_launch_files(r: &Runner, names: &[String]) -> Result<Vec<(String, Launch)>, String> {
+    names
+        .iter()
+        .map(|n| {
+            let p = r.root.join("boomerangs/launches").join(format!("{n}.toml"));
+            let f = LaunchFile::load(&p).map_err(|e| e.to_string())?;
+            let l = Launch::resolve(&hess_default().overridden_by(&f), &p)
+                .map_err(|e| e.to_string())?;
+            Ok((n.clone(), l))
+        })
+        .collect()
+}
+
+/// Hess's table 10.1 launches in all three models.
+fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let models: Vec<ModelSpec> = p
+        .ss("models")?
+        .iter()
+        .map(|m| ModelSpec::parse(m))
+        .collect::<Result<_, _>>()?;
+    let launches = hess_launch_files(r, &p.ss("launches")?)?;
+    let mut specs = Vec::new();
+    for (_, l) in &launches {
+        for m in &models {
+            specs.push(RunSpec {
+                b: b.clone(),
+                launch: Launch {
+                    output_interval_s: 0.02,
+                    ..l.clone()
+                },
+                model: *m,
+                aero: true,
+                extra_torque: None,
+            });
+        }
+    }
+    let flights = r.run(&specs);
+    let mut rows = Vec::new();
+    let mut csv = String::from("launch,model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_alpha_deg,max_nutation_deg\n");
+    let mut diffs = Vec::new();
+    for (li, (name, l)) in launches.iter().enumerate() {
+        let mut paths = Vec::new();
+        let mut alphas = Vec::new();
+        let mut per_model: Vec<(String, [f64; 2], f64)> = Vec::new();
+        for (mi, m) in models.iter().enumerate() {
+            let f = ok(&flights[li * models.len() + mi])?;
+            let land = f.landing();
+            let max_alpha = f.rows.iter().map(|r| r.alpha_deg).fold(f64::MIN, f64::max);
+            let max_nut = f
+                .rows
+                .iter()
+                .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
+                .fold(0.0, f64::max);
+            rows.push(vec![
+                name.clone(),
+                m.name(),
+                g(land.t_s),
+                g(land.pos_m[0]),
+                g(land.pos_m[1]),
+                g(f.distance_from_thrower_m()),
+                g(f.max_range_m()),
+                g(f.max_height_m()),
+                g(max_alpha),
+                g(max_nut),
+            ]);
+            let _ = writeln!(
+                csv,
+                "{name},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
+                m.name(),
+                land.t_s,
+                land.pos_m[0],
+                land.pos_m[1],
+                f.distance_from_thrower_m(),
+                f.max_range_m(),
+                f.max_height_m(),
+                max_alpha,
+                max_nut
+            );
+            paths.push((m.name(), path3(f)));
+            alphas.push(Series {
+                name: m.name(),
+                points: f.rows.iter().map(|r| (r.t_s, r.alpha_deg)).collect(),
+            });
+            per_model.push((m.name(), [land.pos_m[0], land.pos_m[1]], land.t_s));
+        }
+        for k in 1..per_model.len() {
+            let (a, b2) = (&per_model[0], &per_model[k]);
+            let d = ((a.1[0] - b2.1[0]).powi(2) + (a.1[1] - b2.1[1]).powi(2)).sqrt();
+            diffs.push(vec![
+                name.clone(),
+                format!("{} − {}", b2.0, a.0),
+                g(d),
+                g(b2.2 - a.2),
+            ]);
+        }
+        if per_model.len() >= 3 {
+            let (a, b2) = (&per_model[1], &per_model[2]);
+            let d = ((a.1[0] - b2.1[0]).powi(2) + (a.1[1] - b2.1[1]).powi(2)).sqrt();
+            diffs.push(vec![
+                name.clone(),
+                format!("{} − {}", b2.0, a.0),
+                g(d),
+                g(b2.2 - a.2),
+            ]);
+        }
+        let file = format!("paths-{}.svg", name.replace('/', "-"));
+        plot::projections(
+            &out.join(&file),
+            &format!("Hess 1973 launch {name}: paths in each model"),
+            &[launch_note(&b, l)],
+            &paths,
+        )?;
+        o.plots.push((
+            file,
+            format!("{name}: three orthogonal projections, one scale (Hess's fig. 10.1 layout)."),
+        ));
+        if li == 0 {
+            let file = format!("alpha-{}.svg", name.replace('/', "-"));
+            plot::lines(
+                &out.join(&file),
+                &format!("Angle of incidence, launch {name}"),
+                &[launch_note(&b, l)],
+                "t (s)",
+                "α (deg)",
+                &alphas,
+                false,
+                false,
+            )?;
+            o.plots.push((
+                file,
+                "α history in each model (the rigid models' α oscillates with the wobble).".into(),
+            ));
+        }
+    }
+    o.tables.push((
+        "Landing and extent of each flight (smoothed: c.m. reaches z = 0; rigid models: lowest point reaches z = 0)".into(),
+        ["launch", "model", "flight time (s)", "landing x (m)", "landing y (m)", "distance from thrower (m)", "max range (m)", "max height (m)", "max α (deg)", "max nutation (deg)"].map(String::from).to_vec(),
+        rows,
+    ));
+    o.tables.push((
+        "Differences between models".into(),
+        [
+            "launch",
+            "models",
+            "landing-point distance (m)",
+            "flight-time difference (s)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        diffs.clone(),
+    ));
+    // rapier − rigid agreement as a figure.
+    let worst = diffs
+        .iter()
+        .filter(|d| d[1].starts_with("rapier − rigid"))
+        .filter_map(|d| d[2].parse::<f64>().ok())
+        .fold(0.0, f64::max);
+    o.fig("max_landing_distance_rapier_vs_rigid", worst, "m");
+    o.csvs.push(("landings.csv".into(), csv));
+    Ok(())
+}
+
+/// Divergence of the full model from the smoothed one over spin ratio and elbow angle.
+fn smoothing_map(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let family = p.ss("boomerangs")?;
+    let control = p.s("control")?;
+    let chis = p.fs("chi0")?;
+    let speed = 28.0;
+    let mut names = family.clone();
+    names.push(control.clone());
+    let mut specs = Vec::new();
+    for n in &names {
+        let b = r.boomerang(n)?;
+        for &chi in &chis {
+            let spin = chi * speed / (2.0 * PI * b.radius_m);
+            let l = r.launch(LaunchFile {
+                spin_rev_s: Some(spin),
+                output_interval_s: Some(0.01),
+                ..Default::default()
+            })?;
+            for m in [ModelSpec::Smoothed, ModelSpec::Rigid(REFERENCE_TOLERANCE)] {
+                specs.push(RunSpec {
+                    b: b.clone(),
+                    launch: l.clone(),
+                    model: m,
+                    aero: true,
+                    extra_torque: None,
+                });
+            }
+        }
+    }
+    let flights = r.run(&specs);
+    let mut grid = vec![vec![f64::NAN; chis.len()]; names.len()];
+    let mut rows = Vec::new();
+    let mut csv = String::from("boomerang,elbow_or_arms,inertia_gap,chi0,divergence,landing_difference_m,max_nutation_deg,t_smoothed_s,t_rigid_s\n");
+    let mut k = 0;
+    for (ni, n) in names.iter().enumerate() {
+        let b = r.boomerang(n)?;
+        for (ci, &chi) in chis.iter().enumerate() {
+            let (fs, fr) = (ok(&flights[k])?, ok(&flights[k + 1])?);
+            k += 2;
+            let n_common = fs.rows.len().min(fr.rows.len()).saturating_sub(1);
+            let size = fs.max_range_m().max(fr.max_range_m()).max(1.0);
+            let div = (0..n_common)
+                .map(|i| (Vector3::from(fs.rows[i].pos_m) - Vector3::from(fr.rows[i].pos_m)).norm())
+                .fold(0.0, f64::max)
+                / size;
+            let (ls, lr) = (fs.landing().pos_m, fr.landing().pos_m);
+            let dland = ((ls[0] - lr[0]).powi(2) + (ls[1] - lr[1]).powi(2)).sqrt();
+            let nut = fr
+                .rows
+                .iter()
+                .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
+                .fold(0.0, f64::max);
+            grid[ni][ci] = div;
+            let label = if *n == control {
+                format!("{} arms", b.arm_count)
+            } else {
+                n.trim_start_matches("classic-").to_string()
+            };
+            rows.push(vec![
+                n.clone(),
+                g(b.inertia_gap()),
+                g(chi),
+                g(div),
+                g(dland),
+                g(nut),
+            ]);
+            let _ = writeln!(
+                csv,
+                "{n},{label},{:.6},{chi},{div:.6},{dland:.6},{nut:.6},{:.6},{:.6}",
+                b.inertia_gap(),
+                fs.landing().t_s,
+                fr.landing().t_s
+            );
+        }
+    }
+    let ys: Vec<f64> = (0..names.len()).map(|i| i as f64).collect();
+    let file = "divergence-map.svg".to_string();
+    plot::heatmap(
+        &out.join(&file),
+        "Where smoothing breaks down: divergence of the rigid body from the smoothed model",
+        &[
+            "launch: Hess's θ = 90°, ψ = −20°, 28 m/s, from 2 m; spin set by χ0 = ω a / v; classic-NNN: elbow angle NNN°, tri-blade: I1 = I2 control".into(),
+        ],
+        "initial spin ratio χ0 = ω a / v",
+        "boomerang",
+        &chis,
+        &ys,
+        &grid,
+        0.1,
+        "largest position difference / flight size",
+        &names,
+    )?;
+    o.plots.push((file, "Divergence (largest position difference over the common flight time, divided by the larger maximum range); black line: 10 %.".into()));
+    let fam_min = grid[..family.len()]
+        .iter()
+        .flatten()
+        .copied()
+        .fold(f64::MAX, f64::min);
+    let ctrl_max = grid[family.len()].iter().copied().fold(0.0, f64::max);
+    o.fig("min_divergence_two_arm_family", fam_min, "of flight size");
+    o.fig("max_divergence_control", ctrl_max, "of flight size");
+    o.tables.push((
+        "Divergence, landing-point difference and largest nutation of the rigid body".into(),
+        [
+            "boomerang",
+            "(I3 − I2)/I3",
+            "χ0",
+            "divergence",
+            "landing difference (m)",
+            "max nutation (deg)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    ));
+    o.csvs.push(("divergence.csv".into(), csv));
+    Ok(())
+}
+
+/// Nutation against elbow angle and spin, rigid and rapier.
+fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let names = p.ss("boomerangs")?;
+    let spins = p.fs("spin_rev_s")?;
+    let t_obs = p.f("t_observe_s")?;
+    let models = [
+        ModelSpec::Rigid(REFERENCE_TOLERANCE),
+        ModelSpec::Rapier(RapierOptions {
+            after_landing_s: 0.0,
+            ..RapierOptions::default()
+        }),
+    ];
+    let mut specs = Vec::new();
+    for n in &names {
+        let b = r.boomerang(n)?;
+        for &s in &spins {
+            let l = r.launch(LaunchFile {
+                spin_rev_s: Some(s),
+                t_max_s: Some(t_obs),
+                output_interval_s: Some(0.002),
+                ..Default::default()
+            })?;
+            for m in models {
+                specs.push(RunSpec {
+                    b: b.clone(),
+                    launch: l.clone(),
+                    model: m,
+                    aero: true,
+                    extra_torque: None,
+                });
+            }
+        }
+    }
+    let flights = r.run(&specs);
+    let mut rows = Vec::new();
+    let mut series: Vec<Series> = spins
+        .iter()
+        .map(|s| Series {
+            name: format!("rigid, {s} rev/s"),
+            points: vec![],
+        })
+        .collect();
+    let mut growth_series: Vec<Series> = spins
+        .iter()
+        .map(|s| Series {
+            name: format!("rigid, {s} rev/s"),
+            points: vec![],
+        })
+        .collect();
+    let mut worst_disagreement = 0.0f64;
+    let mut csv =
+        String::from("boomerang,inertia_gap,spin_rev_s,model,max_nutation_deg,growth_rate_per_s\n");
+    let mut k = 0;
+    for n in &names {
+        let b = r.boomerang(n)?;
+        for (si, &s) in spins.iter().enumerate() {
+            let mut vals = Vec::new();
+            for m in models {
+                let f = ok(&flights[k])?;
+                k += 1;
+                let nut: Vec<(f64, f64)> = f
+                    .rows
+                    .iter()
+                    .map(|r| (r.t_s, r.rigid.unwrap().nutation_deg))
+                    .collect();
+                let max_in = |a: f64, b2: f64| {
+                    nut.iter()
+                        .filter(|x| x.0 >= a && x.0 <= b2)
+                        .map(|x| x.1)
+                        .fold(0.0, f64::max)
+                };
+                let early = max_in(0.0, 0.1 * t_obs).max(1e-6);
+                let late = max_in(0.7 * t_obs, t_obs).max(1e-6);
+                let growth = (late / early).ln() / (0.8 * t_obs);
+                let peak = nut.iter().map(|x| x.1).fold(0.0, f64::max);
+                let _ = writeln!(
+                    csv,
+                    "{n},{:.6},{s},{},{peak:.6},{growth:.6}",
+                    b.inertia_gap(),
+                    m.name()
+                );
+                vals.push((peak, growth));
+            }
+            worst_disagreement = worst_disagreement.max((vals[0].0 - vals[1].0).abs());
+            series[si].points.push((b.inertia_gap(), vals[0].0));
+            growth_series[si].points.push((b.inertia_gap(), vals[0].1));
+            rows.push(vec![
+                n.clone(),
+                g(b.inertia_gap()),
+                g(s),
+                g(vals[0].0),
+                g(vals[1].0),
+                g(vals[0].1),
+                g(vals[1].1),
+            ]);
+        }
+    }
+    o.fig(
+        "max_peak_nutation_difference_rigid_vs_rapier",
+        worst_disagreement,
+        "deg",
+    );
+    o.tables.push((
+        format!("Nutation in the first {t_obs} s of Hess's default launch (growth rate: ln(peak in the last 30 % / peak in the first 10 %) / (0.8 t))"),
+        ["boomerang", "(I3 − I2)/I3", "spin (rev/s)", "peak nutation rigid (deg)", "peak nutation rapier (deg)", "growth rigid (1/s)", "growth rapier (1/s)"].map(String::from).to_vec(),
+        rows,
+    ));
+    for (file, s, yl) in [
+        ("nutation-vs-gap.svg", series, "peak nutation (deg)"),
+        (
+            "growth-vs-gap.svg",
+            growth_series,
+            "nutation growth rate (1/s)",
+        ),
+    ] {
+        plot::lines(&out.join(file), &format!("Obtuse-angle family: {yl} against (I3 − I2)/I3"), &[format!("classic-090 … classic-170 (elbow angle rising to the left); Hess's default launch, first {t_obs} s; reference integrator")], "(I3 − I2)/I3", yl, &s, false, false)?;
+        o.plots.push((
+            file.into(),
+            format!("{yl} against the inertia gap (obtuse elbows on the left)."),
+        ));
+    }
+    o.csvs.push(("nutation.csv".into(), csv));
+    Ok(())
+}
+
+/// The ground-impact cases of the full-model issue.
+fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let cases: Vec<(&str, LaunchFile)> = vec![
+        (
+            "flat drop",
+            LaunchFile {
+                theta_deg: Some(0.0),
+                speed_m_s: Some(1e-3),
+                omega_body_rad_s: Some([0.0; 3]),
+                position_m: Some([0.0, 0.0, 0.5]),
+                ..Default::default()
+            },
+        ),
+        (
+            "edge-on, 25 m/s, 12 rev/s",
+            LaunchFile {
+                theta_deg: Some(90.0),
+                psi_deg: Some(45.0),
+                speed_m_s: Some(25.0),
+                spin_rev_s: Some(12.0),
+                position_m: Some([0.0, 0.0, 0.45]),
+                ..Default::default()
+            },
+        ),
+        (
+            "spin axis vertical",
+            LaunchFile {
+                theta_deg: Some(0.0),
+                alpha_deg: Some(20.0),
+                speed_m_s: Some(15.0),
+                spin_rev_s: Some(10.0),
+                position_m: Some([0.0, 0.0, 0.6]),
+                ..Default::default()
+            },
+        ),
+        (
+            "grazing",
+            LaunchFile {
+                theta_deg: Some(8.0),
+                alpha_deg: Some(2.0),
+                speed_m_s: Some(20.0),
+                spin_rev_s: Some(10.0),
+                position_m: Some([0.0, 0.0, 0.2]),
+                ..Default::default()
+            },
+        ),
+    ];
+    let mut specs = Vec::new();
+    for (_, lf) in &cases {
+        let l = r.launch(LaunchFile {
+            t_max_s: Some(10.0),
+            ..lf.clone()
+        })?;
+        specs.push(RunSpec {
+            b: b.clone(),
+            launch: l.clone(),
+            model: ModelSpec::Rigid(REFERENCE_TOLERANCE),
+            aero: false,
+            extra_torque: None,
+        });
+        specs.push(RunSpec {
+            b: b.clone(),
+            launch: l,
+            model: ModelSpec::Rapier(RapierOptions {
+                after_landing_s: 5.0,
+                ..RapierOptions::default()
+            }),
+            aero: false,
+            extra_torque: None,
+        });
+    }
+    let flights = r.run(&specs);
+    let mut rows = Vec::new();
+    let (mut pen, mut gain, mut dt_contact) = (0.0f64, f64::MIN, 0.0f64);
+    for (k, (name, _)) in cases.iter().enumerate() {
+        let (fr, fp) = (ok(&flights[2 * k])?, ok(&flights[2 * k + 1])?);
+        let i = fp.impact.clone().unwrap_or_default();
+        let t_ref = fr.landing().t_s;
+        let t_hit = i.first_contact_t_s.unwrap_or(f64::NAN);
+        pen = pen.max(i.max_penetration_m);
+        gain = gain.max(i.max_energy_gain_in_contact_j / fp.rows[0].e_total_j().abs().max(1e-9));
+        dt_contact = dt_contact.max((t_hit - t_ref).abs());
+        rows.push(vec![
+            name.to_string(),
+            g(t_ref),
+            g(t_hit),
+            i.contacts.to_string(),
+            g(1e3 * i.max_penetration_m),
+            g(i.max_energy_gain_in_contact_j),
+            g(i.position_correction_j),
+            i.rest_t_s.map(g).unwrap_or("—".into()),
+            format!("{}", fp.stop),
+            g(fp.rows[0].e_total_j()),
+            g(fp.landing().e_total_j()),
+        ]);
+    }
+    o.fig("max_penetration", pen, "m");
+    o.fig("max_impulse_energy_gain", gain, "of initial energy");
+    o.fig("max_first_contact_time_difference", dt_contact, "s");
+    o.tables.push((
+        format!("Ground impacts of {} (no aerodynamics, so that only the contact can change the energy); friction 0.5, restitution 0, dt {:e} s", b.name, RapierOptions::default().dt_s),
+        ["case", "reference landing (s)", "first contact (s)", "contacts", "max penetration (mm)", "max energy change of an impulse (J)", "push-out energy (J)", "at rest (s)", "stopped", "E start (J)", "E end (J)"].map(String::from).to_vec(),
+        rows,
+    ));
+    o.findings.push("An impulse never adds kinetic energy (the figure is ≤ 0 up to round-off). Rapier does push penetrations out by moving the body without a velocity; the potential energy this adds is listed separately (push-out energy) and is of the order m g × penetration.".into());
+    Ok(())
+}
+
+/// Hess's wind case against still air.
+fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let models: Vec<ModelSpec> = p
+        .ss("models")?
+        .iter()
+        .map(|m| ModelSpec::parse(m))
+        .collect::<Result<_, _>>()?;
+    let (_, windy) = hess_launch_files(r, &[p.s("launch")?])?.remove(0);
+    let still = Launch {
+        wind: boomerang::launch::Wind {
+            speed_m_s: 0.0,
+            gradient_per_s: 0.0,
+            direction_rad: 0.0,
+        },
+        ..windy.clone()
+    };
+    let _ = WindFile::default();
+    let mut specs = Vec::new();
+    for m in &models {
+        for l in [&still, &windy] {
+            specs.push(RunSpec {
+                b: b.clone(),
+                launch: Launch {
+                    output_interval_s: 0.02,
+                    ..l.clone()
+                },
+                model: *m,
+                aero: true,
+                extra_torque: None,
+            });
+        }
+    }
+    let flights = r.run(&specs);
+    let mut rows = Vec::new();
+    let mut paths = Vec::new();
+    for (k, m) in models.iter().enumerate() {
+        let (fs, fw) = (ok(&flights[2 * k])?, ok(&flights[2 * k + 1])?);
+        let (a, c) = (fs.landing().pos_m, fw.landing().pos_m);
+        let drift = ((c[0] - a[0]).powi(2) + (c[1] - a[1]).powi(2)).sqrt();
+        o.fig(format!("landing_shift_{}", m.name()), drift, "m");
+        rows.push(vec![
+            m.name(),
+            g(fs.landing().t_s),
+            g(fw.landing().t_s),
+            g(a[0]),
+            g(a[1]),
+            g(c[0]),
+            g(c[1]),
+            g(drift),
+        ]);
+        paths.push((format!("{} still", m.name()), path3(fs)));
+        paths.push((format!("{} wind", m.name()), path3(fw)));
+    }
+    o.tables.push((
+        "Wind (w0 = 1 m/s, w1 = 0.1 /s, β = 45°) against still air".into(),
+        [
+            "model",
+            "flight time still (s)",
+            "flight time wind (s)",
+            "landing x still",
+            "landing y still",
+            "landing x wind",
+            "landing y wind",
+            "landing shift (m)",
+        ]
+        .map(String::from)
+        .to_vec(),
+        rows,
+    ));
+    let file = "wind-paths.svg".to_string();
+    plot::projections(
+        &out.join(&file),
+        "Hess's wind case against still air",
+        &[launch_note(&b, &windy)],
+        &paths,
+    )?;
+    o.plots
+        .push((file, "Paths with and without wind in each model.".into()));
+    Ok(())
+}
+
+/// Hess (5.8)/(5.2) trim angle against the mean α of the near-horizontal part of flights.
+fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let models: Vec<ModelSpec> = p
+        .ss("models")?
+        .iter()
+        .map(|m| ModelSpec::parse(m))
+        .collect::<Result<_, _>>()?;
+    let spins = p.fs("spin_rev_s")?;
+    let sm = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
+    let mut specs = Vec::new();
+    for &s in &spins {
+        let l = r.launch(LaunchFile {
+            spin_rev_s: Some(s),
+            output_interval_s: Some(0.005),
+            ..Default::default()
+        })?;
+        for m in &models {
+            specs.push(RunSpec {
+                b: b.clone(),
+                launch: l.clone(),
+                model: *m,
+                aero: true,
+                extra_torque: None,
+            });
+        }
+    }
+    let flights = r.run(&specs);
+    let mut rows = Vec::new();
+    let mut worst = 0.0f64;
+    for (si, &s) in spins.iter().enumerate() {
+        for (mi, m) in models.iter().enumerate() {
+            let f = ok(&flights[si * models.len() + mi])?;
+            // Near-horizontal: |v_z| < 0.1 v and |θ − 90°| < 15°, between rows.
+            let mut sel = Vec::new();
+            for w in f.rows.windows(2) {
+                let vz = (w[1].pos_m[2] - w[0].pos_m[2]) / (w[1].t_s - w[0].t_s);
+                if vz.abs() < 0.1 * w[0].speed_m_s && (w[0].theta_deg - 90.0).abs() < 15.0 {
+                    sel.push(&w[0]);
+                }
+            }
+            if sel.is_empty() {
+                rows.push(vec![
+                    g(s),
+                    m.name(),
+                    "no near-horizontal part".into(),
+                    "".into(),
+                    "".into(),
+                    "".into(),
+                ]);
+                continue;
+            }
+            let n = sel.len() as f64;
+            let mean = |f: &dyn Fn(&boomerang::flight::Row) -> f64| {
+                sel.iter().map(|r| f(r)).sum::<f64>() / n
+            };
+            let (al, om, v, th, ps) = (
+                mean(&|r| r.alpha_deg),
+                mean(&|r| r.reduced_spin),
+                mean(&|r| r.speed_m_s),
+                mean(&|r| r.theta_deg),
+                mean(&|r| r.psi_deg),
+            );
+            let cond = TrimCondition {
+                reduced_spin: om,
+                speed_m_s: v,
+                theta_rad: th.to_radians(),
+                psi_rad: ps.to_radians(),
+                density_kg_m3: 1.2,
+                gravity_m_s2: 9.8,
+            };
+            let trims = find_trims(&sm, &cond);
+            let t = trims
+                .iter()
+                .map(|t| t.alpha_rad.to_degrees())
+                .min_by(|a, b2| (a - al).abs().total_cmp(&(b2 - al).abs()));
+            if let (Some(t), ModelSpec::Smoothed) = (t, m) {
+                worst = worst.max((t - al).abs());
+            }
+            rows.push(vec![
+                g(s),
+                m.name(),
+                format!("{} rows over {:.2} s", sel.len(), n * 0.005),
+                g(al),
+                t.map(g).unwrap_or("none".into()),
+                g(om),
+            ]);
+        }
+    }
+    o.fig("max_difference_smoothed_mean_alpha_vs_trim", worst, "deg");
+    o.tables.push((
+        format!("Trim α (Hess (5.2)/(5.4) at the mean Ω, v, θ, ψ of the part) against the mean α of the near-horizontal part of {} flights", b.name),
+        ["spin (rev/s)", "model", "near-horizontal part", "mean α (deg)", "trim α (deg)", "mean Ω"].map(String::from).to_vec(),
+        rows,
+    ));
+    o.findings.push("Near-horizontal = |dz/dt| < 0.1 v with θ within 15° of 90°. The smoothed flights pass through trim quickly rather than sit in it, so the mean α of a short part need not equal the trim value; the table shows how far it is.".into());
+    Ok(())
+}
+
+// ---------------------------------------------------------------- runner and report
+
+type Kind = fn(&Runner, &Params, &Path, &mut Outcome) -> Result<(), String>;
+
+fn kind(name: &str) -> Option<Kind> {
+    Some(match name {
+        "torque_free" => torque_free,
+        "convergence" => convergence,
+        "scaling" => scaling,
+        "vassberg" => vassberg,
+        "hess_launches" => hess_launches,
+        "smoothing_map" => smoothing_map,
+        "instability" => instability,
+        "ground_impact" => ground_impact,
+        "wind" => wind,
+        "trim" => trim,
+        _ => return None,
+    })
+}
+
+struct Result1 {
+    e: ExperimentFile,
+    outcome: Result<Outcome, String>,
+    checks: Vec<(String, f64, String, bool, String)>,
+    golden: Vec<(String, bool, String)>,
+    seconds: f64,
+}
+
+/// Compare a CSV with its blessed copy: same header and rows; listed columns within their
+/// absolute tolerance, other columns equal as text.
+fn compare_golden(new: &str, old: &str, tol: &BTreeMap<String, f64>) -> Result<(), String> {
+    let (n, o): (Vec<&str>, Vec<&str>) = (new.lines().collect(), old.lines().collect());
+    if n.first() != o.first() {
+        return Err(format!(
+            "header changed: {:?} vs blessed {:?}",
+            n.first(),
+            o.first()
+        ));
+    }
+    if n.len() != o.len() {
+        return Err(format!("{} rows vs {} blessed", n.len() - 1, o.len() - 1));
+    }
+    let header: Vec<&str> = n[0].split(',').collect();
+    for (k, (a, b)) in n.iter().zip(&o).enumerate().skip(1) {
+        for ((col, x), y) in header.iter().zip(a.split(',')).zip(b.split(',')) {
+            match tol.get(*col) {
+                Some(t) => {
+                    let (xv, yv): (f64, f64) =
+                        (x.parse().unwrap_or(f64::NAN), y.parse().unwrap_or(f64::NAN));
+                    if !((xv - yv).abs() <= *t) {
+                        return Err(format!(
+                            "row {k}, {col}: {x} vs blessed {y} (tolerance {t})"
+                        ));
+                    }
+                }
+                None if x != y => return Err(format!("row {k}, {col}: {x} vs blessed {y}")),
+                None => {}
+            }
+        }
+    }
+    Ok(())
+}
+
+pub fn run(args: &ValidateArgs) -> Result<bool, String> {
+    let dir = args.root.join("validation/experiments");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    let mut exps = Vec::new();
+    for f in &files {
+        let text = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
+        let e: ExperimentFile = toml::from_str(&text)
+            .map_err(|e| format!("{}: {}", f.display(), e.to_string().trim()))?;
+        if kind(&e.kind).is_none() {
+            return Err(format!("{}: field `kind`: expected one of torque_free, convergence, scaling, vassberg, hess_launches, smoothing_map, instability, ground_impact, wind, trim, got {}", f.display(), e.kind));
+        }
+        if args.only.as_ref().is_none_or(|o| *o == e.id) {
+            exps.push(e);
+        }
+    }
+    if exps.is_empty() {
+        return Err(format!(
+            "no experiment with id {:?} in {}",
+            args.only,
+            dir.display()
+        ));
+    }
+    let mode = if args.quick { "quick" } else { "full" };
+    plot::set_also_png(args.png);
+    let out_root = args.out_dir.clone().unwrap_or_else(|| {
+        args.root.join(if args.quick {
+            "validation/out-quick"
+        } else {
+            "validation/out"
+        })
+    });
+    let pb = if args.progress {
+        ProgressBar::new(0)
+    } else {
+        ProgressBar::hidden()
+    };
+    pb.set_style(
+        ProgressStyle::with_template(
+            "{msg:20} [{bar:30}] {pos}/{len} flights, {per_sec}, ETA {eta}",
+        )
+        .expect("template")
+        .progress_chars("=> "),
+    );
+    let runner = Runner {
+        pb: pb.clone(),
+        root: args.root.clone(),
+        cache: Default::default(),
+    };
+    let started = std::time::Instant::now();
+    let mut results = Vec::new();
+    for e in exps {
+        pb.set_message(e.id.clone());
+        let out = out_root.join(&e.id);
+        // Start clean so that no stale figure survives a changed experiment.
+        let _ = std::fs::remove_dir_all(&out);
+        std::fs::create_dir_all(&out).map_err(|err| format!("{}: {err}", out.display()))?;
+        let mut params = e.params.clone();
+        if args.quick {
+            for (k, v) in &e.quick_params {
+                params.insert(k.clone(), v.clone());
+            }
+        }
+        let t0 = std::time::Instant::now();
+        let mut o = Outcome::default();
+        let outcome =
+            kind(&e.kind).expect("checked")(&runner, &Params(params), &out, &mut o).map(|_| o);
+        let seconds = t0.elapsed().as_secs_f64();
+        let mut checks = Vec::new();
+        let mut golden = Vec::new();
+        if let Ok(o) = &outcome {
+            for (name, c) in &e.checks {
+                match o.figures.iter().find(|f| f.0 == *name) {
+                    Some((_, v, unit)) => {
+                        let pass = c.min.is_none_or(|m| *v >= m) && c.max.is_none_or(|m| *v <= m);
+                        let bound = match (c.min, c.max) {
+                            (Some(a), Some(b)) => format!("{} … {}", g(a), g(b)),
+                            (Some(a), None) => format!("≥ {}", g(a)),
+                            (None, Some(b)) => format!("≤ {}", g(b)),
+                            _ => "—".into(),
+                        };
+                        checks.push((
+                            name.clone(),
+                            *v,
+                            format!("{bound} {unit}"),
+                            pass,
+                            c.why.clone(),
+                        ));
+                    }
+                    None => checks.push((
+                        name.clone(),
+                        f64::NAN,
+                        "figure missing".into(),
+                        false,
+                        c.why.clone(),
+                    )),
+                }
+            }
+            for (file, content) in &o.csvs {
+                std::fs::write(out.join(file), content).map_err(|err| err.to_string())?;
+            }
+            for (file, tol) in &e.golden {
+                let new = o
+                    .csvs
+                    .iter()
+                    .find(|c| c.0 == *file)
+                    .map(|c| c.1.clone())
+                    .unwrap_or_default();
+                let gpath = args
+                    .root
+                    .join("validation/golden")
+                    .join(mode)
+                    .join(&e.id)
+                    .join(file);
+                if args.bless {
+                    std::fs::create_dir_all(gpath.parent().expect("parent"))
+                        .map_err(|err| err.to_string())?;
+                    std::fs::write(&gpath, &new).map_err(|err| err.to_string())?;
+                    golden.push((file.clone(), true, "blessed".into()));
+                } else {
+                    match std::fs::read_to_string(&gpath) {
+                        Ok(old) => match compare_golden(&new, &old, tol) {
+                            Ok(()) => golden.push((
+                                file.clone(),
+                                true,
+                                format!(
+                                    "matches {}",
+                                    gpath.strip_prefix(&args.root).unwrap_or(&gpath).display()
+                                ),
+                            )),
+                            Err(why) => golden.push((file.clone(), false, why)),
+                        },
+                        Err(_) => golden.push((
+                            file.clone(),
+                            false,
+                            format!("no blessed copy at {} (run with --bless)", gpath.display()),
+                        )),
+                    }
+                }
+            }
+            std::fs::write(
+                out.join("summary.md"),
+                experiment_md(&e, o, &checks, &golden, seconds, ""),
+            )
+            .map_err(|err| err.to_string())?;
+        }
+        results.push(Result1 {
+            e,
+            outcome,
+            checks,
+            golden,
+            seconds,
+        });
+    }
+    pb.finish_and_clear();
+    let all_pass = results
+        .iter()
+        .all(|r| r.outcome.is_ok() && r.checks.iter().all(|c| c.3) && r.golden.iter().all(|g| g.1));
+    let report = report_md(
+        &results,
+        mode,
+        started.elapsed().as_secs_f64(),
+        &out_root,
+        &args.root,
+    );
+    let report_path = if args.quick || args.out_dir.is_some() || args.only.is_some() {
+        out_root.join("REPORT.md")
+    } else {
+        args.root.join("validation/REPORT.md")
+    };
+    std::fs::write(&report_path, report).map_err(|e| format!("{}: {e}", report_path.display()))?;
+    for r in &results {
+        let status = match &r.outcome {
+            Err(e) => format!("ERROR {e}"),
+            Ok(_) if r.checks.iter().all(|c| c.3) && r.golden.iter().all(|g| g.1) => "pass".into(),
+            Ok(_) => "FAIL".into(),
+        };
+        println!("{:24} {:>7.1} s  {status}", r.e.id, r.seconds);
+        for c in r.checks.iter().filter(|c| !c.3) {
+            println!("    {}: {} outside {}", c.0, g(c.1), c.2);
+        }
+        for gl in r.golden.iter().filter(|g| !g.1) {
+            println!("    golden {}: {}", gl.0, gl.2);
+        }
+    }
+    println!("report: {}", report_path.display());
+    Ok(all_pass)
+}
+
+fn table_md(title: &str, header: &[String], rows: &[Vec<String>]) -> String {
+    let mut s = format!(
+        "**{title}**\n\n| {} |\n|{}|\n",
+        header.join(" | "),
+        header.iter().map(|_| "---").collect::<Vec<_>>().join("|")
+    );
+    for r in rows {
+        let _ = writeln!(s, "| {} |", r.join(" | "));
+    }
+    s.push('\n');
+    s
+}
+
+fn experiment_md(
+    e: &ExperimentFile,
+    o: &Outcome,
+    checks: &[(String, f64, String, bool, String)],
+    golden: &[(String, bool, String)],
+    seconds: f64,
+    plot_prefix: &str,
+) -> String {
+    let mut s = format!(
+        "## {} (`{}`)\n\n**Question.** {}\n\n**Method.** {}\n\n",
+        e.title,
+        e.id,
+        e.question.trim(),
+        e.method.trim()
+    );
+    if !checks.is_empty() {
+        let rows: Vec<Vec<String>> = checks
+            .iter()
+            .map(|c| {
+                vec![
+                    c.0.clone(),
+                    g(c.1),
+                    c.2.clone(),
+                    if c.3 {
+                        "pass".into()
+                    } else {
+                        "**FAIL**".into()
+                    },
+                    c.4.clone(),
+                ]
+            })
+            .collect();
+        s += &table_md(
+            "Checks",
+            &["figure", "value", "required", "result", "why"].map(String::from),
+            &rows,
+        );
+    }
+    for (t, h, r) in &o.tables {
+        s += &table_md(t, h, r);
+    }
+    let others: Vec<Vec<String>> = o
+        .figures
+        .iter()
+        .filter(|f| !checks.iter().any(|c| c.0 == f.0))
+        .map(|f| vec![f.0.clone(), g(f.1), f.2.clone()])
+        .collect();
+    if !others.is_empty() {
+        s += &table_md(
+            "Other figures",
+            &["figure", "value", "unit"].map(String::from),
+            &others,
+        );
+    }
+    for (file, caption) in &o.plots {
+        let _ = write!(s, "![{caption}]({plot_prefix}{file})\n\n*{caption}*\n\n");
+    }
+    for f in &o.findings {
+        let _ = write!(s, "> {f}\n\n");
+    }
+    for gl in golden {
+        let _ = writeln!(
+            s,
+            "Golden `{}`: {} — {}\n",
+            gl.0,
+            if gl.1 { "ok" } else { "**MISMATCH**" },
+            gl.2
+        );
+    }
+    let _ = writeln!(s, "*{seconds:.1} s.*\n");
+    s
+}
+
+fn report_md(
+    results: &[Result1],
+    mode: &str,
+    seconds: f64,
+    out_root: &Path,
+    root: &Path,
+) -> String {
+    let rel = out_root
+        .strip_prefix(root.join("validation"))
+        .map(|p| p.to_path_buf())
+        .unwrap_or_else(|_| out_root.to_path_buf());
+    let mut s = format!(
+        "# Validation report\n\nRegenerated by `boomerang validate{}` ({} run, {:.0} s on {} threads). Each section: the question, the method, the figures with pass/fail where a right answer is known, and the plots. Nothing here is edited by hand.\n\n| experiment | result | time (s) |\n|---|---|---|\n",
+        if mode == "quick" { " --quick" } else { "" },
+        mode,
+        seconds,
+        rayon::current_num_threads()
+    );
+    for r in results {
+        let res = match &r.outcome {
+            Err(e) => format!("error: {e}"),
+            Ok(_) => {
+                let failed = r.checks.iter().filter(|c| !c.3).count()
+                    + r.golden.iter().filter(|g| !g.1).count();
+                if failed == 0 {
+                    format!("pass ({} checks)", r.checks.len() + r.golden.len())
+                } else {
+                    format!("**{failed} failed**")
+                }
+            }
+        };
+        let _ = writeln!(
+            s,
+            "| [{}](#{}) | {res} | {:.1} |",
+            r.e.title,
+            anchor(&r.e.title, &r.e.id),
+            r.seconds
+        );
+    }
+    s.push('\n');
+    for r in results {
+        match &r.outcome {
+            Ok(o) => {
+                s += &experiment_md(
+                    &r.e,
+                    o,
+                    &r.checks,
+                    &r.golden,
+                    r.seconds,
+                    &format!("{}/{}/", rel.display(), r.e.id),
+                )
+            }
+            Err(e) => {
+                let _ = write!(s, "## {} (`{}`)\n\n**Error:** {e}\n\n", r.e.title, r.e.id);
+            }
+        }
+    }
+    s
+}
+
+fn anchor(title: &str, id: &str) -> String {
+    let t = format!("{title} ({id})").to_lowercase();
+    t.chars()
+        .filter_map(|c| {
+            if c.is_alphanumeric() || c == '-' || c == '_' {
+                Some(c)
+            } else if c == ' ' {
+                Some('-')
+            } else {
+                None
+            }
+        })
+        .collect()
+}
