@@ -46,6 +46,12 @@ enum Command {
     },
     /// Fly one launch and print a summary; the path goes to --out as CSV.
     Fly(FlyArgs),
+    /// Fly one launch in several models, overlay the paths and print their differences.
+    Compare(CompareArgs),
+    /// Fly a grid of launches (and elbow angles) in parallel; one CSV row per run.
+    Sweep(SweepCli),
+    /// Find a launch near the given one that lands back at the thrower.
+    Return(ReturnArgs),
     /// Benchmark figures: table build time, time and RHS evaluations per smoothed flight.
     Bench {
         #[arg(default_value = "boomerangs/hess-6402.toml")]
@@ -108,7 +114,7 @@ enum ModelName {
     Rapier,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
 enum GyroName {
     /// Rotation integrated accurately outside Rapier and fed to it (default).
     Accurate,
@@ -116,7 +122,7 @@ enum GyroName {
     Native,
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
 enum ForceName {
     Summed,
     PerElement,
@@ -135,6 +141,10 @@ struct FlyArgs {
     tables: Option<PathBuf>,
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Draw the flight: Hess's fig. 10.1 layout (three projections, one scale) to FILE
+    /// (.svg or .png) and a time-series sheet to FILE-series.svg|png.
+    #[arg(long)]
+    plot: Option<PathBuf>,
     /// Relative and absolute tolerance of the adaptive integrator (smoothed, vassberg,
     /// rigid; defaults 1e-7 smoothed, 1e-9 rigid).
     #[arg(long)]
@@ -146,7 +156,7 @@ struct FlyArgs {
 }
 
 /// Options of `--model rapier`.
-#[derive(Args, Default)]
+#[derive(Args, Default, Clone)]
 struct RapierFlags {
     /// Rapier: how rotation is integrated.
     #[arg(long, value_enum)]
@@ -225,6 +235,87 @@ impl RapierFlags {
         }
         Ok(o)
     }
+}
+
+#[derive(Args)]
+struct SweepCli {
+    file: PathBuf,
+    /// Base launch file (default: Hess's θ = 90°, ψ = −20° case); launch flags adjust it.
+    #[arg(long)]
+    launch: Option<PathBuf>,
+    /// NAME=START:STOP:N; NAME is a launch key (spin_rev_s, speed_m_s, alpha_deg, theta_deg,
+    /// phi_deg, psi_deg, z_m, wind.speed_m_s, wind.gradient_per_s, wind.direction_deg,
+    /// air.density_kg_m3, air.gravity_m_s2) or elbow_angle_deg ([v_shape] files). Repeat.
+    #[arg(long, required = true)]
+    vary: Vec<String>,
+    #[arg(long, value_enum, default_value_t = ModelName::Smoothed)]
+    model: ModelName,
+    /// The sweep CSV; if it exists (same header) the runs in it are skipped.
+    #[arg(long)]
+    out: PathBuf,
+    /// One variable: lines; two: a heat map of the distance from the thrower.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// Run only the i-th of N disjoint parts (i from 1), e.g. for a job array.
+    #[arg(long, default_value = "1/1")]
+    shard: String,
+    #[arg(long)]
+    no_progress: bool,
+    #[command(flatten)]
+    launch_flags: LaunchFlags,
+}
+
+#[derive(Args)]
+struct ReturnArgs {
+    file: PathBuf,
+    /// Starting launch (default: Hess's θ = 90°, ψ = −20° case); launch flags adjust it.
+    #[arg(long)]
+    launch: Option<PathBuf>,
+    #[arg(long, value_enum, default_value_t = ModelName::Smoothed)]
+    model: ModelName,
+    /// Launch keys the search may change.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "spin_rev_s,speed_m_s,theta_deg,psi_deg"
+    )]
+    free: Vec<String>,
+    /// Most flights to try.
+    #[arg(long, default_value_t = 300)]
+    max_flights: usize,
+    /// Write the launch found as a launch file.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    launch_flags: LaunchFlags,
+}
+
+#[derive(Args)]
+struct CompareArgs {
+    file: PathBuf,
+    /// Launch file (default: Hess's θ = 90°, ψ = −20° case).
+    #[arg(long)]
+    launch: Option<PathBuf>,
+    /// Comma-separated models.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "smoothed,rigid,rapier"
+    )]
+    models: Vec<ModelName>,
+    /// Overlay the paths (Hess's fig. 10.1 layout) in FILE.svg|png, series in FILE-series.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+    /// The comparison table as CSV.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[arg(long)]
+    rtol: Option<f64>,
+    #[command(flatten)]
+    launch_flags: LaunchFlags,
+    #[command(flatten)]
+    rapier: RapierFlags,
 }
 
 /// Every launch key as a flag of the same name.
@@ -331,6 +422,9 @@ pub fn run() -> i32 {
             out,
         } => tables(&file, alpha_deg, reduced_spin, out),
         Command::Fly(args) => fly(&args),
+        Command::Compare(args) => compare(&args),
+        Command::Sweep(args) => sweep(&args),
+        Command::Return(args) => return_search(&args),
         Command::Bench { file, repeats } => bench(&file, repeats),
         Command::Validate {
             quick,
@@ -578,17 +672,452 @@ fn resolve_launch(launch: Option<&Path>, flags: &LaunchFlags) -> Result<Launch, 
 fn fly(args: &FlyArgs) -> Result<(), Error> {
     let b = Boomerang::load(&args.file)?;
     let launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
-    let flight = fly_model(&b, &launch, args)?;
+    if let Some(p) = &args.plot {
+        check_plot_path(p)?;
+    }
+    let flight = fly_model(&b, &launch, &ModelChoice::of(args))?;
     if let Some(out) = &args.out {
         write_output(Some(out), |w| flight.write_csv(w))?;
+    }
+    if let Some(p) = &args.plot {
+        flight_plots(p, &b, &launch, &[&flight])?;
     }
     print!("boomerang               {}\n{}", b.name, flight.summary());
     Ok(())
 }
 
-/// One flight in the model the flags name.
-fn fly_model(b: &Boomerang, launch: &Launch, args: &FlyArgs) -> Result<Flight, Error> {
+fn compare(args: &CompareArgs) -> Result<(), Error> {
+    let b = Boomerang::load(&args.file)?;
+    let mut launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
+    // Rows at least every 10 ms, so that the largest nutation is seen.
+    launch.output_interval_s = launch.output_interval_s.min(0.01);
+    if let Some(p) = &args.plot {
+        check_plot_path(p)?;
+    }
+    if args.models.is_empty() {
+        return Err(flag_error("--models", "at least one model", "none"));
+    }
+    // Rapier stops at first contact here unless told otherwise: the landings compare.
+    let rapier = RapierFlags {
+        after_landing_s: args.rapier.after_landing_s.or(Some(0.0)),
+        ..args.rapier.clone()
+    };
+    let no_rapier = RapierFlags::default();
+    let mut flights = Vec::new();
+    for &m in &args.models {
+        let choice = ModelChoice {
+            model: m,
+            tables: None,
+            rtol: if m == ModelName::Rapier {
+                None
+            } else {
+                args.rtol
+            },
+            no_aero: args.launch_flags.no_aero,
+            rapier: if m == ModelName::Rapier {
+                &rapier
+            } else {
+                &no_rapier
+            },
+        };
+        flights.push(fly_model(&b, &launch, &choice)?);
+    }
+    let landing_xy = |f: &Flight| -> [f64; 2] {
+        let p = f
+            .impact
+            .as_ref()
+            .and_then(|i| i.first_contact_cm_m)
+            .unwrap_or(f.landing().pos_m);
+        [p[0], p[1]]
+    };
+    let landing_t = |f: &Flight| {
+        f.impact
+            .as_ref()
+            .and_then(|i| i.first_contact_t_s)
+            .unwrap_or(f.landing().t_s)
+    };
+    let nut = |f: &Flight| {
+        f.rows
+            .iter()
+            .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
+            .fold(f64::NAN, f64::max)
+    };
+    let mut csv = String::from("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s\n");
+    println!("boomerang {}  ({})", b.name, launch_note(&b, &launch));
+    println!(
+        "{:10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<8} {:>9} {:>9}",
+        "model",
+        "time s",
+        "land x m",
+        "land y m",
+        "dist m",
+        "range m",
+        "height m",
+        "nut deg",
+        flights[0].model,
+        "Δland m",
+        "Δtime s"
+    );
+    let (l0, t0) = (landing_xy(&flights[0]), landing_t(&flights[0]));
+    for f in &flights {
+        let (l, t) = (landing_xy(f), landing_t(f));
+        let dist =
+            ((l[0] - launch.position_m[0]).powi(2) + (l[1] - launch.position_m[1]).powi(2)).sqrt();
+        let dl = ((l[0] - l0[0]).powi(2) + (l[1] - l0[1]).powi(2)).sqrt();
+        let n = nut(f);
+        let n_text = if n.is_nan() {
+            "—".to_string()
+        } else {
+            format!("{n:.2}")
+        };
+        println!(
+            "{:10} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9} | {:>20.3} {:>9.3}",
+            f.model,
+            t,
+            l[0],
+            l[1],
+            dist,
+            f.max_range_m(),
+            f.max_height_m(),
+            n_text,
+            dl,
+            t - t0
+        );
+        csv += &format!(
+            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e}\n",
+            f.model,
+            l[0],
+            l[1],
+            f.max_range_m(),
+            f.max_height_m(),
+            nut(f),
+            t - t0
+        );
+    }
+    println!("landing: smoothed = c.m. reaches z = 0; rigid and rapier = the lowest point of the body reaches z = 0 (c.m. position given)");
+    if let Some(out) = &args.out {
+        write_output(Some(out), |w| w.write_all(csv.as_bytes()))?;
+    }
+    if let Some(p) = &args.plot {
+        let refs: Vec<&Flight> = flights.iter().collect();
+        flight_plots(p, &b, &launch, &refs)?;
+    }
+    Ok(())
+}
+
+fn sweep(args: &SweepCli) -> Result<(), Error> {
+    use crate::sweep::{self, SweepModel};
+    let (base, source) = match &args.launch {
+        Some(p) => (LaunchFile::load(p)?, p.clone()),
+        None => (
+            hess_default(),
+            PathBuf::from("(default launch + command line)"),
+        ),
+    };
+    let base = base.overridden_by(&args.launch_flags.as_launch_file()?);
+    if let Some(p) = &args.plot {
+        check_plot_path(p)?;
+    }
+    let vary = args
+        .vary
+        .iter()
+        .map(|v| sweep::parse_vary(v))
+        .collect::<Result<Vec<_>, _>>()?;
+    if args.plot.is_some() && vary.len() > 2 {
+        return Err(flag_error(
+            "--plot",
+            "a sweep over one or two variables",
+            vary.len(),
+        ));
+    }
+    let model = match args.model {
+        ModelName::Smoothed => SweepModel::Smoothed,
+        ModelName::Vassberg => SweepModel::Vassberg,
+        ModelName::Rigid => SweepModel::Rigid,
+        ModelName::Rapier => SweepModel::Rapier,
+    };
+    sweep::run(&sweep::SweepArgs {
+        file: args.file.clone(),
+        base,
+        base_source: source,
+        vary,
+        model,
+        out: args.out.clone(),
+        plot: args.plot.clone(),
+        shard: sweep::parse_shard(&args.shard)?,
+        no_aero: args.launch_flags.no_aero,
+        progress: !args.no_progress,
+    })
+}
+
+fn return_search(args: &ReturnArgs) -> Result<(), Error> {
+    use crate::sweep::{self, SweepModel};
+    const FREE: [&str; 7] = [
+        "spin_rev_s",
+        "speed_m_s",
+        "alpha_deg",
+        "theta_deg",
+        "phi_deg",
+        "psi_deg",
+        "z_m",
+    ];
+    let b = Boomerang::load(&args.file)?;
+    let (base, source) = match &args.launch {
+        Some(p) => (LaunchFile::load(p)?, p.clone()),
+        None => (
+            hess_default(),
+            PathBuf::from("(default launch + command line)"),
+        ),
+    };
+    let base =
+        hess_default().overridden_by(&base.overridden_by(&args.launch_flags.as_launch_file()?));
+    let start = Launch::resolve(&base, &source)?;
+    for f in &args.free {
+        if !FREE.contains(&f.as_str()) {
+            return Err(flag_error(
+                "--free",
+                &format!("launch keys among {}", FREE.join(", ")),
+                f,
+            ));
+        }
+    }
+    if args.free.is_empty() {
+        return Err(flag_error("--free", "at least one launch key", "none"));
+    }
+    let model = match args.model {
+        ModelName::Smoothed => SweepModel::Smoothed,
+        ModelName::Vassberg => SweepModel::Vassberg,
+        ModelName::Rigid => SweepModel::Rigid,
+        ModelName::Rapier => SweepModel::Rapier,
+    };
+    let current = |name: &str| -> f64 {
+        match name {
+            "spin_rev_s" => start.spin_rad_s / (2.0 * std::f64::consts::PI),
+            "speed_m_s" => start.speed_m_s,
+            "alpha_deg" => start.alpha_rad.to_degrees(),
+            "theta_deg" => start.theta_rad.to_degrees(),
+            "phi_deg" => start.phi_rad.to_degrees(),
+            "psi_deg" => start.psi_rad.to_degrees(),
+            _ => start.position_m[2],
+        }
+    };
+    let step = |name: &str| -> f64 {
+        match name {
+            "spin_rev_s" => 1.0,
+            "speed_m_s" => 2.0,
+            "z_m" => 0.3,
+            _ => 5.0,
+        }
+    };
+    // "Near the given launch": a box around it (spin and speed within ±50 %, angles within
+    // ±45°, θ in [0, 180]°, start height 0.3–3 m).
+    let bounds = |name: &str| -> (f64, f64) {
+        let c = current(name);
+        match name {
+            "spin_rev_s" | "speed_m_s" => (0.5 * c, 1.5 * c),
+            "theta_deg" => ((c - 45.0).max(0.0), (c + 45.0).min(180.0)),
+            "alpha_deg" => ((c - 45.0).max(-89.0), (c + 45.0).min(89.0)),
+            "z_m" => (0.3, 3.0),
+            _ => (c - 45.0, c + 45.0),
+        }
+    };
+    let x0: Vec<f64> = args.free.iter().map(|n| current(n)).collect();
+    let steps: Vec<f64> = args.free.iter().map(|n| step(n)).collect();
+    let clamp = |x: &[f64]| -> (Vec<f64>, f64) {
+        let mut outside = 0.0;
+        let y = args
+            .free
+            .iter()
+            .zip(x)
+            .map(|(n, v)| {
+                let (lo, hi) = bounds(n);
+                let c = v.clamp(lo, hi);
+                outside += (v - c).abs() / (hi - lo);
+                c
+            })
+            .collect();
+        (y, outside)
+    };
+    let launch_at = |x: &[f64]| -> LaunchFile {
+        let mut lf = base.clone();
+        for (n, v) in args.free.iter().zip(&clamp(x).0) {
+            sweep::set(&mut lf, n, *v);
+        }
+        if lf.wind.as_ref().is_some_and(|w| {
+            w.speed_m_s.is_none() && w.gradient_per_s.is_none() && w.direction_deg.is_none()
+        }) {
+            lf.wind = None;
+        }
+        if lf
+            .air
+            .as_ref()
+            .is_some_and(|a| a.density_kg_m3.is_none() && a.gravity_m_s2.is_none())
+        {
+            lf.air = None;
+        }
+        lf
+    };
     let aero = !args.launch_flags.no_aero;
+    let miss = |x: &[f64]| -> f64 {
+        // Outside the box: the miss at its edge plus a penalty that leads back in.
+        let penalty = 100.0 * clamp(x).1;
+        let Ok(l) = Launch::resolve(&launch_at(x), &source) else {
+            return 1e6;
+        };
+        match sweep::fly(&b, &l, model, aero) {
+            Ok(f) => {
+                let p = f
+                    .impact
+                    .as_ref()
+                    .and_then(|i| i.first_contact_cm_m)
+                    .unwrap_or(f.landing().pos_m);
+                ((p[0] - l.position_m[0]).powi(2) + (p[1] - l.position_m[1]).powi(2)).sqrt()
+                    + penalty
+            }
+            Err(_) => 1e6,
+        }
+    };
+    let first = miss(&x0);
+    let mut f = |x: &[f64]| miss(x);
+    let (x, best, n) = crate::search::nelder_mead(&mut f, &x0, &steps, args.max_flights, 1e-4);
+    let x = clamp(&x).0;
+    let found = launch_at(&x);
+    let mut toml_text = String::from("# found by `boomerang return`\n");
+    for (name, v) in args.free.iter().zip(&x) {
+        toml_text += &format!("# free: {name} {:.6} -> {v:.6}\n", current(name));
+    }
+    toml_text += &toml::to_string(&found).map_err(|e| Error::Io(e.to_string()))?;
+    println!(
+        "boomerang {}, model {}; {} flights; search box: spin and speed ±50 %, angles ±45°",
+        b.name,
+        format!("{model:?}").to_lowercase(),
+        n
+    );
+    println!("start: miss distance {first:.3} m");
+    print!("{toml_text}");
+    println!("miss distance: {best:.4} m");
+    if let Some(out) = &args.out {
+        write_output(Some(out), |w| w.write_all(toml_text.as_bytes()))?;
+    }
+    Ok(())
+}
+
+fn check_plot_path(p: &Path) -> Result<(), Error> {
+    match p.extension().and_then(|e| e.to_str()) {
+        Some("svg" | "png") => Ok(()),
+        _ => Err(flag_error(
+            "--plot",
+            "a file name ending in .svg or .png",
+            p.display(),
+        )),
+    }
+}
+
+/// The projections sheet at `path` and the time-series sheet beside it.
+fn flight_plots(path: &Path, b: &Boomerang, l: &Launch, flights: &[&Flight]) -> Result<(), Error> {
+    use crate::plot::{self, Series};
+    let io = |e: String| Error::Io(e);
+    let note = launch_note(b, l);
+    let paths: Vec<(String, Vec<[f64; 3]>)> = flights
+        .iter()
+        .map(|f| (f.model.clone(), f.rows.iter().map(|r| r.pos_m).collect()))
+        .collect();
+    plot::projections(
+        path,
+        &format!("{}: flight path", b.name),
+        &[note.clone()],
+        &paths,
+    )
+    .map_err(io)?;
+    let series = |name: &str,
+                  get: &dyn Fn(&boomerang::flight::Row) -> Option<f64>|
+     -> (String, Vec<Series>) {
+        (
+            name.to_string(),
+            flights
+                .iter()
+                .map(|f| Series {
+                    name: f.model.clone(),
+                    points: f
+                        .rows
+                        .iter()
+                        .filter_map(|r| get(r).map(|v| (r.t_s, v)))
+                        .collect(),
+                })
+                .collect(),
+        )
+    };
+    let mut panels = vec![
+        series("speed (m/s)", &|r| Some(r.speed_m_s)),
+        series("spin (rev/s)", &|r| Some(r.spin_rev_s)),
+        series("reduced spin Ω = ωa/v", &|r| Some(r.reduced_spin)),
+        series("α (deg)", &|r| Some(r.alpha_deg)),
+        series("θ (deg)", &|r| Some(r.theta_deg)),
+        series("nutation (deg)", &|r| r.rigid.map(|x| x.nutation_deg)),
+        series("total energy (J)", &|r| Some(r.e_total_j())),
+        series("rotational energy (J)", &|r| Some(r.e_rot_j)),
+    ];
+    panels.retain(|p| p.1.iter().any(|s| !s.points.is_empty()));
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("flight");
+    let ext = path.extension().and_then(|s| s.to_str()).unwrap_or("svg");
+    let series_path = path.with_file_name(format!("{stem}-series.{ext}"));
+    plot::sheet(
+        &series_path,
+        &format!("{}: time series", b.name),
+        &[note],
+        "t (s)",
+        &panels,
+    )
+    .map_err(io)?;
+    Ok(())
+}
+
+fn launch_note(b: &Boomerang, l: &Launch) -> String {
+    format!(
+        "boomerang {}; launch {:.1} rev/s, {:.1} m/s, α {:.1}°, θ {:.1}°, φ {:.1}°, ψ {:.1}°, from ({:.1}, {:.1}, {:.1}) m; wind {:.1} m/s + {:.2}/s·z toward {:.0}°",
+        b.name,
+        l.spin_rad_s / (2.0 * std::f64::consts::PI),
+        l.speed_m_s,
+        l.alpha_rad.to_degrees(),
+        l.theta_rad.to_degrees(),
+        l.phi_rad.to_degrees(),
+        l.psi_rad.to_degrees(),
+        l.position_m[0],
+        l.position_m[1],
+        l.position_m[2],
+        l.wind.speed_m_s,
+        l.wind.gradient_per_s,
+        l.wind.direction_rad.to_degrees()
+    )
+}
+
+/// Which model and its settings, as the flags give them.
+struct ModelChoice<'a> {
+    model: ModelName,
+    tables: Option<&'a Path>,
+    rtol: Option<f64>,
+    no_aero: bool,
+    rapier: &'a RapierFlags,
+}
+
+impl<'a> ModelChoice<'a> {
+    fn of(args: &'a FlyArgs) -> Self {
+        ModelChoice {
+            model: args.model,
+            tables: args.tables.as_deref(),
+            rtol: args.rtol,
+            no_aero: args.launch_flags.no_aero,
+            rapier: &args.rapier,
+        }
+    }
+}
+
+/// One flight in the model the flags name.
+fn fly_model(b: &Boomerang, launch: &Launch, args: &ModelChoice) -> Result<Flight, Error> {
+    let aero = !args.no_aero;
     let rigid_model = matches!(args.model, ModelName::Rigid | ModelName::Rapier);
     if !rigid_model && launch.omega_body_rad_s.is_some() {
         return Err(flag_error(
@@ -629,17 +1158,14 @@ fn fly_model(b: &Boomerang, launch: &Launch, args: &FlyArgs) -> Result<Flight, E
         if args.model == ModelName::Rapier {
             return Err(flag_error("--rtol", "a model with an adaptive integrator (smoothed, vassberg, rigid); rapier steps with --dt-s", t));
         }
-        if !(t.is_finite() && t >= 1e-14 && t <= 1e-2) {
+        if !(t.is_finite() && (1e-14..=1e-2).contains(&t)) {
             return Err(flag_error("--rtol", "a tolerance in [1e-14, 1e-2]", t));
         }
     }
     let env = Environment::from_launch(launch, aero);
     Ok(match args.model {
         ModelName::Smoothed | ModelName::Vassberg => {
-            let mut model = SmoothedModel::new(
-                b,
-                coefficient_source(b, args.model, args.tables.as_deref())?,
-            );
+            let mut model = SmoothedModel::new(b, coefficient_source(b, args.model, args.tables)?);
             model.aero = aero;
             if let Some(t) = args.rtol {
                 model.tolerance.rtol = t;
@@ -788,9 +1314,11 @@ fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
         rayon::current_num_threads(),
         1e3 * median(build_one)
     );
+    let t_fly = median(fly);
     println!(
-        "smoothed flight, median of {repeats}: {:.1} µs, {evals} RHS evaluations",
-        1e6 * median(fly)
+        "smoothed flight, median of {repeats}: {:.1} µs ({:.0} flights/s), {evals} RHS evaluations",
+        1e6 * t_fly,
+        1.0 / t_fly
     );
     bench_rigid(&b, &launch)
 }
@@ -837,9 +1365,10 @@ fn bench_rigid(b: &Boomerang, launch: &Launch) -> Result<(), Error> {
         let steps = f.impact.as_ref().map(|i| i.steps);
         let aero_s = f.rhs_evals_total as f64 * eval_s;
         println!(
-            "{name}: {:.1} ms per flight of {:.2} s ({:.1} ms per 10 s of flight), {} RHS/wrench evaluations{}",
+            "{name}: {:.1} ms per flight of {:.2} s ({:.2} flights/s; {:.1} ms per 10 s of flight), {} RHS/wrench evaluations{}",
             1e3 * t,
             flight_s,
+            1.0 / t,
             1e3 * t * 10.0 / flight_s,
             f.rhs_evals_total,
             steps.map(|n| format!(", {n} steps")).unwrap_or_default()

@@ -1,45 +1,63 @@
 //! Launch files (`boomerangs/launches/*.toml`) and flag overrides, resolved to SI.
 
 use crate::error::InputError;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::path::Path;
 
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct WindFile {
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub speed_m_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub gradient_per_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub direction_deg: Option<f64>,
 }
 
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct AirFile {
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub density_kg_m3: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub gravity_m_s2: Option<f64>,
 }
 
 /// A launch as written in a file or given by flags; every key optional here so that
 /// flags can fill or override any of them. Missing keys take Hess's default launch.
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LaunchFile {
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub spin_rev_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub speed_m_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub alpha_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub theta_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub phi_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub psi_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub position_m: Option<[f64; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub t_max_s: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub output_interval_s: Option<f64>,
     /// Rigid models only: start from this body angular velocity [ω1, ω2, ω3] (principal
     /// axes, rad/s, taken literally) instead of the spin about the 3-axis.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub omega_body_rad_s: Option<[f64; 3]>,
     /// Rigid models only: azimuth of the body 1-axis from ξ about ζ at release.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub spin_phase_deg: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub wind: Option<WindFile>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub air: Option<AirFile>,
 }
 

@@ -2,6 +2,8 @@
 
 mod cli;
 mod plot;
+mod search;
+mod sweep;
 mod validate;
 
 /// Counts heap allocations so that `boomerang bench` can show the step loops allocate

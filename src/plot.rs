@@ -384,7 +384,8 @@ fn sequential(v: f64, lo: f64, hi: f64) -> RGBColor {
 }
 
 /// A heat map of `values[iy][ix]` at cell centres (xs, ys), with the `level` contour
-/// drawn (marching squares between cell centres) and each cell's value written in it.
+/// drawn (marching squares between cell centres, over the first `contour_rows` rows only:
+/// rows above may be controls, not neighbours) and each cell's value written in it.
 #[allow(clippy::too_many_arguments)]
 pub fn heatmap(
     path: &Path,
@@ -398,6 +399,7 @@ pub fn heatmap(
     level: f64,
     value_label: &str,
     y_names: &[String],
+    contour_rows: usize,
 ) -> PlotResult {
     for p in targets(path) {
         with_backend!(&p, (900, 620), |root| heatmap_on(
@@ -411,7 +413,8 @@ pub fn heatmap(
             values,
             level,
             value_label,
-            y_names
+            y_names,
+            contour_rows
         ))?;
     }
     Ok(())
@@ -430,6 +433,7 @@ fn heatmap_on<DB: DrawingBackend>(
     level: f64,
     value_label: &str,
     y_names: &[String],
+    contour_rows: usize,
 ) -> PlotResult {
     root.fill(&WHITE).map_err(err)?;
     let mut notes = notes.to_vec();
@@ -467,7 +471,7 @@ fn heatmap_on<DB: DrawingBackend>(
     let mut chart = ChartBuilder::on(&area)
         .margin(12)
         .x_label_area_size(45)
-        .y_label_area_size(if y_names.is_empty() { 60 } else { 110 })
+        .y_label_area_size(if y_names.is_empty() { 80 } else { 110 })
         .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
         .map_err(err)?;
     let name_of = |y: &f64| -> String {
@@ -475,7 +479,8 @@ fn heatmap_on<DB: DrawingBackend>(
         if !y_names.is_empty() && (y - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < y_names.len() {
             y_names[k as usize].clone()
         } else if y_names.is_empty() {
-            format!("{y:.3}")
+            let t = format!("{y:.3}");
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
         } else {
             String::new()
         }
@@ -525,7 +530,7 @@ fn heatmap_on<DB: DrawingBackend>(
     }
     // Marching squares on the grid of cell centres.
     let mut segs = Vec::new();
-    for iy in 0..ys.len().saturating_sub(1) {
+    for iy in 0..ys.len().min(contour_rows).saturating_sub(1) {
         for ix in 0..xs.len().saturating_sub(1) {
             let corner = [
                 (xs[ix], ys[iy], values[iy][ix]),
@@ -601,6 +606,10 @@ fn sheet_on<DB: DrawingBackend>(
             .draw()
             .map_err(err)?;
         for (k, s) in series.iter().enumerate() {
+            // An empty series keeps its colour slot, so that a model has one colour.
+            if s.points.is_empty() {
+                continue;
+            }
             let style = ShapeStyle::from(&PALETTE[k % PALETTE.len()]).stroke_width(2);
             chart
                 .draw_series(LineSeries::new(

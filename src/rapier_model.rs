@@ -182,6 +182,11 @@ impl RapierWorld {
         (mp.mass(), Vector3::new(m[0], m[1], m[2]))
     }
 
+    /// One Rapier step with whatever forces are set (for benchmarks).
+    pub fn step(&mut self) {
+        self.world.step();
+    }
+
     /// Rapier quietly disables ("quarantines") a body whose pose or velocity went
     /// non-finite: turn that into an error with the time.
     fn check_enabled(&self, t_s: f64) -> Result<(), SimError> {

@@ -910,7 +910,7 @@ fn vassberg(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), S
     let b = r.boomerang(&p.s("boomerang")?)?;
     let tables = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
     let vb = VassbergBlades::from_boomerang(&b, None);
-    let vas = SmoothedModel::new(&b, CoefficientSource::Vassberg(vb.clone()));
+    let vas = SmoothedModel::new(&b, CoefficientSource::Vassberg(vb));
     let mut rows = Vec::new();
     for &om in &p.fs("reduced_spin")? {
         let cond = TrimCondition {
@@ -1214,6 +1214,7 @@ fn smoothing_map(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
         0.1,
         "largest position difference / flight size",
         &names,
+        family.len(),
     )?;
     o.plots.push((file, "Divergence (largest position difference over the common flight time, divided by the larger maximum range); black line: 10 %.".into()));
     let fam_min = grid[..family.len()]

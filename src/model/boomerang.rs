@@ -458,7 +458,7 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
             let s = compile_section(&c, "v_shape", &v.section(), thickness, &names, &profiles)?;
             let length = c.positive("v_shape.arm_length_m", v.arm_length_m)?;
             let elbow = v.elbow_angle_deg;
-            if !(elbow.is_finite() && elbow >= 30.0 && elbow <= 180.0) {
+            if !(elbow.is_finite() && (30.0..=180.0).contains(&elbow)) {
                 return Err(c.err(
                     "v_shape.elbow_angle_deg",
                     "an angle from 30 to 180 degrees",

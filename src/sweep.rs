@@ -1,0 +1,458 @@
+//! `boomerang sweep`: a grid over launch keys and the elbow angle, flown in parallel with a
+//! progress bar; one CSV row per run, appended as runs finish so that a killed sweep loses
+//! nothing and a re-run skips the rows already there; `--shard i/N` for job arrays.
+
+use boomerang::flight::Flight;
+use boomerang::launch::{hess_default, Launch, LaunchFile, WindFile};
+use boomerang::rapier_model::{self, RapierOptions};
+use boomerang::rigid::{self, Environment, RigidBoomerang};
+use boomerang::smoothed::{CoefficientSource, SmoothedModel};
+use boomerang::tables::AeroTables;
+use boomerang::vassberg::VassbergBlades;
+use boomerang::{Boomerang, Error, InputError};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::collections::BTreeSet;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Names a sweep can vary (launch-file keys, the start height, and the elbow angle).
+pub const VARIABLES: [&str; 13] = [
+    "spin_rev_s",
+    "speed_m_s",
+    "alpha_deg",
+    "theta_deg",
+    "phi_deg",
+    "psi_deg",
+    "z_m",
+    "wind.speed_m_s",
+    "wind.gradient_per_s",
+    "wind.direction_deg",
+    "air.density_kg_m3",
+    "air.gravity_m_s2",
+    "elbow_angle_deg",
+];
+
+#[derive(Debug, Clone)]
+pub struct Vary {
+    pub name: String,
+    pub values: Vec<f64>,
+}
+
+fn flag(field: &str, expected: &str, got: impl std::fmt::Display) -> Error {
+    Error::Input(InputError::Flag {
+        source_name: "command line".into(),
+        field: field.into(),
+        expected: expected.into(),
+        got: got.to_string(),
+    })
+}
+
+/// NAME=START:STOP:N (N ≥ 1 values, evenly spaced, both ends included).
+pub fn parse_vary(s: &str) -> Result<Vary, Error> {
+    let bad = || flag("--vary", "NAME=START:STOP:N, e.g. spin_rev_s=8:16:5", s);
+    let (name, range) = s.split_once('=').ok_or_else(bad)?;
+    if !VARIABLES.contains(&name) {
+        return Err(flag(
+            "--vary",
+            &format!("one of {}", VARIABLES.join(", ")),
+            name,
+        ));
+    }
+    let parts: Vec<&str> = range.split(':').collect();
+    if parts.len() != 3 {
+        return Err(bad());
+    }
+    let (a, b): (f64, f64) = (
+        parts[0].parse().map_err(|_| bad())?,
+        parts[1].parse().map_err(|_| bad())?,
+    );
+    let n: usize = parts[2].parse().map_err(|_| bad())?;
+    if n == 0 || !a.is_finite() || !b.is_finite() {
+        return Err(bad());
+    }
+    let values = (0..n)
+        .map(|k| {
+            if n == 1 {
+                a
+            } else {
+                a + (b - a) * k as f64 / (n - 1) as f64
+            }
+        })
+        .collect();
+    Ok(Vary {
+        name: name.into(),
+        values,
+    })
+}
+
+/// i/N with 1 ≤ i ≤ N.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), Error> {
+    let bad = || flag("--shard", "i/N with 1 ≤ i ≤ N, e.g. 3/8", s);
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (i, n): (usize, usize) = (i.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
+    if n == 0 || i == 0 || i > n {
+        return Err(bad());
+    }
+    Ok((i, n))
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum SweepModel {
+    Smoothed,
+    Vassberg,
+    Rigid,
+    Rapier,
+}
+
+pub struct SweepArgs {
+    pub file: PathBuf,
+    pub base: LaunchFile,
+    pub base_source: PathBuf,
+    pub vary: Vec<Vary>,
+    pub model: SweepModel,
+    pub out: PathBuf,
+    pub plot: Option<PathBuf>,
+    pub shard: (usize, usize),
+    pub no_aero: bool,
+    pub progress: bool,
+}
+
+const SUMMARY: &str = "flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,stop,error";
+
+pub fn set(l: &mut LaunchFile, name: &str, v: f64) {
+    let wind = |l: &mut LaunchFile| l.wind.get_or_insert_with(WindFile::default).clone();
+    match name {
+        "spin_rev_s" => l.spin_rev_s = Some(v),
+        "speed_m_s" => l.speed_m_s = Some(v),
+        "alpha_deg" => l.alpha_deg = Some(v),
+        "theta_deg" => l.theta_deg = Some(v),
+        "phi_deg" => l.phi_deg = Some(v),
+        "psi_deg" => l.psi_deg = Some(v),
+        "z_m" => {
+            let p = l.position_m.unwrap_or([0.0, 0.0, 2.0]);
+            l.position_m = Some([p[0], p[1], v]);
+        }
+        "wind.speed_m_s" | "wind.gradient_per_s" | "wind.direction_deg" => {
+            let mut w = wind(l);
+            match name {
+                "wind.speed_m_s" => w.speed_m_s = Some(v),
+                "wind.gradient_per_s" => w.gradient_per_s = Some(v),
+                _ => w.direction_deg = Some(v),
+            }
+            l.wind = Some(w);
+        }
+        "air.density_kg_m3" | "air.gravity_m_s2" => {
+            let mut a = l.air.clone().unwrap_or_default();
+            if name == "air.density_kg_m3" {
+                a.density_kg_m3 = Some(v);
+            } else {
+                a.gravity_m_s2 = Some(v);
+            }
+            l.air = Some(a);
+        }
+        _ => {}
+    }
+}
+
+/// The boomerang with a new elbow angle (a `[v_shape]` file only).
+fn with_elbow(text: &str, file: &Path, angle: f64) -> Result<Boomerang, String> {
+    let mut t: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+    match t.get_mut("v_shape").and_then(|v| v.as_table_mut()) {
+        Some(v) => {
+            v.insert("elbow_angle_deg".into(), toml::Value::Float(angle));
+        }
+        None => {
+            return Err(format!(
+                "{}: elbow_angle_deg can only be varied for a [v_shape] boomerang",
+                file.display()
+            ))
+        }
+    }
+    let s = toml::to_string(&t).map_err(|e| e.to_string())?;
+    Boomerang::from_toml_str(&s, file).map_err(|e| e.to_string())
+}
+
+pub fn fly(b: &Boomerang, l: &Launch, model: SweepModel, aero: bool) -> Result<Flight, String> {
+    let env = Environment::from_launch(l, aero);
+    let r = match model {
+        SweepModel::Smoothed | SweepModel::Vassberg => {
+            let src = if model == SweepModel::Smoothed {
+                CoefficientSource::Tables(AeroTables::default_mesh(b))
+            } else {
+                CoefficientSource::Vassberg(VassbergBlades::from_boomerang(b, None))
+            };
+            let mut m = SmoothedModel::new(b, src);
+            m.aero = aero;
+            m.fly(l)
+        }
+        SweepModel::Rigid => {
+            rigid::fly_reference(&RigidBoomerang::new(b), l, &env, rigid::REFERENCE_TOLERANCE)
+        }
+        SweepModel::Rapier => rapier_model::fly(
+            b,
+            l,
+            &env,
+            &RapierOptions {
+                after_landing_s: 0.0,
+                ..Default::default()
+            },
+        ),
+    };
+    r.map_err(|e| e.to_string())
+}
+
+fn summary(f: &Result<Flight, String>) -> String {
+    match f {
+        Ok(f) => {
+            let l = f.landing();
+            let nut = f
+                .rows
+                .iter()
+                .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
+                .fold(f64::NAN, f64::max);
+            format!(
+                "{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},",
+                l.t_s,
+                l.pos_m[0],
+                l.pos_m[1],
+                f.distance_from_thrower_m(),
+                f.max_range_m(),
+                f.max_height_m(),
+                if nut.is_nan() {
+                    String::new()
+                } else {
+                    format!("{nut:.9e}")
+                },
+                f.stop.to_string().replace(' ', "_")
+            )
+        }
+        Err(e) => format!(",,,,,,,failed,\"{}\"", e.replace('"', "'")),
+    }
+}
+
+pub fn run(a: &SweepArgs) -> Result<(), Error> {
+    let text = std::fs::read_to_string(&a.file).map_err(|e| {
+        Error::Input(InputError::Unreadable {
+            file: a.file.clone(),
+            reason: e.to_string(),
+        })
+    })?;
+    let base_b = Boomerang::from_toml_str(&text, &a.file)?;
+    let mut seen = BTreeSet::new();
+    for v in &a.vary {
+        if !seen.insert(v.name.clone()) {
+            return Err(flag("--vary", "each name once", &v.name));
+        }
+    }
+    // The grid, row-major in the order given; each point checked before anything runs.
+    let n_total: usize = a.vary.iter().map(|v| v.values.len()).product();
+    let point = |mut k: usize| -> Vec<f64> {
+        let mut out = vec![0.0; a.vary.len()];
+        for (i, v) in a.vary.iter().enumerate().rev() {
+            out[i] = v.values[k % v.values.len()];
+            k /= v.values.len();
+        }
+        out
+    };
+    let mut jobs = Vec::new();
+    for k in (0..n_total).filter(|k| k % a.shard.1 == a.shard.0 - 1) {
+        let values = point(k);
+        let mut lf = a.base.clone();
+        let mut elbow = None;
+        for (v, x) in a.vary.iter().zip(&values) {
+            if v.name == "elbow_angle_deg" {
+                elbow = Some(*x);
+            } else {
+                set(&mut lf, &v.name, *x);
+            }
+        }
+        let launch = Launch::resolve(&hess_default().overridden_by(&lf), &a.base_source)?;
+        if let Some(e) = elbow {
+            with_elbow(&text, &a.file, e).map_err(|why| {
+                flag(
+                    "--vary elbow_angle_deg",
+                    "a valid elbow angle for this boomerang",
+                    why,
+                )
+            })?;
+        }
+        jobs.push((k, values, launch, elbow));
+    }
+    let names: Vec<String> = a.vary.iter().map(|v| v.name.replace('.', "_")).collect();
+    let header = format!("run,{},{SUMMARY}", names.join(","));
+    // Resume: rows already in the file (same header) are not run again.
+    let mut done = BTreeSet::new();
+    if a.out.exists() {
+        let old = std::fs::read_to_string(&a.out)
+            .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?;
+        let mut lines = old.lines();
+        if lines.next() != Some(header.as_str()) {
+            return Err(flag(
+                "--out",
+                &format!("a new file, or a sweep file with the header {header}"),
+                a.out.display(),
+            ));
+        }
+        for l in lines {
+            if let Some(k) = l.split(',').next().and_then(|x| x.parse::<usize>().ok()) {
+                done.insert(k);
+            }
+        }
+    } else {
+        std::fs::write(&a.out, format!("{header}\n"))
+            .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?;
+    }
+    let todo: Vec<_> = jobs.iter().filter(|j| !done.contains(&j.0)).collect();
+    let pb = if a.progress {
+        ProgressBar::new(todo.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    pb.set_style(
+        ProgressStyle::with_template("[{bar:40}] {pos}/{len} runs, {per_sec}, ETA {eta}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
+    if !done.is_empty() {
+        pb.println(format!(
+            "{}: {} of {} runs already done, skipped",
+            a.out.display(),
+            done.len(),
+            jobs.len()
+        ));
+    }
+    let file = Mutex::new(
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&a.out)
+            .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?,
+    );
+    let failures = Mutex::new(0usize);
+    todo.par_iter().for_each(|(k, values, launch, elbow)| {
+        let b = match elbow {
+            Some(e) => with_elbow(&text, &a.file, *e).map_err(|e| e.to_string()),
+            None => Ok(base_b.clone()),
+        };
+        let f = b.and_then(|b| fly(&b, launch, a.model, !a.no_aero));
+        if f.is_err() {
+            *failures.lock().expect("lock") += 1;
+        }
+        let vals: Vec<String> = values.iter().map(|x| format!("{x}")).collect();
+        let line = format!("{k},{},{}\n", vals.join(","), summary(&f));
+        let mut w = file.lock().expect("lock");
+        // One write and flush per row: a killed sweep keeps every finished row.
+        let _ = w.write_all(line.as_bytes()).and_then(|_| w.flush());
+        pb.inc(1);
+    });
+    pb.finish_and_clear();
+    let failed = failures.into_inner().expect("lock");
+    println!(
+        "{}: {} runs in this shard ({} new, {} skipped), {} failed",
+        a.out.display(),
+        jobs.len(),
+        todo.len(),
+        jobs.len() - todo.len(),
+        failed
+    );
+    if let Some(p) = &a.plot {
+        plot_sweep(p, a, &base_b)?;
+    }
+    Ok(())
+}
+
+fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
+    use crate::plot::{self, Series};
+    let text = std::fs::read_to_string(&a.out).map_err(|e| Error::Io(e.to_string()))?;
+    let mut rows: Vec<Vec<String>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect();
+    rows.sort_by_key(|r| r[0].parse::<usize>().unwrap_or(0));
+    let nv = a.vary.len();
+    let col = |r: &Vec<String>, name: &str| -> f64 {
+        let idx = 1
+            + nv
+            + SUMMARY
+                .split(',')
+                .position(|c| c == name)
+                .expect("summary column");
+        r.get(idx).and_then(|x| x.parse().ok()).unwrap_or(f64::NAN)
+    };
+    let note = vec![format!(
+        "boomerang {}; model {}; base launch {}",
+        b.name,
+        format!("{:?}", a.model).to_lowercase(),
+        a.base_source.display()
+    )];
+    let io = |e: String| Error::Io(e);
+    match nv {
+        1 => {
+            let pts = |name: &str| -> Vec<(f64, f64)> {
+                rows.iter()
+                    .map(|r| (r[1].parse().unwrap_or(f64::NAN), col(r, name)))
+                    .collect()
+            };
+            plot::lines(
+                path,
+                &format!("Sweep over {}", a.vary[0].name),
+                &note,
+                &a.vary[0].name,
+                "m or s",
+                &[
+                    Series {
+                        name: "distance from thrower (m)".into(),
+                        points: pts("distance_from_thrower_m"),
+                    },
+                    Series {
+                        name: "max range (m)".into(),
+                        points: pts("max_range_m"),
+                    },
+                    Series {
+                        name: "flight time (s)".into(),
+                        points: pts("flight_time_s"),
+                    },
+                ],
+                false,
+                false,
+            )
+            .map_err(io)
+        }
+        2 => {
+            let (xs, ys) = (&a.vary[1].values, &a.vary[0].values);
+            let mut grid = vec![vec![f64::NAN; xs.len()]; ys.len()];
+            for r in &rows {
+                let k: usize = r[0].parse().unwrap_or(0);
+                let (iy, ix) = (k / xs.len(), k % xs.len());
+                if iy < ys.len() {
+                    grid[iy][ix] = col(r, "distance_from_thrower_m");
+                }
+            }
+            plot::heatmap(
+                path,
+                &format!(
+                    "Distance from the thrower at landing over {} and {}",
+                    a.vary[0].name, a.vary[1].name
+                ),
+                &note,
+                &a.vary[1].name,
+                &a.vary[0].name,
+                xs,
+                ys,
+                &grid,
+                2.0,
+                "distance from the thrower (m)",
+                &[],
+                usize::MAX,
+            )
+            .map_err(io)
+        }
+        _ => Err(flag(
+            "--plot",
+            "a sweep over one or two variables",
+            format!("{nv} variables"),
+        )),
+    }
+}

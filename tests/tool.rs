@@ -1,0 +1,161 @@
+//! Issue 6: compare, plots, sweeps (resume, shards), return search, through the binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_boomerang"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+#[test]
+fn compare_prints_the_models_and_draws_both_sheets() {
+    let dir = tempfile::tempdir().unwrap();
+    let plot = dir.path().join("paths.svg");
+    let table = dir.path().join("compare.csv");
+    let o = bin(&[
+        "compare", "boomerangs/hess-6402.toml", "--models", "smoothed,rigid", "--t-max-s", "0.5",
+        "--plot", s(&plot), "--out", s(&table),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("smoothed") && out.contains("rigid"), "{out}");
+    for f in [plot.clone(), dir.path().join("paths-series.svg")] {
+        let svg = std::fs::read_to_string(&f).unwrap();
+        assert!(svg.contains("<svg") && svg.contains("hess-6402"), "{}", f.display());
+    }
+    let csv = std::fs::read_to_string(&table).unwrap();
+    assert!(csv.starts_with("model,flight_time_s,landing_x_m"));
+    assert_eq!(csv.lines().count(), 3);
+    // The smoothed row is the reference: its own differences are zero.
+    let first: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(first[0], "smoothed");
+    assert_eq!(first[8].parse::<f64>().unwrap(), 0.0);
+}
+
+#[test]
+fn fly_plot_writes_png_and_refuses_other_extensions() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("f.png");
+    let o = bin(&["fly", "boomerangs/hess-6402.toml", "--plot", s(&png)]);
+    assert!(o.status.success(), "{}", text(&o));
+    for f in [png.clone(), dir.path().join("f-series.png")] {
+        let bytes = std::fs::read(&f).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG", "{}", f.display());
+    }
+    let bad = dir.path().join("f.jpg");
+    let o = bin(&["fly", "boomerangs/hess-6402.toml", "--plot", s(&bad)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("--plot") && !bad.exists());
+}
+
+fn rows(p: &PathBuf) -> Vec<String> {
+    std::fs::read_to_string(p).unwrap().lines().skip(1).map(str::to_string).collect()
+}
+
+#[test]
+fn sweep_resumes_and_shards_are_disjoint() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = |out: &Path, extra: &[&str]| {
+        let mut a = vec![
+            "sweep", "boomerangs/classic-110.toml", "--vary", "spin_rev_s=8:16:3", "--vary",
+            "elbow_angle_deg=100:140:2", "--no-progress", "--out",
+        ];
+        a.push(s(out));
+        a.extend_from_slice(extra);
+        a.iter().map(|x| x.to_string()).collect::<Vec<_>>()
+    };
+    let full = dir.path().join("full.csv");
+    let o = bin(&args(&full, &[]).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", text(&o));
+    let all = rows(&full);
+    assert_eq!(all.len(), 6);
+    let header = std::fs::read_to_string(&full).unwrap().lines().next().unwrap().to_string();
+    assert!(header.starts_with("run,spin_rev_s,elbow_angle_deg,flight_time_s,"), "{header}");
+    // A re-run skips everything and leaves the file as it was.
+    let o = bin(&args(&full, &[]).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(text(&o).contains("0 new, 6 skipped"), "{}", text(&o));
+    assert_eq!(rows(&full).len(), 6);
+    // A killed sweep: keep two rows, re-run, the rest is filled in with the same values.
+    let partial = dir.path().join("partial.csv");
+    let mut kept = vec![header.clone()];
+    kept.extend(all.iter().take(2).cloned());
+    std::fs::write(&partial, kept.join("\n") + "\n").unwrap();
+    let o = bin(&args(&partial, &[]).iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(text(&o).contains("4 new, 2 skipped"), "{}", text(&o));
+    let mut a = all.clone();
+    let mut b = rows(&partial);
+    a.sort();
+    b.sort();
+    assert_eq!(a, b);
+    // Three shards: disjoint, and together the whole sweep.
+    let mut union = Vec::new();
+    for i in 1..=3 {
+        let p = dir.path().join(format!("shard{i}.csv"));
+        let shard = format!("{i}/3");
+        let o = bin(&args(&p, &["--shard", &shard]).iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(o.status.success(), "{}", text(&o));
+        union.extend(rows(&p));
+    }
+    union.sort();
+    assert_eq!(union, a);
+}
+
+#[test]
+fn sweep_refuses_bad_arguments_without_writing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    for bad in [
+        vec!["--vary", "spin=1:2:3"],
+        vec!["--vary", "spin_rev_s=1:2"],
+        vec!["--vary", "spin_rev_s=-1:2:3"],
+        vec!["--vary", "spin_rev_s=8:9:2", "--shard", "4/3"],
+        vec!["--vary", "elbow_angle_deg=90:100:2"],
+    ] {
+        let mut a = vec!["sweep", "boomerangs/hess-6402.toml", "--out", s(&out), "--no-progress"];
+        a.extend(bad.iter());
+        let o = bin(&a);
+        assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", text(&o));
+        assert!(!out.exists(), "{bad:?} wrote output");
+        assert!(text(&o).contains("field"), "{bad:?}: {}", text(&o));
+    }
+}
+
+#[test]
+fn return_search_reduces_the_miss_distance() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("found.toml");
+    let o = bin(&[
+        "return", "boomerangs/hess-6402.toml", "--free", "theta_deg,psi_deg", "--max-flights", "60",
+        "--out", s(&out),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let t = String::from_utf8_lossy(&o.stdout);
+    let num = |key: &str| -> f64 {
+        let line = t.lines().find(|l| l.contains(key)).unwrap_or_else(|| panic!("{key} in {t}"));
+        line.split_whitespace()
+            .find_map(|w| w.parse::<f64>().ok())
+            .unwrap()
+    };
+    let (start, found) = (num("start: miss distance"), num("miss distance:"));
+    assert!(found < start, "{found} vs {start}");
+    // The launch written flies to that miss distance.
+    let o = bin(&["fly", "boomerangs/hess-6402.toml", "--launch", s(&out)]);
+    let d = String::from_utf8_lossy(&o.stdout);
+    let dist: f64 = d
+        .lines()
+        .find(|l| l.starts_with("distance from thrower"))
+        .and_then(|l| l.split_whitespace().nth(3))
+        .and_then(|x| x.parse().ok())
+        .unwrap();
+    assert!((dist - found).abs() < 1e-3, "{dist} vs {found}");
+}
