@@ -852,15 +852,8 @@ fn sweep(args: &SweepCli) -> Result<(), Error> {
 
 fn return_search(args: &ReturnArgs) -> Result<(), Error> {
     use crate::sweep::{self, SweepModel};
-    const FREE: [&str; 7] = [
-        "spin_rev_s",
-        "speed_m_s",
-        "alpha_deg",
-        "theta_deg",
-        "phi_deg",
-        "psi_deg",
-        "z_m",
-    ];
+    // The launch keys among the sweep variables (not wind, air or the elbow angle).
+    let free_keys = &sweep::VARIABLES[..7];
     let b = Boomerang::load(&args.file)?;
     let (base, source) = match &args.launch {
         Some(p) => (LaunchFile::load(p)?, p.clone()),
@@ -873,10 +866,10 @@ fn return_search(args: &ReturnArgs) -> Result<(), Error> {
         hess_default().overridden_by(&base.overridden_by(&args.launch_flags.as_launch_file()?));
     let start = Launch::resolve(&base, &source)?;
     for f in &args.free {
-        if !FREE.contains(&f.as_str()) {
+        if !free_keys.contains(&f.as_str()) {
             return Err(flag_error(
                 "--free",
-                &format!("launch keys among {}", FREE.join(", ")),
+                &format!("launch keys among {}", free_keys.join(", ")),
                 f,
             ));
         }
@@ -1076,22 +1069,7 @@ fn flight_plots(path: &Path, b: &Boomerang, l: &Launch, flights: &[&Flight]) -> 
 }
 
 fn launch_note(b: &Boomerang, l: &Launch) -> String {
-    format!(
-        "boomerang {}; launch {:.1} rev/s, {:.1} m/s, α {:.1}°, θ {:.1}°, φ {:.1}°, ψ {:.1}°, from ({:.1}, {:.1}, {:.1}) m; wind {:.1} m/s + {:.2}/s·z toward {:.0}°",
-        b.name,
-        l.spin_rad_s / (2.0 * std::f64::consts::PI),
-        l.speed_m_s,
-        l.alpha_rad.to_degrees(),
-        l.theta_rad.to_degrees(),
-        l.phi_rad.to_degrees(),
-        l.psi_rad.to_degrees(),
-        l.position_m[0],
-        l.position_m[1],
-        l.position_m[2],
-        l.wind.speed_m_s,
-        l.wind.gradient_per_s,
-        l.wind.direction_rad.to_degrees()
-    )
+    l.describe(&b.name)
 }
 
 /// Which model and its settings, as the flags give them.

@@ -285,6 +285,25 @@ impl Launch {
         })
     }
 
+    /// One line for the head of a plot or report.
+    pub fn describe(&self, boomerang: &str) -> String {
+        format!(
+            "boomerang {boomerang}; launch {:.1} rev/s, {:.1} m/s, α {:.1}°, θ {:.1}°, φ {:.1}°, ψ {:.1}°, from ({:.1}, {:.1}, {:.1}) m; wind {:.1} m/s + {:.2}/s·z toward {:.0}°",
+            self.spin_rad_s / (2.0 * PI),
+            self.speed_m_s,
+            self.alpha_rad.to_degrees(),
+            self.theta_rad.to_degrees(),
+            self.phi_rad.to_degrees(),
+            self.psi_rad.to_degrees(),
+            self.position_m[0],
+            self.position_m[1],
+            self.position_m[2],
+            self.wind.speed_m_s,
+            self.wind.gradient_per_s,
+            self.wind.direction_rad.to_degrees()
+        )
+    }
+
     /// The physical launch of a left-handed boomerang: a left-hander's throw is the mirror
     /// image (y → −y) of the same numbers thrown right-handed. Reflection maps the Euler
     /// angles as φ → π − φ, θ → θ, ψ → −π − ψ, and the wind direction β → −β; the spin

@@ -6,6 +6,7 @@
 //! aerodynamic kernel (`aero`). See ARCHITECTURE.md.
 
 pub mod aero;
+pub mod closed_form;
 pub mod error;
 pub mod flight;
 pub mod launch;

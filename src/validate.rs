@@ -6,10 +6,9 @@
 //! Application layer: this module (like `cli`) does I/O; the physics stays in the library.
 
 use crate::plot::{self, Series};
+use boomerang::closed_form::{measured_omega_period_s, torque_free_period_s};
 use boomerang::flight::Flight;
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
-use boomerang::model::boomerang::{AeroModel, BladeElement};
-use boomerang::model::profile::{HessProfile, Profile};
 use boomerang::ode::Tolerance;
 use boomerang::rapier_model::{self, GyroMode, RapierOptions};
 use boomerang::rigid::{self, BodyState, Environment, RigidBoomerang, REFERENCE_TOLERANCE};
@@ -250,22 +249,7 @@ fn path3(f: &Flight) -> Vec<[f64; 3]> {
 }
 
 fn launch_note(b: &Boomerang, l: &Launch) -> String {
-    format!(
-        "boomerang {}; launch {:.1} rev/s, {:.1} m/s, α {:.1}°, θ {:.1}°, φ {:.1}°, ψ {:.1}°, from ({:.1}, {:.1}, {:.1}) m; wind {:.1} m/s + {:.2}/s·z toward {:.0}°",
-        b.name,
-        l.spin_rad_s / (2.0 * PI),
-        l.speed_m_s,
-        l.alpha_rad.to_degrees(),
-        l.theta_rad.to_degrees(),
-        l.phi_rad.to_degrees(),
-        l.psi_rad.to_degrees(),
-        l.position_m[0],
-        l.position_m[1],
-        l.position_m[2],
-        l.wind.speed_m_s,
-        l.wind.gradient_per_s,
-        l.wind.direction_rad.to_degrees()
-    )
+    l.describe(&b.name)
 }
 
 // ---------------------------------------------------------------- experiments
@@ -284,7 +268,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     let mut rows = Vec::new();
     for (case, w0, axis) in cases {
         let w = Vector3::from(w0);
-        let exact = ll_period(i, w);
+        let exact = torque_free_period_s(&i, &w);
         let l = r.launch(LaunchFile {
             omega_body_rad_s: Some(w0),
             position_m: Some([0.0, 0.0, 1e4]),
@@ -296,17 +280,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
             }),
             ..Default::default()
         })?;
-        let mut models = vec![
-            ModelSpec::Rigid(REFERENCE_TOLERANCE),
-            ModelSpec::Rapier(RapierOptions::default()),
-        ];
-        for &dt in &native_dts {
-            models.push(ModelSpec::Rapier(RapierOptions {
-                gyro: GyroMode::Native,
-                dt_s: dt,
-                ..RapierOptions::default()
-            }));
-        }
+        let models = gyro_models(&native_dts);
         let specs: Vec<RunSpec> = models
             .iter()
             .map(|m| RunSpec {
@@ -327,7 +301,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         let mut nut = Vec::new();
         for (m, f) in models.iter().zip(&flights) {
             let f = ok(f)?;
-            let period_err = (measured_period(f, axis) / exact - 1.0).abs();
+            let period_err = (measured_omega_period_s(f, axis) / exact - 1.0).abs();
             let e0 = f.rows[0].e_rot_j;
             let drift = f
                 .rows
@@ -423,17 +397,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         omega_body_rad_s: Some([wb.x, wb.y, wb.z]),
         ..l0
     };
-    let mut models = vec![
-        ModelSpec::Rigid(REFERENCE_TOLERANCE),
-        ModelSpec::Rapier(RapierOptions::default()),
-    ];
-    for &dt in &native_dts {
-        models.push(ModelSpec::Rapier(RapierOptions {
-            gyro: GyroMode::Native,
-            dt_s: dt,
-            ..RapierOptions::default()
-        }));
-    }
+    let models = gyro_models(&native_dts);
     let specs: Vec<RunSpec> = models
         .iter()
         .map(|m| RunSpec {
@@ -465,50 +429,25 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     Ok(())
 }
 
+/// The reference, the Rapier model, and Rapier's native gyroscopic step at each dt.
+fn gyro_models(native_dts: &[f64]) -> Vec<ModelSpec> {
+    let mut models = vec![
+        ModelSpec::Rigid(REFERENCE_TOLERANCE),
+        ModelSpec::Rapier(RapierOptions::default()),
+    ];
+    for &dt in native_dts {
+        models.push(ModelSpec::Rapier(RapierOptions {
+            gyro: GyroMode::Native,
+            dt_s: dt,
+            ..RapierOptions::default()
+        }));
+    }
+    models
+}
+
 const TOP_TORQUE_NM: f64 = 0.05;
 fn top_torque(s: &BodyState) -> Vector3<f64> {
     TOP_TORQUE_NM * Vector3::z().cross(&(s.attitude * Vector3::z()))
-}
-
-fn ellip_k(m: f64) -> f64 {
-    let (mut a, mut b) = (1.0f64, (1.0 - m).sqrt());
-    for _ in 0..40 {
-        let (an, bn) = (0.5 * (a + b), (a * b).sqrt());
-        a = an;
-        b = bn;
-    }
-    PI / (2.0 * a)
-}
-
-/// LL §37 period of the body angular velocity.
-fn ll_period(i: Vector3<f64>, w: Vector3<f64>) -> f64 {
-    let e2 = w.dot(&i.component_mul(&w));
-    let m2 = i.component_mul(&w).norm_squared();
-    let (i1, i2, i3) = if m2 > e2 * i.y {
-        (i.x, i.y, i.z)
-    } else {
-        (i.z, i.y, i.x)
-    };
-    let rate = ((i3 - i2) * (m2 - e2 * i1) / (i1 * i2 * i3)).abs().sqrt();
-    let k2 = ((i2 - i1) * (e2 * i3 - m2) / ((i3 - i2) * (m2 - e2 * i1))).abs();
-    4.0 * ellip_k(k2) / rate
-}
-
-fn measured_period(f: &Flight, k: usize) -> f64 {
-    let w: Vec<(f64, f64)> = f
-        .rows
-        .iter()
-        .map(|r| (r.t_s, r.rigid.unwrap().omega_body_rad_s[k]))
-        .collect();
-    let ups: Vec<f64> = w
-        .windows(2)
-        .filter(|p| p[0].1 < 0.0 && p[1].1 >= 0.0)
-        .map(|p| p[0].0 + (p[1].0 - p[0].0) * (-p[0].1) / (p[1].1 - p[0].1))
-        .collect();
-    if ups.len() < 2 {
-        return f64::NAN;
-    }
-    (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64
 }
 
 /// Rapier model against the reference as dt shrinks.
@@ -784,44 +723,10 @@ fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
     Ok(())
 }
 
-fn vassberg_blades(n_el: usize, chord: f64, r: f64, zero_lift: f64, slope: f64) -> AeroModel {
-    let linear = Profile::Hess(HessProfile {
-        lift_slope_per_rad: slope,
-        cl1: -1e9,
-        cl2: 1e9,
-        cl3: -1e9,
-        cl4: 1e9,
-        cd_min: 0.0,
-        drag_slope_per_rad: 0.0,
-    });
-    let mut elements = Vec::new();
-    for (arm, dir) in [Vector3::x(), -Vector3::x()].into_iter().enumerate() {
-        for k in 0..n_el {
-            let s = (k as f64 + 0.5) / n_el as f64 * r;
-            elements.push(BladeElement {
-                pos_body_m: dir * s,
-                span_dir_body: dir,
-                chord_dir_body: Vector3::z().cross(&dir),
-                chord_m: chord,
-                span_m: r / n_el as f64,
-                zero_lift_rad: zero_lift,
-                reversed_zero_lift_rad: zero_lift,
-                profile: 0,
-                reversed_profile: 0,
-                arm,
-            });
-        }
-    }
-    AeroModel {
-        elements,
-        profiles: vec![linear],
-    }
-}
-
 /// BET phase average against Vassberg's closed forms; trims and stability from both sources.
 fn vassberg(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
     let (rad, c, a0, slope) = (0.3, 0.05, 0.05, 2.0 * PI);
-    let aero = vassberg_blades(p.f("elements")? as usize, c, rad, a0, slope);
+    let aero = boomerang::vassberg::straight_blades(p.f("elements")? as usize, c, rad, a0, slope);
     let norm = 2.0 * c / (2.0 * rad);
     let chis = p.fs("chi")?;
     let (mut e_cl, mut e_cm) = (0.0f64, 0.0f64);
@@ -1371,51 +1276,25 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
 /// The ground-impact cases of the full-model issue.
 fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
-    let cases: Vec<(&str, LaunchFile)> = vec![
-        (
-            "flat drop",
-            LaunchFile {
-                theta_deg: Some(0.0),
-                speed_m_s: Some(1e-3),
-                omega_body_rad_s: Some([0.0; 3]),
-                position_m: Some([0.0, 0.0, 0.5]),
-                ..Default::default()
-            },
-        ),
-        (
-            "edge-on, 25 m/s, 12 rev/s",
-            LaunchFile {
-                theta_deg: Some(90.0),
-                psi_deg: Some(45.0),
-                speed_m_s: Some(25.0),
-                spin_rev_s: Some(12.0),
-                position_m: Some([0.0, 0.0, 0.45]),
-                ..Default::default()
-            },
-        ),
-        (
-            "spin axis vertical",
-            LaunchFile {
-                theta_deg: Some(0.0),
-                alpha_deg: Some(20.0),
-                speed_m_s: Some(15.0),
-                spin_rev_s: Some(10.0),
-                position_m: Some([0.0, 0.0, 0.6]),
-                ..Default::default()
-            },
-        ),
-        (
-            "grazing",
-            LaunchFile {
-                theta_deg: Some(8.0),
-                alpha_deg: Some(2.0),
-                speed_m_s: Some(20.0),
-                spin_rev_s: Some(10.0),
-                position_m: Some([0.0, 0.0, 0.2]),
-                ..Default::default()
-            },
-        ),
-    ];
+    let dir = r.root.join("boomerangs/launches/impact");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    let cases: Vec<(String, LaunchFile)> = files
+        .iter()
+        .map(|p| {
+            let name = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            LaunchFile::load(p)
+                .map(|f| (name, f))
+                .map_err(|e| e.to_string())
+        })
+        .collect::<Result<_, _>>()?;
     let mut specs = Vec::new();
     for (_, lf) in &cases {
         let l = r.launch(LaunchFile {
@@ -1452,7 +1331,7 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
         gain = gain.max(i.max_energy_gain_in_contact_j / fp.rows[0].e_total_j().abs().max(1e-9));
         dt_contact = dt_contact.max((t_hit - t_ref).abs());
         rows.push(vec![
-            name.to_string(),
+            name.clone(),
             g(t_ref),
             g(t_hit),
             i.contacts.to_string(),

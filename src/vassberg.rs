@@ -158,3 +158,49 @@ impl VassbergBlades {
         }
     }
 }
+
+/// Vassberg's idealised boomerang as blade elements: two straight radial blades of
+/// constant chord, linear lift through a zero-lift angle, no drag, no stall; `n_el`
+/// elements per blade (for checking the phase average against his closed forms).
+pub fn straight_blades(
+    n_el: usize,
+    chord: f64,
+    r: f64,
+    zero_lift: f64,
+    slope: f64,
+) -> crate::model::boomerang::AeroModel {
+    let linear = crate::model::Profile::Hess(crate::model::profile::HessProfile {
+        lift_slope_per_rad: slope,
+        cl1: -1e9,
+        cl2: 1e9,
+        cl3: -1e9,
+        cl4: 1e9,
+        cd_min: 0.0,
+        drag_slope_per_rad: 0.0,
+    });
+    let mut elements = Vec::new();
+    for (arm, dir) in [nalgebra::Vector3::x(), -nalgebra::Vector3::x()]
+        .into_iter()
+        .enumerate()
+    {
+        for k in 0..n_el {
+            let s = (k as f64 + 0.5) / n_el as f64 * r;
+            elements.push(crate::model::boomerang::BladeElement {
+                pos_body_m: dir * s,
+                span_dir_body: dir,
+                chord_dir_body: nalgebra::Vector3::z().cross(&dir),
+                chord_m: chord,
+                span_m: r / n_el as f64,
+                zero_lift_rad: zero_lift,
+                reversed_zero_lift_rad: zero_lift,
+                profile: 0,
+                reversed_profile: 0,
+                arm,
+            });
+        }
+    }
+    crate::model::boomerang::AeroModel {
+        elements,
+        profiles: vec![linear],
+    }
+}

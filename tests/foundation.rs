@@ -1,19 +1,12 @@
 //! Issue 2: geometry, mass properties and the boomerang file format.
 
+mod common;
+use common::shipped;
+
 use boomerang::model::geometry::{mass_properties, principal_axes, Piece2d};
-use boomerang::Boomerang;
 use nalgebra::Point2;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn shipped(name: &str) -> Boomerang {
-    Boomerang::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("boomerangs")
-            .join(name),
-    )
-    .unwrap()
-}
 
 fn rect(x0: f64, y0: f64, x1: f64, y1: f64, t: f64) -> Piece2d {
     Piece2d {

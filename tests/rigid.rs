@@ -1,7 +1,11 @@
 //! Issue 4: the full rigid body — reference integrator (`rigid`) and Rapier model (`rapier`).
 
+mod common;
+use common::{launch, shipped};
+
+use boomerang::closed_form::{measured_omega_period_s, torque_free_period_s};
 use boomerang::flight::{Flight, StopReason};
-use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile};
+use boomerang::launch::{AirFile, Launch, LaunchFile};
 use boomerang::ode::Tolerance;
 use boomerang::rapier_model::{self, ForceApplication, GyroMode, RapierOptions, RapierWorld};
 use boomerang::rigid::{
@@ -9,21 +13,9 @@ use boomerang::rigid::{
 };
 use boomerang::Boomerang;
 use nalgebra::Vector3;
-use std::f64::consts::PI;
 use std::path::Path;
 use std::process::Command;
 
-fn shipped(name: &str) -> Boomerang {
-    Boomerang::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("boomerangs")
-            .join(name),
-    )
-    .unwrap()
-}
-fn launch(f: LaunchFile) -> Launch {
-    Launch::resolve(&hess_default().overridden_by(&f), Path::new("test")).unwrap()
-}
 /// No gravity, no ground in reach, body angular velocity given.
 fn free_launch(omega: [f64; 3], t_max: f64, dt_out: f64) -> Launch {
     launch(LaunchFile {
@@ -53,46 +45,16 @@ const TIGHT: Tolerance = Tolerance {
 
 // ---------- torque-free body: Landau & Lifshitz, Mechanics §37 ----------
 
-/// Complete elliptic integral of the first kind K(m), m = k², by the AGM.
-fn ellip_k(m: f64) -> f64 {
-    let (mut a, mut b) = (1.0f64, (1.0 - m).sqrt());
-    for _ in 0..40 {
-        let (an, bn) = (0.5 * (a + b), (a * b).sqrt());
-        a = an;
-        b = bn;
-    }
-    PI / (2.0 * a)
-}
-
-/// Period of the body angular velocity (LL §37, (37.10)–(37.11)); for M² < 2 E I2 the
-/// roles of axes 1 and 3 are exchanged.
-fn ll_period(i: Vector3<f64>, w: Vector3<f64>) -> f64 {
-    let e2 = w.dot(&i.component_mul(&w)); // 2E
-    let m2 = i.component_mul(&w).norm_squared();
-    let (i1, i2, i3) = if m2 > e2 * i.y {
-        (i.x, i.y, i.z)
-    } else {
-        (i.z, i.y, i.x)
-    };
-    let rate = ((i3 - i2) * (m2 - e2 * i1) / (i1 * i2 * i3)).abs().sqrt();
-    let k2 = ((i2 - i1) * (e2 * i3 - m2) / ((i3 - i2) * (m2 - e2 * i1))).abs();
-    4.0 * ellip_k(k2) / rate
-}
-
-/// Mean spacing of upward zero crossings of ω_k (linear interpolation between rows).
+/// Mean upward-crossing period of ω_k; fails the test if it cannot be measured.
 fn measured_period(f: &Flight, k: usize) -> f64 {
-    let w: Vec<(f64, f64)> = f
-        .rows
-        .iter()
-        .map(|r| (r.t_s, r.rigid.unwrap().omega_body_rad_s[k]))
-        .collect();
-    let ups: Vec<f64> = w
-        .windows(2)
-        .filter(|p| p[0].1 < 0.0 && p[1].1 >= 0.0)
-        .map(|p| p[0].0 + (p[1].0 - p[0].0) * (-p[0].1) / (p[1].1 - p[0].1))
-        .collect();
-    assert!(ups.len() >= 3, "too few crossings: {}", ups.len());
-    (ups[ups.len() - 1] - ups[0]) / (ups.len() - 1) as f64
+    let p = measured_omega_period_s(f, k);
+    assert!(
+        p.is_finite(),
+        "{}: too few zero crossings of ω{}",
+        f.model,
+        k + 1
+    );
+    p
 }
 
 /// Stable spin near the 3-axis (period of ω) and a spin near the intermediate axis (the
@@ -104,7 +66,7 @@ fn torque_free_periods_match_landau_lifshitz() {
     let cases = [([8.0, 0.0, 60.0], 0usize), ([0.3, 20.0, 0.3], 1usize)];
     for (omega, axis) in cases {
         let w = Vector3::from(omega);
-        let exact = ll_period(i, w);
+        let exact = torque_free_period_s(&i, &w);
         let l = free_launch(omega, 20.0 * exact, exact / 400.0);
         let env = no_aero(&l);
         let rb = RigidBoomerang::new(&b);
@@ -444,57 +406,24 @@ fn left_handed_rigid_flight_is_the_mirror_image() {
 
 // ---------- ground impact ----------
 
-struct ImpactCase {
-    name: &'static str,
-    launch: LaunchFile,
-}
-
-fn impact_cases() -> Vec<ImpactCase> {
-    vec![
-        ImpactCase {
-            name: "flat drop",
-            launch: LaunchFile {
-                theta_deg: Some(0.0),
-                speed_m_s: Some(1e-3),
-                omega_body_rad_s: Some([0.0, 0.0, 0.0]),
-                position_m: Some([0.0, 0.0, 0.5]),
-                ..Default::default()
-            },
-        },
-        ImpactCase {
-            name: "edge-on at 25 m/s, 12 rev/s",
-            launch: LaunchFile {
-                theta_deg: Some(90.0),
-                psi_deg: Some(45.0),
-                speed_m_s: Some(25.0),
-                spin_rev_s: Some(12.0),
-                position_m: Some([0.0, 0.0, 0.45]),
-                ..Default::default()
-            },
-        },
-        ImpactCase {
-            name: "spin axis vertical",
-            launch: LaunchFile {
-                theta_deg: Some(0.0),
-                alpha_deg: Some(20.0),
-                speed_m_s: Some(15.0),
-                spin_rev_s: Some(10.0),
-                position_m: Some([0.0, 0.0, 0.6]),
-                ..Default::default()
-            },
-        },
-        ImpactCase {
-            name: "grazing",
-            launch: LaunchFile {
-                theta_deg: Some(8.0),
-                alpha_deg: Some(2.0),
-                speed_m_s: Some(20.0),
-                spin_rev_s: Some(10.0),
-                position_m: Some([0.0, 0.0, 0.2]),
-                ..Default::default()
-            },
-        },
-    ]
+/// The shipped impact launches (boomerangs/launches/impact/*.toml), in name order.
+fn impact_cases() -> Vec<(String, LaunchFile)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/launches/impact");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 4, "the four cases of issue 4");
+    files
+        .iter()
+        .map(|p| {
+            (
+                p.file_stem().unwrap().to_string_lossy().into_owned(),
+                LaunchFile::load(p).unwrap(),
+            )
+        })
+        .collect()
 }
 
 /// No tunnelling, penetration ≤ 2 mm, mechanical energy never grows through a contact step
@@ -504,21 +433,17 @@ fn impact_cases() -> Vec<ImpactCase> {
 fn ground_impacts_are_physical() {
     let b = shipped("hess-6402.toml");
     let rb = RigidBoomerang::new(&b);
-    for case in impact_cases() {
-        let l = launch(LaunchFile {
-            t_max_s: Some(10.0),
-            ..case.launch
-        });
+    for (name, file) in impact_cases() {
+        let l = launch(file);
         let env = no_aero(&l);
         let reference = fly_reference(&rb, &l, &env, REFERENCE_TOLERANCE).unwrap();
-        assert_eq!(reference.stop, StopReason::Landed, "{}", case.name);
+        assert_eq!(reference.stop, StopReason::Landed, "{name}");
         let o = RapierOptions {
             after_landing_s: 5.0,
             ..Default::default()
         };
         let f = rapier(&b, &l, &env, o);
         let i = f.impact.clone().unwrap();
-        let name = case.name;
         assert!(
             i.max_penetration_m <= 2e-3,
             "{name}: penetration {}",

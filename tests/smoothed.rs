@@ -1,8 +1,10 @@
 //! Issue 3: blade-element aerodynamics, tables, spline and the smoothed Hess/Vassberg model.
 
-use boomerang::launch::{hess_default, Launch, LaunchFile, Wind};
-use boomerang::model::boomerang::{AeroModel, BladeElement};
-use boomerang::model::profile::{HessProfile, PolarTable, Profile};
+mod common;
+use common::{launch, shipped};
+
+use boomerang::launch::{LaunchFile, Wind};
+use boomerang::model::profile::{PolarTable, Profile};
 use boomerang::ode::Tolerance;
 use boomerang::smoothed::{euler_angles, euler_matrix, CoefficientSource, SmoothedModel};
 use boomerang::spline::DoublyCubicSpline;
@@ -10,9 +12,7 @@ use boomerang::tables::{
     phase_average, phase_average_brute, phase_average_with, AeroTables, Quadrature,
 };
 use boomerang::vassberg::{cl_bar, cm_bar};
-use boomerang::Boomerang;
 use nalgebra::{DMatrix, DVector, Vector3};
-use std::path::Path;
 use std::process::Command;
 
 const TIGHT: Tolerance = Tolerance {
@@ -22,17 +22,6 @@ const TIGHT: Tolerance = Tolerance {
     h_init: 1e-4,
 };
 
-fn shipped(name: &str) -> Boomerang {
-    Boomerang::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("boomerangs")
-            .join(name),
-    )
-    .unwrap()
-}
-fn launch(f: LaunchFile) -> Launch {
-    Launch::resolve(&hess_default().overridden_by(&f), Path::new("test")).unwrap()
-}
 fn model(name: &str) -> SmoothedModel {
     let b = shipped(name);
     SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)))
@@ -177,44 +166,10 @@ fn default_phase_quadrature_has_converged() {
     }
 }
 
-fn vassberg_blades(n_el: usize, chord: f64, r: f64, zero_lift: f64, slope: f64) -> AeroModel {
-    let linear = Profile::Hess(HessProfile {
-        lift_slope_per_rad: slope,
-        cl1: -1e9,
-        cl2: 1e9,
-        cl3: -1e9,
-        cl4: 1e9,
-        cd_min: 0.0,
-        drag_slope_per_rad: 0.0,
-    });
-    let mut elements = Vec::new();
-    for (arm, dir) in [Vector3::x(), -Vector3::x()].into_iter().enumerate() {
-        for k in 0..n_el {
-            let s = (k as f64 + 0.5) / n_el as f64 * r;
-            elements.push(BladeElement {
-                pos_body_m: dir * s,
-                span_dir_body: dir,
-                chord_dir_body: Vector3::z().cross(&dir),
-                chord_m: chord,
-                span_m: r / n_el as f64,
-                zero_lift_rad: zero_lift,
-                reversed_zero_lift_rad: zero_lift,
-                profile: 0,
-                reversed_profile: 0,
-                arm,
-            });
-        }
-    }
-    AeroModel {
-        elements,
-        profiles: vec![linear],
-    }
-}
-
 #[test]
 fn blade_element_average_equals_vassberg_closed_forms() {
     let (r, c, a0, slope) = (0.3, 0.05, 0.05, 2.0 * std::f64::consts::PI);
-    let aero = vassberg_blades(1500, c, r, a0, slope);
+    let aero = boomerang::vassberg::straight_blades(1500, c, r, a0, slope);
     let norm = 2.0 * c / (2.0 * r); // N C/(2a), a = R
     let da = 1e-3;
     for chi in [0.3, 0.5, 0.7, 0.85, 1.0, 1.5, 2.0, 3.0] {

@@ -14,7 +14,11 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 fn text(o: &Output) -> String {
-    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
 }
 
 #[test]
@@ -23,15 +27,27 @@ fn compare_prints_the_models_and_draws_both_sheets() {
     let plot = dir.path().join("paths.svg");
     let table = dir.path().join("compare.csv");
     let o = bin(&[
-        "compare", "boomerangs/hess-6402.toml", "--models", "smoothed,rigid", "--t-max-s", "0.5",
-        "--plot", s(&plot), "--out", s(&table),
+        "compare",
+        "boomerangs/hess-6402.toml",
+        "--models",
+        "smoothed,rigid",
+        "--t-max-s",
+        "0.5",
+        "--plot",
+        s(&plot),
+        "--out",
+        s(&table),
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("smoothed") && out.contains("rigid"), "{out}");
     for f in [plot.clone(), dir.path().join("paths-series.svg")] {
         let svg = std::fs::read_to_string(&f).unwrap();
-        assert!(svg.contains("<svg") && svg.contains("hess-6402"), "{}", f.display());
+        assert!(
+            svg.contains("<svg") && svg.contains("hess-6402"),
+            "{}",
+            f.display()
+        );
     }
     let csv = std::fs::read_to_string(&table).unwrap();
     assert!(csv.starts_with("model,flight_time_s,landing_x_m"));
@@ -59,7 +75,12 @@ fn fly_plot_writes_png_and_refuses_other_extensions() {
 }
 
 fn rows(p: &PathBuf) -> Vec<String> {
-    std::fs::read_to_string(p).unwrap().lines().skip(1).map(str::to_string).collect()
+    std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect()
 }
 
 #[test]
@@ -67,22 +88,42 @@ fn sweep_resumes_and_shards_are_disjoint() {
     let dir = tempfile::tempdir().unwrap();
     let args = |out: &Path, extra: &[&str]| {
         let mut a = vec![
-            "sweep", "boomerangs/classic-110.toml", "--vary", "spin_rev_s=8:16:3", "--vary",
-            "elbow_angle_deg=100:140:2", "--no-progress", "--out",
+            "sweep",
+            "boomerangs/classic-110.toml",
+            "--vary",
+            "spin_rev_s=8:16:3",
+            "--vary",
+            "elbow_angle_deg=100:140:2",
+            "--no-progress",
+            "--out",
         ];
         a.push(s(out));
         a.extend_from_slice(extra);
         a.iter().map(|x| x.to_string()).collect::<Vec<_>>()
     };
     let full = dir.path().join("full.csv");
-    let o = bin(&args(&full, &[]).iter().map(String::as_str).collect::<Vec<_>>());
+    let o = bin(&args(&full, &[])
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>());
     assert!(o.status.success(), "{}", text(&o));
     let all = rows(&full);
     assert_eq!(all.len(), 6);
-    let header = std::fs::read_to_string(&full).unwrap().lines().next().unwrap().to_string();
-    assert!(header.starts_with("run,spin_rev_s,elbow_angle_deg,flight_time_s,"), "{header}");
+    let header = std::fs::read_to_string(&full)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string();
+    assert!(
+        header.starts_with("run,spin_rev_s,elbow_angle_deg,flight_time_s,"),
+        "{header}"
+    );
     // A re-run skips everything and leaves the file as it was.
-    let o = bin(&args(&full, &[]).iter().map(String::as_str).collect::<Vec<_>>());
+    let o = bin(&args(&full, &[])
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>());
     assert!(text(&o).contains("0 new, 6 skipped"), "{}", text(&o));
     assert_eq!(rows(&full).len(), 6);
     // A killed sweep: keep two rows, re-run, the rest is filled in with the same values.
@@ -90,7 +131,10 @@ fn sweep_resumes_and_shards_are_disjoint() {
     let mut kept = vec![header.clone()];
     kept.extend(all.iter().take(2).cloned());
     std::fs::write(&partial, kept.join("\n") + "\n").unwrap();
-    let o = bin(&args(&partial, &[]).iter().map(String::as_str).collect::<Vec<_>>());
+    let o = bin(&args(&partial, &[])
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>());
     assert!(text(&o).contains("4 new, 2 skipped"), "{}", text(&o));
     let mut a = all.clone();
     let mut b = rows(&partial);
@@ -102,7 +146,10 @@ fn sweep_resumes_and_shards_are_disjoint() {
     for i in 1..=3 {
         let p = dir.path().join(format!("shard{i}.csv"));
         let shard = format!("{i}/3");
-        let o = bin(&args(&p, &["--shard", &shard]).iter().map(String::as_str).collect::<Vec<_>>());
+        let o = bin(&args(&p, &["--shard", &shard])
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>());
         assert!(o.status.success(), "{}", text(&o));
         union.extend(rows(&p));
     }
@@ -121,7 +168,13 @@ fn sweep_refuses_bad_arguments_without_writing() {
         vec!["--vary", "spin_rev_s=8:9:2", "--shard", "4/3"],
         vec!["--vary", "elbow_angle_deg=90:100:2"],
     ] {
-        let mut a = vec!["sweep", "boomerangs/hess-6402.toml", "--out", s(&out), "--no-progress"];
+        let mut a = vec![
+            "sweep",
+            "boomerangs/hess-6402.toml",
+            "--out",
+            s(&out),
+            "--no-progress",
+        ];
         a.extend(bad.iter());
         let o = bin(&a);
         assert_eq!(o.status.code(), Some(2), "{bad:?}: {}", text(&o));
@@ -135,13 +188,22 @@ fn return_search_reduces_the_miss_distance() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("found.toml");
     let o = bin(&[
-        "return", "boomerangs/hess-6402.toml", "--free", "theta_deg,psi_deg", "--max-flights", "60",
-        "--out", s(&out),
+        "return",
+        "boomerangs/hess-6402.toml",
+        "--free",
+        "theta_deg,psi_deg",
+        "--max-flights",
+        "60",
+        "--out",
+        s(&out),
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let t = String::from_utf8_lossy(&o.stdout);
     let num = |key: &str| -> f64 {
-        let line = t.lines().find(|l| l.contains(key)).unwrap_or_else(|| panic!("{key} in {t}"));
+        let line = t
+            .lines()
+            .find(|l| l.contains(key))
+            .unwrap_or_else(|| panic!("{key} in {t}"));
         line.split_whitespace()
             .find_map(|w| w.parse::<f64>().ok())
             .unwrap()
