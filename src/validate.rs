@@ -1250,6 +1250,26 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         worst_disagreement,
         "deg",
     );
+    // The first elbow angle (from the names classic-NNN) at which the body tumbles: peak
+    // nutation beyond 90°, the spin axis turned over.
+    for (si, s) in spins.iter().enumerate() {
+        let first = names
+            .iter()
+            .zip(&series[si].points)
+            .find(|(_, p)| p.1 > 90.0)
+            .and_then(|(n, _)| n.trim_start_matches("classic-").parse::<f64>().ok());
+        match first {
+            Some(e) => {
+                o.fig(format!("first_tumbling_elbow_deg_spin{s}"), e, "deg");
+                o.findings.push(format!(
+                    "At {s} rev/s the body first tumbles (peak nutation > 90°) at an elbow angle of {e}°."
+                ));
+            }
+            None => o.findings.push(format!(
+                "At {s} rev/s no member of the family tumbled within {t_obs} s."
+            )),
+        }
+    }
     o.tables.push((
         format!("Nutation in the first {t_obs} s of Hess's default launch (growth rate: ln(peak in the last 30 % / peak in the first 10 %) / (0.8 t))"),
         ["boomerang", "(I3 − I2)/I3", "spin (rev/s)", "peak nutation rigid (deg)", "peak nutation rapier (deg)", "growth rigid (1/s)", "growth rapier (1/s)"].map(String::from).to_vec(),
