@@ -1487,15 +1487,15 @@ fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), Stri
     }
     let flights = r.run(&specs);
     let mut rows = Vec::new();
-    let mut worst = 0.0f64;
+    let mut worst = f64::NAN;
     for (si, &s) in spins.iter().enumerate() {
         for (mi, m) in models.iter().enumerate() {
             let f = ok(&flights[si * models.len() + mi])?;
-            // Near-horizontal: |v_z| < 0.1 v and |θ − 90°| < 15°, between rows.
+            // Near-horizontal: |v_z| < 0.1 v, between rows.
             let mut sel = Vec::new();
             for w in f.rows.windows(2) {
                 let vz = (w[1].pos_m[2] - w[0].pos_m[2]) / (w[1].t_s - w[0].t_s);
-                if vz.abs() < 0.1 * w[0].speed_m_s && (w[0].theta_deg - 90.0).abs() < 15.0 {
+                if vz.abs() < 0.1 * w[0].speed_m_s {
                     sel.push(&w[0]);
                 }
             }
@@ -1535,7 +1535,7 @@ fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), Stri
                 .map(|t| t.alpha_rad.to_degrees())
                 .min_by(|a, b2| (a - al).abs().total_cmp(&(b2 - al).abs()));
             if let (Some(t), ModelSpec::Smoothed) = (t, m) {
-                worst = worst.max((t - al).abs());
+                worst = (t - al).abs().max(if worst.is_nan() { 0.0 } else { worst });
             }
             rows.push(vec![
                 g(s),
@@ -1553,7 +1553,7 @@ fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), Stri
         ["spin (rev/s)", "model", "near-horizontal part", "mean α (deg)", "trim α (deg)", "mean Ω"].map(String::from).to_vec(),
         rows,
     ));
-    o.findings.push("Near-horizontal = |dz/dt| < 0.1 v with θ within 15° of 90°. The smoothed flights pass through trim quickly rather than sit in it, so the mean α of a short part need not equal the trim value; the table shows how far it is.".into());
+    o.findings.push("Near-horizontal = |dz/dt| < 0.1 v. The trim is sought at the part's own mean Ω, v, θ and ψ (gravity enters (5.4) through θ and ψ). A flight passes through trim rather than sits in it, so the mean α of a short part need not equal the trim value; the table shows how far it is. The rigid body's α oscillates with its wobble.".into());
     Ok(())
 }
 
