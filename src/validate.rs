@@ -1623,7 +1623,12 @@ fn compare_golden(new: &str, old: &str, tol: &BTreeMap<String, f64>) -> Result<(
 pub fn run(args: &ValidateArgs) -> Result<bool, String> {
     let dir = args.root.join("validation/experiments");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .map_err(|e| {
+            format!(
+                "{}: {e} (run from the repository root, or give --root)",
+                dir.display()
+            )
+        })?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
