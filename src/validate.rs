@@ -677,18 +677,11 @@ fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
             );
             rows.push(vec![m.name(), g(f), g(dev), g(t_ratio)]);
             if f == factors[factors.len() - 1] {
-                top.push(Series {
-                    name: format!("{} base", m.name()),
-                    points: f0.rows.iter().map(|r| (r.pos_m[0], r.pos_m[1])).collect(),
-                });
-                top.push(Series {
-                    name: format!("{} scaled f = {f}, ÷ f", m.name()),
-                    points: fs
-                        .rows
-                        .iter()
-                        .map(|r| (r.pos_m[0] / f, r.pos_m[1] / f))
-                        .collect(),
-                });
+                top.push((format!("{} base", m.name()), path3(f0)));
+                top.push((
+                    format!("{} scaled f = {f}, ÷ f", m.name()),
+                    fs.rows.iter().map(|r| r.pos_m.map(|x| x / f)).collect(),
+                ));
             }
         }
     }
@@ -704,20 +697,16 @@ fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
         .to_vec(),
         rows,
     ));
-    let file = "scaling-top-view.svg".to_string();
-    plot::lines(
+    let file = "scaling-paths.svg".to_string();
+    plot::projections(
         &out.join(&file),
-        "Scaling law: base and scaled paths (top view, scaled ÷ f)",
+        "Scaling law: base paths and the largest scaled paths divided by f",
         &[launch_note(&b, &base)],
-        "x (m)",
-        "y (m)",
         &top,
-        false,
-        false,
     )?;
     o.plots.push((
         file,
-        "Top views of the base flight and the largest scaled flight divided by f.".into(),
+        "The base flight and the largest scaled flight divided by f, three projections at one scale.".into(),
     ));
     o.findings.push("In the smoothed model the law is exact (Ω, α and the path shape are invariant). The full rigid body keeps Ω = ωa/v but turns f times as many revolutions per flight, so its wobble (and everything that depends on the spin phase) does not scale: the deviation measures that.".into());
     Ok(())
