@@ -456,3 +456,28 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
         )),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vary_and_shard_parse_and_refuse() {
+        let v = parse_vary("spin_rev_s=8:16:5").unwrap();
+        assert_eq!(v.values, vec![8.0, 10.0, 12.0, 14.0, 16.0]);
+        assert_eq!(parse_vary("theta_deg=80:80:1").unwrap().values, vec![80.0]);
+        for bad in [
+            "spin=1:2:3",
+            "spin_rev_s=1:2",
+            "spin_rev_s=1:2:0",
+            "spin_rev_s=a:2:3",
+            "spin_rev_s",
+        ] {
+            assert!(parse_vary(bad).is_err(), "{bad}");
+        }
+        assert_eq!(parse_shard("2/5").unwrap(), (2, 5));
+        for bad in ["0/3", "4/3", "1/0", "x", "1-2"] {
+            assert!(parse_shard(bad).is_err(), "{bad}");
+        }
+    }
+}

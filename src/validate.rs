@@ -1967,3 +1967,27 @@ fn anchor(title: &str, id: &str) -> String {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tol(pairs: &[(&str, f64)]) -> BTreeMap<String, f64> {
+        pairs.iter().map(|(k, v)| (k.to_string(), *v)).collect()
+    }
+
+    #[test]
+    fn golden_comparison_catches_what_it_should() {
+        let old = "model,x_m\nrigid,1.000\nrapier,2.000\n";
+        let t = tol(&[("x_m", 0.01)]);
+        assert!(compare_golden("model,x_m\nrigid,1.005\nrapier,2.000\n", old, &t).is_ok());
+        let e = compare_golden("model,x_m\nrigid,1.020\nrapier,2.000\n", old, &t).unwrap_err();
+        assert!(e.contains("row 1") && e.contains("x_m"), "{e}");
+        // Text columns must match; so must the header and the number of rows.
+        assert!(compare_golden("model,x_m\nsmoothed,1.0\nrapier,2.0\n", old, &t).is_err());
+        assert!(compare_golden("model,y_m\nrigid,1.0\nrapier,2.0\n", old, &t).is_err());
+        assert!(compare_golden("model,x_m\nrigid,1.0\n", old, &t).is_err());
+        // A number that no longer parses fails instead of passing as NaN.
+        assert!(compare_golden("model,x_m\nrigid,nan\nrapier,2.0\n", old, &t).is_err());
+    }
+}
