@@ -88,7 +88,7 @@ pub struct Impact {
     pub rest_t_s: Option<f64>,
     pub rest_position_m: Option<[f64; 3]>,
     /// Largest kinetic-energy change of one contact impulse (J; ≤ 0: impacts only
-    /// dissipate). Accurate-rotation mode only (0 with Rapier's native gyroscopic step).
+    /// dissipate). With Rapier's native gyroscopic step only the translational part.
     pub max_energy_gain_in_contact_j: f64,
     /// Potential energy added by Rapier pushing penetrations out (moving the body without
     /// a velocity), summed over the flight (J).

@@ -82,6 +82,20 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("plot: {e:?}")
 }
 
+/// The legend box, the same on every sheet.
+fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    font_px: u32,
+) -> PlotResult {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", font_px))
+        .draw()
+        .map_err(err)
+}
+
 /// A short tick label: up to four significant digits, exponent form outside 1e-3…1e5.
 fn tick(v: f64) -> String {
     if v == 0.0 {
@@ -266,13 +280,7 @@ fn lines_on<DB: DrawingBackend>(
                         .map_err(err)?;
                 }
             }
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 13))
-                .draw()
-                .map_err(err)?;
+            legend(&mut chart, 13)?;
         }};
     }
     match (log_x, log_y) {
@@ -365,13 +373,7 @@ fn projections_on<DB: DrawingBackend>(
             }
         }
         if slot == 0 {
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 12))
-                .draw()
-                .map_err(err)?;
+            legend(&mut chart, 12)?;
         }
     }
     // The free quarter states the scale.
@@ -645,13 +647,7 @@ fn sheet_on<DB: DrawingBackend>(
                 .label(s.name.clone())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 11))
-            .draw()
-            .map_err(err)?;
+        legend(&mut chart, 11)?;
     }
     Ok(())
 }

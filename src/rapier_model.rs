@@ -16,7 +16,7 @@
 
 use crate::aero::{element_wrench, Wrench};
 use crate::error::SimError;
-use crate::flight::{Flight, Impact, Row, StopReason};
+use crate::flight::{Flight, Impact, StopReason};
 use crate::launch::Launch;
 use crate::model::Boomerang;
 use crate::rigid::{
@@ -122,23 +122,18 @@ impl RapierWorld {
             DVec3::new(i.x, i.y, i.z),
         ));
         let body = world.bodies.insert(builder.build());
-        let density = 0.0;
-        for p in &b.pieces {
+        // Massless contact shapes: the pieces' hulls and the ballast spheres.
+        let hulls = b.pieces.iter().map(|p| {
             let pts: Vec<DVec3> = p.vertices_body_m.iter().map(to_glam).collect();
-            let c = ColliderBuilder::convex_hull(&pts)
-                .expect("validated pieces have positive volume")
-                .density(density)
-                .friction(opts.friction)
-                .restitution(opts.restitution)
-                .build();
-            world
-                .colliders
-                .insert_with_parent(c, body, &mut world.bodies);
-        }
-        for &(pos, radius, _mass) in &b.ballast_body {
-            let c = ColliderBuilder::ball(radius)
-                .translation(to_glam(&pos))
-                .density(density)
+            ColliderBuilder::convex_hull(&pts).expect("validated pieces have positive volume")
+        });
+        let balls = b
+            .ballast_body
+            .iter()
+            .map(|&(pos, radius, _mass)| ColliderBuilder::ball(radius).translation(to_glam(&pos)));
+        for shape in hulls.chain(balls) {
+            let c = shape
+                .density(0.0)
                 .friction(opts.friction)
                 .restitution(opts.restitution)
                 .build();
@@ -305,7 +300,6 @@ pub fn fly(
         let r = s.attitude;
         let force_world = r.transform_vector(&w1.force_n);
         acc = force_world / model.mass_kg + gravity;
-        let acc_before = acc;
 
         let angvel_set = {
             let rb = &mut rw.world.bodies[rw.body];
@@ -411,11 +405,11 @@ pub fn fly(
         // The first contact is where the undisturbed flight from the last contact-free state
         // first reaches z = 0 (t + δ, by bisection on its lowest point): the reference
         // integrator's landing event, independent of how early Rapier's contact acts.
-        let gap = |d: f64| {
-            let f = free_flight(&s_before, &acc_before, d);
-            model.lowest_point(&f.pos_m, &f.attitude)
-        };
         if impact.first_contact_t_s.is_none() && (contact || lowest.z <= 0.0) {
+            let gap = |d: f64| {
+                let f = free_flight(&s_before, &acc, d);
+                model.lowest_point(&f.pos_m, &f.attitude)
+            };
             // Rapier's contact can act up to about a step before the touch: search the
             // undisturbed flight up to four steps ahead.
             let reach = 4.0 * h;
@@ -433,7 +427,7 @@ pub fn fly(
                 }
                 hi
             };
-            let s_land = free_flight(&s_before, &acc_before, delta);
+            let s_land = free_flight(&s_before, &acc, delta);
             let p = gap(delta);
             impact.first_contact_t_s = Some(t + delta);
             impact.first_contact_point_m = Some([p.x, p.y, 0.0]);
@@ -469,17 +463,14 @@ pub fn fly(
         }
         was_in_contact = contact;
 
-        let landed_at = impact.first_contact_t_s;
-        let new_row =
-            |rows: &Vec<Row>, t_row: f64| row(model, t_row, &s, env, &start, rows.last(), contact);
         if t1 + 0.5 * h >= next_out {
-            let r = new_row(&rows, t1);
+            let r = row(model, t1, &s, env, &start, rows.last(), contact);
             rows.push(r);
             while next_out <= t1 + 0.5 * h {
                 next_out += dt_out;
             }
         }
-        if let Some(tl) = landed_at {
+        if let Some(tl) = impact.first_contact_t_s {
             let at_rest =
                 s.vel_m_s.norm() < REST_SPEED_M_S && s.omega_body_rad_s.norm() < REST_OMEGA_RAD_S;
             rest_since = if at_rest {

@@ -242,7 +242,7 @@ pub fn row(
     let speed = s.vel_m_s.norm();
     let v_n = s.vel_m_s.dot(&zeta);
     let in_plane = s.vel_m_s - zeta * v_n;
-    let xi = if in_plane.norm() > 1e-12 * speed.max(1e-300) && in_plane.norm() > 0.0 {
+    let xi = if in_plane.norm() > 1e-12 * speed && speed > 0.0 {
         -in_plane.normalize()
     } else {
         r.column(0).into()

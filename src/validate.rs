@@ -232,6 +232,11 @@ impl Runner {
     }
 }
 
+/// A table header.
+fn cols(names: &[&str]) -> Vec<String> {
+    names.iter().map(|n| n.to_string()).collect()
+}
+
 fn ok(f: &Result<Flight, String>) -> Result<&Flight, String> {
     f.as_ref().map_err(|e| e.clone())
 }
@@ -360,7 +365,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     }
     o.tables.push((
         "Torque-free body against Landau & Lifshitz §37".into(),
-        [
+        cols(&[
             "case",
             "model",
             "dt (s)",
@@ -369,9 +374,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
             "max energy drift",
             "nutation at start (deg)",
             "max nutation (deg)",
-        ]
-        .map(String::from)
-        .to_vec(),
+        ]),
         rows,
     ));
 
@@ -423,7 +426,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     }
     o.tables.push((
         format!("Fast symmetric top ({}, I1 = I2) under a constant torque {TOP_TORQUE_NM} N m ⊥ axis: precession T/(I3 ω)", top.name),
-        ["model", "T/(I3 ω) (rad/s)", "measured (rad/s)", "error"].map(String::from).to_vec(),
+        cols(&["model", "T/(I3 ω) (rad/s)", "measured (rad/s)", "error"]),
         rows,
     ));
     Ok(())
@@ -562,7 +565,7 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     }
     o.tables.push((
         format!("Rapier model against the reference (c.m. at first contact; position at t = {t_check} s against a 1e-12 reference)"),
-        ["dt (s)", "landing error (m)", "error at check time (m)", "landing time error (s)", "steps", "wall time (ms, 2 runs in parallel)"].map(String::from).to_vec(),
+        cols(&["dt (s)", "landing error (m)", "error at check time (m)", "landing time error (s)", "steps", "wall time (ms, 2 runs in parallel)"]),
         rows,
     ));
     o.csvs.push(("convergence.csv".into(), csv));
@@ -687,14 +690,12 @@ fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
     }
     o.tables.push((
         "Scaled flights (density × f, v0 and ω0 × √f) against f × the base path at √f t".into(),
-        [
+        cols(&[
             "model",
             "f",
             "largest deviation / max range",
             "landing time / (√f × base)",
-        ]
-        .map(String::from)
-        .to_vec(),
+        ]),
         rows,
     ));
     let file = "scaling-paths.svg".to_string();
@@ -762,7 +763,7 @@ fn vassberg(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), S
     o.fig("max_relative_error_cm", e_cm, "relative");
     o.tables.push((
         "Phase-averaged blade elements (straight radial blades, constant chord, linear lift, no drag) against Vassberg's C̄L, C̄M".into(),
-        ["χ = ωR/V", "α (deg)", "C̄L BET", "C̄L Vassberg", "C̄M BET", "C̄M Vassberg", "C̄P BET"].map(String::from).to_vec(),
+        cols(&["χ = ωR/V", "α (deg)", "C̄L BET", "C̄L Vassberg", "C̄M BET", "C̄M Vassberg", "C̄P BET"]),
         rows,
     ));
     let file = "vassberg-coefficients.svg".to_string();
@@ -848,7 +849,7 @@ fn vassberg(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), S
     }
     o.tables.push((
         format!("Trim angle of incidence of {} at θ = 90° (Hess (5.2)/(5.4)): tables against Vassberg's coefficients, and Vassberg's stability (35)", b.name),
-        ["Ω", "tables (BET average)", "Vassberg", "Vassberg (35)"].map(String::from).to_vec(),
+        cols(&["Ω", "tables (BET average)", "Vassberg", "Vassberg (35)"]),
         rows,
     ));
     Ok(())
@@ -991,19 +992,17 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
     }
     o.tables.push((
         "Landing and extent of each flight (smoothed: c.m. reaches z = 0; rigid models: lowest point reaches z = 0)".into(),
-        ["launch", "model", "flight time (s)", "landing x (m)", "landing y (m)", "distance from thrower (m)", "max range (m)", "max height (m)", "max α (deg)", "max nutation (deg)"].map(String::from).to_vec(),
+        cols(&["launch", "model", "flight time (s)", "landing x (m)", "landing y (m)", "distance from thrower (m)", "max range (m)", "max height (m)", "max α (deg)", "max nutation (deg)"]),
         rows,
     ));
     o.tables.push((
         "Differences between models".into(),
-        [
+        cols(&[
             "launch",
             "models",
             "landing-point distance (m)",
             "flight-time difference (s)",
-        ]
-        .map(String::from)
-        .to_vec(),
+        ]),
         diffs.clone(),
     ));
     // rapier − rigid agreement as a figure.
@@ -1121,16 +1120,14 @@ fn smoothing_map(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
     o.fig("max_divergence_control", ctrl_max, "of flight size");
     o.tables.push((
         "Divergence, landing-point difference and largest nutation of the rigid body".into(),
-        [
+        cols(&[
             "boomerang",
             "(I3 − I2)/I3",
             "χ0",
             "divergence",
             "landing difference (m)",
             "max nutation (deg)",
-        ]
-        .map(String::from)
-        .to_vec(),
+        ]),
         rows,
     ));
     o.csvs.push(("divergence.csv".into(), csv));
@@ -1261,7 +1258,7 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     }
     o.tables.push((
         format!("Nutation in the first {t_obs} s of Hess's default launch (growth rate: ln(peak in the last 30 % / peak in the first 10 %) / (0.8 t))"),
-        ["boomerang", "(I3 − I2)/I3", "spin (rev/s)", "peak nutation rigid (deg)", "peak nutation rapier (deg)", "growth rigid (1/s)", "growth rapier (1/s)"].map(String::from).to_vec(),
+        cols(&["boomerang", "(I3 − I2)/I3", "spin (rev/s)", "peak nutation rigid (deg)", "peak nutation rapier (deg)", "growth rigid (1/s)", "growth rapier (1/s)"]),
         rows,
     ));
     for (file, s, yl) in [
@@ -1358,7 +1355,7 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
     o.fig("max_first_contact_time_difference", dt_contact, "s");
     o.tables.push((
         format!("Ground impacts of {} (no aerodynamics, so that only the contact can change the energy); friction 0.5, restitution 0, dt {:e} s", b.name, RapierOptions::default().dt_s),
-        ["case", "reference landing (s)", "first contact (s)", "contacts", "max penetration (mm)", "max energy change of an impulse (J)", "push-out energy (J)", "at rest (s)", "stopped", "E start (J)", "E end (J)"].map(String::from).to_vec(),
+        cols(&["case", "reference landing (s)", "first contact (s)", "contacts", "max penetration (mm)", "max energy change of an impulse (J)", "push-out energy (J)", "at rest (s)", "stopped", "E start (J)", "E end (J)"]),
         rows,
     ));
     o.findings.push("An impulse never adds kinetic energy (the figure is ≤ 0 up to round-off). Rapier does push penetrations out by moving the body without a velocity; the potential energy this adds is listed separately (push-out energy) and is of the order m g × penetration.".into());
@@ -1421,7 +1418,7 @@ fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), Strin
     }
     o.tables.push((
         "Wind (w0 = 1 m/s, w1 = 0.1 /s, β = 45°) against still air".into(),
-        [
+        cols(&[
             "model",
             "flight time still (s)",
             "flight time wind (s)",
@@ -1430,9 +1427,7 @@ fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), Strin
             "landing x wind",
             "landing y wind",
             "landing shift (m)",
-        ]
-        .map(String::from)
-        .to_vec(),
+        ]),
         rows,
     ));
     let file = "wind-paths.svg".to_string();
@@ -1539,7 +1534,7 @@ fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), Stri
     o.fig("max_difference_smoothed_mean_alpha_vs_trim", worst, "deg");
     o.tables.push((
         format!("Trim α (Hess (5.2)/(5.4) at the mean Ω, v, θ, ψ of the part) against the mean α of the near-horizontal part of {} flights", b.name),
-        ["spin (rev/s)", "model", "near-horizontal part", "mean α (deg)", "trim α (deg)", "mean Ω"].map(String::from).to_vec(),
+        cols(&["spin (rev/s)", "model", "near-horizontal part", "mean α (deg)", "trim α (deg)", "mean Ω"]),
         rows,
     ));
     o.findings.push("Near-horizontal = |dz/dt| < 0.1 v. The trim is sought at the part's own mean Ω, v, θ and ψ (gravity enters (5.4) through θ and ψ). A flight passes through trim rather than sits in it, so the mean α of a short part need not equal the trim value; the table shows how far it is. The rigid body's α oscillates with its wobble.".into());
@@ -1854,7 +1849,7 @@ fn experiment_md(
             .collect();
         s += &table_md(
             "Checks",
-            &["figure", "value", "required", "result", "why"].map(String::from),
+            &cols(&["figure", "value", "required", "result", "why"]),
             &rows,
         );
     }
@@ -1870,7 +1865,7 @@ fn experiment_md(
     if !others.is_empty() {
         s += &table_md(
             "Other figures",
-            &["figure", "value", "unit"].map(String::from),
+            &cols(&["figure", "value", "unit"]),
             &others,
         );
     }
