@@ -10,6 +10,7 @@
 use crate::model::boomerang::{AeroModel, BladeElement};
 use crate::model::Profile;
 use nalgebra::Vector3;
+use wide::f64x4;
 
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Wrench {
@@ -87,4 +88,273 @@ pub fn blade_element_wrench(
         total.torque_nm += w.torque_nm;
     }
     total
+}
+
+/// One Hess profile's parameters, four elements wide.
+#[derive(Debug, Clone, Copy)]
+struct HessLanes {
+    zero_lift_rad: f64x4,
+    lift_slope_per_rad: f64x4,
+    cl1: f64x4,
+    cl2: f64x4,
+    /// Effective angles where the drag starts to rise (CL3/slope, CL4/slope).
+    alpha3_rad: f64x4,
+    alpha4_rad: f64x4,
+    cd_min: f64x4,
+    drag_slope_per_rad: f64x4,
+}
+
+/// Four blade elements as structure of arrays.
+#[derive(Debug, Clone, Copy)]
+struct ElementLanes {
+    pos: [f64x4; 3],
+    chord_dir: [f64x4; 3],
+    /// ½ chord × span; 0 in padding lanes.
+    half_area_m2: f64x4,
+    normal: HessLanes,
+    reversed: HessLanes,
+}
+
+/// The blade elements compiled for speed: the same physics as [`blade_element_wrench`]
+/// evaluated four elements at a time without branches (flow reversal and stall are lane
+/// selects). Only Hess profiles pack; a model with a polar table keeps the scalar loop.
+#[derive(Debug, Clone)]
+pub struct PackedAero(Packing);
+
+#[derive(Debug, Clone)]
+enum Packing {
+    Hess(Vec<ElementLanes>),
+    Scalar(AeroModel),
+}
+
+impl PackedAero {
+    pub fn new(aero: &AeroModel) -> Self {
+        let hess = |i: usize| match &aero.profiles[i] {
+            Profile::Hess(p) => Some(p.clone()),
+            Profile::Polar(_) => None,
+        };
+        if aero
+            .elements
+            .iter()
+            .any(|e| hess(e.profile).is_none() || hess(e.reversed_profile).is_none())
+        {
+            return PackedAero(Packing::Scalar(aero.clone()));
+        }
+        let lanes = |f: &dyn Fn(&BladeElement) -> f64, chunk: &[BladeElement], pad: f64| {
+            let mut a = [pad; 4];
+            for (k, e) in chunk.iter().enumerate() {
+                a[k] = f(e);
+            }
+            f64x4::new(a)
+        };
+        let profile_lanes = |chunk: &[BladeElement], reversed: bool| {
+            let p = |e: &BladeElement| {
+                hess(if reversed {
+                    e.reversed_profile
+                } else {
+                    e.profile
+                })
+                .expect("checked above")
+            };
+            // Padding lanes get a harmless profile (slope 1); their area is 0.
+            HessLanes {
+                zero_lift_rad: lanes(
+                    &|e| {
+                        if reversed {
+                            e.reversed_zero_lift_rad
+                        } else {
+                            e.zero_lift_rad
+                        }
+                    },
+                    chunk,
+                    0.0,
+                ),
+                lift_slope_per_rad: lanes(&|e| p(e).lift_slope_per_rad, chunk, 1.0),
+                cl1: lanes(&|e| p(e).cl1, chunk, -1.0),
+                cl2: lanes(&|e| p(e).cl2, chunk, 1.0),
+                alpha3_rad: lanes(&|e| p(e).cl3 / p(e).lift_slope_per_rad, chunk, 0.0),
+                alpha4_rad: lanes(&|e| p(e).cl4 / p(e).lift_slope_per_rad, chunk, 0.0),
+                cd_min: lanes(&|e| p(e).cd_min, chunk, 0.0),
+                drag_slope_per_rad: lanes(&|e| p(e).drag_slope_per_rad, chunk, 0.0),
+            }
+        };
+        let blocks = aero
+            .elements
+            .chunks(4)
+            .map(|c| ElementLanes {
+                pos: [
+                    lanes(&|e| e.pos_body_m.x, c, 0.0),
+                    lanes(&|e| e.pos_body_m.y, c, 0.0),
+                    lanes(&|e| e.pos_body_m.z, c, 0.0),
+                ],
+                chord_dir: [
+                    lanes(&|e| e.chord_dir_body.x, c, 1.0),
+                    lanes(&|e| e.chord_dir_body.y, c, 0.0),
+                    lanes(&|e| e.chord_dir_body.z, c, 0.0),
+                ],
+                half_area_m2: lanes(&|e| 0.5 * e.chord_m * e.span_m, c, 0.0),
+                normal: profile_lanes(c, false),
+                reversed: profile_lanes(c, true),
+            })
+            .collect();
+        PackedAero(Packing::Hess(blocks))
+    }
+
+    /// Total force and torque (about the c.m.), body coordinates; as
+    /// [`blade_element_wrench`].
+    #[inline]
+    pub fn wrench(
+        &self,
+        vel_air_body_m_s: &Vector3<f64>,
+        omega_body_rad_s: &Vector3<f64>,
+        rho_kg_m3: f64,
+    ) -> Wrench {
+        let blocks = match &self.0 {
+            Packing::Scalar(aero) => {
+                return blade_element_wrench(aero, vel_air_body_m_s, omega_body_rad_s, rho_kg_m3)
+            }
+            Packing::Hess(blocks) => blocks,
+        };
+        let v = vel_air_body_m_s.map(f64x4::splat);
+        let w = omega_body_rad_s.map(f64x4::splat);
+        let zero = f64x4::ZERO;
+        let mut f_sum = [zero; 3];
+        let mut t_sum = [zero; 3];
+        for b in blocks {
+            let [rx, ry, rz] = b.pos;
+            let [cx, cy, cz] = b.chord_dir;
+            let ux = v.x + w.y * rz - w.z * ry;
+            let uy = v.y + w.z * rx - w.x * rz;
+            let uz = v.z + w.x * ry - w.y * rx;
+            let u_c = ux * cx + uy * cy + uz * cz;
+            let u_n = uz;
+            let q2 = u_c * u_c + u_n * u_n;
+            let q = q2.sqrt();
+            let reversed = u_c.simd_lt(zero);
+            let pick = |n: f64x4, r: f64x4| reversed.select(r, n);
+            let (nl, rl) = (&b.normal, &b.reversed);
+            let alpha_star = (-u_n).atan2(u_c.abs());
+            let alpha_e = alpha_star + pick(nl.zero_lift_rad, rl.zero_lift_rad);
+            let cl = (alpha_e * pick(nl.lift_slope_per_rad, rl.lift_slope_per_rad))
+                .max(pick(nl.cl1, rl.cl1))
+                .min(pick(nl.cl2, rl.cl2));
+            let excess = (alpha_e - pick(nl.alpha4_rad, rl.alpha4_rad))
+                .max(pick(nl.alpha3_rad, rl.alpha3_rad) - alpha_e)
+                .max(zero);
+            let cd = pick(nl.cd_min, rl.cd_min)
+                + pick(nl.drag_slope_per_rad, rl.drag_slope_per_rad) * excess;
+            // Lift ⟂ the flow in the chord-normal plane (sign flips for reversed flow),
+            // drag along it: f = ½ρ c s q (±cl (−u_n, u_c) − cd (u_c, u_n)).
+            let signed_cl = pick(cl, -cl);
+            let k = b.half_area_m2 * f64x4::splat(rho_kg_m3) * q;
+            // q = 0 would give atan2(0, 0) = 0 here, but keep the scalar kernel's exact zero.
+            let k = q2.simd_eq(zero).select(zero, k);
+            let f_c = k * (-(signed_cl * u_n) - cd * u_c);
+            let f_n = k * (signed_cl * u_c - cd * u_n);
+            let fx = cx * f_c;
+            let fy = cy * f_c;
+            let fz = cz * f_c + f_n;
+            f_sum[0] += fx;
+            f_sum[1] += fy;
+            f_sum[2] += fz;
+            t_sum[0] += ry * fz - rz * fy;
+            t_sum[1] += rz * fx - rx * fz;
+            t_sum[2] += rx * fy - ry * fx;
+        }
+        let sum =
+            |a: [f64x4; 3]| Vector3::new(a[0].reduce_add(), a[1].reduce_add(), a[2].reduce_add());
+        Wrench {
+            force_n: sum(f_sum),
+            torque_nm: sum(t_sum),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Boomerang;
+    use std::path::Path;
+
+    /// xorshift64*: a reproducible sample without a dependency.
+    fn uniform(state: &mut u64) -> f64 {
+        *state ^= *state >> 12;
+        *state ^= *state << 25;
+        *state ^= *state >> 27;
+        (state.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+
+    /// The packed kernel is the scalar kernel: every shipped boomerang, states across flow
+    /// reversal, stall and hover, and the degenerate all-at-rest and purely normal flows.
+    #[test]
+    fn packed_kernel_equals_scalar_kernel() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs");
+        let mut files: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        assert!(files.len() >= 10);
+        let mut seed = 0x9E37_79B9_7F4A_7C15;
+        for f in files {
+            let b = Boomerang::load(&f).unwrap();
+            let packed = PackedAero::new(&b.aero);
+            assert!(matches!(packed.0, Packing::Hess(_)), "{}", f.display());
+            let mut cases = vec![
+                (Vector3::zeros(), Vector3::zeros()),
+                (Vector3::new(0.0, 0.0, -7.0), Vector3::zeros()),
+                (Vector3::new(25.0, 0.0, 0.0), Vector3::zeros()),
+            ];
+            for _ in 0..400 {
+                let mut r = || uniform(&mut seed);
+                cases.push((
+                    Vector3::new(30.0 * r(), 30.0 * r(), 10.0 * r()),
+                    Vector3::new(20.0 * r(), 20.0 * r(), 120.0 * r()),
+                ));
+            }
+            for (v, w) in cases {
+                let scalar = blade_element_wrench(&b.aero, &v, &w, 1.2);
+                let fast = packed.wrench(&v, &w, 1.2);
+                // Scale: the sum of the element magnitudes (rounding grows with it).
+                let (mut f_scale, mut t_scale) = (1e-300, 1e-300);
+                for el in &b.aero.elements {
+                    let e = element_wrench(el, &b.aero.profiles, &v, &w, 1.2);
+                    f_scale += e.force_n.norm();
+                    t_scale += e.torque_nm.norm();
+                }
+                let df = (fast.force_n - scalar.force_n).norm() / f_scale;
+                let dt = (fast.torque_nm - scalar.torque_nm).norm() / t_scale;
+                assert!(
+                    df < 1e-13 && dt < 1e-13,
+                    "{}: v {v:?} ω {w:?}: {df:e} {dt:e}",
+                    f.display()
+                );
+                if v == Vector3::zeros() && w == Vector3::zeros() {
+                    assert_eq!(fast, Wrench::default());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_polar_profile_keeps_the_scalar_kernel() {
+        let mut aero = Boomerang::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/hess-6402.toml"),
+        )
+        .unwrap()
+        .aero;
+        aero.profiles[0] = Profile::Polar(crate::model::profile::PolarTable {
+            alpha_rad: vec![-std::f64::consts::PI, 0.0, std::f64::consts::PI],
+            cl: vec![0.0, 1.0, 0.0],
+            cd: vec![1.0, 0.1, 1.0],
+        });
+        let packed = PackedAero::new(&aero);
+        assert!(matches!(packed.0, Packing::Scalar(_)));
+        let (v, w) = (Vector3::new(20.0, 3.0, -1.0), Vector3::new(1.0, 2.0, 70.0));
+        assert_eq!(
+            packed.wrench(&v, &w, 1.2),
+            blade_element_wrench(&aero, &v, &w, 1.2)
+        );
+    }
 }

@@ -1310,19 +1310,26 @@ fn bench_rigid(b: &Boomerang, launch: &Launch) -> Result<(), Error> {
     let allocs = || crate::ALLOCATIONS.load(Relaxed);
     let env = Environment::from_launch(launch, true);
     let rb = RigidBoomerang::new(b);
-    // One blade-element evaluation (all elements), at the launch state.
+    // One blade-element evaluation (all elements), at the launch state: the packed
+    // kernel the flights use, and the scalar one it is checked against.
     let s0 = rigid::initial_state(&rb, launch);
     let n_eval = 20_000;
-    let t0 = Instant::now();
-    for k in 0..n_eval {
-        let w = nalgebra::Vector3::new(0.0, 0.0, 75.0 + 1e-9 * k as f64);
-        std::hint::black_box(blade_element_wrench(&rb.aero, &s0.vel_m_s, &w, 1.2));
-    }
-    let eval_s = t0.elapsed().as_secs_f64() / n_eval as f64;
+    let time_eval = |f: &dyn Fn(&nalgebra::Vector3<f64>) -> boomerang::aero::Wrench| {
+        let t0 = Instant::now();
+        for k in 0..n_eval {
+            let w = nalgebra::Vector3::new(0.0, 0.0, 75.0 + 1e-9 * k as f64);
+            std::hint::black_box(f(std::hint::black_box(&w)));
+        }
+        t0.elapsed().as_secs_f64() / n_eval as f64
+    };
+    let scalar_s = time_eval(&|w| blade_element_wrench(&rb.aero, &s0.vel_m_s, w, 1.2));
+    let eval_s = time_eval(&|w| rb.packed_aero.wrench(&s0.vel_m_s, w, 1.2));
     println!(
-        "blade-element wrench ({} elements): {:.2} µs per evaluation",
+        "blade-element wrench ({} elements): {:.2} µs per evaluation packed four wide ({:.2} µs scalar, {:.1}x)",
         rb.aero.elements.len(),
-        1e6 * eval_s
+        1e6 * eval_s,
+        1e6 * scalar_s,
+        scalar_s / eval_s
     );
     let repeats = 5;
     let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| -> Result<(), Error> {

@@ -6,7 +6,7 @@
 //! The reference integrator is DOPRI5 on all 13 states with the landing (lowest point at
 //! z = 0) found on the dense output.
 
-use crate::aero::{blade_element_wrench, Wrench};
+use crate::aero::{PackedAero, Wrench};
 use crate::error::SimError;
 use crate::flight::{unwrap_deg, Flight, RigidExtras, Row, StopReason};
 use crate::launch::Launch;
@@ -28,6 +28,8 @@ pub struct RigidBoomerang {
     /// +1 right-handed, −1 left-handed (spins clockwise seen from the top).
     pub spin_sign: f64,
     pub aero: AeroModel,
+    /// The same elements packed four wide: what the step loops evaluate.
+    pub packed_aero: PackedAero,
     /// Vertices of the convex pieces, body frame.
     pub hull_points_body_m: Vec<Vector3<f64>>,
     /// Ballast spheres (centre in the body frame, radius).
@@ -43,6 +45,7 @@ impl RigidBoomerang {
             radius_m: b.radius_m,
             spin_sign: b.handedness.spin_sign(),
             aero: b.aero.clone(),
+            packed_aero: PackedAero::new(&b.aero),
             hull_points_body_m: b
                 .pieces
                 .iter()
@@ -112,12 +115,8 @@ pub fn body_wrench(b: &RigidBoomerang, s: &BodyState, env: &Environment) -> Wren
     let mut w = if env.aero {
         let vel_air_world = s.vel_m_s - env.wind.at(s.pos_m.z);
         let vel_air_body = s.attitude.inverse_transform_vector(&vel_air_world);
-        blade_element_wrench(
-            &b.aero,
-            &vel_air_body,
-            &s.omega_body_rad_s,
-            env.density_kg_m3,
-        )
+        b.packed_aero
+            .wrench(&vel_air_body, &s.omega_body_rad_s, env.density_kg_m3)
     } else {
         Wrench::default()
     };
