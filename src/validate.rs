@@ -465,11 +465,14 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         h_max: 0.01,
         h_init: 1e-5,
     };
+    // The landing reference at the tight tolerance too: at REFERENCE_TOLERANCE (1e-9) its
+    // own landing error is 0.4 mm (rtol 1e-12 against 1e-11: 0.4 µm), as large as the
+    // finest dt's error, and round-off moved it by 0.3 mm.
     let mut specs = vec![
         RunSpec {
             b: b.clone(),
             launch: l.clone(),
-            model: ModelSpec::Rigid(REFERENCE_TOLERANCE),
+            model: ModelSpec::Rigid(tight),
             aero: true,
             extra_torque: None,
         },
