@@ -111,6 +111,8 @@ struct ElementLanes {
     chord_dir: [f64x4; 3],
     /// ½ chord × span; 0 in padding lanes.
     half_area_m2: f64x4,
+    /// All bits set in the lanes that hold an element, 0 in padding lanes.
+    real_lane: f64x4,
     normal: HessLanes,
     reversed: HessLanes,
 }
@@ -125,6 +127,26 @@ pub struct PackedAero(Packing);
 enum Packing {
     Hess(Vec<ElementLanes>),
     Scalar(AeroModel),
+}
+
+/// Which elements have reversed flow (trailing edge first): lane masks, four per block.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlowModes(Vec<f64x4>);
+
+#[inline(always)]
+fn splat3(v: &Vector3<f64>, w: &Vector3<f64>) -> (Vector3<f64x4>, Vector3<f64x4>) {
+    (v.map(f64x4::splat), w.map(f64x4::splat))
+}
+
+/// u_c = (v + ω × r)·ĉ for four elements.
+#[inline(always)]
+fn chordwise_flow(b: &ElementLanes, v: &Vector3<f64x4>, w: &Vector3<f64x4>) -> f64x4 {
+    let [rx, ry, rz] = b.pos;
+    let [cx, cy, cz] = b.chord_dir;
+    let ux = v.x + w.y * rz - w.z * ry;
+    let uy = v.y + w.z * rx - w.x * rz;
+    let uz = v.z + w.x * ry - w.y * rx;
+    ux * cx + uy * cy + uz * cz
 }
 
 impl PackedAero {
@@ -193,6 +215,7 @@ impl PackedAero {
                     lanes(&|e| e.chord_dir_body.z, c, 0.0),
                 ],
                 half_area_m2: lanes(&|e| 0.5 * e.chord_m * e.span_m, c, 0.0),
+                real_lane: lanes(&|_| f64::from_bits(u64::MAX), c, 0.0),
                 normal: profile_lanes(c, false),
                 reversed: profile_lanes(c, true),
             })
@@ -209,6 +232,104 @@ impl PackedAero {
         omega_body_rad_s: &Vector3<f64>,
         rho_kg_m3: f64,
     ) -> Wrench {
+        self.kernel(vel_air_body_m_s, omega_body_rad_s, rho_kg_m3, None)
+    }
+
+    /// The same sum with each element's side of flow reversal held at `modes` instead of
+    /// read from the sign of its chordwise flow u_c. Past u_c = 0 an element then keeps its
+    /// profile, smoothly continued (α* beyond ±90°): integrated this way, a step has a
+    /// smooth right-hand side, and the integrator cuts it where u_c changes sign.
+    #[inline]
+    pub fn wrench_in_modes(
+        &self,
+        vel_air_body_m_s: &Vector3<f64>,
+        omega_body_rad_s: &Vector3<f64>,
+        rho_kg_m3: f64,
+        modes: &FlowModes,
+    ) -> Wrench {
+        self.kernel(vel_air_body_m_s, omega_body_rad_s, rho_kg_m3, Some(modes))
+    }
+
+    /// Each element's side of flow reversal at this motion; `None` when the elements use a
+    /// polar table (its α runs round the whole circle: nothing jumps at u_c = 0).
+    pub fn flow_modes(
+        &self,
+        vel_air_body_m_s: &Vector3<f64>,
+        omega_body_rad_s: &Vector3<f64>,
+    ) -> Option<FlowModes> {
+        let Packing::Hess(blocks) = &self.0 else {
+            return None;
+        };
+        let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
+        Some(FlowModes(
+            blocks
+                .iter()
+                .map(|b| chordwise_flow(b, &v, &w).simd_lt(f64x4::ZERO))
+                .collect(),
+        ))
+    }
+
+    /// Calls `f(element)` for every element whose flow side at this motion is not the one
+    /// in `modes` (u_c changed sign since).
+    pub fn for_each_switched(
+        &self,
+        modes: &FlowModes,
+        vel_air_body_m_s: &Vector3<f64>,
+        omega_body_rad_s: &Vector3<f64>,
+        mut f: impl FnMut(usize),
+    ) {
+        let Packing::Hess(blocks) = &self.0 else {
+            return;
+        };
+        let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
+        for (i, (b, m)) in blocks.iter().zip(&modes.0).enumerate() {
+            let now = chordwise_flow(b, &v, &w).simd_lt(f64x4::ZERO);
+            let differs = (now ^ *m) & b.real_lane;
+            if differs.any() {
+                for (lane, d) in differs.to_array().iter().enumerate() {
+                    if d.to_bits() != 0 {
+                        f(4 * i + lane);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The chordwise flow u_c of one element (the switching function of its reversal).
+    pub fn element_chordwise_flow(
+        &self,
+        element: usize,
+        vel_air_body_m_s: &Vector3<f64>,
+        omega_body_rad_s: &Vector3<f64>,
+    ) -> f64 {
+        match &self.0 {
+            Packing::Hess(blocks) => {
+                let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
+                chordwise_flow(&blocks[element / 4], &v, &w).to_array()[element % 4]
+            }
+            Packing::Scalar(aero) => {
+                let el = &aero.elements[element];
+                (vel_air_body_m_s + omega_body_rad_s.cross(&el.pos_body_m)).dot(&el.chord_dir_body)
+            }
+        }
+    }
+
+    /// Put `element` on the other side of flow reversal.
+    pub fn flip(modes: &mut FlowModes, element: usize) {
+        let m = &mut modes.0[element / 4];
+        let mut a = m.to_array();
+        a[element % 4] = f64::from_bits(!a[element % 4].to_bits());
+        *m = f64x4::new(a);
+    }
+
+    #[inline(always)]
+    fn kernel(
+        &self,
+        vel_air_body_m_s: &Vector3<f64>,
+        omega_body_rad_s: &Vector3<f64>,
+        rho_kg_m3: f64,
+        modes: Option<&FlowModes>,
+    ) -> Wrench {
         let blocks = match &self.0 {
             Packing::Scalar(aero) => {
                 return blade_element_wrench(aero, vel_air_body_m_s, omega_body_rad_s, rho_kg_m3)
@@ -220,7 +341,7 @@ impl PackedAero {
         let zero = f64x4::ZERO;
         let mut f_sum = [zero; 3];
         let mut t_sum = [zero; 3];
-        for b in blocks {
+        for (i, b) in blocks.iter().enumerate() {
             let [rx, ry, rz] = b.pos;
             let [cx, cy, cz] = b.chord_dir;
             let ux = v.x + w.y * rz - w.z * ry;
@@ -230,10 +351,15 @@ impl PackedAero {
             let u_n = uz;
             let q2 = u_c * u_c + u_n * u_n;
             let q = q2.sqrt();
-            let reversed = u_c.simd_lt(zero);
+            let reversed = match modes {
+                Some(m) => m.0[i],
+                None => u_c.simd_lt(zero),
+            };
             let pick = |n: f64x4, r: f64x4| reversed.select(r, n);
             let (nl, rl) = (&b.normal, &b.reversed);
-            let alpha_star = (-u_n).atan2(u_c.abs());
+            // |u_c| on the element's own side; + 0 turns −0 into +0 for atan2.
+            let u_c_own = pick(u_c, -u_c) + zero;
+            let alpha_star = (-u_n).atan2(u_c_own);
             let alpha_e = alpha_star + pick(nl.zero_lift_rad, rl.zero_lift_rad);
             let cl = (alpha_e * pick(nl.lift_slope_per_rad, rl.lift_slope_per_rad))
                 .max(pick(nl.cl1, rl.cl1))

@@ -4,7 +4,7 @@
 //! models need, in one loop: fixed-size array states with no allocation per step, events
 //! located by root finding on the dense output (landing), per-step statistics (Hess's
 //! RHS-evaluation counts per output interval), and a typed reason for stopping. The
-//! method is tested on problems with known solutions (tests/ode.rs).
+//! method is tested on problems with known solutions (below).
 
 /// Tolerances and limits.
 #[derive(Debug, Clone, Copy)]
@@ -20,8 +20,11 @@ pub struct Step<const N: usize> {
     pub t0: f64,
     pub h: f64,
     pub y0: [f64; N],
+    /// The state at `t1()`.
     pub y1: [f64; N],
     rcont: [[f64; N]; 5],
+    /// t0 + h, or earlier once truncated.
+    t_end: f64,
 }
 
 impl<const N: usize> Step<N> {
@@ -37,7 +40,12 @@ impl<const N: usize> Step<N> {
         y
     }
     pub fn t1(&self) -> f64 {
-        self.t0 + self.h
+        self.t_end
+    }
+    /// Keep only [t0, t] of the step (the integrator is then restarted at t).
+    pub fn truncate(&mut self, t: f64) {
+        self.y1 = self.dense(t);
+        self.t_end = t;
     }
 }
 
@@ -119,6 +127,20 @@ impl<const N: usize> Dopri5<N> {
         }
     }
 
+    /// Continue from (t, y) with a fresh derivative: after a truncated step, or when the
+    /// right-hand side changed there (a switch of the equations).
+    pub fn restart<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
+        &mut self,
+        t: f64,
+        y: [f64; N],
+        f: &mut F,
+    ) {
+        self.t = t;
+        self.y = y;
+        self.k1 = f(t, &y);
+        self.rhs_evals += 1;
+    }
+
     /// Take one accepted step (retrying with smaller h as needed), never beyond `t_limit`.
     /// Err(h) when the step size underflows or the RHS is not finite.
     pub fn step<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
@@ -127,7 +149,11 @@ impl<const N: usize> Dopri5<N> {
         t_limit: f64,
     ) -> Result<Step<N>, f64> {
         loop {
-            let h = self.h.min(self.tol.h_max).min(t_limit - self.t);
+            // A step that would stop just short of the limit goes to it (no slivers).
+            let remaining = t_limit - self.t;
+            let wanted = self.h.min(self.tol.h_max);
+            let limited = wanted >= remaining - 1e-12 * self.t.abs().max(1.0);
+            let h = if limited { remaining } else { wanted };
             if !(h > 1e-14 * self.t.abs().max(1.0)) {
                 return Err(h);
             }
@@ -192,7 +218,9 @@ impl<const N: usize> Dopri5<N> {
                             + D6 * k6[i]
                             + D7 * k7[i]);
                 }
-                self.t += h;
+                // A step cut at the limit ends on it exactly (t + (limit − t) may round
+                // below it, leaving a sliver no step can take).
+                self.t = if limited { t_limit } else { t + h };
                 self.y = y1;
                 self.k1 = k7;
                 self.h = h * fac.min(if self.rejected > 0 { 1.0 } else { 5.0 });
@@ -203,6 +231,7 @@ impl<const N: usize> Dopri5<N> {
                     y0: y,
                     y1,
                     rcont,
+                    t_end: self.t,
                 });
             }
             self.h = h * fac.min(1.0);
@@ -214,8 +243,14 @@ impl<const N: usize> Dopri5<N> {
 /// First root of g on [step.t0, step.t1] given g(t0) > 0 ≥ g(t1): bisection/secant
 /// (Illinois) on the dense output, to |Δt| ≤ 1e-12 s.
 pub fn locate_event<const N: usize>(step: &Step<N>, g: impl Fn(&[f64; N]) -> f64) -> f64 {
-    let (mut a, mut b) = (step.t0, step.t1());
-    let (mut ga, mut gb) = (g(&step.y0), g(&step.y1));
+    let (ga, gb) = (g(&step.y0), g(&step.y1));
+    locate_root(step.t0, step.t1(), ga, gb, |t| g(&step.dense(t)))
+}
+
+/// A root of g on [a, b] given g(a) > 0 ≥ g(b) (Illinois), to |Δt| ≤ 1e-12; returns the
+/// end of the last bracket, where g ≤ 0.
+pub fn locate_root(a: f64, b: f64, ga: f64, gb: f64, g: impl Fn(f64) -> f64) -> f64 {
+    let (mut a, mut b, mut ga, mut gb) = (a, b, ga, gb);
     let mut side = 0;
     for _ in 0..200 {
         if (b - a).abs() <= 1e-12 {
@@ -227,7 +262,7 @@ pub fn locate_event<const N: usize>(step: &Step<N>, g: impl Fn(&[f64; N]) -> f64
             0.5 * (a + b)
         };
         let c = if c <= a || c >= b { 0.5 * (a + b) } else { c };
-        let gc = g(&step.dense(c));
+        let gc = g(c);
         if gc > 0.0 {
             a = c;
             ga = gc;
@@ -245,4 +280,102 @@ pub fn locate_event<const N: usize>(step: &Step<N>, g: impl Fn(&[f64; N]) -> f64
         }
     }
     b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TOL: Tolerance = Tolerance {
+        rtol: 1e-12,
+        atol: 1e-12,
+        h_max: 0.1,
+        h_init: 1e-3,
+    };
+
+    /// y'' = −y from (1, 0): y = cos t, y' = −sin t.
+    fn oscillator(_t: f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], -y[0]]
+    }
+
+    #[test]
+    fn harmonic_oscillator_steps_and_dense_output_match_cos() {
+        let mut f = oscillator;
+        let mut ode = Dopri5::new(0.0, [1.0, 0.0], TOL, &mut f);
+        let mut worst_dense: f64 = 0.0;
+        while ode.t < 10.0 {
+            let step = ode.step(&mut f, 10.0).unwrap();
+            let tm = 0.5 * (step.t0 + step.t1());
+            worst_dense = worst_dense.max((step.dense(tm)[0] - tm.cos()).abs());
+        }
+        assert!((ode.y[0] - 10f64.cos()).abs() < 1e-10 && (ode.y[1] + 10f64.sin()).abs() < 1e-10);
+        assert!(worst_dense < 1e-10, "dense output off by {worst_dense:e}");
+    }
+
+    #[test]
+    fn error_falls_with_the_tolerance_at_about_fifth_order() {
+        let big_steps = Tolerance { h_max: 10.0, ..TOL };
+        // The largest error at the step points over five periods.
+        let err = |rtol: f64| {
+            let tol = Tolerance {
+                rtol,
+                atol: rtol,
+                ..big_steps
+            };
+            let mut f = oscillator;
+            let mut ode = Dopri5::new(0.0, [1.0, 0.0], tol, &mut f);
+            let mut worst: f64 = 0.0;
+            while ode.t < 10.0 * std::f64::consts::PI {
+                ode.step(&mut f, 10.0 * std::f64::consts::PI).unwrap();
+                worst = worst.max((ode.y[0] - ode.t.cos()).abs());
+            }
+            (worst, ode.rhs_evals)
+        };
+        let (e6, n6) = err(1e-6);
+        let (e9, n9) = err(1e-9);
+        assert!(e9 < e6 / 100.0, "{e6:e} → {e9:e}");
+        // Fifth order: 1000× tighter costs about 1000^(1/5) ≈ 4× the evaluations.
+        let ratio = n9 as f64 / n6 as f64;
+        assert!((2.5..6.0).contains(&ratio), "evaluation ratio {ratio}");
+    }
+
+    #[test]
+    fn an_event_is_located_on_the_dense_output() {
+        let mut f = oscillator;
+        let mut ode = Dopri5::new(0.0, [1.0, 0.0], TOL, &mut f);
+        loop {
+            let step = ode.step(&mut f, 3.0).unwrap();
+            if step.y1[0] <= 0.0 {
+                let t = locate_event(&step, |y| y[0]);
+                assert!((t - std::f64::consts::FRAC_PI_2).abs() < 1e-10, "{t}");
+                break;
+            }
+        }
+    }
+
+    /// A step truncated and restarted where the right-hand side switches (y' = 1 below
+    /// y = 0.5, y' = 3 above) lands on the exact piecewise solution.
+    #[test]
+    fn truncate_and_restart_across_a_switch() {
+        let mut upper = false;
+        let rhs = |upper: bool| move |_t: f64, _y: &[f64; 1]| [if upper { 3.0 } else { 1.0 }];
+        let mut ode = Dopri5::new(0.0, [0.0], TOL, &mut rhs(upper));
+        while ode.t < 1.0 {
+            let mut step = ode.step(&mut rhs(upper), 1.0).unwrap();
+            if !upper && step.y1[0] > 0.5 {
+                let t = locate_root(
+                    step.t0,
+                    step.t1(),
+                    0.5 - step.y0[0],
+                    0.5 - step.y1[0],
+                    |t| 0.5 - step.dense(t)[0],
+                );
+                step.truncate(t);
+                upper = true;
+                ode.restart(t, step.y1, &mut rhs(upper));
+            }
+        }
+        // y = t to 0.5 at t = 0.5, then 0.5 + 3 (t − 0.5): 2.0 at t = 1.
+        assert!((ode.y[0] - 2.0).abs() < 1e-11, "{}", ode.y[0]);
+    }
 }

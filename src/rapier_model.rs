@@ -396,16 +396,21 @@ pub fn fly(
         }
         check_finite(t1, "the body angular velocity", &s.omega_body_rad_s)?;
 
-        let lowest = model.lowest_point(&s.pos_m, &s.attitude);
+        // Only near the ground is the lowest point needed (and worth its cost).
+        let lowest_z = if s.pos_m.z > model.bound_radius_m {
+            f64::INFINITY
+        } else {
+            model.lowest_point(&s.pos_m, &s.attitude).z
+        };
         // In contact = a contact impulse acted in this step (the velocity is not the free
         // kick). Rapier's narrow-phase pairs alone would say so up to its prediction
         // distance (2 cm) before touching.
         let contact = (linvel - linvel_expected).norm() > 1e-9 * (1.0 + linvel.norm());
-        impact.max_penetration_m = impact.max_penetration_m.max(-lowest.z);
+        impact.max_penetration_m = impact.max_penetration_m.max(-lowest_z);
         // The first contact is where the undisturbed flight from the last contact-free state
         // first reaches z = 0 (t + δ, by bisection on its lowest point): the reference
         // integrator's landing event, independent of how early Rapier's contact acts.
-        if impact.first_contact_t_s.is_none() && (contact || lowest.z <= 0.0) {
+        if impact.first_contact_t_s.is_none() && (contact || lowest_z <= 0.0) {
             let gap = |d: f64| {
                 let f = free_flight(&s_before, &acc, d);
                 model.lowest_point(&f.pos_m, &f.attitude)

@@ -6,13 +6,13 @@
 //! The reference integrator is DOPRI5 on all 13 states with the landing (lowest point at
 //! z = 0) found on the dense output.
 
-use crate::aero::{PackedAero, Wrench};
+use crate::aero::{FlowModes, PackedAero, Wrench};
 use crate::error::SimError;
 use crate::flight::{unwrap_deg, Flight, RigidExtras, Row, StopReason};
 use crate::launch::Launch;
 use crate::model::boomerang::AeroModel;
 use crate::model::Boomerang;
-use crate::ode::{locate_event, Dopri5, Tolerance};
+use crate::ode::{locate_event, locate_root, Dopri5, Tolerance};
 use crate::smoothed::{euler_angles, euler_quaternion};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::f64::consts::PI;
@@ -34,10 +34,24 @@ pub struct RigidBoomerang {
     pub hull_points_body_m: Vec<Vector3<f64>>,
     /// Ballast spheres (centre in the body frame, radius).
     pub spheres_body_m: Vec<(Vector3<f64>, f64)>,
+    /// No point of the body is farther than this from the c.m.
+    pub bound_radius_m: f64,
 }
 
 impl RigidBoomerang {
     pub fn new(b: &Boomerang) -> Self {
+        let hull_points_body_m: Vec<Vector3<f64>> = b
+            .pieces
+            .iter()
+            .flat_map(|p| p.vertices_body_m.iter().copied())
+            .collect();
+        let spheres_body_m: Vec<(Vector3<f64>, f64)> =
+            b.ballast_body.iter().map(|&(p, r, _)| (p, r)).collect();
+        let bound_radius_m = hull_points_body_m
+            .iter()
+            .map(|p| p.norm())
+            .chain(spheres_body_m.iter().map(|(c, r)| c.norm() + r))
+            .fold(0.0, f64::max);
         RigidBoomerang {
             name: b.name.clone(),
             mass_kg: b.mass_kg,
@@ -46,12 +60,9 @@ impl RigidBoomerang {
             spin_sign: b.handedness.spin_sign(),
             aero: b.aero.clone(),
             packed_aero: PackedAero::new(&b.aero),
-            hull_points_body_m: b
-                .pieces
-                .iter()
-                .flat_map(|p| p.vertices_body_m.iter().copied())
-                .collect(),
-            spheres_body_m: b.ballast_body.iter().map(|&(p, r, _)| (p, r)).collect(),
+            hull_points_body_m,
+            spheres_body_m,
+            bound_radius_m,
         }
     }
 
@@ -112,11 +123,32 @@ impl Environment {
 /// Aerodynamic (+ extra) wrench in the body frame at a state. Pure.
 #[inline]
 pub fn body_wrench(b: &RigidBoomerang, s: &BodyState, env: &Environment) -> Wrench {
+    body_wrench_in_modes(b, s, env, None)
+}
+
+/// Air velocity at the c.m. in body coordinates.
+#[inline]
+pub fn air_velocity_body(s: &BodyState, env: &Environment) -> Vector3<f64> {
+    s.attitude
+        .inverse_transform_vector(&(s.vel_m_s - env.wind.at(s.pos_m.z)))
+}
+
+/// As [`body_wrench`], with the elements' flow-reversal sides held at `modes` (see
+/// [`PackedAero::wrench_in_modes`]). Pure.
+#[inline]
+pub fn body_wrench_in_modes(
+    b: &RigidBoomerang,
+    s: &BodyState,
+    env: &Environment,
+    modes: Option<&FlowModes>,
+) -> Wrench {
     let mut w = if env.aero {
-        let vel_air_world = s.vel_m_s - env.wind.at(s.pos_m.z);
-        let vel_air_body = s.attitude.inverse_transform_vector(&vel_air_world);
-        b.packed_aero
-            .wrench(&vel_air_body, &s.omega_body_rad_s, env.density_kg_m3)
+        let vel_air_body = air_velocity_body(s, env);
+        let (v, omega, rho) = (&vel_air_body, &s.omega_body_rad_s, env.density_kg_m3);
+        match modes {
+            Some(m) => b.packed_aero.wrench_in_modes(v, omega, rho, m),
+            None => b.packed_aero.wrench(v, omega, rho),
+        }
     } else {
         Wrench::default()
     };
@@ -174,8 +206,18 @@ pub fn unpack(y: &[f64; 13]) -> BodyState {
 
 /// The full equations of motion. Pure.
 pub fn rhs(b: &RigidBoomerang, y: &[f64; 13], env: &Environment) -> [f64; 13] {
+    rhs_in_modes(b, y, env, None)
+}
+
+/// The equations of motion with the flow-reversal sides held at `modes`. Pure.
+pub fn rhs_in_modes(
+    b: &RigidBoomerang,
+    y: &[f64; 13],
+    env: &Environment,
+    modes: Option<&FlowModes>,
+) -> [f64; 13] {
     let s = unpack(y);
-    let w = body_wrench(b, &s, env);
+    let w = body_wrench_in_modes(b, &s, env, modes);
     let acc = s.attitude.transform_vector(&w.force_n) / b.mass_kg
         - Vector3::new(0.0, 0.0, env.gravity_m_s2);
     // The raw (not renormalised) quaternion keeps the ODE smooth; its norm drifts at the
@@ -296,14 +338,18 @@ pub fn clearance_m(b: &RigidBoomerang, l: &Launch) -> f64 {
     b.lowest_point(&s.pos_m, &s.attitude).z
 }
 
-/// Default tolerance of the reference integrator. Measured (tests/rigid.rs): the landing
-/// point of Hess's default launch within 0.1 mm of a 1e-12 run.
+/// Default tolerance of the reference integrator. Measured: the landing point of Hess's
+/// default launch within 6 µm of a 1e-12 run (0.43 mm before the steps were cut at flow
+/// reversal); tests/rigid.rs holds 0.1 mm on five boomerang/launch pairs.
 pub const REFERENCE_TOLERANCE: Tolerance = Tolerance {
     rtol: 1e-9,
     atol: 1e-9,
     h_max: 0.01,
     h_init: 1e-4,
 };
+
+/// Points per step at which the reference integrator checks for flow reversal.
+const SWITCH_SAMPLES: usize = 8;
 
 /// The reference integrator: fly until the lowest point of the body reaches z = 0 or t_max.
 pub fn fly_reference(
@@ -312,14 +358,37 @@ pub fn fly_reference(
     env: &Environment,
     tol: Tolerance,
 ) -> Result<Flight, SimError> {
+    fly_reference_with(b, launch, env, tol, true)
+}
+
+/// As [`fly_reference`]; `cut_at_reversal = false` steps straight across the force jumps
+/// at flow reversal (the error control then has to find them: many rejected steps, lower
+/// accuracy). Kept to check one integration against the other.
+pub fn fly_reference_with(
+    b: &RigidBoomerang,
+    launch: &Launch,
+    env: &Environment,
+    tol: Tolerance,
+    cut_at_reversal: bool,
+) -> Result<Flight, SimError> {
     let l = physical_launch(b, launch);
     let s0 = initial_state(b, &l);
     let y0 = pack(&s0);
     // The first non-finite derivative (its time and component), so that a failing step
     // reports why rather than a step-size underflow.
     let bad = std::cell::Cell::new(None::<(f64, usize)>);
-    let mut f = |t: f64, y: &[f64; 13]| {
-        let d = rhs(b, y, env);
+    // Flow reversal makes the blade force jump (Hess's profile keeps C_L up to ±90°).
+    // Each element's side is held fixed over a step and the step is cut where its u_c
+    // changes sign, so that every step sees a smooth right-hand side (no rejected-step
+    // storms, full order). `None` without air or with polar profiles (nothing jumps).
+    let mut modes = if env.aero && cut_at_reversal {
+        b.packed_aero
+            .flow_modes(&air_velocity_body(&s0, env), &s0.omega_body_rad_s)
+    } else {
+        None
+    };
+    let rhs_at = |modes: &Option<FlowModes>, t: f64, y: &[f64; 13]| {
+        let d = rhs_in_modes(b, y, env, modes.as_ref());
         if bad.get().is_none() {
             if let Some(i) = d.iter().position(|x| !x.is_finite()) {
                 bad.set(Some((t, i)));
@@ -331,14 +400,14 @@ pub fn fly_reference(
         let s = unpack(y);
         b.lowest_point(&s.pos_m, &s.attitude).z
     };
-    let mut ode = Dopri5::new(0.0, y0, tol, &mut f);
+    let mut ode = Dopri5::new(0.0, y0, tol, &mut |t, y| rhs_at(&modes, t, y));
     let start = l.position_m;
     let mut rows = vec![row(b, 0.0, &s0, env, &start, None, false)];
     let dt_out = l.output_interval_s;
     let mut next_out = dt_out;
     let stop;
     loop {
-        let step = ode.step(&mut f, l.t_max_s).map_err(|h| match bad.get() {
+        let mut step = ode.step(&mut |t, y| rhs_at(&modes, t, y), l.t_max_s).map_err(|h| match bad.get() {
             Some((t, i)) => SimError::NonFinite {
                 t_s: t,
                 what: format!(
@@ -356,6 +425,49 @@ pub fn fly_reference(
                 t_s: step.t1(),
                 what: format!("rigid-body state component {i} is {}", step.y1[i]),
             });
+        }
+        // The first flow reversal inside the step, if any: cut the step there. u_c is
+        // sampled along the dense output, not only at the step's end, because an element can
+        // reverse and come back within one step (seen at the tips).
+        let mut switch: Option<(f64, usize)> = None;
+        if let Some(m) = &modes {
+            let chordwise = |e: usize, t: f64| {
+                let s = unpack(&step.dense(t));
+                b.packed_aero.element_chordwise_flow(
+                    e,
+                    &air_velocity_body(&s, env),
+                    &s.omega_body_rad_s,
+                )
+            };
+            let (t0, t1) = (step.t0, step.t1());
+            for k in 1..=SWITCH_SAMPLES {
+                let (ta, tb) = (
+                    t0 + (t1 - t0) * (k - 1) as f64 / SWITCH_SAMPLES as f64,
+                    t0 + (t1 - t0) * k as f64 / SWITCH_SAMPLES as f64,
+                );
+                let s = unpack(&step.dense(tb));
+                let (v, omega) = (air_velocity_body(&s, env), s.omega_body_rad_s);
+                b.packed_aero.for_each_switched(m, &v, &omega, |e| {
+                    // Held side's sign at ta, the other at tb: a root in between.
+                    let side = chordwise(e, ta).signum();
+                    let t_e = locate_root(
+                        ta,
+                        tb,
+                        side * chordwise(e, ta),
+                        side * chordwise(e, tb),
+                        |t| side * chordwise(e, t),
+                    );
+                    if switch.is_none_or(|(t, _)| t_e < t) {
+                        switch = Some((t_e, e));
+                    }
+                });
+                if switch.is_some() {
+                    break;
+                }
+            }
+        }
+        if let Some((t_switch, _)) = switch {
+            step.truncate(t_switch);
         }
         let landed = lowest(&step.y1) <= 0.0 && lowest(&step.y0) > 0.0;
         let t_land = if landed {
@@ -382,6 +494,10 @@ pub fn fly_reference(
             }
             stop = StopReason::TimeLimit;
             break;
+        }
+        if let (Some((t_switch, e)), Some(m)) = (switch, modes.as_mut()) {
+            PackedAero::flip(m, e);
+            ode.restart(t_switch, step.y1, &mut |t, y| rhs_at(&modes, t, y));
         }
     }
     Ok(Flight {

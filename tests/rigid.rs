@@ -302,6 +302,62 @@ fn rapier_converges_to_the_reference() {
     assert!(errors[3] < 1e-4, "errors {errors:?}");
 }
 
+/// Cutting the steps at flow reversal (the default) and stepping across the force jumps
+/// integrate the same equations: at a tight tolerance both land at the same point; at the
+/// default tolerance the cut integration is within 0.1 mm of that point, and cheaper.
+#[test]
+fn cutting_steps_at_flow_reversal_integrates_the_same_equations() {
+    let cases = [
+        ("hess-6402.toml", LaunchFile::default()),
+        (
+            "hess-6402.toml",
+            LaunchFile {
+                theta_deg: Some(80.0),
+                psi_deg: Some(-30.0),
+                ..Default::default()
+            },
+        ),
+        ("classic-150.toml", LaunchFile::default()),
+        ("tri-blade.toml", LaunchFile::default()),
+        ("lefty-110.toml", LaunchFile::default()),
+    ];
+    for (name, file) in cases {
+        let rb = RigidBoomerang::new(&shipped(name));
+        let l = launch(LaunchFile {
+            t_max_s: Some(2.0),
+            ..file
+        });
+        let env = Environment::from_launch(&l, true);
+        let fly = |tol, cut| rigid::fly_reference_with(&rb, &l, &env, tol, cut).unwrap();
+        let end = |f: &Flight| Vector3::from(f.landing().pos_m);
+        let (cut_tight, across_tight) = (fly(TIGHT, true), fly(TIGHT, false));
+        let (cut, across) = (
+            fly(REFERENCE_TOLERANCE, true),
+            fly(REFERENCE_TOLERANCE, false),
+        );
+        let d_tight = (end(&cut_tight) - end(&across_tight)).norm();
+        let d_default = (end(&cut) - end(&cut_tight)).norm();
+        eprintln!(
+            "{name}: tight {d_tight:e} m, default {d_default:e} m, evals {} vs {}",
+            cut.rhs_evals_total, across.rhs_evals_total
+        );
+        assert!(
+            d_tight < 1e-5,
+            "{name}: {d_tight} m between the tight integrations"
+        );
+        assert!(
+            d_default < 1e-4,
+            "{name}: default tolerance {d_default} m off"
+        );
+        assert!(
+            cut.rhs_evals_total < across.rhs_evals_total,
+            "{name}: {} evaluations cut, {} across",
+            cut.rhs_evals_total,
+            across.rhs_evals_total
+        );
+    }
+}
+
 /// The default dt meets its goal: Hess's θ = 90°, ψ = −20° launch lands within 1 cm of the
 /// reference (c.m. at first contact).
 #[test]
