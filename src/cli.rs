@@ -128,6 +128,14 @@ enum ForceName {
     PerElement,
 }
 
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
+enum ContactShapesName {
+    /// Only while the body is near the ground (faster; the same flight to first contact).
+    NearGround,
+    /// At every step.
+    Always,
+}
+
 #[derive(Args)]
 struct FlyArgs {
     file: PathBuf,
@@ -161,7 +169,7 @@ struct RapierFlags {
     /// Rapier: how rotation is integrated.
     #[arg(long, value_enum)]
     rapier_gyro: Option<GyroName>,
-    /// Rapier: physics time step in seconds (default 5e-4, chosen by measurement).
+    /// Rapier: physics time step in seconds (default 2.5e-4, chosen by measurement).
     #[arg(long, allow_hyphen_values = true)]
     dt_s: Option<f64>,
     /// Rapier: seconds simulated after the first ground contact (default 3; 0 stops there).
@@ -179,6 +187,9 @@ struct RapierFlags {
     /// Rapier: continuous collision detection on (default off: the ground is a halfspace).
     #[arg(long)]
     ccd: bool,
+    /// Rapier: when the body's contact shapes are in the world (default near-ground).
+    #[arg(long, value_enum)]
+    contact_shapes: Option<ContactShapesName>,
 }
 
 impl RapierFlags {
@@ -190,6 +201,7 @@ impl RapierFlags {
             || self.restitution.is_some()
             || self.force_application.is_some()
             || self.ccd
+            || self.contact_shapes.is_some()
     }
 
     fn options(&self) -> Result<RapierOptions, Error> {
@@ -226,6 +238,9 @@ impl RapierFlags {
                 GyroName::Accurate => GyroMode::Accurate,
                 GyroName::Native => GyroMode::Native,
             };
+        }
+        if let Some(c) = self.contact_shapes {
+            o.cull_contact_shapes = c == ContactShapesName::NearGround;
         }
         if let Some(f) = self.force_application {
             o.force_application = match f {
@@ -1107,7 +1122,7 @@ fn fly_model(b: &Boomerang, launch: &Launch, args: &ModelChoice) -> Result<Fligh
     if args.model != ModelName::Rapier && args.rapier.any() {
         return Err(flag_error(
             "--model",
-            "rapier when Rapier options (--dt-s, --rapier-gyro, --after-landing-s, --friction, --restitution, --force-application, --ccd) are given",
+            "rapier when Rapier options (--dt-s, --rapier-gyro, --after-landing-s, --friction, --restitution, --force-application, --ccd, --contact-shapes) are given",
             "another model",
         ));
     }

@@ -56,6 +56,11 @@ pub struct RapierOptions {
     pub friction: f64,
     pub restitution: f64,
     pub ccd: bool,
+    /// Switch the (massless) contact shapes off while the body is far above the ground.
+    /// The flight to first contact is the same to the bit; after it, Rapier meets the
+    /// contact pairs in another order, which moves the slide (see the ground-impact
+    /// experiment).
+    pub cull_contact_shapes: bool,
 }
 
 /// Chosen by measurement on Hess's θ = 90°, ψ = −20° launch of hess-6402 (c.m. at first
@@ -76,6 +81,7 @@ impl Default for RapierOptions {
             friction: 0.5,
             restitution: 0.0,
             ccd: CCD_DEFAULT,
+            cull_contact_shapes: true,
         }
     }
 }
@@ -85,10 +91,16 @@ const REST_SPEED_M_S: f64 = 5e-3;
 const REST_OMEGA_RAD_S: f64 = 5e-2;
 const REST_WINDOW_S: f64 = 0.1;
 
+/// Far from the ground the contact shapes are switched off: the body's bounding sphere
+/// must be this far above it plus four steps of its fastest point's travel (Rapier's
+/// prediction distance is 2 cm).
+const CONTACT_SHAPES_MARGIN_M: f64 = 0.05;
+
 /// The boomerang in a Rapier world.
 pub struct RapierWorld {
     world: PhysicsWorld,
     body: RigidBodyHandle,
+    contact_shapes_on: bool,
 }
 
 impl RapierWorld {
@@ -149,7 +161,24 @@ impl RapierWorld {
                 .restitution(opts.restitution)
                 .build(),
         );
-        RapierWorld { world, body }
+        RapierWorld {
+            world,
+            body,
+            contact_shapes_on: true,
+        }
+    }
+
+    /// The halfspace pairs are in Rapier's narrow phase at every step, however high the
+    /// body: 4.5 µs a step with the shapes on, 2.1 µs with them off (measured in flight).
+    /// They carry no mass, so switching them changes nothing until they touch.
+    fn set_contact_shapes(&mut self, on: bool) {
+        if on != self.contact_shapes_on {
+            let w = &mut self.world;
+            for h in w.bodies[self.body].colliders() {
+                w.colliders[*h].set_enabled(on);
+            }
+            self.contact_shapes_on = on;
+        }
     }
 
     /// Rapier's inertia tensor about its c.m., body frame (row-major 3×3).
@@ -353,6 +382,14 @@ pub fn fly(
             }
         };
 
+        let near_ground = !opts.cull_contact_shapes
+            || impact.first_contact_t_s.is_some()
+            || s.pos_m.z - model.bound_radius_m
+                < CONTACT_SHAPES_MARGIN_M
+                    + 4.0
+                        * h
+                        * (s.vel_m_s.norm() + s.omega_body_rad_s.norm() * model.bound_radius_m);
+        rw.set_contact_shapes(near_ground);
         let linvel_expected = from_glam(&rw.world.bodies[rw.body].linvel()) + acc * h;
         rw.world.step();
         step += 1;

@@ -7,7 +7,7 @@
 
 use crate::plot::{self, Series};
 use boomerang::closed_form::{measured_omega_period_s, torque_free_period_s};
-use boomerang::flight::Flight;
+use boomerang::flight::{Flight, Impact};
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
 use boomerang::ode::Tolerance;
 use boomerang::rapier_model::{self, GyroMode, RapierOptions};
@@ -1328,7 +1328,38 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
             extra_torque: None,
         });
     }
+    // Hess's default flight with air through landing to rest, twice: the contact shapes
+    // always in the world, and (the default) only near the ground. The flights are the same
+    // to the first contact; Rapier then meets the contact pairs in another order.
+    let hess = r.launch(LaunchFile::default())?;
+    for cull_contact_shapes in [false, true] {
+        specs.push(RunSpec {
+            b: b.clone(),
+            launch: hess.clone(),
+            model: ModelSpec::Rapier(RapierOptions {
+                after_landing_s: 5.0,
+                cull_contact_shapes,
+                ..RapierOptions::default()
+            }),
+            aero: true,
+            extra_torque: None,
+        });
+    }
     let flights = r.run(&specs);
+    let (always, culled) = (
+        ok(&flights[specs.len() - 2])?,
+        ok(&flights[specs.len() - 1])?,
+    );
+    let (ia, ic) = (
+        always.impact.clone().unwrap_or_default(),
+        culled.impact.clone().unwrap_or_default(),
+    );
+    let rest =
+        |i: &Impact, f: &Flight| Vector3::from(i.rest_position_m.unwrap_or(f.landing().pos_m));
+    let first_contact_shift = (Vector3::from(ia.first_contact_cm_m.unwrap_or_default())
+        - Vector3::from(ic.first_contact_cm_m.unwrap_or_default()))
+    .norm();
+    let rest_shift = (rest(&ia, always) - rest(&ic, culled)).norm();
     let mut rows = Vec::new();
     let (mut pen, mut gain, mut dt_contact) = (0.0f64, f64::MIN, 0.0f64);
     for (k, (name, _)) in cases.iter().enumerate() {
@@ -1356,12 +1387,25 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
     o.fig("max_penetration", pen, "m");
     o.fig("max_impulse_energy_gain", gain, "of initial energy");
     o.fig("max_first_contact_time_difference", dt_contact, "s");
+    o.fig(
+        "contact_order_first_contact_shift",
+        first_contact_shift,
+        "m",
+    );
+    o.fig("contact_order_rest_shift", rest_shift, "m");
     o.tables.push((
         format!("Ground impacts of {} (no aerodynamics, so that only the contact can change the energy); friction 0.5, restitution 0, dt {:e} s", b.name, RapierOptions::default().dt_s),
         cols(&["case", "reference landing (s)", "first contact (s)", "contacts", "max penetration (mm)", "max energy change of an impulse (J)", "push-out energy (J)", "at rest (s)", "stopped", "E start (J)", "E end (J)"]),
         rows,
     ));
     o.findings.push("An impulse never adds kinetic energy (the figure is ≤ 0 up to round-off). Rapier does push penetrations out by moving the body without a velocity; the potential energy this adds is listed separately (push-out energy) and is of the order m g × penetration.".into());
+    o.findings.push(format!(
+        "Where the body comes to rest after landing is partly a solver artefact. Hess's default flight (with air) run with the contact shapes always in Rapier's world and with them added only near the ground (the default, for speed) is the same flight to the bit up to the first contact ({first_contact_shift:.1e} m apart there); Rapier then meets the same contact pairs in another order and shares the first impulse differently (the body angular velocity differs by 0.8 rad/s after that step; 4 or 16 solver iterations instead of 1 leave the difference as it is, so it is not under-convergence), and the rest point moves by {rest_shift:.3} m ({} against {} separate contacts, at rest after {} against {} s). First contact, penetration and the energy balance are not affected; trust the slide after landing to decimetres only.",
+        ia.contacts,
+        ic.contacts,
+        ia.rest_t_s.map(g).unwrap_or("—".into()),
+        ic.rest_t_s.map(g).unwrap_or("—".into()),
+    ));
     Ok(())
 }
 

@@ -266,6 +266,43 @@ fn per_element_and_summed_forces_agree() {
     }
 }
 
+/// The contact shapes are switched off far above the ground (for speed): up to the first
+/// contact the flight is the one with them always on, to the bit. (After it Rapier meets
+/// the contact pairs in another order and the slide differs: validate's ground-impact.)
+#[test]
+fn culling_contact_shapes_far_from_the_ground_keeps_the_flight() {
+    let b = shipped("hess-6402.toml");
+    let l = launch(LaunchFile::default());
+    let env = Environment::from_launch(&l, true);
+    let o = RapierOptions {
+        after_landing_s: 0.0,
+        ..Default::default()
+    };
+    assert!(o.cull_contact_shapes);
+    let culled = rapier(&b, &l, &env, o);
+    let always = rapier(
+        &b,
+        &l,
+        &env,
+        RapierOptions {
+            cull_contact_shapes: false,
+            ..o
+        },
+    );
+    assert_eq!(culled.rows.len(), always.rows.len());
+    for (a, c) in culled.rows.iter().zip(&always.rows) {
+        assert_eq!(a.pos_m, c.pos_m, "t {}", a.t_s);
+        assert_eq!(
+            a.rigid.unwrap().omega_body_rad_s,
+            c.rigid.unwrap().omega_body_rad_s
+        );
+    }
+    let (i, j) = (culled.impact.unwrap(), always.impact.unwrap());
+    assert_eq!(i.first_contact_t_s, j.first_contact_t_s);
+    assert_eq!(i.first_contact_cm_m, j.first_contact_cm_m);
+    assert_eq!(i.steps, j.steps);
+}
+
 /// Position at t = 0.5 s of Hess's default flight against the reference, dt halving.
 /// Measured order ≈ 1.5, not the scheme's 2 (without aerodynamics the rotation converges at
 /// order 4 and the translation is exact): the blade force jumps where an element's flow
