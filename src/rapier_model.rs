@@ -26,7 +26,8 @@ use crate::rigid::{
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DQuat, DVec3};
 use rapier3d_f64::prelude::{
-    ColliderBuilder, MassProperties, PhysicsWorld, Pose, RigidBodyBuilder, RigidBodyHandle,
+    Collider, ColliderBuilder, MassProperties, PhysicsWorld, Pose, RigidBodyBuilder,
+    RigidBodyHandle,
 };
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,7 +57,8 @@ pub struct RapierOptions {
     pub friction: f64,
     pub restitution: f64,
     pub ccd: bool,
-    /// Switch the (massless) contact shapes off while the body is far above the ground.
+    /// Take the (massless) contact shapes out of the world while the body is far above
+    /// the ground.
     /// The flight to first contact is the same to the bit; after it, Rapier meets the
     /// contact pairs in another order, which moves the slide (see the ground-impact
     /// experiment).
@@ -100,6 +102,8 @@ const CONTACT_SHAPES_MARGIN_M: f64 = 0.05;
 pub struct RapierWorld {
     world: PhysicsWorld,
     body: RigidBodyHandle,
+    /// The body's colliders while they are out of the world.
+    stored_shapes: Vec<Collider>,
     contact_shapes_on: bool,
 }
 
@@ -164,21 +168,34 @@ impl RapierWorld {
         RapierWorld {
             world,
             body,
+            stored_shapes: Vec::new(),
             contact_shapes_on: true,
         }
     }
 
     /// The halfspace pairs are in Rapier's narrow phase at every step, however high the
-    /// body: 4.5 µs a step with the shapes on, 2.1 µs with them off (measured in flight).
-    /// They carry no mass, so switching them changes nothing until they touch.
+    /// body: 4.5 µs a step with the shapes, 2.1 µs with them disabled (measured in flight).
+    /// They are taken out of the world rather than disabled: Rapier treats a disabled
+    /// collider of a moved body as removed again at every step (an allocation a step).
+    /// They carry no mass, so this changes nothing until they touch.
     fn set_contact_shapes(&mut self, on: bool) {
-        if on != self.contact_shapes_on {
-            let w = &mut self.world;
-            for h in w.bodies[self.body].colliders() {
-                w.colliders[*h].set_enabled(on);
-            }
-            self.contact_shapes_on = on;
+        if on == self.contact_shapes_on {
+            return;
         }
+        let w = &mut self.world;
+        if on {
+            for c in self.stored_shapes.drain(..) {
+                w.colliders.insert_with_parent(c, self.body, &mut w.bodies);
+            }
+        } else {
+            let handles = w.bodies[self.body].colliders().to_vec();
+            for h in handles {
+                if let Some(c) = w.remove_collider(h) {
+                    self.stored_shapes.push(c);
+                }
+            }
+        }
+        self.contact_shapes_on = on;
     }
 
     /// Rapier's inertia tensor about its c.m., body frame (row-major 3×3).
