@@ -1404,5 +1404,25 @@ fn bench_rigid(b: &Boomerang, launch: &Launch) -> Result<(), Error> {
     run("rapier (dt 1e-3 s, to first contact)", &|| {
         Ok(rapier_model::fly(b, launch, &env, &coarse)?)
     })?;
+    // Rapier's own step, high above the ground with no forces: the floor under any
+    // `rapier` flight at a given dt.
+    let mut high = rigid::initial_state(&rb, launch);
+    high.pos_m.z = 1000.0;
+    let steps = 20_000;
+    let step_us = |shapes: bool| {
+        let mut w = rapier_model::RapierWorld::new(b, &high, launch.gravity_m_s2, &o);
+        w.set_contact_shapes(shapes);
+        let t0 = Instant::now();
+        for _ in 0..steps {
+            w.step();
+        }
+        1e6 * t0.elapsed().as_secs_f64() / steps as f64
+    };
+    let (with, without) = (step_us(true), step_us(false));
+    println!(
+        "Rapier's own step in flight: {with:.2} µs with the contact shapes, {without:.2} µs without; at dt {:e} s Rapier alone takes {:.0} ms per 10 s of flight",
+        o.dt_s,
+        1e-3 * without * 10.0 / o.dt_s
+    );
     Ok(())
 }

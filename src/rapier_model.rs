@@ -178,7 +178,7 @@ impl RapierWorld {
     /// They are taken out of the world rather than disabled: Rapier treats a disabled
     /// collider of a moved body as removed again at every step (an allocation a step).
     /// They carry no mass, so this changes nothing until they touch.
-    fn set_contact_shapes(&mut self, on: bool) {
+    pub fn set_contact_shapes(&mut self, on: bool) {
         if on == self.contact_shapes_on {
             return;
         }
