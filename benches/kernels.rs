@@ -36,6 +36,19 @@ fn kernels(c: &mut Criterion) {
             )
         })
     });
+    let packed = boomerang::aero::PackedAero::new(&b.aero);
+    c.bench_function(
+        "blade-element wrench (48 elements), packed four wide",
+        |bn| {
+            bn.iter(|| {
+                packed.wrench(
+                    black_box(&s0.vel_m_s),
+                    black_box(&Vector3::new(0.0, 0.0, 75.4)),
+                    1.2,
+                )
+            })
+        },
+    );
     let tables = AeroTables::default_mesh(&b);
     c.bench_function("table spline, six coefficients", |bn| {
         bn.iter(|| tables.eval(black_box(1.1), black_box(0.12)))
