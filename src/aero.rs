@@ -426,7 +426,13 @@ mod tests {
         for f in files {
             let b = Boomerang::load(&f).unwrap();
             let packed = PackedAero::new(&b.aero);
-            assert!(matches!(packed.0, Packing::Hess(_)), "{}", f.display());
+            let hess = b.aero.profiles.iter().all(|p| !p.is_polar());
+            assert_eq!(
+                matches!(packed.0, Packing::Hess(_)),
+                hess,
+                "{}",
+                f.display()
+            );
             let mut cases = vec![
                 (Vector3::zeros(), Vector3::zeros()),
                 (Vector3::new(0.0, 0.0, -7.0), Vector3::zeros()),
