@@ -1373,9 +1373,12 @@ fn bench_rigid(b: &Boomerang, launch: &Launch) -> Result<(), Error> {
             f.rhs_evals_total,
             steps.map(|n| format!(", {n} steps")).unwrap_or_default()
         );
+        // The adaptive integrator's steps include rejected and cut ones: count per six
+        // evaluations (one DOPRI5 attempt).
         let per = steps.unwrap_or(f.rhs_evals_total / 6).max(1) as f64;
         println!(
-            "    per step: {:.2} µs = {:.2} µs aerodynamics + {:.2} µs the rest; {} heap allocations in the flight ({} output rows)",
+            "    per {}: {:.2} µs = {:.2} µs aerodynamics + {:.2} µs the rest; {} heap allocations in the flight ({} output rows)",
+            if steps.is_some() { "step" } else { "6 evaluations (a DOPRI5 step)" },
             1e6 * t / per,
             1e6 * aero_s / per,
             1e6 * (t - aero_s) / per,
