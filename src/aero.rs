@@ -8,6 +8,7 @@
 //! chord-normal plane, drag along it; both act at the quarter-chord point.
 
 use crate::model::boomerang::{AeroModel, BladeElement};
+use crate::model::profile::{HessProfile, PolarTable};
 use crate::model::Profile;
 use nalgebra::Vector3;
 use wide::f64x4;
@@ -118,14 +119,21 @@ struct ElementLanes {
 }
 
 /// The blade elements compiled for speed: the same physics as [`blade_element_wrench`]
-/// evaluated four elements at a time without branches (flow reversal and stall are lane
-/// selects). Only Hess profiles pack; a model with a polar table keeps the scalar loop.
+/// evaluated four elements at a time, for Hess profiles without branches (flow reversal
+/// and stall are lane selects), for polar tables with a lookup per lane. A model that
+/// mixes the two keeps the scalar loop.
 #[derive(Debug, Clone)]
 pub struct PackedAero(Packing);
 
 #[derive(Debug, Clone)]
 enum Packing {
     Hess(Vec<ElementLanes>),
+    /// Every element on a polar table: the geometry packed, the table looked up per lane.
+    Polar {
+        blocks: Vec<ElementLanes>,
+        tables: Vec<[Option<PolarTable>; 4]>,
+    },
+    /// A mix of Hess profiles and polars.
     Scalar(AeroModel),
 }
 
@@ -155,11 +163,15 @@ impl PackedAero {
             Profile::Hess(p) => Some(p.clone()),
             Profile::Polar(_) => None,
         };
-        if aero
+        let all_hess = aero
             .elements
             .iter()
-            .any(|e| hess(e.profile).is_none() || hess(e.reversed_profile).is_none())
-        {
+            .all(|e| hess(e.profile).is_some() && hess(e.reversed_profile).is_some());
+        let all_polar = aero
+            .elements
+            .iter()
+            .all(|e| aero.profiles[e.profile].is_polar());
+        if !all_hess && !all_polar {
             return PackedAero(Packing::Scalar(aero.clone()));
         }
         let lanes = |f: &dyn Fn(&BladeElement) -> f64, chunk: &[BladeElement], pad: f64| {
@@ -170,13 +182,22 @@ impl PackedAero {
             f64x4::new(a)
         };
         let profile_lanes = |chunk: &[BladeElement], reversed: bool| {
+            // Polar elements get placeholder Hess lanes (only zero_lift_rad is read).
             let p = |e: &BladeElement| {
                 hess(if reversed {
                     e.reversed_profile
                 } else {
                     e.profile
                 })
-                .expect("checked above")
+                .unwrap_or(HessProfile {
+                    lift_slope_per_rad: 1.0,
+                    cl1: -1.0,
+                    cl2: 1.0,
+                    cl3: 0.0,
+                    cl4: 0.0,
+                    cd_min: 0.0,
+                    drag_slope_per_rad: 0.0,
+                })
             };
             // Padding lanes get a harmless profile (slope 1); their area is 0.
             HessLanes {
@@ -220,7 +241,23 @@ impl PackedAero {
                 reversed: profile_lanes(c, true),
             })
             .collect();
-        PackedAero(Packing::Hess(blocks))
+        if all_hess {
+            return PackedAero(Packing::Hess(blocks));
+        }
+        let tables = aero
+            .elements
+            .chunks(4)
+            .map(|c| {
+                let mut t: [Option<PolarTable>; 4] = Default::default();
+                for (k, e) in c.iter().enumerate() {
+                    if let Profile::Polar(p) = &aero.profiles[e.profile] {
+                        t[k] = Some(p.clone());
+                    }
+                }
+                t
+            })
+            .collect();
+        PackedAero(Packing::Polar { blocks, tables })
     }
 
     /// Total force and torque (about the c.m.), body coordinates; as
@@ -303,7 +340,7 @@ impl PackedAero {
         omega_body_rad_s: &Vector3<f64>,
     ) -> f64 {
         match &self.0 {
-            Packing::Hess(blocks) => {
+            Packing::Hess(blocks) | Packing::Polar { blocks, .. } => {
                 let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
                 chordwise_flow(&blocks[element / 4], &v, &w).to_array()[element % 4]
             }
@@ -330,69 +367,99 @@ impl PackedAero {
         rho_kg_m3: f64,
         modes: Option<&FlowModes>,
     ) -> Wrench {
-        let blocks = match &self.0 {
-            Packing::Scalar(aero) => {
-                return blade_element_wrench(aero, vel_air_body_m_s, omega_body_rad_s, rho_kg_m3)
+        let (v, w) = (vel_air_body_m_s, omega_body_rad_s);
+        match &self.0 {
+            Packing::Scalar(aero) => blade_element_wrench(aero, v, w, rho_kg_m3),
+            Packing::Hess(blocks) => sum_blocks(blocks, v, w, rho_kg_m3, |i, b, u_c, u_n| {
+                let reversed = match modes {
+                    Some(m) => m.0[i],
+                    None => u_c.simd_lt(f64x4::ZERO),
+                };
+                hess_coefficients(b, reversed, u_c, u_n)
+            }),
+            Packing::Polar { blocks, tables } => {
+                sum_blocks(blocks, v, w, rho_kg_m3, |i, b, u_c, u_n| {
+                    // The polar covers the whole circle: α from the signed u_c.
+                    let alpha_e = (-u_n).atan2(u_c + f64x4::ZERO) + b.normal.zero_lift_rad;
+                    let a = alpha_e.to_array();
+                    let (mut cl, mut cd) = ([0.0; 4], [0.0; 4]);
+                    for (k, t) in tables[i].iter().enumerate() {
+                        if let Some(t) = t {
+                            (cl[k], cd[k]) = t.coefficients(a[k]);
+                        }
+                    }
+                    (f64x4::new(cl), f64x4::new(cd))
+                })
             }
-            Packing::Hess(blocks) => blocks,
-        };
-        let v = vel_air_body_m_s.map(f64x4::splat);
-        let w = omega_body_rad_s.map(f64x4::splat);
-        let zero = f64x4::ZERO;
-        let mut f_sum = [zero; 3];
-        let mut t_sum = [zero; 3];
-        for (i, b) in blocks.iter().enumerate() {
-            let [rx, ry, rz] = b.pos;
-            let [cx, cy, cz] = b.chord_dir;
-            let ux = v.x + w.y * rz - w.z * ry;
-            let uy = v.y + w.z * rx - w.x * rz;
-            let uz = v.z + w.x * ry - w.y * rx;
-            let u_c = ux * cx + uy * cy + uz * cz;
-            let u_n = uz;
-            let q2 = u_c * u_c + u_n * u_n;
-            let q = q2.sqrt();
-            let reversed = match modes {
-                Some(m) => m.0[i],
-                None => u_c.simd_lt(zero),
-            };
-            let pick = |n: f64x4, r: f64x4| reversed.select(r, n);
-            let (nl, rl) = (&b.normal, &b.reversed);
-            // |u_c| on the element's own side; + 0 turns −0 into +0 for atan2.
-            let u_c_own = pick(u_c, -u_c) + zero;
-            let alpha_star = (-u_n).atan2(u_c_own);
-            let alpha_e = alpha_star + pick(nl.zero_lift_rad, rl.zero_lift_rad);
-            let cl = (alpha_e * pick(nl.lift_slope_per_rad, rl.lift_slope_per_rad))
-                .max(pick(nl.cl1, rl.cl1))
-                .min(pick(nl.cl2, rl.cl2));
-            let excess = (alpha_e - pick(nl.alpha4_rad, rl.alpha4_rad))
-                .max(pick(nl.alpha3_rad, rl.alpha3_rad) - alpha_e)
-                .max(zero);
-            let cd = pick(nl.cd_min, rl.cd_min)
-                + pick(nl.drag_slope_per_rad, rl.drag_slope_per_rad) * excess;
-            // Lift ⟂ the flow in the chord-normal plane (sign flips for reversed flow),
-            // drag along it: f = ½ρ c s q (±cl (−u_n, u_c) − cd (u_c, u_n)).
-            let signed_cl = pick(cl, -cl);
-            let k = b.half_area_m2 * f64x4::splat(rho_kg_m3) * q;
-            // q = 0 would give atan2(0, 0) = 0 here, but keep the scalar kernel's exact zero.
-            let k = q2.simd_eq(zero).select(zero, k);
-            let f_c = k * (-(signed_cl * u_n) - cd * u_c);
-            let f_n = k * (signed_cl * u_c - cd * u_n);
-            let fx = cx * f_c;
-            let fy = cy * f_c;
-            let fz = cz * f_c + f_n;
-            f_sum[0] += fx;
-            f_sum[1] += fy;
-            f_sum[2] += fz;
-            t_sum[0] += ry * fz - rz * fy;
-            t_sum[1] += rz * fx - rx * fz;
-            t_sum[2] += rx * fy - ry * fx;
         }
-        let sum =
-            |a: [f64x4; 3]| Vector3::new(a[0].reduce_add(), a[1].reduce_add(), a[2].reduce_add());
-        Wrench {
-            force_n: sum(f_sum),
-            torque_nm: sum(t_sum),
-        }
+    }
+}
+
+/// Hess's profile (9.4)/(9.5) for four elements, each on its side of flow reversal:
+/// (C_L with the sign of the lift direction, C_D).
+#[inline(always)]
+fn hess_coefficients(b: &ElementLanes, reversed: f64x4, u_c: f64x4, u_n: f64x4) -> (f64x4, f64x4) {
+    let pick = |n: f64x4, r: f64x4| reversed.select(r, n);
+    let (nl, rl) = (&b.normal, &b.reversed);
+    // |u_c| on the element's own side; + 0 turns −0 into +0 for atan2.
+    let u_c_own = pick(u_c, -u_c) + f64x4::ZERO;
+    let alpha_star = (-u_n).atan2(u_c_own);
+    let alpha_e = alpha_star + pick(nl.zero_lift_rad, rl.zero_lift_rad);
+    let cl = (alpha_e * pick(nl.lift_slope_per_rad, rl.lift_slope_per_rad))
+        .max(pick(nl.cl1, rl.cl1))
+        .min(pick(nl.cl2, rl.cl2));
+    let excess = (alpha_e - pick(nl.alpha4_rad, rl.alpha4_rad))
+        .max(pick(nl.alpha3_rad, rl.alpha3_rad) - alpha_e)
+        .max(f64x4::ZERO);
+    let cd =
+        pick(nl.cd_min, rl.cd_min) + pick(nl.drag_slope_per_rad, rl.drag_slope_per_rad) * excess;
+    // The lift direction turns with the flow: reversed flow lifts the other way round.
+    (pick(cl, -cl), cd)
+}
+
+/// Σ over the blocks of the element forces and their torques, the coefficients of block
+/// i from `coefficients(i, block, u_c, u_n)`.
+#[inline(always)]
+fn sum_blocks(
+    blocks: &[ElementLanes],
+    vel_air_body_m_s: &Vector3<f64>,
+    omega_body_rad_s: &Vector3<f64>,
+    rho_kg_m3: f64,
+    coefficients: impl Fn(usize, &ElementLanes, f64x4, f64x4) -> (f64x4, f64x4),
+) -> Wrench {
+    let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
+    let zero = f64x4::ZERO;
+    let mut f_sum = [zero; 3];
+    let mut t_sum = [zero; 3];
+    for (i, b) in blocks.iter().enumerate() {
+        let [rx, ry, rz] = b.pos;
+        let [cx, cy, cz] = b.chord_dir;
+        let u_c = chordwise_flow(b, &v, &w);
+        let u_n = v.z + w.x * ry - w.y * rx;
+        let q2 = u_c * u_c + u_n * u_n;
+        let q = q2.sqrt();
+        let (signed_cl, cd) = coefficients(i, b, u_c, u_n);
+        // Lift ⟂ the flow in the chord-normal plane, drag along it:
+        // f = ½ρ c s q (±cl (−u_n, u_c) − cd (u_c, u_n)).
+        let k = b.half_area_m2 * f64x4::splat(rho_kg_m3) * q;
+        // q = 0: keep the scalar kernel's exact zero (atan2(0, 0) is 0 here).
+        let k = q2.simd_eq(zero).select(zero, k);
+        let f_c = k * (-(signed_cl * u_n) - cd * u_c);
+        let f_n = k * (signed_cl * u_c - cd * u_n);
+        let fx = cx * f_c;
+        let fy = cy * f_c;
+        let fz = cz * f_c + f_n;
+        f_sum[0] += fx;
+        f_sum[1] += fy;
+        f_sum[2] += fz;
+        t_sum[0] += ry * fz - rz * fy;
+        t_sum[1] += rz * fx - rx * fz;
+        t_sum[2] += rx * fy - ry * fx;
+    }
+    let sum = |a: [f64x4; 3]| Vector3::new(a[0].reduce_add(), a[1].reduce_add(), a[2].reduce_add());
+    Wrench {
+        force_n: sum(f_sum),
+        torque_nm: sum(t_sum),
     }
 }
 
@@ -427,6 +494,11 @@ mod tests {
             let b = Boomerang::load(&f).unwrap();
             let packed = PackedAero::new(&b.aero);
             let hess = b.aero.profiles.iter().all(|p| !p.is_polar());
+            match packed.0 {
+                Packing::Hess(_) => assert!(hess, "{}", f.display()),
+                Packing::Polar { .. } => assert!(!hess, "{}", f.display()),
+                Packing::Scalar(_) => panic!("{}: a shipped file mixes profiles", f.display()),
+            }
             assert_eq!(
                 matches!(packed.0, Packing::Hess(_)),
                 hess,
@@ -470,23 +542,43 @@ mod tests {
     }
 
     #[test]
-    fn a_polar_profile_keeps_the_scalar_kernel() {
+    fn polar_and_mixed_models_pack_as_they_should_and_agree() {
         let mut aero = Boomerang::load(
             &Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/hess-6402.toml"),
         )
         .unwrap()
         .aero;
-        aero.profiles[0] = Profile::Polar(crate::model::profile::PolarTable {
-            alpha_rad: vec![-std::f64::consts::PI, 0.0, std::f64::consts::PI],
-            cl: vec![0.0, 1.0, 0.0],
-            cd: vec![1.0, 0.1, 1.0],
-        });
-        let packed = PackedAero::new(&aero);
-        assert!(matches!(packed.0, Packing::Scalar(_)));
+        aero.profiles
+            .push(Profile::Polar(crate::model::profile::PolarTable {
+                alpha_rad: vec![-std::f64::consts::PI, 0.0, std::f64::consts::PI],
+                cl: vec![0.0, 1.0, 0.0],
+                cd: vec![1.0, 0.1, 1.0],
+            }));
+        let polar = aero.profiles.len() - 1;
         let (v, w) = (Vector3::new(20.0, 3.0, -1.0), Vector3::new(1.0, 2.0, 70.0));
+        // One arm on the polar, the other on Hess's profiles: the scalar loop.
+        let mut mixed = aero.clone();
+        for e in mixed.elements.iter_mut().filter(|e| e.arm == 0) {
+            (e.profile, e.reversed_profile) = (polar, polar);
+        }
+        let packed = PackedAero::new(&mixed);
+        assert!(matches!(packed.0, Packing::Scalar(_)));
         assert_eq!(
             packed.wrench(&v, &w, 1.2),
-            blade_element_wrench(&aero, &v, &w, 1.2)
+            blade_element_wrench(&mixed, &v, &w, 1.2)
         );
+        // All on the polar: packed, equal to the scalar kernel up to rounding.
+        let mut all = aero.clone();
+        for e in all.elements.iter_mut() {
+            (e.profile, e.reversed_profile) = (polar, polar);
+        }
+        let packed = PackedAero::new(&all);
+        assert!(matches!(packed.0, Packing::Polar { .. }));
+        let (a, b) = (
+            packed.wrench(&v, &w, 1.2),
+            blade_element_wrench(&all, &v, &w, 1.2),
+        );
+        assert!((a.force_n - b.force_n).norm() < 1e-12 * b.force_n.norm());
+        assert!((a.torque_nm - b.torque_nm).norm() < 1e-12 * b.torque_nm.norm());
     }
 }
