@@ -325,6 +325,8 @@ struct CompareArgs {
     /// The comparison table as CSV.
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Relative and absolute tolerance of the adaptive integrators (defaults 1e-7
+    /// smoothed, 1e-9 rigid).
     #[arg(long)]
     rtol: Option<f64>,
     #[command(flatten)]

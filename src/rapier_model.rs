@@ -20,8 +20,8 @@ use crate::flight::{Flight, Impact, StopReason};
 use crate::launch::Launch;
 use crate::model::Boomerang;
 use crate::rigid::{
-    body_wrench, initial_state, omega_dot, physical_launch, quaternion_dot, row, BodyState,
-    Environment, RigidBoomerang,
+    air_velocity_body, body_wrench, initial_state, omega_dot, physical_launch, quaternion_dot, row,
+    BodyState, Environment, RigidBoomerang,
 };
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DQuat, DVec3};
@@ -359,7 +359,7 @@ pub fn fly(
                     }
                 }
                 ForceApplication::PerElement => {
-                    let vel_air = r.inverse_transform_vector(&(s.vel_m_s - env.wind.at(s.pos_m.z)));
+                    let vel_air = air_velocity_body(&s, env);
                     if env.aero {
                         for el in &model.aero.elements {
                             let we = element_wrench(

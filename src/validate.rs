@@ -8,7 +8,7 @@
 use crate::plot::{self, Series};
 use boomerang::closed_form::{measured_omega_period_s, torque_free_period_s};
 use boomerang::flight::{Flight, Impact};
-use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
+use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile};
 use boomerang::ode::Tolerance;
 use boomerang::rapier_model::{self, GyroMode, RapierOptions};
 use boomerang::rigid::{self, BodyState, Environment, RigidBoomerang, REFERENCE_TOLERANCE};
@@ -165,6 +165,19 @@ struct RunSpec {
     model: ModelSpec,
     aero: bool,
     extra_torque: Option<fn(&BodyState) -> Vector3<f64>>,
+}
+
+impl RunSpec {
+    /// A flight with aerodynamics and no extra torque (most experiments).
+    fn new(b: Arc<Boomerang>, launch: Launch, model: ModelSpec) -> Self {
+        RunSpec {
+            b,
+            launch,
+            model,
+            aero: true,
+            extra_torque: None,
+        }
+    }
 }
 
 fn fly_spec(r: &RunSpec) -> Result<Flight, String> {
@@ -469,23 +482,15 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     // own landing error is 0.4 mm (rtol 1e-12 against 1e-11: 0.4 µm), as large as the
     // finest dt's error, and round-off moved it by 0.3 mm.
     let mut specs = vec![
-        RunSpec {
-            b: b.clone(),
-            launch: l.clone(),
-            model: ModelSpec::Rigid(tight),
-            aero: true,
-            extra_torque: None,
-        },
-        RunSpec {
-            b: b.clone(),
-            launch: Launch {
+        RunSpec::new(b.clone(), l.clone(), ModelSpec::Rigid(tight)),
+        RunSpec::new(
+            b.clone(),
+            Launch {
                 t_max_s: t_check,
                 ..l.clone()
             },
-            model: ModelSpec::Rigid(tight),
-            aero: true,
-            extra_torque: None,
-        },
+            ModelSpec::Rigid(tight),
+        ),
     ];
     for &dt in &dts {
         let ro = RapierOptions {
@@ -493,23 +498,15 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
             after_landing_s: 0.0,
             ..RapierOptions::default()
         };
-        specs.push(RunSpec {
-            b: b.clone(),
-            launch: l.clone(),
-            model: ModelSpec::Rapier(ro),
-            aero: true,
-            extra_torque: None,
-        });
-        specs.push(RunSpec {
-            b: b.clone(),
-            launch: Launch {
+        specs.push(RunSpec::new(b.clone(), l.clone(), ModelSpec::Rapier(ro)));
+        specs.push(RunSpec::new(
+            b.clone(),
+            Launch {
                 t_max_s: t_check,
                 ..l.clone()
             },
-            model: ModelSpec::Rapier(ro),
-            aero: true,
-            extra_torque: None,
-        });
+            ModelSpec::Rapier(ro),
+        ));
     }
     let timed = r.run_timed(&specs);
     let times: Vec<f64> = timed.iter().map(|t| t.1).collect();
@@ -625,13 +622,7 @@ fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
     })?;
     let mut specs = Vec::new();
     for m in &models {
-        specs.push(RunSpec {
-            b: b.clone(),
-            launch: base.clone(),
-            model: *m,
-            aero: true,
-            extra_torque: None,
-        });
+        specs.push(RunSpec::new(b.clone(), base.clone(), *m));
         for &f in &factors {
             let mut bs = (*b).clone();
             bs.mass_kg *= f;
@@ -646,13 +637,7 @@ fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
                 output_interval_s: base.output_interval_s * sf,
                 ..base.clone()
             };
-            specs.push(RunSpec {
-                b: Arc::new(bs),
-                launch: l,
-                model: *m,
-                aero: true,
-                extra_torque: None,
-            });
+            specs.push(RunSpec::new(Arc::new(bs), l, *m));
         }
     }
     let flights = r.run(&specs);
@@ -883,16 +868,14 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
     let mut specs = Vec::new();
     for (_, l) in &launches {
         for m in &models {
-            specs.push(RunSpec {
-                b: b.clone(),
-                launch: Launch {
+            specs.push(RunSpec::new(
+                b.clone(),
+                Launch {
                     output_interval_s: 0.02,
                     ..l.clone()
                 },
-                model: *m,
-                aero: true,
-                extra_torque: None,
-            });
+                *m,
+            ));
         }
     }
     let flights = r.run(&specs);
@@ -1038,13 +1021,7 @@ fn smoothing_map(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
                 ..Default::default()
             })?;
             for m in [ModelSpec::Smoothed, ModelSpec::Rigid(REFERENCE_TOLERANCE)] {
-                specs.push(RunSpec {
-                    b: b.clone(),
-                    launch: l.clone(),
-                    model: m,
-                    aero: true,
-                    extra_torque: None,
-                });
+                specs.push(RunSpec::new(b.clone(), l.clone(), m));
             }
         }
     }
@@ -1160,13 +1137,7 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
                 ..Default::default()
             })?;
             for m in models {
-                specs.push(RunSpec {
-                    b: b.clone(),
-                    launch: l.clone(),
-                    model: m,
-                    aero: true,
-                    extra_torque: None,
-                });
+                specs.push(RunSpec::new(b.clone(), l.clone(), m));
             }
         }
     }
@@ -1333,17 +1304,15 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
     // to the first contact; Rapier then meets the contact pairs in another order.
     let hess = r.launch(LaunchFile::default())?;
     for cull_contact_shapes in [false, true] {
-        specs.push(RunSpec {
-            b: b.clone(),
-            launch: hess.clone(),
-            model: ModelSpec::Rapier(RapierOptions {
+        specs.push(RunSpec::new(
+            b.clone(),
+            hess.clone(),
+            ModelSpec::Rapier(RapierOptions {
                 after_landing_s: 5.0,
                 cull_contact_shapes,
                 ..RapierOptions::default()
             }),
-            aero: true,
-            extra_torque: None,
-        });
+        ));
     }
     let flights = r.run(&specs);
     let (always, culled) = (
@@ -1400,7 +1369,7 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
     ));
     o.findings.push("An impulse never adds kinetic energy (the figure is ≤ 0 up to round-off). Rapier does push penetrations out by moving the body without a velocity; the potential energy this adds is listed separately (push-out energy) and is of the order m g × penetration.".into());
     o.findings.push(format!(
-        "Where the body comes to rest after landing is partly a solver artefact. Hess's default flight (with air) run with the contact shapes always in Rapier's world and with them added only near the ground (the default, for speed) is the same flight to the bit up to the first contact ({first_contact_shift:.1e} m apart there); Rapier then meets the same contact pairs in another order and shares the first impulse differently (the body angular velocity differs by 0.8 rad/s after that step; 4 or 16 solver iterations instead of 1 leave the difference as it is, so it is not under-convergence), and the rest point moves by {rest_shift:.3} m ({} against {} separate contacts, at rest after {} against {} s). First contact, penetration and the energy balance are not affected; trust the slide after landing to decimetres only.",
+        "Where the body comes to rest after landing is partly a solver artefact. Hess's default flight (with air) run with the contact shapes always in Rapier's world and with them added only near the ground (the default, for speed) is the same flight to the bit up to the first contact ({first_contact_shift:.1e} m apart there); Rapier then meets the same contact pairs in another order and shares the first impulse differently (the body angular velocity differs by 0.8 rad/s after that step; 4 or 16 PGS iterations per step instead of 1 leave the difference as it is, so it is not under-convergence), and the rest point moves by {rest_shift:.3} m ({} against {} separate contacts, at rest after {} against {} s). First contact, penetration and the energy balance are not affected; trust the slide after landing to decimetres only.",
         ia.contacts,
         ic.contacts,
         ia.rest_t_s.map(g).unwrap_or("—".into()),
@@ -1426,20 +1395,17 @@ fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), Strin
         },
         ..windy.clone()
     };
-    let _ = WindFile::default();
     let mut specs = Vec::new();
     for m in &models {
         for l in [&still, &windy] {
-            specs.push(RunSpec {
-                b: b.clone(),
-                launch: Launch {
+            specs.push(RunSpec::new(
+                b.clone(),
+                Launch {
                     output_interval_s: 0.02,
                     ..l.clone()
                 },
-                model: *m,
-                aero: true,
-                extra_torque: None,
-            });
+                *m,
+            ));
         }
     }
     let flights = r.run(&specs);
@@ -1507,13 +1473,7 @@ fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), Stri
             ..Default::default()
         })?;
         for m in &models {
-            specs.push(RunSpec {
-                b: b.clone(),
-                launch: l.clone(),
-                model: *m,
-                aero: true,
-                extra_torque: None,
-            });
+            specs.push(RunSpec::new(b.clone(), l.clone(), *m));
         }
     }
     let flights = r.run(&specs);
