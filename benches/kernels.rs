@@ -45,6 +45,7 @@ fn kernels(c: &mut Criterion) {
                     black_box(&s0.vel_m_s),
                     black_box(&Vector3::new(0.0, 0.0, 75.4)),
                     1.2,
+                    &boomerang::aero::Conditions::PLAIN,
                 )
             })
         },

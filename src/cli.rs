@@ -1340,7 +1340,10 @@ fn bench_rigid(b: &Boomerang, launch: &Launch) -> Result<(), Error> {
         t0.elapsed().as_secs_f64() / n_eval as f64
     };
     let scalar_s = time_eval(&|w| blade_element_wrench(&rb.aero, &s0.vel_m_s, w, 1.2));
-    let eval_s = time_eval(&|w| rb.packed_aero.wrench(&s0.vel_m_s, w, 1.2));
+    let eval_s = time_eval(&|w| {
+        rb.packed_aero
+            .wrench(&s0.vel_m_s, w, 1.2, &boomerang::aero::Conditions::PLAIN)
+    });
     println!(
         "blade-element wrench ({} elements): {:.2} µs per evaluation packed four wide ({:.2} µs scalar, {:.1}x)",
         rb.aero.elements.len(),

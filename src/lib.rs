@@ -9,6 +9,7 @@ pub mod aero;
 pub mod closed_form;
 pub mod error;
 pub mod flight;
+pub mod frames;
 pub mod launch;
 pub mod model;
 pub mod ode;

@@ -6,14 +6,14 @@
 //! The reference integrator is DOPRI5 on all 13 states with the landing (lowest point at
 //! z = 0) found on the dense output.
 
-use crate::aero::{FlowModes, PackedAero, Wrench};
+use crate::aero::{Conditions, FlowModes, PackedAero, ReversedLoad, Wrench};
 use crate::error::SimError;
 use crate::flight::{unwrap_deg, Flight, RigidExtras, Row, StopReason};
+use crate::frames::{euler_angles, euler_quaternion};
 use crate::launch::Launch;
 use crate::model::boomerang::AeroModel;
 use crate::model::Boomerang;
 use crate::ode::{locate_event, locate_root, Dopri5, Tolerance};
-use crate::smoothed::{euler_angles, euler_quaternion};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 
@@ -146,8 +146,10 @@ pub fn body_wrench_in_modes(
         let vel_air_body = air_velocity_body(s, env);
         let (v, omega, rho) = (&vel_air_body, &s.omega_body_rad_s, env.density_kg_m3);
         match modes {
-            Some(m) => b.packed_aero.wrench_in_modes(v, omega, rho, m),
-            None => b.packed_aero.wrench(v, omega, rho),
+            Some(m) => b
+                .packed_aero
+                .wrench_in_modes(v, omega, rho, &Conditions::PLAIN, m),
+            None => b.packed_aero.wrench(v, omega, rho, &Conditions::PLAIN),
         }
     } else {
         Wrench::default()
@@ -382,8 +384,11 @@ pub fn fly_reference_with(
     // changes sign, so that every step sees a smooth right-hand side (no rejected-step
     // storms, full order). `None` without air or with polar profiles (nothing jumps).
     let mut modes = if env.aero && cut_at_reversal {
-        b.packed_aero
-            .flow_modes(&air_velocity_body(&s0, env), &s0.omega_body_rad_s)
+        b.packed_aero.flow_modes(
+            &air_velocity_body(&s0, env),
+            &s0.omega_body_rad_s,
+            ReversedLoad::Leading,
+        )
     } else {
         None
     };

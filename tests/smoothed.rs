@@ -3,10 +3,11 @@
 mod common;
 use common::{launch, shipped};
 
+use boomerang::frames::{euler_angles, euler_matrix};
 use boomerang::launch::{LaunchFile, Wind};
 use boomerang::model::profile::{PolarTable, Profile};
 use boomerang::ode::Tolerance;
-use boomerang::smoothed::{euler_angles, euler_matrix, CoefficientSource, SmoothedModel};
+use boomerang::smoothed::{CoefficientSource, SmoothedModel};
 use boomerang::spline::DoublyCubicSpline;
 use boomerang::tables::{
     phase_average, phase_average_brute, phase_average_with, AeroTables, Quadrature,

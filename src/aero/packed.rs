@@ -1,95 +1,16 @@
-//! The blade-element kernel: one pure, allocation-free function used by every model.
-//!
-//! Per element: velocity relative to the air u = v_cm + ω × r; its chordwise part u_c
-//! (along the leading-edge direction) and normal part u_n (body 3-axis). The spanwise part
-//! is dropped (independence principle: a yawed section is loaded by the flow in its
-//! chord-normal plane only). Hess §9: α* = atan(−u_n/|u_c|); flow arriving trailing edge
-//! first (u_c < 0) uses the reversed profile. Lift is perpendicular to the local flow in the
-//! chord-normal plane, drag along it; both act at the quarter-chord point.
+//! The blade-element sum four elements at a time (`wide::f64x4`): the same physics as the
+//! scalar kernel, for Hess profiles without branches (flow reversal and stall are lane
+//! selects), for polar tables with a lookup per lane. A model that mixes the two keeps the
+//! scalar loop. Tested equal to the scalar kernel (module tests).
 
+use super::flow::chord_normal;
+use super::kernel::blade_element_wrench_in;
+use super::{Conditions, ReversedLoad, Wrench};
 use crate::model::boomerang::{AeroModel, BladeElement};
 use crate::model::profile::{HessProfile, PolarTable};
 use crate::model::Profile;
 use nalgebra::Vector3;
 use wide::f64x4;
-
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Wrench {
-    pub force_n: Vector3<f64>,
-    /// About the c.m.
-    pub torque_nm: Vector3<f64>,
-}
-
-/// Force and torque of one element, in body coordinates.
-#[inline]
-pub fn element_wrench(
-    el: &BladeElement,
-    profiles: &[Profile],
-    vel_air_body_m_s: &Vector3<f64>,
-    omega_body_rad_s: &Vector3<f64>,
-    rho_kg_m3: f64,
-) -> Wrench {
-    let u = vel_air_body_m_s + omega_body_rad_s.cross(&el.pos_body_m);
-    let u_c = u.dot(&el.chord_dir_body);
-    let u_n = u.z;
-    let q2 = u_c * u_c + u_n * u_n;
-    if q2 == 0.0 {
-        return Wrench::default();
-    }
-    let q = q2.sqrt();
-    let normal_profile = &profiles[el.profile];
-    // (cl, cd, sign of the lift direction relative to the polar convention)
-    let (cl, cd, lift_sign) = if normal_profile.is_polar() {
-        let alpha_flow = (-u_n).atan2(u_c);
-        let (cl, cd) = normal_profile.coefficients(alpha_flow + el.zero_lift_rad);
-        (cl, cd, 1.0)
-    } else {
-        let alpha_star = (-u_n).atan2(u_c.abs());
-        if u_c >= 0.0 {
-            let (cl, cd) = normal_profile.coefficients(alpha_star + el.zero_lift_rad);
-            (cl, cd, 1.0)
-        } else {
-            let (cl, cd) =
-                profiles[el.reversed_profile].coefficients(alpha_star + el.reversed_zero_lift_rad);
-            (cl, cd, -1.0)
-        }
-    };
-    // Air velocity direction a = −u/q in the (chord, normal) plane; lift = a turned by +90°.
-    let (lift_c, lift_n) = (-u_n / q * lift_sign, u_c / q * lift_sign);
-    let (drag_c, drag_n) = (-u_c / q, -u_n / q);
-    let dyn_area = 0.5 * rho_kg_m3 * q2 * el.chord_m * el.span_m;
-    let f_c = dyn_area * (cl * lift_c + cd * drag_c);
-    let f_n = dyn_area * (cl * lift_n + cd * drag_n);
-    let force = el.chord_dir_body * f_c + Vector3::new(0.0, 0.0, f_n);
-    Wrench {
-        force_n: force,
-        torque_nm: el.pos_body_m.cross(&force),
-    }
-}
-
-/// Total aerodynamic force and torque (about the c.m.), body coordinates. The wind is
-/// taken at the c.m. (its gradient across 0.3 m is negligible): pass v_cm − w.
-#[inline]
-pub fn blade_element_wrench(
-    aero: &AeroModel,
-    vel_air_body_m_s: &Vector3<f64>,
-    omega_body_rad_s: &Vector3<f64>,
-    rho_kg_m3: f64,
-) -> Wrench {
-    let mut total = Wrench::default();
-    for el in &aero.elements {
-        let w = element_wrench(
-            el,
-            &aero.profiles,
-            vel_air_body_m_s,
-            omega_body_rad_s,
-            rho_kg_m3,
-        );
-        total.force_n += w.force_n;
-        total.torque_nm += w.torque_nm;
-    }
-    total
-}
 
 /// One Hess profile's parameters, four elements wide.
 #[derive(Debug, Clone, Copy)]
@@ -112,13 +33,15 @@ struct ElementLanes {
     chord_dir: [f64x4; 3],
     /// ½ chord × span; 0 in padding lanes.
     half_area_m2: f64x4,
+    /// ½ chord: how far the reversed-flow load point lies behind the element point.
+    half_chord_m: f64x4,
     /// All bits set in the lanes that hold an element, 0 in padding lanes.
     real_lane: f64x4,
     normal: HessLanes,
     reversed: HessLanes,
 }
 
-/// The blade elements compiled for speed: the same physics as [`blade_element_wrench`]
+/// The blade elements compiled for speed: the same physics as [`blade_element_wrench_in`]
 /// evaluated four elements at a time, for Hess profiles without branches (flow reversal
 /// and stall are lane selects), for polar tables with a lookup per lane. A model that
 /// mixes the two keeps the scalar loop.
@@ -146,15 +69,16 @@ fn splat3(v: &Vector3<f64>, w: &Vector3<f64>) -> (Vector3<f64x4>, Vector3<f64x4>
     (v.map(f64x4::splat), w.map(f64x4::splat))
 }
 
+/// (u_c, u_n) for four elements (without inflow).
+#[inline(always)]
+fn lane_flow(b: &ElementLanes, v: &Vector3<f64x4>, w: &Vector3<f64x4>) -> (f64x4, f64x4) {
+    chord_normal(&b.pos, &b.chord_dir, &[v.x, v.y, v.z], &[w.x, w.y, w.z])
+}
+
 /// u_c = (v + ω × r)·ĉ for four elements.
 #[inline(always)]
 fn chordwise_flow(b: &ElementLanes, v: &Vector3<f64x4>, w: &Vector3<f64x4>) -> f64x4 {
-    let [rx, ry, rz] = b.pos;
-    let [cx, cy, cz] = b.chord_dir;
-    let ux = v.x + w.y * rz - w.z * ry;
-    let uy = v.y + w.z * rx - w.x * rz;
-    let uz = v.z + w.x * ry - w.y * rx;
-    ux * cx + uy * cy + uz * cz
+    lane_flow(b, v, w).0
 }
 
 impl PackedAero {
@@ -236,6 +160,7 @@ impl PackedAero {
                     lanes(&|e| e.chord_dir_body.z, c, 0.0),
                 ],
                 half_area_m2: lanes(&|e| 0.5 * e.chord_m * e.span_m, c, 0.0),
+                half_chord_m: lanes(&|e| 0.5 * e.chord_m, c, 0.0),
                 real_lane: lanes(&|_| f64::from_bits(u64::MAX), c, 0.0),
                 normal: profile_lanes(c, false),
                 reversed: profile_lanes(c, true),
@@ -261,41 +186,60 @@ impl PackedAero {
     }
 
     /// Total force and torque (about the c.m.), body coordinates; as
-    /// [`blade_element_wrench`].
+    /// [`blade_element_wrench_in`] under `conditions`.
     #[inline]
     pub fn wrench(
         &self,
         vel_air_body_m_s: &Vector3<f64>,
         omega_body_rad_s: &Vector3<f64>,
         rho_kg_m3: f64,
+        conditions: &Conditions,
     ) -> Wrench {
-        self.kernel(vel_air_body_m_s, omega_body_rad_s, rho_kg_m3, None)
+        self.kernel(
+            vel_air_body_m_s,
+            omega_body_rad_s,
+            rho_kg_m3,
+            conditions,
+            None,
+        )
     }
 
     /// The same sum with each element's side of flow reversal held at `modes` instead of
     /// read from the sign of its chordwise flow u_c. Past u_c = 0 an element then keeps its
-    /// profile, smoothly continued (α* beyond ±90°): integrated this way, a step has a
-    /// smooth right-hand side, and the integrator cuts it where u_c changes sign.
+    /// profile, smoothly continued (α* beyond ±90°), and its load point: integrated this
+    /// way, a step has a smooth right-hand side, and the integrator cuts it where u_c
+    /// changes sign.
     #[inline]
     pub fn wrench_in_modes(
         &self,
         vel_air_body_m_s: &Vector3<f64>,
         omega_body_rad_s: &Vector3<f64>,
         rho_kg_m3: f64,
+        conditions: &Conditions,
         modes: &FlowModes,
     ) -> Wrench {
-        self.kernel(vel_air_body_m_s, omega_body_rad_s, rho_kg_m3, Some(modes))
+        self.kernel(
+            vel_air_body_m_s,
+            omega_body_rad_s,
+            rho_kg_m3,
+            conditions,
+            Some(modes),
+        )
     }
 
-    /// Each element's side of flow reversal at this motion; `None` when the elements use a
-    /// polar table (its α runs round the whole circle: nothing jumps at u_c = 0).
+    /// Each element's side of flow reversal at this motion; `None` where nothing jumps at
+    /// u_c = 0: polar tables (their α runs round the whole circle) with the load kept at
+    /// the leading-edge quarter chord, and mixed models (the scalar loop).
     pub fn flow_modes(
         &self,
         vel_air_body_m_s: &Vector3<f64>,
         omega_body_rad_s: &Vector3<f64>,
+        reversed_load: ReversedLoad,
     ) -> Option<FlowModes> {
-        let Packing::Hess(blocks) = &self.0 else {
-            return None;
+        let blocks = match &self.0 {
+            Packing::Hess(blocks) => blocks,
+            Packing::Polar { blocks, .. } if reversed_load == ReversedLoad::Upstream => blocks,
+            _ => return None,
         };
         let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
         Some(FlowModes(
@@ -315,7 +259,7 @@ impl PackedAero {
         omega_body_rad_s: &Vector3<f64>,
         mut f: impl FnMut(usize),
     ) {
-        let Packing::Hess(blocks) = &self.0 else {
+        let (Packing::Hess(blocks) | Packing::Polar { blocks, .. }) = &self.0 else {
             return;
         };
         let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
@@ -346,7 +290,13 @@ impl PackedAero {
             }
             Packing::Scalar(aero) => {
                 let el = &aero.elements[element];
-                (vel_air_body_m_s + omega_body_rad_s.cross(&el.pos_body_m)).dot(&el.chord_dir_body)
+                chord_normal(
+                    &el.pos_body_m.into(),
+                    &el.chord_dir_body.into(),
+                    &(*vel_air_body_m_s).into(),
+                    &(*omega_body_rad_s).into(),
+                )
+                .0
             }
         }
     }
@@ -365,31 +315,46 @@ impl PackedAero {
         vel_air_body_m_s: &Vector3<f64>,
         omega_body_rad_s: &Vector3<f64>,
         rho_kg_m3: f64,
+        conditions: &Conditions,
         modes: Option<&FlowModes>,
     ) -> Wrench {
         let (v, w) = (vel_air_body_m_s, omega_body_rad_s);
+        let side = |i: usize, u_c: f64x4| match modes {
+            Some(m) => m.0[i],
+            None => u_c.simd_lt(f64x4::ZERO),
+        };
         match &self.0 {
-            Packing::Scalar(aero) => blade_element_wrench(aero, v, w, rho_kg_m3),
-            Packing::Hess(blocks) => sum_blocks(blocks, v, w, rho_kg_m3, |i, b, u_c, u_n| {
-                let reversed = match modes {
-                    Some(m) => m.0[i],
-                    None => u_c.simd_lt(f64x4::ZERO),
-                };
-                hess_coefficients(b, reversed, u_c, u_n)
-            }),
+            Packing::Scalar(aero) => blade_element_wrench_in(aero, v, w, rho_kg_m3, conditions),
+            Packing::Hess(blocks) => sum_blocks(
+                blocks,
+                v,
+                w,
+                rho_kg_m3,
+                conditions,
+                side,
+                |_, b, rev, u_c, u_n| hess_coefficients(b, rev, u_c, u_n),
+            ),
             Packing::Polar { blocks, tables } => {
-                sum_blocks(blocks, v, w, rho_kg_m3, |i, b, u_c, u_n| {
-                    // The polar covers the whole circle: α from the signed u_c.
-                    let alpha_e = (-u_n).atan2(u_c + f64x4::ZERO) + b.normal.zero_lift_rad;
-                    let a = alpha_e.to_array();
-                    let (mut cl, mut cd) = ([0.0; 4], [0.0; 4]);
-                    for (k, t) in tables[i].iter().enumerate() {
-                        if let Some(t) = t {
-                            (cl[k], cd[k]) = t.coefficients(a[k]);
+                sum_blocks(
+                    blocks,
+                    v,
+                    w,
+                    rho_kg_m3,
+                    conditions,
+                    side,
+                    |i, b, _, u_c, u_n| {
+                        // The polar covers the whole circle: α from the signed u_c.
+                        let alpha_e = (-u_n).atan2(u_c + f64x4::ZERO) + b.normal.zero_lift_rad;
+                        let a = alpha_e.to_array();
+                        let (mut cl, mut cd) = ([0.0; 4], [0.0; 4]);
+                        for (k, t) in tables[i].iter().enumerate() {
+                            if let Some(t) = t {
+                                (cl[k], cd[k]) = t.coefficients(a[k]);
+                            }
                         }
-                    }
-                    (f64x4::new(cl), f64x4::new(cd))
-                })
+                        (f64x4::new(cl), f64x4::new(cd))
+                    },
+                )
             }
         }
     }
@@ -417,28 +382,38 @@ fn hess_coefficients(b: &ElementLanes, reversed: f64x4, u_c: f64x4, u_n: f64x4) 
     (pick(cl, -cl), cd)
 }
 
-/// Σ over the blocks of the element forces and their torques, the coefficients of block
-/// i from `coefficients(i, block, u_c, u_n)`.
+/// Σ over the blocks of the element forces and their torques under `conditions`: block i's
+/// reversed lanes from `side(i, u_c)`, its coefficients from
+/// `coefficients(i, block, reversed, u_c, u_n)`.
 #[inline(always)]
 fn sum_blocks(
     blocks: &[ElementLanes],
     vel_air_body_m_s: &Vector3<f64>,
     omega_body_rad_s: &Vector3<f64>,
     rho_kg_m3: f64,
-    coefficients: impl Fn(usize, &ElementLanes, f64x4, f64x4) -> (f64x4, f64x4),
+    conditions: &Conditions,
+    side: impl Fn(usize, f64x4) -> f64x4,
+    coefficients: impl Fn(usize, &ElementLanes, f64x4, f64x4, f64x4) -> (f64x4, f64x4),
 ) -> Wrench {
     let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
     let zero = f64x4::ZERO;
+    let upstream = conditions.reversed_load == ReversedLoad::Upstream;
+    let inflow = conditions
+        .inflow
+        .map(|f| (f64x4::splat(f.v0_m_s), f.gradient_per_s.map(f64x4::splat)));
     let mut f_sum = [zero; 3];
     let mut t_sum = [zero; 3];
     for (i, b) in blocks.iter().enumerate() {
-        let [rx, ry, rz] = b.pos;
+        let [mut rx, mut ry, mut rz] = b.pos;
         let [cx, cy, cz] = b.chord_dir;
-        let u_c = chordwise_flow(b, &v, &w);
-        let u_n = v.z + w.x * ry - w.y * rx;
+        let (u_c, mut u_n) = lane_flow(b, &v, &w);
+        if let Some((v0, g)) = &inflow {
+            u_n += *v0 + g.x * rx + g.y * ry + g.z * rz;
+        }
         let q2 = u_c * u_c + u_n * u_n;
         let q = q2.sqrt();
-        let (signed_cl, cd) = coefficients(i, b, u_c, u_n);
+        let reversed = side(i, u_c);
+        let (signed_cl, cd) = coefficients(i, b, reversed, u_c, u_n);
         // Lift ⟂ the flow in the chord-normal plane, drag along it:
         // f = ½ρ c s q (±cl (−u_n, u_c) − cd (u_c, u_n)).
         let k = b.half_area_m2 * f64x4::splat(rho_kg_m3) * q;
@@ -452,6 +427,13 @@ fn sum_blocks(
         f_sum[0] += fx;
         f_sum[1] += fy;
         f_sum[2] += fz;
+        if upstream {
+            // Reversed flow: the load half a chord behind the element point.
+            let back = reversed.select(b.half_chord_m, zero);
+            rx -= back * cx;
+            ry -= back * cy;
+            rz -= back * cz;
+        }
         t_sum[0] += ry * fz - rz * fy;
         t_sum[1] += rz * fx - rx * fz;
         t_sum[2] += rx * fy - ry * fx;
@@ -466,6 +448,8 @@ fn sum_blocks(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aero::kernel::element_wrench_in;
+    use crate::aero::{blade_element_wrench, InflowField};
     use crate::model::Boomerang;
     use std::path::Path;
 
@@ -517,13 +501,26 @@ mod tests {
                     Vector3::new(20.0 * r(), 20.0 * r(), 120.0 * r()),
                 ));
             }
-            for (v, w) in cases {
-                let scalar = blade_element_wrench(&b.aero, &v, &w, 1.2);
-                let fast = packed.wrench(&v, &w, 1.2);
+            let conditions = [
+                Conditions::PLAIN,
+                Conditions {
+                    inflow: Some(InflowField {
+                        v0_m_s: 0.8,
+                        gradient_per_s: Vector3::new(3.0, -2.0, 0.0),
+                    }),
+                    reversed_load: ReversedLoad::Upstream,
+                },
+            ];
+            for ((v, w), c) in cases
+                .iter()
+                .flat_map(|vw| conditions.iter().map(move |c| (*vw, *c)))
+            {
+                let scalar = blade_element_wrench_in(&b.aero, &v, &w, 1.2, &c);
+                let fast = packed.wrench(&v, &w, 1.2, &c);
                 // Scale: the sum of the element magnitudes (rounding grows with it).
                 let (mut f_scale, mut t_scale) = (1e-300, 1e-300);
                 for el in &b.aero.elements {
-                    let e = element_wrench(el, &b.aero.profiles, &v, &w, 1.2);
+                    let e = element_wrench_in(el, &b.aero.profiles, &v, &w, 1.2, &c);
                     f_scale += e.force_n.norm();
                     t_scale += e.torque_nm.norm();
                 }
@@ -534,7 +531,7 @@ mod tests {
                     "{}: v {v:?} ω {w:?}: {df:e} {dt:e}",
                     f.display()
                 );
-                if v == Vector3::zeros() && w == Vector3::zeros() {
+                if v == Vector3::zeros() && w == Vector3::zeros() && c.inflow.is_none() {
                     assert_eq!(fast, Wrench::default());
                 }
             }
@@ -564,7 +561,7 @@ mod tests {
         let packed = PackedAero::new(&mixed);
         assert!(matches!(packed.0, Packing::Scalar(_)));
         assert_eq!(
-            packed.wrench(&v, &w, 1.2),
+            packed.wrench(&v, &w, 1.2, &Conditions::PLAIN),
             blade_element_wrench(&mixed, &v, &w, 1.2)
         );
         // All on the polar: packed, equal to the scalar kernel up to rounding.
@@ -575,7 +572,7 @@ mod tests {
         let packed = PackedAero::new(&all);
         assert!(matches!(packed.0, Packing::Polar { .. }));
         let (a, b) = (
-            packed.wrench(&v, &w, 1.2),
+            packed.wrench(&v, &w, 1.2, &Conditions::PLAIN),
             blade_element_wrench(&all, &v, &w, 1.2),
         );
         assert!((a.force_n - b.force_n).norm() < 1e-12 * b.force_n.norm());

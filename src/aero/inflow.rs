@@ -1,0 +1,580 @@
+//! Induced velocity (inflow) through the boomerang's disk of radius R (Hess's a), A = πR².
+//!
+//! v_i(r, ψ) = v0 + vs (r/R) sin ψ + vc (r/R) cos ψ along the body 3-axis, against the
+//! thrust (the air is pushed away from the lift side); ψ is the element's azimuth from
+//! downstream, counted in the sense of the spin (ψ = 90° is the advancing side).
+//!
+//! Models, all dimensional forms of Pitt & Peters' equations (Pitt & Peters 1981; for a
+//! boomerang Battipede et al., J. Aircraft 36(4), 1999), written with the tip-speed
+//! normalisation multiplied out so that the spin does not appear:
+//! * `uniform`: Glauert's momentum balance T = 2ρA v0 V_T, V_T² = u_p² + (u_n + v0)²
+//!   (Azuma et al., JGCD 27(4), 2004; XBOOM), defined down to hover (v0 = √(T/2ρA)).
+//! * `linear`: uniform plus vc = k_x v0, k_x = (15π/32) tan(χ/2) (Pitt–Peters' quasi-steady
+//!   value; Drees's k_x turns negative above μ ≈ 0.75).
+//! * `pitt-peters`: v = L diag(1/V_T, 1/V_m, 1/V_m) (T/ρA, M_s/ρAR, M_c/ρAR), quasi-steady.
+//! * `pitt-peters-dynamic`: M R v̇ = f − diag(V_T, V_m, V_m) L⁻¹ v with the apparent mass
+//!   M = diag(8/3π, 16/45π, 16/45π), driven by the instantaneous loads.
+//!
+//! L = [[1/2, 0, −(15π/64)X], [0, 4/(1+cos χ), 0], [(15π/64)X, 0, 4 cos χ/(1+cos χ)]],
+//! X = tan(χ/2) ≤ 1 (OpenFAST's clip beyond 90°), cos χ = λ/V_T with λ = u_n + v0 the
+//! through-flow; its antisymmetric off-diagonal keeps the inflow modes stable up to
+//! χ = 90° (a symmetric one has an unstable mode above χ ≈ 78°).
+//! M_s, M_c: first moments of the thrust about the disk centre along the advancing and
+//! downstream directions (Σ F_z (r·ŝ), Σ F_z (r·d̂)).
+
+use super::Wrench;
+use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::PI;
+
+/// Which induced-velocity model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum InflowModel {
+    None,
+    Uniform,
+    Linear,
+    PittPeters,
+    PittPetersDynamic,
+}
+
+impl InflowModel {
+    pub const ALL: [InflowModel; 5] = [
+        InflowModel::None,
+        InflowModel::Uniform,
+        InflowModel::Linear,
+        InflowModel::PittPeters,
+        InflowModel::PittPetersDynamic,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            InflowModel::None => "none",
+            InflowModel::Uniform => "uniform",
+            InflowModel::Linear => "linear",
+            InflowModel::PittPeters => "pitt-peters",
+            InflowModel::PittPetersDynamic => "pitt-peters-dynamic",
+        }
+    }
+    /// The quasi-steady model a phase average uses: the dynamic states relax in a few
+    /// milliseconds (≈ 0.4 R/V), so over a revolution they sit at their quasi-steady value.
+    pub fn averaged(self) -> InflowModel {
+        match self {
+            InflowModel::PittPetersDynamic => InflowModel::PittPeters,
+            m => m,
+        }
+    }
+}
+
+impl std::fmt::Display for InflowModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for InflowModel {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        InflowModel::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| format!("one of {}", InflowModel::ALL.map(|m| m.name()).join(", ")))
+    }
+}
+
+/// Where the blade load acts when the flow meets the trailing edge first (u_c < 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ReversedLoad {
+    /// The geometric quarter chord from the leading edge, whatever the flow.
+    Leading,
+    /// The quarter chord from the edge the air meets first: 3/4 chord from the geometric
+    /// leading edge in reversed flow (thin-aerofoil theory; Gudem, Schütz & Holland,
+    /// AIAA 2019-2826).
+    Upstream,
+}
+
+impl ReversedLoad {
+    pub const ALL: [ReversedLoad; 2] = [ReversedLoad::Leading, ReversedLoad::Upstream];
+    pub fn name(self) -> &'static str {
+        match self {
+            ReversedLoad::Leading => "leading",
+            ReversedLoad::Upstream => "upstream",
+        }
+    }
+}
+
+impl std::fmt::Display for ReversedLoad {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ReversedLoad {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        ReversedLoad::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| "one of leading, upstream".to_string())
+    }
+}
+
+/// The three inflow components (m/s).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InflowState {
+    pub v0_m_s: f64,
+    pub vs_m_s: f64,
+    pub vc_m_s: f64,
+}
+
+impl InflowState {
+    pub fn to_array(self) -> [f64; 3] {
+        [self.v0_m_s, self.vs_m_s, self.vc_m_s]
+    }
+    pub fn from_array(a: [f64; 3]) -> Self {
+        InflowState {
+            v0_m_s: a[0],
+            vs_m_s: a[1],
+            vc_m_s: a[2],
+        }
+    }
+    fn vec(self) -> Vector3<f64> {
+        Vector3::new(self.v0_m_s, self.vs_m_s, self.vc_m_s)
+    }
+
+    /// The field the kernel reads: v_i(r) = v0 + g·r.
+    pub fn field(&self, disk: &Disk) -> InflowField {
+        InflowField {
+            v0_m_s: self.v0_m_s,
+            gradient_per_s: (disk.advancing * self.vs_m_s + disk.downstream * self.vc_m_s)
+                / disk.radius_m,
+        }
+    }
+}
+
+/// The induced velocity as the kernel reads it at an element position r (body frame):
+/// v_i = v0 + g·r, added to the element's normal velocity u_n.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InflowField {
+    pub v0_m_s: f64,
+    pub gradient_per_s: Vector3<f64>,
+}
+
+impl InflowField {
+    #[inline(always)]
+    pub fn at(&self, pos_body_m: &Vector3<f64>) -> f64 {
+        self.v0_m_s + self.gradient_per_s.dot(pos_body_m)
+    }
+}
+
+/// The disk's axes and the c.m. flow through it at one motion (body frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Disk {
+    /// Unit, in the disk plane, the way the air leaves (−in-plane c.m. velocity).
+    pub downstream: Vector3<f64>,
+    /// Unit, in the disk plane, 90° from downstream in the sense of the spin.
+    pub advancing: Vector3<f64>,
+    /// In-plane speed of the c.m. relative to the air.
+    pub in_plane_m_s: f64,
+    /// c.m. velocity relative to the air along the body 3-axis (the lift side).
+    pub normal_m_s: f64,
+    pub radius_m: f64,
+}
+
+impl Disk {
+    /// `spin_sign`: the sign of the spin about the body 3-axis (+1 right-handed).
+    pub fn new(vel_air_body_m_s: &Vector3<f64>, spin_sign: f64, radius_m: f64) -> Self {
+        let in_plane = Vector3::new(vel_air_body_m_s.x, vel_air_body_m_s.y, 0.0);
+        let speed = in_plane.norm();
+        let downstream = if speed > 0.0 {
+            -in_plane / speed
+        } else {
+            Vector3::x()
+        };
+        let sign = if spin_sign < 0.0 { -1.0 } else { 1.0 };
+        Disk {
+            downstream,
+            advancing: Vector3::z().cross(&downstream) * sign,
+            in_plane_m_s: speed,
+            normal_m_s: vel_air_body_m_s.z,
+            radius_m,
+        }
+    }
+    pub fn area_m2(&self) -> f64 {
+        PI * self.radius_m * self.radius_m
+    }
+}
+
+/// The loads that drive the inflow: thrust along the body 3-axis and its first moments.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RotorLoads {
+    pub thrust_n: f64,
+    /// Σ F_z (r·ŝ), ŝ the advancing direction.
+    pub moment_s_nm: f64,
+    /// Σ F_z (r·d̂), d̂ downstream.
+    pub moment_c_nm: f64,
+}
+
+impl RotorLoads {
+    /// From the total wrench of in-plane elements: τ = Σ r × F_z ẑ gives
+    /// Σ F_z (r·ŝ) = sgn τ·d̂ and Σ F_z (r·d̂) = −τ·(ẑ × d̂).
+    pub fn from_wrench(w: &Wrench, disk: &Disk) -> Self {
+        let z_cross_d = Vector3::z().cross(&disk.downstream);
+        let sign = disk.advancing.dot(&z_cross_d);
+        RotorLoads {
+            thrust_n: w.force_n.z,
+            moment_s_nm: sign * w.torque_nm.dot(&disk.downstream),
+            moment_c_nm: -w.torque_nm.dot(&z_cross_d),
+        }
+    }
+}
+
+/// Pitt–Peters' flow parameters at inflow v0: (V_T, V_m, cos χ).
+fn flow_parameters(disk: &Disk, v0: f64) -> (f64, f64, f64) {
+    let lambda = disk.normal_m_s + v0;
+    let mu2 = disk.in_plane_m_s * disk.in_plane_m_s;
+    let v_t = (mu2 + lambda * lambda).sqrt();
+    if v_t == 0.0 {
+        return (0.0, 0.0, 1.0);
+    }
+    let v_m = (mu2 + lambda * (lambda + v0)) / v_t;
+    (v_t, v_m, (lambda / v_t).clamp(0.0, 1.0))
+}
+
+/// Pitt–Peters' L(χ) for cos χ (χ clipped to [0, 90°]).
+pub fn l_matrix(cos_chi: f64) -> Matrix3<f64> {
+    let c = cos_chi.clamp(0.0, 1.0);
+    let sin_chi = (1.0 - c * c).sqrt();
+    // tan(χ/2) = sin χ / (1 + cos χ) ≤ 1 on [0, 90°].
+    let x = sin_chi / (1.0 + c);
+    let k = 15.0 * PI / 64.0 * x;
+    Matrix3::new(
+        0.5,
+        0.0,
+        -k,
+        0.0,
+        4.0 / (1.0 + c),
+        0.0,
+        k,
+        0.0,
+        4.0 * c / (1.0 + c),
+    )
+}
+
+/// Pitt–Peters' quasi-steady fore–aft gradient k_x = (15π/32) tan(χ/2).
+pub fn k_x(cos_chi: f64) -> f64 {
+    let c = cos_chi.clamp(0.0, 1.0);
+    15.0 * PI / 32.0 * (1.0 - c * c).sqrt() / (1.0 + c)
+}
+
+/// The apparent-mass diagonal M (Pitt & Peters).
+pub const APPARENT_MASS: [f64; 3] = [8.0 / (3.0 * PI), 16.0 / (45.0 * PI), 16.0 / (45.0 * PI)];
+
+/// The forcing f = (T/ρA, M_s/ρAR, M_c/ρAR) (m²/s²).
+fn forcing(disk: &Disk, loads: &RotorLoads, rho_kg_m3: f64) -> Vector3<f64> {
+    let rho_a = rho_kg_m3 * disk.area_m2();
+    Vector3::new(
+        loads.thrust_n / rho_a,
+        loads.moment_s_nm / (rho_a * disk.radius_m),
+        loads.moment_c_nm / (rho_a * disk.radius_m),
+    )
+}
+
+/// The momentum-balance residual of `model` at inflow `v` under `loads` (m²/s²): zero
+/// where v is the model's quasi-steady inflow. Written without divisions so that it is
+/// defined at hover.
+pub fn residual(
+    model: InflowModel,
+    disk: &Disk,
+    loads: &RotorLoads,
+    v: &InflowState,
+    rho_kg_m3: f64,
+) -> Vector3<f64> {
+    let f = forcing(disk, loads, rho_kg_m3);
+    let (v_t, v_m, cos_chi) = flow_parameters(disk, v.v0_m_s);
+    match model {
+        InflowModel::None => v.vec(),
+        InflowModel::Uniform | InflowModel::Linear => {
+            Vector3::new(2.0 * v_t * v.v0_m_s - f.x, 0.0, 0.0)
+        }
+        InflowModel::PittPeters | InflowModel::PittPetersDynamic => {
+            let l_inv = l_matrix(cos_chi).try_inverse().expect(
+                "L is invertible: det = (1/2)(4/(1+cos χ))(4 cos χ/(1+cos χ)) + k²·4/(1+cos χ) > 0",
+            );
+            Vector3::new(v_t, v_m, v_m).component_mul(&(l_inv * v.vec())) - f
+        }
+    }
+}
+
+/// The unknowns of a quasi-steady model (1 or 3) and the state they stand for.
+fn expand(model: InflowModel, disk: &Disk, x: &[f64; 3]) -> InflowState {
+    match model {
+        InflowModel::None => InflowState::default(),
+        InflowModel::Uniform => InflowState {
+            v0_m_s: x[0],
+            ..Default::default()
+        },
+        InflowModel::Linear => {
+            let (_, _, cos_chi) = flow_parameters(disk, x[0]);
+            InflowState {
+                v0_m_s: x[0],
+                vs_m_s: 0.0,
+                vc_m_s: k_x(cos_chi) * x[0],
+            }
+        }
+        InflowModel::PittPeters | InflowModel::PittPetersDynamic => InflowState::from_array(*x),
+    }
+}
+
+/// Glauert's v0 for a fixed thrust: v0 V_T(v0) = T/(2ρA), by Newton from the larger of the
+/// hover and high-speed values (the left side is increasing in v0 ≥ −u_n there).
+fn glauert_fixed_thrust(disk: &Disk, thrust_over_rho_a: f64) -> f64 {
+    let target = 0.5 * thrust_over_rho_a;
+    let sign = target.signum();
+    let t = target.abs();
+    let hover = t.sqrt();
+    let speed = disk.in_plane_m_s.hypot(disk.normal_m_s);
+    let mut v = if speed > 0.0 {
+        (t / speed).max(hover)
+    } else {
+        hover
+    };
+    // The magnitude of v0 for |T| with the through-flow taken along the thrust's sign.
+    let un = sign * disk.normal_m_s;
+    for _ in 0..60 {
+        let lam = un + v;
+        let vt = (disk.in_plane_m_s * disk.in_plane_m_s + lam * lam).sqrt();
+        let g = v * vt - t;
+        let dg = vt + if vt > 0.0 { v * lam / vt } else { 0.0 };
+        if dg <= 0.0 {
+            break;
+        }
+        let step = g / dg;
+        v -= step;
+        if step.abs() <= 1e-15 * v.abs().max(1e-300) {
+            break;
+        }
+    }
+    sign * v
+}
+
+/// Why a quasi-steady inflow could not be found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InflowNotConverged {
+    pub iterations: usize,
+    pub residual_m2_s2: f64,
+}
+
+/// The quasi-steady inflow of `model` under loads that depend on it (`loads_at`: the
+/// phase-averaged or the instantaneous loads with that inflow), by Newton's method with a
+/// finite-difference Jacobian refreshed by Broyden updates. Starts from Glauert's v0 under
+/// the loads without inflow.
+pub fn solve_quasi_steady(
+    model: InflowModel,
+    disk: &Disk,
+    rho_kg_m3: f64,
+    mut loads_at: impl FnMut(&InflowState) -> RotorLoads,
+) -> Result<InflowState, InflowNotConverged> {
+    if model == InflowModel::None {
+        return Ok(InflowState::default());
+    }
+    let n = match model {
+        InflowModel::Uniform | InflowModel::Linear => 1,
+        _ => 3,
+    };
+    let loads0 = loads_at(&InflowState::default());
+    let f0 = forcing(disk, &loads0, rho_kg_m3);
+    let v0 = glauert_fixed_thrust(disk, f0.x);
+    let mut x = [v0, 0.0, 0.0];
+    if n == 3 {
+        // The Pitt–Peters state at those loads with the flow parameters at v0.
+        let (v_t, v_m, cos_chi) = flow_parameters(disk, v0);
+        if v_t > 0.0 && v_m > 0.0 {
+            let g = l_matrix(cos_chi) * f0.component_div(&Vector3::new(v_t, v_m, v_m));
+            x = [g.x, g.y, g.z];
+        }
+    }
+    let speed = disk.in_plane_m_s.hypot(disk.normal_m_s) + v0.abs();
+    let scale = speed * speed + f0.norm() + 1e-300;
+    let res = |x: &[f64; 3], loads_at: &mut dyn FnMut(&InflowState) -> RotorLoads| {
+        let s = expand(model, disk, x);
+        residual(model, disk, &loads_at(&s), &s, rho_kg_m3)
+    };
+    let mut r = res(&x, &mut loads_at);
+    // Finite-difference Jacobian at the start.
+    let h = 1e-7 * (speed + 1e-3);
+    let mut jac = Matrix3::identity();
+    for j in 0..n {
+        let mut xp = x;
+        xp[j] += h;
+        let rp = res(&xp, &mut loads_at);
+        for i in 0..n {
+            jac[(i, j)] = (rp[i] - r[i]) / h;
+        }
+    }
+    const MAX_ITERATIONS: usize = 60;
+    for it in 0..MAX_ITERATIONS {
+        let rn = r.rows(0, n).norm();
+        if rn <= 1e-13 * scale {
+            return Ok(expand(model, disk, &x));
+        }
+        let dx = match jac
+            .view((0, 0), (n, n))
+            .clone_owned()
+            .lu()
+            .solve(&r.rows(0, n))
+        {
+            Some(d) => d,
+            None => {
+                return Err(InflowNotConverged {
+                    iterations: it,
+                    residual_m2_s2: rn,
+                })
+            }
+        };
+        let mut x_new = x;
+        for i in 0..n {
+            x_new[i] -= dx[i];
+        }
+        let r_new = res(&x_new, &mut loads_at);
+        // Broyden's good update: J += (Δr − J Δx) Δxᵀ / |Δx|².
+        let dxv: Vec<f64> = (0..n).map(|i| -dx[i]).collect();
+        let dx2: f64 = dxv.iter().map(|d| d * d).sum();
+        if dx2 > 0.0 {
+            for i in 0..n {
+                let jdx: f64 = (0..n).map(|k| jac[(i, k)] * dxv[k]).sum();
+                let u = (r_new[i] - r[i] - jdx) / dx2;
+                for k in 0..n {
+                    jac[(i, k)] += u * dxv[k];
+                }
+            }
+        }
+        x = x_new;
+        r = r_new;
+    }
+    Err(InflowNotConverged {
+        iterations: MAX_ITERATIONS,
+        residual_m2_s2: r.rows(0, n).norm(),
+    })
+}
+
+/// Pitt–Peters' dynamic inflow: dv/dt = (M R)⁻¹ diag(V_T, V_m, V_m) L⁻¹ (v_qs − v), where
+/// v_qs = L diag(1/V_T, 1/V_m, 1/V_m) f is the quasi-steady inflow under the same loads.
+/// At hover with no inflow yet (V_T = 0) the states are driven by f directly.
+pub fn dynamic_rate(
+    disk: &Disk,
+    loads: &RotorLoads,
+    v: &InflowState,
+    rho_kg_m3: f64,
+) -> InflowState {
+    let r = residual(InflowModel::PittPeters, disk, loads, v, rho_kg_m3);
+    let m = Vector3::from(APPARENT_MASS) * disk.radius_m;
+    InflowState::from_array((-r.component_div(&m)).into())
+}
+
+/// The linear system matrix of the dynamic inflow about a state with flow parameters
+/// (V_T, V_m, cos χ): dv/dt = A v + forcing. Its eigenvalues must lie in the left half plane.
+pub fn dynamic_matrix(v_t: f64, v_m: f64, cos_chi: f64, radius_m: f64) -> Matrix3<f64> {
+    let l_inv = l_matrix(cos_chi).try_inverse().expect("invertible");
+    let m = Vector3::from(APPARENT_MASS) * radius_m;
+    -Matrix3::from_diagonal(&Vector3::new(v_t / m.x, v_m / m.y, v_m / m.z)) * l_inv
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn disk(u_p: f64, u_n: f64) -> Disk {
+        Disk::new(&Vector3::new(-u_p, 0.0, u_n), 1.0, 0.3)
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for m in InflowModel::ALL {
+            assert_eq!(m.name().parse::<InflowModel>().unwrap(), m);
+        }
+        for m in ReversedLoad::ALL {
+            assert_eq!(m.name().parse::<ReversedLoad>().unwrap(), m);
+        }
+        assert!("drees".parse::<InflowModel>().is_err());
+    }
+
+    #[test]
+    fn uniform_inflow_is_glauert_at_a_fixed_thrust() {
+        for (u_p, u_n, t) in [
+            (25.0, 0.0, 3.0),
+            (20.0, -2.0, 1.5),
+            (0.0, 0.0, 2.0),
+            (1.0, 0.5, 0.2),
+        ] {
+            let d = disk(u_p, u_n);
+            let loads = RotorLoads {
+                thrust_n: t,
+                ..Default::default()
+            };
+            let v = solve_quasi_steady(InflowModel::Uniform, &d, 1.2, |_| loads).unwrap();
+            let v_t = (u_p * u_p + (u_n + v.v0_m_s).powi(2)).sqrt();
+            let want = t / (2.0 * 1.2 * d.area_m2() * v_t);
+            assert!(
+                (v.v0_m_s - want).abs() < 1e-12 * want,
+                "{u_p} {u_n}: {v:?} vs {want}"
+            );
+            if u_p == 0.0 && u_n == 0.0 {
+                let hover = (t / (2.0 * 1.2 * d.area_m2())).sqrt();
+                assert!((v.v0_m_s - hover).abs() < 1e-12 * hover);
+            }
+        }
+    }
+
+    #[test]
+    fn pitt_peters_without_moments_is_linear_inflow() {
+        let d = disk(25.0, -1.0);
+        let loads = RotorLoads {
+            thrust_n: 2.0,
+            ..Default::default()
+        };
+        let lin = solve_quasi_steady(InflowModel::Linear, &d, 1.2, |_| loads).unwrap();
+        let pp = solve_quasi_steady(InflowModel::PittPeters, &d, 1.2, |_| loads).unwrap();
+        assert!((lin.v0_m_s - pp.v0_m_s).abs() < 1e-12);
+        assert!((lin.vc_m_s - pp.vc_m_s).abs() < 1e-12);
+        assert_eq!(pp.vs_m_s, 0.0);
+        // k_x at 90° is 15π/32 ≈ 1.47.
+        assert!((k_x(0.0) - 15.0 * PI / 32.0).abs() < 1e-15);
+        assert!(lin.vc_m_s > 0.0, "more inflow downstream");
+    }
+
+    #[test]
+    fn dynamic_inflow_is_stable_from_axial_to_edgewise_flow() {
+        for k in 0..=90 {
+            let chi = (k as f64).to_radians();
+            let a = dynamic_matrix(10.0, 12.0, chi.cos(), 0.3);
+            for e in a.complex_eigenvalues().iter() {
+                assert!(e.re < 0.0, "χ {k}°: eigenvalue {e}");
+            }
+            // A symmetric L would not be: check the test can fail.
+            let mut l = l_matrix(chi.cos());
+            l[(0, 2)] = l[(2, 0)];
+            let bad =
+                -Matrix3::from_diagonal(&Vector3::new(10.0 / 0.08, 12.0 / 0.034, 12.0 / 0.034))
+                    * l.try_inverse().unwrap();
+            if k >= 80 {
+                assert!(
+                    bad.complex_eigenvalues().iter().any(|e| e.re > 0.0),
+                    "χ {k}°"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn loads_from_wrench_are_first_moments_of_thrust() {
+        let d = Disk::new(&Vector3::new(-20.0, -5.0, 0.3), -1.0, 0.3);
+        // One point force F_z at r.
+        let r = Vector3::new(0.1, -0.2, 0.0);
+        let f = Vector3::new(0.0, 0.0, 1.7);
+        let w = Wrench {
+            force_n: f,
+            torque_nm: r.cross(&f),
+        };
+        let l = RotorLoads::from_wrench(&w, &d);
+        assert!((l.moment_s_nm - 1.7 * r.dot(&d.advancing)).abs() < 1e-14);
+        assert!((l.moment_c_nm - 1.7 * r.dot(&d.downstream)).abs() < 1e-14);
+    }
+}

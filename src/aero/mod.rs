@@ -1,0 +1,42 @@
+//! Blade-element aerodynamics: one pure, allocation-free kernel used by every model.
+//!
+//! * `flow`: an element's local flow (the one definition).
+//! * `kernel`: the scalar sum, the reference definition.
+//! * `packed`: the same sum four elements at a time (what the step loops evaluate).
+//! * `inflow`: the induced velocity through the disk and its momentum balance.
+
+pub mod flow;
+pub mod inflow;
+pub mod kernel;
+pub mod packed;
+
+pub use inflow::{InflowField, InflowModel, ReversedLoad};
+pub use kernel::{
+    blade_element_wrench, blade_element_wrench_in, element_wrench, element_wrench_in,
+};
+pub use packed::{FlowModes, PackedAero};
+
+use nalgebra::Vector3;
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Wrench {
+    pub force_n: Vector3<f64>,
+    /// About the c.m.
+    pub torque_nm: Vector3<f64>,
+}
+
+/// What the kernel needs beyond the motion: the induced-velocity field and where the load
+/// acts in reversed flow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Conditions {
+    pub inflow: Option<InflowField>,
+    pub reversed_load: ReversedLoad,
+}
+
+impl Conditions {
+    /// No inflow, the load at the leading-edge quarter chord (the kernel before inflow).
+    pub const PLAIN: Conditions = Conditions {
+        inflow: None,
+        reversed_load: ReversedLoad::Leading,
+    };
+}
