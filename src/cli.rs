@@ -1,6 +1,7 @@
 //! Command-line front end. Parses flags into the library's config types, runs, and maps
 //! errors to exit codes: 2 for bad input, 1 for a failed simulation or I/O.
 
+use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
 use boomerang::flight::Flight;
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
 use boomerang::rapier_model::{self, ForceApplication, GyroMode, RapierOptions};
@@ -43,6 +44,8 @@ enum Command {
         reduced_spin: Option<Vec<f64>>,
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        aero: AeroFlags,
     },
     /// Fly one launch and print a summary; the path goes to --out as CSV.
     Fly(FlyArgs),
@@ -161,6 +164,32 @@ struct FlyArgs {
     launch_flags: LaunchFlags,
     #[command(flatten)]
     rapier: RapierFlags,
+}
+
+/// The aerodynamic options shared by every command that flies or averages.
+#[derive(Args, Default, Clone)]
+struct AeroFlags {
+    /// Induced velocity: none, uniform (Glauert), linear (+ fore–aft gradient
+    /// k_x = 15π/32 tan(χ/2)), pitt-peters (quasi-steady), pitt-peters-dynamic (three states;
+    /// the smoothed models use its quasi-steady limit). Default: the boomerang file's
+    /// [aero] inflow, else the project default (README).
+    #[arg(long)]
+    inflow: Option<InflowModel>,
+    /// Where the load acts in reversed flow: upstream (quarter chord from the edge the air
+    /// meets first) or leading (geometric quarter chord). Default: the file's [aero], else
+    /// the project default.
+    #[arg(long)]
+    reversed_load: Option<ReversedLoad>,
+}
+
+impl AeroFlags {
+    fn settings(&self, b: &Boomerang) -> AeroSettings {
+        let d = b.aero_defaults;
+        AeroSettings {
+            inflow: self.inflow.unwrap_or(d.inflow),
+            reversed_load: self.reversed_load.unwrap_or(d.reversed_load),
+        }
+    }
 }
 
 /// Options of `--model rapier`.
@@ -437,7 +466,8 @@ pub fn run() -> i32 {
             alpha_deg,
             reduced_spin,
             out,
-        } => tables(&file, alpha_deg, reduced_spin, out),
+            aero,
+        } => tables(&file, alpha_deg, reduced_spin, out, &aero),
         Command::Fly(args) => fly(&args),
         Command::Compare(args) => compare(&args),
         Command::Sweep(args) => sweep(&args),
@@ -611,6 +641,7 @@ fn tables(
     alpha_deg: Option<Vec<f64>>,
     spin: Option<Vec<f64>>,
     out: Option<PathBuf>,
+    aero: &AeroFlags,
 ) -> Result<(), Error> {
     let b = Boomerang::load(file)?;
     let alpha = alpha_deg.unwrap_or_else(|| DEFAULT_ALPHA_DEG.to_vec());
@@ -625,8 +656,22 @@ fn tables(
     }
     check_mesh("--reduced-spin", &spin, true)?;
     let a: Vec<f64> = alpha.iter().map(|d| d.to_radians()).collect();
-    let t = AeroTables::compute(&b, &a, &spin);
-    write_output(out.as_deref(), |w| t.write_csv(w))
+    let settings = aero.settings(&b);
+    let t = AeroTables::compute_with(&b, &a, &spin, &settings)?;
+    let without = (settings.inflow != InflowModel::None)
+        .then(|| {
+            AeroTables::compute_with(
+                &b,
+                &a,
+                &spin,
+                &AeroSettings {
+                    inflow: InflowModel::None,
+                    ..settings
+                },
+            )
+        })
+        .transpose()?;
+    write_output(out.as_deref(), |w| t.write_csv_beside(w, without.as_ref()))
 }
 
 /// Write to a file only once everything is computed (no partial output), or to stdout.

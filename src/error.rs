@@ -53,6 +53,8 @@ pub enum SimError {
     Domain { t_s: f64, what: String },
     #[error("the Rapier body was disabled at t = {t_s:.6} s: {what}")]
     Quarantined { t_s: f64, what: String },
+    #[error("the induced-velocity balance did not converge {at}: {what}")]
+    Inflow { at: String, what: String },
 }
 
 #[derive(Debug, Error)]

@@ -4,8 +4,13 @@
 //!
 //! Edge policy (JSBSim habit): outside the mesh the splines extrapolate linearly (Hess §8).
 
-use crate::aero::element_wrench;
+use crate::aero::flow::{chord_normal, Sinusoid};
+use crate::aero::inflow::{solve_quasi_steady, Disk, InflowNotConverged, InflowState, RotorLoads};
+use crate::aero::{
+    element_wrench_in, AeroSettings, Conditions, InflowField, InflowModel, ReversedLoad, Wrench,
+};
 use crate::error::InputError;
+use crate::error::SimError;
 use crate::model::boomerang::AeroModel;
 use crate::model::Boomerang;
 use crate::spline::DoublyCubicSpline;
@@ -14,6 +19,8 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 pub const CSV_HEADER: &str = "alpha_deg,reduced_spin,f_xi,f_eta,f_zeta,t_xi,t_eta,t_zeta";
+/// Written after `CSV_HEADER` by tables with inflow (ignored when a table is read back).
+pub const CSV_INFLOW_COLUMNS: &str = "v0_over_v,vs_over_v,vc_over_v,t_eta_without_inflow";
 pub const DEFAULT_ALPHA_DEG: [f64; 8] = [-5.0, 0.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0];
 pub const DEFAULT_REDUCED_SPIN: [f64; 6] = [0.5, 1.0, 1.5, 2.0, 3.0, 4.0];
 
@@ -107,6 +114,31 @@ pub fn phase_average_with(
     alpha_rad: f64,
     quadrature: &Quadrature,
 ) -> Coeffs {
+    phase_average_in(
+        aero,
+        radius_m,
+        spin_sign,
+        reduced_spin,
+        alpha_rad,
+        quadrature,
+        ReversedLoad::Leading,
+        None,
+    )
+}
+
+/// The phase average with the load point in reversed flow and an inflow (ratios to v:
+/// the state at v = 1 m/s) held fixed in the (ξ, η, ζ) frame while the body turns.
+#[allow(clippy::too_many_arguments)]
+pub fn phase_average_in(
+    aero: &AeroModel,
+    radius_m: f64,
+    spin_sign: f64,
+    reduced_spin: f64,
+    alpha_rad: f64,
+    quadrature: &Quadrature,
+    reversed_load: ReversedLoad,
+    inflow: Option<&InflowState>,
+) -> Coeffs {
     let max_piece_rad = quadrature.max_piece_rad;
     let v = 1.0;
     let omega = spin_sign * reduced_spin * v / radius_m;
@@ -115,10 +147,43 @@ pub fn phase_average_with(
     let mut total = [0.0; 6];
     let mut kinks = Vec::new();
     let mut cuts = Vec::new();
+    // The disk in the frame: downstream is +ξ; the inflow field turns with the body.
+    let disk_frame = Disk::new(&Vector3::new(v_xi, 0.0, v_zeta), spin_sign, radius_m);
+    let field_frame = inflow.map(|s| s.field(&disk_frame));
     for el in &aero.elements {
         let c = el.chord_dir_body;
         let beta = c.y.atan2(c.x);
-        let b = omega_body.cross(&el.pos_body_m).dot(&c);
+        let b = chord_normal(
+            &el.pos_body_m.into(),
+            &c.into(),
+            &[0.0; 3],
+            &omega_body.into(),
+        )
+        .0;
+        // u_n(φ) = v_ζ + v_i: v0 + g·R(φ) r, a sinusoid in φ (body → frame is R(φ)).
+        let r = el.pos_body_m;
+        let normal = match &field_frame {
+            None => Sinusoid {
+                a: 0.0,
+                b: 0.0,
+                c: v_zeta,
+            },
+            Some(f) => {
+                let g = f.gradient_per_s;
+                Sinusoid {
+                    a: g.x * r.x + g.y * r.y,
+                    b: g.y * r.x - g.x * r.y,
+                    c: v_zeta + f.v0_m_s + g.z * r.z,
+                }
+            }
+        };
+        let chordwise = Sinusoid {
+            a: v_xi * beta.cos(),
+            b: -v_xi * beta.sin(),
+            c: b,
+        };
+        let constant_normal = normal.a == 0.0 && normal.b == 0.0;
+        let u_n0 = normal.c;
         // Chordwise speeds at which a coefficient has a kink: α* = κ − α0 for each kink κ
         // of either profile, and u_c = 0 (reversal). Spurious extra cuts are harmless.
         kinks.clear();
@@ -146,8 +211,12 @@ pub fn phase_average_with(
         // geometrically toward each reversal point so Gauss–Legendre stays at round-off.
         // At u_n = 0 (α = 0) the reversal is a plain kink: one cut, no grading.
         if let Some(rs) = roots(0.0) {
-            let delta = v_zeta.abs() / v_xi.abs();
             for r in rs {
+                let delta = if constant_normal {
+                    u_n0.abs() / v_xi.abs()
+                } else {
+                    normal.at(r).abs() / v_xi.abs()
+                };
                 cuts.push(r);
                 let mut d = if delta > 0.0 {
                     quadrature.grade_start * delta
@@ -169,10 +238,19 @@ pub fn phase_average_with(
             };
             let t = (kappa - twist).tan();
             if t != 0.0 && t.is_finite() {
-                let m = (v_zeta / t).abs();
-                for uc in [m, -m] {
-                    if let Some(rs) = roots(uc) {
-                        cuts.extend_from_slice(&rs);
+                if constant_normal {
+                    let m = (u_n0 / t).abs();
+                    for uc in [m, -m] {
+                        if let Some(rs) = roots(uc) {
+                            cuts.extend_from_slice(&rs);
+                        }
+                    }
+                } else {
+                    // u_n = ∓t u_c on either side: each a sinusoid.
+                    for k in [t, -t] {
+                        if let Some(rs) = normal.plus(&chordwise, k).roots() {
+                            cuts.extend_from_slice(&rs);
+                        }
                     }
                 }
             }
@@ -200,7 +278,26 @@ pub fn phase_average_with(
                     let (sin_p, cos_p) = (mid + half * x).sin_cos();
                     // Frame → body is a rotation by −φ1 about ζ.
                     let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
-                    let wr = element_wrench(el, &aero.profiles, &vel_body, &omega_body, 1.0);
+                    let conditions = Conditions {
+                        // Frame → body: the gradient turned by −φ1 about ζ.
+                        inflow: field_frame.map(|f| InflowField {
+                            v0_m_s: f.v0_m_s,
+                            gradient_per_s: Vector3::new(
+                                f.gradient_per_s.x * cos_p + f.gradient_per_s.y * sin_p,
+                                -f.gradient_per_s.x * sin_p + f.gradient_per_s.y * cos_p,
+                                f.gradient_per_s.z,
+                            ),
+                        }),
+                        reversed_load,
+                    };
+                    let wr = element_wrench_in(
+                        el,
+                        &aero.profiles,
+                        &vel_body,
+                        &omega_body,
+                        1.0,
+                        &conditions,
+                    );
                     let s = wt * half;
                     let (f, t) = (wr.force_n, wr.torque_nm);
                     total[0] += s * (cos_p * f.x - sin_p * f.y);
@@ -223,6 +320,54 @@ pub fn phase_average_with(
         total[4] * scale_t,
         total[5] * scale_t,
     ]
+}
+
+/// A mesh point with the quasi-steady inflow of `settings` solved against the averaged
+/// loads it produces (Glauert / Pitt–Peters momentum balance, see `aero::inflow`). Returns
+/// the coefficients and the inflow as ratios to v.
+pub fn phase_average_balanced(
+    aero: &AeroModel,
+    radius_m: f64,
+    spin_sign: f64,
+    reduced_spin: f64,
+    alpha_rad: f64,
+    quadrature: &Quadrature,
+    settings: &AeroSettings,
+) -> Result<(Coeffs, InflowState), InflowNotConverged> {
+    let average = |inflow: Option<&InflowState>| {
+        phase_average_in(
+            aero,
+            radius_m,
+            spin_sign,
+            reduced_spin,
+            alpha_rad,
+            quadrature,
+            settings.reversed_load,
+            inflow,
+        )
+    };
+    let model = settings.inflow.averaged();
+    if model == InflowModel::None {
+        return Ok((average(None), InflowState::default()));
+    }
+    let disk = Disk::new(
+        &Vector3::new(-alpha_rad.cos(), 0.0, -alpha_rad.sin()),
+        spin_sign,
+        radius_m,
+    );
+    let (a2, a3) = (radius_m * radius_m, radius_m * radius_m * radius_m);
+    // Averages are at ρ = 1, v = 1: F = F0 a², T = T0 a³.
+    let state = solve_quasi_steady(model, &disk, 1.0, |s| {
+        let c = average(Some(s));
+        RotorLoads::from_wrench(
+            &Wrench {
+                force_n: Vector3::new(c[0], c[1], c[2]) * a2,
+                torque_nm: Vector3::new(c[3], c[4], c[5]) * a3,
+            },
+            &disk,
+        )
+    })?;
+    Ok((average(Some(&state)), state))
 }
 
 /// The same average by the plain rectangle rule over `n` equal phases (a check).
@@ -266,6 +411,10 @@ pub struct AeroTables {
     pub reduced_spin: Vec<f64>,
     /// values[i * n_spin + j] = coefficients at (alpha[i], spin[j]).
     pub values: Vec<Coeffs>,
+    /// What the values were averaged with (PLAIN for tables read from a file).
+    pub settings: AeroSettings,
+    /// The quasi-steady inflow at each mesh point, as ratios to v (zero without inflow).
+    pub inflow: Vec<InflowState>,
     splines: Vec<DoublyCubicSpline>,
 }
 
@@ -277,32 +426,82 @@ impl AeroTables {
                 DoublyCubicSpline::new(&alpha_rad, &reduced_spin, &f)
             })
             .collect();
+        let inflow = vec![InflowState::default(); values.len()];
         Self {
             alpha_rad,
             reduced_spin,
             values,
+            settings: AeroSettings::PLAIN,
+            inflow,
             splines,
         }
     }
 
-    /// Phase-averaged tables of a boomerang on the given mesh.
+    /// Phase-averaged tables of a boomerang on the given mesh, without inflow.
     pub fn compute(b: &Boomerang, alpha_rad: &[f64], reduced_spin: &[f64]) -> Self {
+        Self::compute_with(b, alpha_rad, reduced_spin, &AeroSettings::PLAIN)
+            .expect("no inflow balance to fail without inflow")
+    }
+
+    /// Phase-averaged tables with the inflow of `settings` solved at each mesh point.
+    pub fn compute_with(
+        b: &Boomerang,
+        alpha_rad: &[f64],
+        reduced_spin: &[f64],
+        settings: &AeroSettings,
+    ) -> Result<Self, SimError> {
         use rayon::prelude::*;
         let points: Vec<(f64, f64)> = alpha_rad
             .iter()
             .flat_map(|&a| reduced_spin.iter().map(move |&s| (a, s)))
             .collect();
         // Mesh points are independent: spread them over rayon's pool (collect keeps order).
-        let values = points
+        let results: Vec<_> = points
             .par_iter()
-            .map(|&(a, s)| phase_average(&b.aero, b.radius_m, b.handedness.spin_sign(), s, a))
+            .map(|&(a, s)| {
+                phase_average_balanced(
+                    &b.aero,
+                    b.radius_m,
+                    b.handedness.spin_sign(),
+                    s,
+                    a,
+                    &Quadrature::DEFAULT,
+                    settings,
+                )
+                .map_err(|e| SimError::Inflow {
+                    at: format!(
+                        "in the tables at α = {}°, Ω = {s}",
+                        (a.to_degrees() * 1e9).round() / 1e9
+                    ),
+                    what: format!(
+                        "{} after {} iterations (residual {:e} m²/s² at v = 1 m/s)",
+                        settings.inflow, e.iterations, e.residual_m2_s2
+                    ),
+                })
+            })
             .collect();
-        Self::new(alpha_rad.to_vec(), reduced_spin.to_vec(), values)
+        let mut values = Vec::with_capacity(points.len());
+        let mut inflow = Vec::with_capacity(points.len());
+        for r in results {
+            let (v, i) = r?;
+            values.push(v);
+            inflow.push(i);
+        }
+        let mut t = Self::new(alpha_rad.to_vec(), reduced_spin.to_vec(), values);
+        t.settings = *settings;
+        t.inflow = inflow;
+        Ok(t)
     }
 
     pub fn default_mesh(b: &Boomerang) -> Self {
         let a: Vec<f64> = DEFAULT_ALPHA_DEG.iter().map(|d| d.to_radians()).collect();
         Self::compute(b, &a, &DEFAULT_REDUCED_SPIN)
+    }
+
+    /// The default mesh with the inflow and load point of `settings`.
+    pub fn default_mesh_with(b: &Boomerang, settings: &AeroSettings) -> Result<Self, SimError> {
+        let a: Vec<f64> = DEFAULT_ALPHA_DEG.iter().map(|d| d.to_radians()).collect();
+        Self::compute_with(b, &a, &DEFAULT_REDUCED_SPIN, settings)
     }
 
     /// Interpolated F0, T0 at (Ω, α). Allocation-free.
@@ -316,13 +515,29 @@ impl AeroTables {
     }
 
     pub fn write_csv(&self, w: impl std::io::Write) -> std::io::Result<()> {
+        self.write_csv_beside(w, None)
+    }
+
+    /// The table CSV; with inflow, four more columns: the inflow ratios at each point and
+    /// T0η of `without` (the same mesh without inflow) for comparison.
+    pub fn write_csv_beside(
+        &self,
+        w: impl std::io::Write,
+        without: Option<&AeroTables>,
+    ) -> std::io::Result<()> {
         use std::io::Write;
         let mut w = std::io::BufWriter::new(w);
-        writeln!(w, "{CSV_HEADER}")?;
+        let extras = self.settings.inflow != InflowModel::None;
+        if extras {
+            writeln!(w, "{CSV_HEADER},{CSV_INFLOW_COLUMNS}")?;
+        } else {
+            writeln!(w, "{CSV_HEADER}")?;
+        }
         for (i, a) in self.alpha_rad.iter().enumerate() {
             for (j, s) in self.reduced_spin.iter().enumerate() {
-                let v = self.values[i * self.reduced_spin.len() + j];
-                writeln!(
+                let k = i * self.reduced_spin.len() + j;
+                let v = self.values[k];
+                write!(
                     w,
                     "{},{},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e},{:.12e}",
                     (a.to_degrees() * 1e9).round() / 1e9,
@@ -334,6 +549,16 @@ impl AeroTables {
                     v[4],
                     v[5]
                 )?;
+                if extras {
+                    let f = self.inflow[k];
+                    let t_eta_plain = without.map(|t| t.values[k][4]).unwrap_or(f64::NAN);
+                    write!(
+                        w,
+                        ",{:.12e},{:.12e},{:.12e},{:.12e}",
+                        f.v0_m_s, f.vs_m_s, f.vc_m_s, t_eta_plain
+                    )?;
+                }
+                writeln!(w)?;
             }
         }
         w.flush()
@@ -353,8 +578,13 @@ impl AeroTables {
             .map_err(|e| err("header", CSV_HEADER, e.to_string()))?
             .clone();
         let got: Vec<&str> = header.iter().collect();
-        if got.join(",") != CSV_HEADER {
-            return Err(err("header", CSV_HEADER, got.join(",")));
+        let joined = got.join(",");
+        if joined != CSV_HEADER && joined != format!("{CSV_HEADER},{CSV_INFLOW_COLUMNS}") {
+            return Err(err(
+                "header",
+                &format!("{CSV_HEADER} (optionally followed by ,{CSV_INFLOW_COLUMNS})"),
+                joined,
+            ));
         }
         let mut rows: Vec<[f64; 8]> = Vec::new();
         for (n, rec) in rdr.records().enumerate() {

@@ -40,3 +40,33 @@ impl Conditions {
         reversed_load: ReversedLoad::Leading,
     };
 }
+
+/// The aerodynamic options of a flight: which inflow model and where the load acts in
+/// reversed flow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct AeroSettings {
+    pub inflow: InflowModel,
+    pub reversed_load: ReversedLoad,
+}
+
+impl AeroSettings {
+    /// The kernel before inflow: none, the load at the leading-edge quarter chord.
+    pub const PLAIN: AeroSettings = AeroSettings {
+        inflow: InflowModel::None,
+        reversed_load: ReversedLoad::Leading,
+    };
+}
+
+/// The project default when neither a flag nor the boomerang file says otherwise. Chosen by
+/// measurement (README, "Aerodynamic defaults").
+pub const DEFAULT_SETTINGS: AeroSettings = AeroSettings::PLAIN;
+
+impl std::fmt::Display for AeroSettings {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(
+            f,
+            "inflow {}, reversed-flow load {}",
+            self.inflow, self.reversed_load
+        )
+    }
+}

@@ -1,8 +1,9 @@
 //! Validation of a `BoomerangFile` and compilation into the immutable `Boomerang`.
 
-use super::file::{BoomerangFile, MassOverrideFile, ProfileFile, SectionFile};
+use super::file::{AeroFile, BoomerangFile, MassOverrideFile, ProfileFile, SectionFile};
 use super::geometry::{self, Piece2d};
 use super::profile::{HessProfile, PolarTable, Profile};
+use crate::aero::{AeroSettings, InflowModel, ReversedLoad};
 use crate::error::InputError;
 use nalgebra::{Matrix3, Point2, Vector2, Vector3};
 use std::collections::BTreeMap;
@@ -84,6 +85,8 @@ pub struct Boomerang {
     /// Ballast spheres: (centre in body coordinates, radius, mass).
     pub ballast_body: Vec<(Vector3<f64>, f64, f64)>,
     pub aero: AeroModel,
+    /// The file's `[aero]` defaults, else the project's (`aero::DEFAULT_SETTINGS`).
+    pub aero_defaults: AeroSettings,
 }
 
 impl Boomerang {
@@ -413,7 +416,9 @@ fn lerp(a: (f64, f64), t: f64) -> f64 {
     a.0 + (a.1 - a.0) * t
 }
 
-fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
+/// Validate a parsed file and build the model (`path` names the file in errors). Public so
+/// that a sweep can vary a geometry parameter through the file type, not through text.
+pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
     let c = Check { file: path };
     if bf.name.trim().is_empty() {
         return Err(c.err("name", "a non-empty name", "\"\""));
@@ -677,7 +682,25 @@ fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
             })
             .collect(),
         aero: AeroModel { elements, profiles },
+        aero_defaults: compile_aero(&c, bf.aero.as_ref())?,
     })
+}
+
+fn compile_aero(c: &Check, a: Option<&AeroFile>) -> Result<AeroSettings, InputError> {
+    let mut s = crate::aero::DEFAULT_SETTINGS;
+    if let Some(a) = a {
+        if let Some(i) = &a.inflow {
+            s.inflow = i
+                .parse::<InflowModel>()
+                .map_err(|e| c.err("aero.inflow", &e, format!("\"{i}\"")))?;
+        }
+        if let Some(r) = &a.reversed_load {
+            s.reversed_load = r
+                .parse::<ReversedLoad>()
+                .map_err(|e| c.err("aero.reversed_load", &e, format!("\"{r}\"")))?;
+        }
+    }
+    Ok(s)
 }
 
 fn compile_override(

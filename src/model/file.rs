@@ -38,6 +38,20 @@ pub struct BoomerangFile {
     pub ballast: Vec<BallastFile>,
     #[serde(default)]
     pub mass_override: Option<MassOverrideFile>,
+    /// Aerodynamic defaults of this boomerang (flags override them).
+    #[serde(default)]
+    pub aero: Option<AeroFile>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroFile {
+    /// none, uniform, linear, pitt-peters or pitt-peters-dynamic.
+    #[serde(default)]
+    pub inflow: Option<String>,
+    /// upstream or leading.
+    #[serde(default)]
+    pub reversed_load: Option<String>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
