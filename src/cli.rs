@@ -3,6 +3,7 @@
 
 use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
 use boomerang::flight::Flight;
+use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
 use boomerang::rapier_model::{self, ForceApplication, GyroMode, RapierOptions};
 use boomerang::rigid::{self, Environment, RigidBoomerang};
@@ -98,23 +99,31 @@ enum Command {
         /// Needed for the gravity term when θ ≠ 90°.
         #[arg(long, default_value_t = 28.0, allow_hyphen_values = true)]
         speed_m_s: f64,
-        #[arg(long, value_enum, default_value_t = ModelName::Smoothed)]
-        model: ModelName,
+        #[arg(long, value_parser = model_value(), default_value = "smoothed")]
+        model: Model,
         #[arg(long)]
         tables: Option<PathBuf>,
+        #[command(flatten)]
+        aero: AeroFlags,
     },
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum ModelName {
-    /// Hess's smoothed equations with phase-averaged blade-element tables.
-    Smoothed,
-    /// Hess's smoothed equations with Vassberg's closed-form coefficients.
-    Vassberg,
-    /// Full rigid body, reference integrator (DOPRI5 on all 13 states); stops at first contact.
-    Rigid,
-    /// Full rigid body in Rapier, with ground contact after landing.
-    Rapier,
+/// Model names as the library spells them (clap lists them in --help).
+use clap::builder::TypedValueParser as _;
+
+fn model_value() -> impl clap::builder::TypedValueParser<Value = Model> {
+    clap::builder::PossibleValuesParser::new(Model::ALL.map(|m| m.name()))
+        .map(|s| s.parse::<Model>().expect("a listed model"))
+}
+
+fn inflow_value() -> impl clap::builder::TypedValueParser<Value = InflowModel> {
+    clap::builder::PossibleValuesParser::new(InflowModel::ALL.map(|m| m.name()))
+        .map(|s| s.parse::<InflowModel>().expect("a listed inflow model"))
+}
+
+fn reversed_load_value() -> impl clap::builder::TypedValueParser<Value = ReversedLoad> {
+    clap::builder::PossibleValuesParser::new(ReversedLoad::ALL.map(|m| m.name()))
+        .map(|s| s.parse::<ReversedLoad>().expect("a listed load point"))
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
@@ -145,8 +154,8 @@ struct FlyArgs {
     /// Launch file (default: Hess's θ = 90°, ψ = −20° case).
     #[arg(long)]
     launch: Option<PathBuf>,
-    #[arg(long, value_enum, default_value_t = ModelName::Smoothed)]
-    model: ModelName,
+    #[arg(long, value_parser = model_value(), default_value = "smoothed")]
+    model: Model,
     /// Coefficient tables CSV (format of `boomerang tables`) instead of computing them.
     #[arg(long)]
     tables: Option<PathBuf>,
@@ -164,6 +173,8 @@ struct FlyArgs {
     launch_flags: LaunchFlags,
     #[command(flatten)]
     rapier: RapierFlags,
+    #[command(flatten)]
+    aero: AeroFlags,
 }
 
 /// The aerodynamic options shared by every command that flies or averages.
@@ -173,12 +184,12 @@ struct AeroFlags {
     /// k_x = 15π/32 tan(χ/2)), pitt-peters (quasi-steady), pitt-peters-dynamic (three states;
     /// the smoothed models use its quasi-steady limit). Default: the boomerang file's
     /// [aero] inflow, else the project default (README).
-    #[arg(long)]
+    #[arg(long, value_parser = inflow_value())]
     inflow: Option<InflowModel>,
     /// Where the load acts in reversed flow: upstream (quarter chord from the edge the air
     /// meets first) or leading (geometric quarter chord). Default: the file's [aero], else
     /// the project default.
-    #[arg(long)]
+    #[arg(long, value_parser = reversed_load_value())]
     reversed_load: Option<ReversedLoad>,
 }
 
@@ -292,8 +303,8 @@ struct SweepCli {
     /// air.density_kg_m3, air.gravity_m_s2) or elbow_angle_deg ([v_shape] files). Repeat.
     #[arg(long, required = true)]
     vary: Vec<String>,
-    #[arg(long, value_enum, default_value_t = ModelName::Smoothed)]
-    model: ModelName,
+    #[arg(long, value_parser = model_value(), default_value = "smoothed")]
+    model: Model,
     /// The sweep CSV; if it exists (same header) the runs in it are skipped.
     #[arg(long)]
     out: PathBuf,
@@ -315,8 +326,8 @@ struct ReturnArgs {
     /// Starting launch (default: Hess's θ = 90°, ψ = −20° case); launch flags adjust it.
     #[arg(long)]
     launch: Option<PathBuf>,
-    #[arg(long, value_enum, default_value_t = ModelName::Smoothed)]
-    model: ModelName,
+    #[arg(long, value_parser = model_value(), default_value = "smoothed")]
+    model: Model,
     /// Launch keys the search may change.
     #[arg(
         long,
@@ -343,11 +354,11 @@ struct CompareArgs {
     /// Comma-separated models.
     #[arg(
         long,
-        value_enum,
+        value_parser = model_value(),
         value_delimiter = ',',
         default_value = "smoothed,rigid,rapier"
     )]
-    models: Vec<ModelName>,
+    models: Vec<Model>,
     /// Overlay the paths (Hess's fig. 10.1 layout) in FILE.svg|png, series in FILE-series.
     #[arg(long)]
     plot: Option<PathBuf>,
@@ -362,6 +373,8 @@ struct CompareArgs {
     launch_flags: LaunchFlags,
     #[command(flatten)]
     rapier: RapierFlags,
+    #[command(flatten)]
+    aero: AeroFlags,
 }
 
 /// Every launch key as a flag of the same name.
@@ -508,6 +521,7 @@ pub fn run() -> i32 {
             speed_m_s,
             model,
             tables,
+            aero,
         } => trim(
             &file,
             reduced_spin,
@@ -516,6 +530,7 @@ pub fn run() -> i32 {
             speed_m_s,
             model,
             tables.as_deref(),
+            &aero,
         ),
     };
     match result {
@@ -690,24 +705,35 @@ fn write_output(
 }
 
 fn coefficient_source(
-    b: &Boomerang,
-    model: ModelName,
+    c: &Compiled,
+    model: Model,
     tables: Option<&Path>,
+    aero: &AeroFlags,
 ) -> Result<CoefficientSource, Error> {
+    let b = &c.boomerang;
     Ok(match (model, tables) {
-        (ModelName::Vassberg, None) => {
+        (Model::Vassberg, None) => {
+            if let Some(i) = aero.inflow.filter(|i| *i != InflowModel::None) {
+                return Err(flag_error(
+                    "--inflow",
+                    "none with --model vassberg (its closed forms have no induced velocity)",
+                    i,
+                ));
+            }
             CoefficientSource::Vassberg(VassbergBlades::from_boomerang(b, None))
         }
-        (ModelName::Vassberg, Some(_)) => {
+        (Model::Vassberg, Some(_)) => {
             return Err(flag_error(
                 "--tables",
                 "no tables with --model vassberg (its coefficients are closed forms)",
                 "a file",
             ))
         }
-        (ModelName::Smoothed, Some(p)) => CoefficientSource::Tables(AeroTables::read_csv(p)?),
-        (ModelName::Smoothed, None) => CoefficientSource::Tables(AeroTables::default_mesh(b)),
-        (ModelName::Rigid | ModelName::Rapier, _) => {
+        (Model::Smoothed, Some(p)) => CoefficientSource::Tables(AeroTables::read_csv(p)?),
+        (Model::Smoothed, None) => {
+            CoefficientSource::Tables((*c.tables(&aero.settings(b))?).clone())
+        }
+        (Model::Rigid | Model::Rapier, _) => {
             return Err(flag_error(
                 "--model",
                 "smoothed or vassberg (trim and coefficient tables belong to the smoothed theory)",
@@ -732,24 +758,26 @@ fn resolve_launch(launch: Option<&Path>, flags: &LaunchFlags) -> Result<Launch, 
 }
 
 fn fly(args: &FlyArgs) -> Result<(), Error> {
-    let b = Boomerang::load(&args.file)?;
+    let c = Compiled::load(&args.file)?;
+    let b = &c.boomerang;
     let launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
     if let Some(p) = &args.plot {
         check_plot_path(p)?;
     }
-    let flight = fly_model(&b, &launch, &ModelChoice::of(args))?;
+    let flight = fly_model(&c, &launch, &ModelChoice::of(args))?;
     if let Some(out) = &args.out {
         write_output(Some(out), |w| flight.write_csv(w))?;
     }
     if let Some(p) = &args.plot {
-        flight_plots(p, &b, &launch, &[&flight])?;
+        flight_plots(p, b, &launch, &[&flight])?;
     }
     print!("boomerang               {}\n{}", b.name, flight.summary());
     Ok(())
 }
 
 fn compare(args: &CompareArgs) -> Result<(), Error> {
-    let b = Boomerang::load(&args.file)?;
+    let c = Compiled::load(&args.file)?;
+    let b = &c.boomerang;
     let mut launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
     // Rows at least every 10 ms, so that the largest nutation is seen.
     launch.output_interval_s = launch.output_interval_s.min(0.01);
@@ -770,19 +798,20 @@ fn compare(args: &CompareArgs) -> Result<(), Error> {
         let choice = ModelChoice {
             model: m,
             tables: None,
-            rtol: if m == ModelName::Rapier {
+            rtol: if m == Model::Rapier {
                 None
             } else {
                 args.rtol
             },
             no_aero: args.launch_flags.no_aero,
-            rapier: if m == ModelName::Rapier {
+            rapier: if m == Model::Rapier {
                 &rapier
             } else {
                 &no_rapier
             },
+            aero: &args.aero,
         };
-        flights.push(fly_model(&b, &launch, &choice)?);
+        flights.push(fly_model(&c, &launch, &choice)?);
     }
     let landing_xy = |f: &Flight| -> [f64; 2] {
         let p = f
@@ -893,10 +922,10 @@ fn sweep(args: &SweepCli) -> Result<(), Error> {
         ));
     }
     let model = match args.model {
-        ModelName::Smoothed => SweepModel::Smoothed,
-        ModelName::Vassberg => SweepModel::Vassberg,
-        ModelName::Rigid => SweepModel::Rigid,
-        ModelName::Rapier => SweepModel::Rapier,
+        Model::Smoothed => SweepModel::Smoothed,
+        Model::Vassberg => SweepModel::Vassberg,
+        Model::Rigid => SweepModel::Rigid,
+        Model::Rapier => SweepModel::Rapier,
     };
     sweep::run(&sweep::SweepArgs {
         file: args.file.clone(),
@@ -940,10 +969,10 @@ fn return_search(args: &ReturnArgs) -> Result<(), Error> {
         return Err(flag_error("--free", "at least one launch key", "none"));
     }
     let model = match args.model {
-        ModelName::Smoothed => SweepModel::Smoothed,
-        ModelName::Vassberg => SweepModel::Vassberg,
-        ModelName::Rigid => SweepModel::Rigid,
-        ModelName::Rapier => SweepModel::Rapier,
+        Model::Smoothed => SweepModel::Smoothed,
+        Model::Vassberg => SweepModel::Vassberg,
+        Model::Rigid => SweepModel::Rigid,
+        Model::Rapier => SweepModel::Rapier,
     };
     let current = |name: &str| -> f64 {
         match name {
@@ -1136,11 +1165,12 @@ fn launch_note(b: &Boomerang, l: &Launch) -> String {
 
 /// Which model and its settings, as the flags give them.
 struct ModelChoice<'a> {
-    model: ModelName,
+    model: Model,
     tables: Option<&'a Path>,
     rtol: Option<f64>,
     no_aero: bool,
     rapier: &'a RapierFlags,
+    aero: &'a AeroFlags,
 }
 
 impl<'a> ModelChoice<'a> {
@@ -1151,82 +1181,42 @@ impl<'a> ModelChoice<'a> {
             rtol: args.rtol,
             no_aero: args.launch_flags.no_aero,
             rapier: &args.rapier,
+            aero: &args.aero,
         }
+    }
+
+    /// The library's configuration (flag ranges checked here, the rest by the library).
+    fn config(&self) -> Result<ModelConfig, Error> {
+        if self.model != Model::Rapier && self.rapier.any() {
+            return Err(flag_error(
+                "--model",
+                "rapier when Rapier options (--dt-s, --rapier-gyro, --after-landing-s, --friction, --restitution, --force-application, --ccd, --contact-shapes) are given",
+                "another model",
+            ));
+        }
+        let mut cfg = ModelConfig::new(self.model);
+        cfg.aero = !self.no_aero;
+        cfg.rtol = self.rtol;
+        cfg.inflow = self.aero.inflow;
+        cfg.reversed_load = self.aero.reversed_load;
+        cfg.rapier = self.rapier.options()?;
+        if let Some(p) = self.tables {
+            if self.model != Model::Smoothed {
+                return Err(flag_error(
+                    "--tables",
+                    "tables only with --model smoothed (vassberg has closed forms; the rigid models apply the blade elements at every step)",
+                    "a file",
+                ));
+            }
+            cfg.tables = Some(std::sync::Arc::new(AeroTables::read_csv(p)?));
+        }
+        Ok(cfg)
     }
 }
 
 /// One flight in the model the flags name.
-fn fly_model(b: &Boomerang, launch: &Launch, args: &ModelChoice) -> Result<Flight, Error> {
-    let aero = !args.no_aero;
-    let rigid_model = matches!(args.model, ModelName::Rigid | ModelName::Rapier);
-    if !rigid_model && launch.omega_body_rad_s.is_some() {
-        return Err(flag_error(
-            "omega_body_rad_s",
-            "no body angular velocity for the smoothed models (they carry the spin only); use --model rigid or rapier",
-            "a vector",
-        ));
-    }
-    if args.model != ModelName::Rapier && args.rapier.any() {
-        return Err(flag_error(
-            "--model",
-            "rapier when Rapier options (--dt-s, --rapier-gyro, --after-landing-s, --friction, --restitution, --force-application, --ccd, --contact-shapes) are given",
-            "another model",
-        ));
-    }
-    if rigid_model && args.tables.is_some() {
-        return Err(flag_error(
-            "--tables",
-            "no tables with the rigid models (they apply the blade elements at every step)",
-            "a file",
-        ));
-    }
-    if rigid_model {
-        let rb = RigidBoomerang::new(b);
-        let clearance = rigid::clearance_m(&rb, launch);
-        if clearance <= 0.0 {
-            return Err(flag_error(
-                "position_m[2]",
-                &format!(
-                    "a height at which the whole body clears the ground (its lowest point is {:.4} m below z = 0 at this attitude)",
-                    -clearance
-                ),
-                launch.position_m[2],
-            ));
-        }
-    }
-    if let Some(t) = args.rtol {
-        if args.model == ModelName::Rapier {
-            return Err(flag_error("--rtol", "a model with an adaptive integrator (smoothed, vassberg, rigid); rapier steps with --dt-s", t));
-        }
-        if !(t.is_finite() && (1e-14..=1e-2).contains(&t)) {
-            return Err(flag_error("--rtol", "a tolerance in [1e-14, 1e-2]", t));
-        }
-    }
-    let env = Environment::from_launch(launch, aero);
-    Ok(match args.model {
-        ModelName::Smoothed | ModelName::Vassberg => {
-            let mut model = SmoothedModel::new(b, coefficient_source(b, args.model, args.tables)?);
-            model.aero = aero;
-            if let Some(t) = args.rtol {
-                model.tolerance.rtol = t;
-                model.tolerance.atol = t;
-            }
-            let mut flight = model.fly(launch)?;
-            if args.model == ModelName::Vassberg {
-                flight.model = "vassberg".into();
-            }
-            flight
-        }
-        ModelName::Rigid => {
-            let mut tol = rigid::REFERENCE_TOLERANCE;
-            if let Some(t) = args.rtol {
-                tol.rtol = t;
-                tol.atol = t;
-            }
-            rigid::fly_reference(&RigidBoomerang::new(b), launch, &env, tol)?
-        }
-        ModelName::Rapier => rapier_model::fly(b, launch, &env, &args.rapier.options()?)?,
-    })
+fn fly_model(c: &Compiled, launch: &Launch, args: &ModelChoice) -> Result<Flight, Error> {
+    models::fly(c, launch, &args.config()?)
 }
 
 fn trim(
@@ -1235,8 +1225,9 @@ fn trim(
     theta_deg: f64,
     psi_deg: f64,
     speed: f64,
-    model: ModelName,
+    model: Model,
     tables: Option<&Path>,
+    aero: &AeroFlags,
 ) -> Result<(), Error> {
     if !(reduced_spin.is_finite() && reduced_spin > 0.0) {
         return Err(flag_error(
@@ -1251,14 +1242,15 @@ fn trim(
     if !(0.0..=180.0).contains(&theta_deg) {
         return Err(flag_error("--theta-deg", "θ from 0° to 180°", theta_deg));
     }
-    let b = Boomerang::load(file)?;
-    let src = coefficient_source(&b, model, tables)?;
+    let c = Compiled::load(file)?;
+    let b = &c.boomerang;
+    let src = coefficient_source(&c, model, tables, aero)?;
     let vassberg = if let CoefficientSource::Vassberg(v) = &src {
         Some(*v)
     } else {
         None
     };
-    let m = SmoothedModel::new(&b, src);
+    let m = SmoothedModel::new(b, src);
     let (rho, g) = (boomerang::RHO_AIR_KG_M3, boomerang::G_M_S2);
     let condition = boomerang::trim::TrimCondition {
         reduced_spin,

@@ -12,6 +12,7 @@ pub mod flight;
 pub mod frames;
 pub mod launch;
 pub mod model;
+pub mod models;
 pub mod ode;
 pub mod rapier_model;
 pub mod rigid;

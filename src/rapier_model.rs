@@ -14,13 +14,15 @@
 //! velocity instead, let contacts see the wrong angular velocity and gain energy.)
 //! `GyroMode::Native` leaves rotation to Rapier (gyroscopic forces on), to show its artefact.
 
-use crate::aero::{element_wrench, Wrench};
+use crate::aero::element_wrench_in;
+use crate::aero::inflow::InflowState;
+use crate::aero::InflowModel;
 use crate::error::SimError;
 use crate::flight::{Flight, Impact, StopReason};
 use crate::launch::Launch;
 use crate::model::Boomerang;
 use crate::rigid::{
-    air_velocity_body, body_wrench, initial_state, omega_dot, physical_launch, quaternion_dot, row,
+    aero_eval, air_velocity_body, element_conditions, initial_inflow, initial_state, AeroEval, omega_dot, physical_launch, quaternion_dot, row,
     BodyState, Environment, RigidBoomerang,
 };
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -247,21 +249,25 @@ impl RapierWorld {
     }
 }
 
-/// RK4 over one step for attitude and body angular velocity, the translation advanced
-/// along v + a s meanwhile. Returns the new attitude and body angular velocity.
+/// RK4 over one step for attitude, body angular velocity and the dynamic inflow states,
+/// the translation advanced along v + a s meanwhile. Returns the new attitude, body
+/// angular velocity and inflow states.
+#[allow(clippy::too_many_arguments)]
 fn rotate_rk4(
     b: &RigidBoomerang,
     env: &Environment,
     s: &BodyState,
-    w1: &Wrench,
+    e1: &AeroEval,
+    inflow0: &InflowState,
     acc_world: &Vector3<f64>,
     h: f64,
     evals: &mut u64,
-) -> (UnitQuaternion<f64>, Vector3<f64>) {
+) -> (UnitQuaternion<f64>, Vector3<f64>, InflowState) {
     let i = &b.inertia_kg_m2;
     let q0 = *s.attitude.quaternion();
     let w0 = s.omega_body_rad_s;
-    let stage = |q: Quaternion<f64>, w: Vector3<f64>, dt: f64, evals: &mut u64| {
+    let l0 = Vector3::from(inflow0.to_array());
+    let stage = |q: Quaternion<f64>, w: Vector3<f64>, l: Vector3<f64>, dt: f64, evals: &mut u64| {
         let st = BodyState {
             pos_m: s.pos_m + s.vel_m_s * dt + 0.5 * acc_world * dt * dt,
             vel_m_s: s.vel_m_s + acc_world * dt,
@@ -269,16 +275,30 @@ fn rotate_rk4(
             omega_body_rad_s: w,
         };
         *evals += 1;
-        let tq = body_wrench(b, &st, env).torque_nm;
-        (quaternion_dot(&q, &w), omega_dot(i, &w, &tq))
+        let e = aero_eval(b, &st, env, None, Some(&InflowState::from_array(l.into())));
+        (
+            quaternion_dot(&q, &w),
+            omega_dot(i, &w, &e.wrench.torque_nm),
+            Vector3::from(e.inflow_rate.to_array()),
+        )
     };
-    let k1 = (quaternion_dot(&q0, &w0), omega_dot(i, &w0, &w1.torque_nm));
-    let k2 = stage(q0 + k1.0 * (0.5 * h), w0 + k1.1 * (0.5 * h), 0.5 * h, evals);
-    let k3 = stage(q0 + k2.0 * (0.5 * h), w0 + k2.1 * (0.5 * h), 0.5 * h, evals);
-    let k4 = stage(q0 + k3.0 * h, w0 + k3.1 * h, h, evals);
+    let k1 = (
+        quaternion_dot(&q0, &w0),
+        omega_dot(i, &w0, &e1.wrench.torque_nm),
+        Vector3::from(e1.inflow_rate.to_array()),
+    );
+    let half = 0.5 * h;
+    let k2 = stage(q0 + k1.0 * half, w0 + k1.1 * half, l0 + k1.2 * half, half, evals);
+    let k3 = stage(q0 + k2.0 * half, w0 + k2.1 * half, l0 + k2.2 * half, half, evals);
+    let k4 = stage(q0 + k3.0 * h, w0 + k3.1 * h, l0 + k3.2 * h, h, evals);
     let q = q0 + (k1.0 + k2.0 * 2.0 + k3.0 * 2.0 + k4.0) * (h / 6.0);
     let w = w0 + (k1.1 + k2.1 * 2.0 + k3.1 * 2.0 + k4.1) * (h / 6.0);
-    (UnitQuaternion::from_quaternion(q), w)
+    let l = l0 + (k1.2 + k2.2 * 2.0 + k3.2 * 2.0 + k4.2) * (h / 6.0);
+    (
+        UnitQuaternion::from_quaternion(q),
+        w,
+        InflowState::from_array(l.into()),
+    )
 }
 
 fn check_finite(t_s: f64, what: &str, v: &Vector3<f64>) -> Result<(), SimError> {
@@ -300,8 +320,17 @@ pub fn fly(
     env: &Environment,
     opts: &RapierOptions,
 ) -> Result<Flight, SimError> {
-    let rb_model = RigidBoomerang::new(b);
-    let model = &rb_model;
+    fly_compiled(&RigidBoomerang::new(b), b, launch, env, opts)
+}
+
+/// As [`fly`] with the rigid-body model already built (`model` must be `b`'s).
+pub fn fly_compiled(
+    model: &RigidBoomerang,
+    b: &Boomerang,
+    launch: &Launch,
+    env: &Environment,
+    opts: &RapierOptions,
+) -> Result<Flight, SimError> {
     let l = physical_launch(model, launch);
     let h = opts.dt_s;
     let s0 = initial_state(model, &l);
@@ -313,7 +342,14 @@ pub fn fly(
     // State at step start. In accurate mode `s.vel_m_s` is the full-step velocity estimate
     // and Rapier holds the half-step one.
     let mut s = s0;
-    let w0 = body_wrench(model, &s, env);
+    // The dynamic inflow states (zero and unused for the other inflow models).
+    let mut inflow = if env.settings.inflow == InflowModel::PittPetersDynamic {
+        initial_inflow(model, &s, env)
+    } else {
+        InflowState::default()
+    };
+    let e0 = aero_eval(model, &s, env, None, Some(&inflow));
+    let w0 = e0.wrench;
     evals += 1;
     check_finite(0.0, "the aerodynamic force", &w0.force_n)?;
     let mut acc = s.attitude.transform_vector(&w0.force_n) / model.mass_kg + gravity;
@@ -335,12 +371,13 @@ pub fn fly(
         let t = step as f64 * h;
         let s_before = s;
         // Wrench at the step start (the first RK4 stage).
-        let w1 = if step == 0 {
-            w0
+        let e1 = if step == 0 {
+            e0
         } else {
             evals += 1;
-            body_wrench(model, &s, env)
+            aero_eval(model, &s, env, None, Some(&inflow))
         };
+        let w1 = e1.wrench;
         check_finite(t, "the aerodynamic force", &w1.force_n)?;
         check_finite(t, "the aerodynamic torque", &w1.torque_nm)?;
         let r = s.attitude;
@@ -361,13 +398,15 @@ pub fn fly(
                 ForceApplication::PerElement => {
                     let vel_air = air_velocity_body(&s, env);
                     if env.aero {
+                        let conditions = element_conditions(model, &s, env, &inflow);
                         for el in &model.aero.elements {
-                            let we = element_wrench(
+                            let we = element_wrench_in(
                                 el,
                                 &model.aero.profiles,
                                 &vel_air,
                                 &s.omega_body_rad_s,
                                 env.density_kg_m3,
+                                &conditions,
                             );
                             let p = s.pos_m + r.transform_vector(&el.pos_body_m);
                             rb.add_force_at_point(
@@ -429,15 +468,24 @@ pub fn fly(
                 // (angvel − set) at the step start; RK4 carries the result over the step.
                 let kick = angvel - set;
                 let mut start_state = s_before;
-                let mut w_start = w1;
+                let mut e_start = e1;
                 if kick.norm() > 1e-12 * (1.0 + set.norm()) {
                     start_state.omega_body_rad_s += r.inverse_transform_vector(&kick);
                     omega_after_impulse = start_state.omega_body_rad_s;
                     evals += 1;
-                    w_start = body_wrench(model, &start_state, env);
+                    e_start = aero_eval(model, &start_state, env, None, Some(&inflow));
                 }
-                let (q1, w_next) =
-                    rotate_rk4(model, env, &start_state, &w_start, &acc, h, &mut evals);
+                let (q1, w_next, inflow_next) = rotate_rk4(
+                    model,
+                    env,
+                    &start_state,
+                    &e_start,
+                    &inflow,
+                    &acc,
+                    h,
+                    &mut evals,
+                );
+                inflow = inflow_next;
                 rw.world.bodies[rw.body].set_rotation(to_glam_q(&q1), true);
                 s.attitude = q1;
                 s.omega_body_rad_s = w_next;

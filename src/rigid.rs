@@ -6,7 +6,8 @@
 //! The reference integrator is DOPRI5 on all 13 states with the landing (lowest point at
 //! z = 0) found on the dense output.
 
-use crate::aero::{Conditions, FlowModes, PackedAero, ReversedLoad, Wrench};
+use crate::aero::inflow::{dynamic_rate, solve_quasi_steady, Disk, InflowState, RotorLoads};
+use crate::aero::{AeroSettings, Conditions, FlowModes, InflowModel, PackedAero, Wrench};
 use crate::error::SimError;
 use crate::flight::{unwrap_deg, Flight, RigidExtras, Row, StopReason};
 use crate::frames::{euler_angles, euler_quaternion};
@@ -103,6 +104,8 @@ pub struct Environment {
     pub density_kg_m3: f64,
     pub wind: crate::launch::Wind,
     pub aero: bool,
+    /// Inflow model and reversed-flow load point.
+    pub settings: AeroSettings,
     /// An extra torque (world frame) as a function of the state, for experiments and tests
     /// (e.g. the constant-torque precession check).
     pub extra_torque_world: Option<fn(&BodyState) -> Vector3<f64>>,
@@ -115,15 +118,17 @@ impl Environment {
             density_kg_m3: l.density_kg_m3,
             wind: l.wind,
             aero,
+            settings: AeroSettings::PLAIN,
             extra_torque_world: None,
         }
     }
 }
 
-/// Aerodynamic (+ extra) wrench in the body frame at a state. Pure.
+/// Aerodynamic (+ extra) wrench in the body frame at a state. Pure. With dynamic inflow
+/// this is the wrench at zero inflow states; see [`aero_eval`].
 #[inline]
 pub fn body_wrench(b: &RigidBoomerang, s: &BodyState, env: &Environment) -> Wrench {
-    body_wrench_in_modes(b, s, env, None)
+    aero_eval(b, s, env, None, None).wrench
 }
 
 /// Air velocity at the c.m. in body coordinates.
@@ -133,31 +138,135 @@ pub fn air_velocity_body(s: &BodyState, env: &Environment) -> Vector3<f64> {
         .inverse_transform_vector(&(s.vel_m_s - env.wind.at(s.pos_m.z)))
 }
 
-/// As [`body_wrench`], with the elements' flow-reversal sides held at `modes` (see
-/// [`PackedAero::wrench_in_modes`]). Pure.
+/// The aerodynamics at one state: the wrench, and with dynamic inflow the rate of the
+/// inflow states.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AeroEval {
+    pub wrench: Wrench,
+    pub inflow_rate: InflowState,
+}
+
+/// The disk of the rigid body at a state (body frame).
 #[inline]
-pub fn body_wrench_in_modes(
+pub fn disk(b: &RigidBoomerang, vel_air_body_m_s: &Vector3<f64>) -> Disk {
+    Disk::new(vel_air_body_m_s, b.spin_sign, b.radius_m)
+}
+
+/// The wrench (+ extra torque) with the elements' flow-reversal sides held at `modes`
+/// (see [`PackedAero::wrench_in_modes`]) and the inflow of `env.settings`: quasi-steady
+/// models are balanced against the instantaneous loads at every call (the full body has no
+/// revolution to average over); `pitt-peters-dynamic` reads `inflow` (the states) and
+/// returns their rate. Pure.
+#[inline]
+pub fn aero_eval(
     b: &RigidBoomerang,
     s: &BodyState,
     env: &Environment,
     modes: Option<&FlowModes>,
-) -> Wrench {
-    let mut w = if env.aero {
-        let vel_air_body = air_velocity_body(s, env);
-        let (v, omega, rho) = (&vel_air_body, &s.omega_body_rad_s, env.density_kg_m3);
-        match modes {
-            Some(m) => b
-                .packed_aero
-                .wrench_in_modes(v, omega, rho, &Conditions::PLAIN, m),
-            None => b.packed_aero.wrench(v, omega, rho, &Conditions::PLAIN),
+    inflow: Option<&InflowState>,
+) -> AeroEval {
+    let mut out = AeroEval::default();
+    if env.aero {
+        let v = air_velocity_body(s, env);
+        let state = inflow.copied().unwrap_or_default();
+        let c = conditions_in_modes(b, s, env, modes, &state);
+        out.wrench = packed_wrench(b, &v, s, env, &c, modes);
+        if env.settings.inflow == InflowModel::PittPetersDynamic {
+            let d = disk(b, &v);
+            let loads = RotorLoads::from_wrench(&out.wrench, &d);
+            out.inflow_rate = dynamic_rate(&d, &loads, &state, env.density_kg_m3);
         }
-    } else {
-        Wrench::default()
-    };
-    if let Some(f) = env.extra_torque_world {
-        w.torque_nm += s.attitude.inverse_transform_vector(&f(s));
     }
-    w
+    if let Some(f) = env.extra_torque_world {
+        out.wrench.torque_nm += s.attitude.inverse_transform_vector(&f(s));
+    }
+    out
+}
+
+#[inline(always)]
+fn packed_wrench(
+    b: &RigidBoomerang,
+    vel_air_body_m_s: &Vector3<f64>,
+    s: &BodyState,
+    env: &Environment,
+    c: &Conditions,
+    modes: Option<&FlowModes>,
+) -> Wrench {
+    let (v, omega, rho) = (vel_air_body_m_s, &s.omega_body_rad_s, env.density_kg_m3);
+    match modes {
+        Some(m) => b.packed_aero.wrench_in_modes(v, omega, rho, c, m),
+        None => b.packed_aero.wrench(v, omega, rho, c),
+    }
+}
+
+/// The kernel conditions at a state: the inflow field resolved (balanced against the
+/// instantaneous loads for the quasi-steady models, from the states `inflow` for the
+/// dynamic one) and the reversed-flow load point. A balance that fails gives a
+/// non-finite field, so the wrench is non-finite and the flight stops saying when.
+pub fn element_conditions(
+    b: &RigidBoomerang,
+    s: &BodyState,
+    env: &Environment,
+    inflow: &InflowState,
+) -> Conditions {
+    conditions_in_modes(b, s, env, None, inflow)
+}
+
+fn conditions_in_modes(
+    b: &RigidBoomerang,
+    s: &BodyState,
+    env: &Environment,
+    modes: Option<&FlowModes>,
+    inflow: &InflowState,
+) -> Conditions {
+    let reversed_load = env.settings.reversed_load;
+    let model = env.settings.inflow;
+    if model == InflowModel::None {
+        return Conditions {
+            inflow: None,
+            reversed_load,
+        };
+    }
+    let v = air_velocity_body(s, env);
+    let d = disk(b, &v);
+    let with = |st: &InflowState| Conditions {
+        inflow: Some(st.field(&d)),
+        reversed_load,
+    };
+    if model == InflowModel::PittPetersDynamic {
+        return with(inflow);
+    }
+    let loads = |st: &InflowState| {
+        RotorLoads::from_wrench(&packed_wrench(b, &v, s, env, &with(st), modes), &d)
+    };
+    match solve_quasi_steady(model, &d, env.density_kg_m3, loads) {
+        Ok(st) => with(&st),
+        Err(_) => with(&InflowState {
+            v0_m_s: f64::NAN,
+            ..Default::default()
+        }),
+    }
+}
+
+/// The quasi-steady Pitt–Peters inflow at a state: where the dynamic states start.
+pub fn initial_inflow(b: &RigidBoomerang, s: &BodyState, env: &Environment) -> InflowState {
+    if !env.aero {
+        return InflowState::default();
+    }
+    let v = air_velocity_body(s, env);
+    let d = disk(b, &v);
+    let c = |st: &InflowState| Conditions {
+        inflow: Some(st.field(&d)),
+        reversed_load: env.settings.reversed_load,
+    };
+    let loads = |st: &InflowState| {
+        RotorLoads::from_wrench(
+            &b.packed_aero
+                .wrench(&v, &s.omega_body_rad_s, env.density_kg_m3, &c(st)),
+            &d,
+        )
+    };
+    solve_quasi_steady(InflowModel::PittPeters, &d, env.density_kg_m3, loads).unwrap_or_default()
 }
 
 /// Euler's equations in principal axes: I ω̇ = τ − ω × I ω. Pure.
@@ -177,10 +286,16 @@ pub fn quaternion_dot(q: &Quaternion<f64>, omega_body: &Vector3<f64>) -> Quatern
     q * Quaternion::from_imag(*omega_body) * 0.5
 }
 
-/// State packing for the ODE: [x, y, z, vx, vy, vz, qw, qi, qj, qk, ω1, ω2, ω3].
+/// State packing for the ODE: [x, y, z, vx, vy, vz, qw, qi, qj, qk, ω1, ω2, ω3], and with
+/// dynamic inflow (N = 16) the states [v0, vs, vc] after them.
 pub fn pack(s: &BodyState) -> [f64; 13] {
+    pack_n(s, &InflowState::default())
+}
+
+pub fn pack_n<const N: usize>(s: &BodyState, inflow: &InflowState) -> [f64; N] {
     let q = s.attitude.quaternion();
-    [
+    let mut y = [0.0; N];
+    y[..13].copy_from_slice(&[
         s.pos_m.x,
         s.pos_m.y,
         s.pos_m.z,
@@ -194,10 +309,14 @@ pub fn pack(s: &BodyState) -> [f64; 13] {
         s.omega_body_rad_s.x,
         s.omega_body_rad_s.y,
         s.omega_body_rad_s.z,
-    ]
+    ]);
+    if N == 16 {
+        y[13..16].copy_from_slice(&inflow.to_array());
+    }
+    y
 }
 
-pub fn unpack(y: &[f64; 13]) -> BodyState {
+pub fn unpack<const N: usize>(y: &[f64; N]) -> BodyState {
     BodyState {
         pos_m: Vector3::new(y[0], y[1], y[2]),
         vel_m_s: Vector3::new(y[3], y[4], y[5]),
@@ -206,20 +325,28 @@ pub fn unpack(y: &[f64; 13]) -> BodyState {
     }
 }
 
+/// The inflow states of a 16-state vector (none in a 13-state one).
+pub fn unpack_inflow<const N: usize>(y: &[f64; N]) -> Option<InflowState> {
+    (N == 16).then(|| InflowState::from_array([y[13], y[14], y[15]]))
+}
+
 /// The full equations of motion. Pure.
 pub fn rhs(b: &RigidBoomerang, y: &[f64; 13], env: &Environment) -> [f64; 13] {
     rhs_in_modes(b, y, env, None)
 }
 
-/// The equations of motion with the flow-reversal sides held at `modes`. Pure.
-pub fn rhs_in_modes(
+/// The equations of motion with the flow-reversal sides held at `modes` (N = 13, or 16 with
+/// the dynamic inflow states). Pure.
+pub fn rhs_in_modes<const N: usize>(
     b: &RigidBoomerang,
-    y: &[f64; 13],
+    y: &[f64; N],
     env: &Environment,
     modes: Option<&FlowModes>,
-) -> [f64; 13] {
+) -> [f64; N] {
     let s = unpack(y);
-    let w = body_wrench_in_modes(b, &s, env, modes);
+    let inflow = unpack_inflow(y);
+    let e = aero_eval(b, &s, env, modes, inflow.as_ref());
+    let w = e.wrench;
     let acc = s.attitude.transform_vector(&w.force_n) / b.mass_kg
         - Vector3::new(0.0, 0.0, env.gravity_m_s2);
     // The raw (not renormalised) quaternion keeps the ODE smooth; its norm drifts at the
@@ -229,10 +356,15 @@ pub fn rhs_in_modes(
         &s.omega_body_rad_s,
     );
     let wdot = omega_dot(&b.inertia_kg_m2, &s.omega_body_rad_s, &w.torque_nm);
-    [
+    let mut d = [0.0; N];
+    d[..13].copy_from_slice(&[
         y[3], y[4], y[5], acc.x, acc.y, acc.z, qdot.w, qdot.i, qdot.j, qdot.k, wdot.x, wdot.y,
         wdot.z,
-    ]
+    ]);
+    if N == 16 {
+        d[13..16].copy_from_slice(&e.inflow_rate.to_array());
+    }
+    d
 }
 
 /// Hess's launch mapped to a body state: ζ (body 3-axis) from θ, φ, ψ; the c.m. velocity
@@ -373,9 +505,29 @@ pub fn fly_reference_with(
     tol: Tolerance,
     cut_at_reversal: bool,
 ) -> Result<Flight, SimError> {
+    if env.aero && env.settings.inflow == InflowModel::PittPetersDynamic {
+        fly_reference_n::<16>(b, launch, env, tol, cut_at_reversal)
+    } else {
+        fly_reference_n::<13>(b, launch, env, tol, cut_at_reversal)
+    }
+}
+
+/// The reference integration on 13 states, or 16 with the dynamic inflow states.
+fn fly_reference_n<const N: usize>(
+    b: &RigidBoomerang,
+    launch: &Launch,
+    env: &Environment,
+    tol: Tolerance,
+    cut_at_reversal: bool,
+) -> Result<Flight, SimError> {
     let l = physical_launch(b, launch);
     let s0 = initial_state(b, &l);
-    let y0 = pack(&s0);
+    let inflow0 = if N == 16 {
+        initial_inflow(b, &s0, env)
+    } else {
+        InflowState::default()
+    };
+    let y0 = pack_n::<N>(&s0, &inflow0);
     // The first non-finite derivative (its time and component), so that a failing step
     // reports why rather than a step-size underflow.
     let bad = std::cell::Cell::new(None::<(f64, usize)>);
@@ -387,12 +539,12 @@ pub fn fly_reference_with(
         b.packed_aero.flow_modes(
             &air_velocity_body(&s0, env),
             &s0.omega_body_rad_s,
-            ReversedLoad::Leading,
+            env.settings.reversed_load,
         )
     } else {
         None
     };
-    let rhs_at = |modes: &Option<FlowModes>, t: f64, y: &[f64; 13]| {
+    let rhs_at = |modes: &Option<FlowModes>, t: f64, y: &[f64; N]| {
         let d = rhs_in_modes(b, y, env, modes.as_ref());
         if bad.get().is_none() {
             if let Some(i) = d.iter().position(|x| !x.is_finite()) {
@@ -401,7 +553,7 @@ pub fn fly_reference_with(
         }
         d
     };
-    let lowest = |y: &[f64; 13]| {
+    let lowest = |y: &[f64; N]| {
         let s = unpack(y);
         b.lowest_point(&s.pos_m, &s.attitude).z
     };

@@ -1,0 +1,285 @@
+//! One interface to every flight model: `fly(&Compiled, &Launch, &ModelConfig)`.
+//!
+//! `Compiled` is built once from a boomerang file (the boomerang, its rigid-body model
+//! with the packed elements, and the coefficient tables, made on first use for each
+//! aerodynamic setting) and shared by every flight of a sweep or an experiment.
+//! `ModelConfig` names the model and its options; it checks itself against the boomerang
+//! and the launch before anything flies.
+
+use crate::aero::{AeroSettings, InflowModel, ReversedLoad};
+use crate::error::{Error, InputError, SimError};
+use crate::flight::Flight;
+use crate::launch::Launch;
+use crate::ode::Tolerance;
+use crate::rapier_model::{self, RapierOptions};
+use crate::rigid::{self, BodyState, Environment, RigidBoomerang};
+use crate::smoothed::{CoefficientSource, SmoothedModel};
+use crate::tables::AeroTables;
+use crate::vassberg::VassbergBlades;
+use crate::Boomerang;
+use nalgebra::Vector3;
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::{Arc, Mutex, OnceLock};
+
+/// The flight models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Model {
+    /// Hess's smoothed equations with phase-averaged blade-element tables.
+    Smoothed,
+    /// Hess's smoothed equations with Vassberg's closed-form coefficients.
+    Vassberg,
+    /// Full rigid body, reference integrator (DOPRI5); stops at first contact.
+    Rigid,
+    /// Full rigid body in Rapier, with ground contact after landing.
+    Rapier,
+}
+
+impl Model {
+    pub const ALL: [Model; 4] = [Model::Smoothed, Model::Vassberg, Model::Rigid, Model::Rapier];
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Smoothed => "smoothed",
+            Model::Vassberg => "vassberg",
+            Model::Rigid => "rigid",
+            Model::Rapier => "rapier",
+        }
+    }
+    /// A full rigid body (the blade elements at every step) rather than the smoothed theory.
+    pub fn is_rigid(self) -> bool {
+        matches!(self, Model::Rigid | Model::Rapier)
+    }
+}
+
+impl std::fmt::Display for Model {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Model {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Model::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| "one of smoothed, vassberg, rigid, rapier".to_string())
+    }
+}
+
+/// A model and its options.
+#[derive(Debug, Clone)]
+pub struct ModelConfig {
+    pub model: Model,
+    /// Aerodynamic forces on (off: gravity only).
+    pub aero: bool,
+    /// Inflow model; `None`: the boomerang file's default.
+    pub inflow: Option<InflowModel>,
+    /// Reversed-flow load point; `None`: the boomerang file's default.
+    pub reversed_load: Option<ReversedLoad>,
+    /// Tolerance of the adaptive integrators (smoothed, vassberg, rigid).
+    pub rtol: Option<f64>,
+    /// Coefficient tables to use instead of computing them (smoothed only).
+    pub tables: Option<Arc<AeroTables>>,
+    pub rapier: RapierOptions,
+    /// An extra torque (world frame) for experiments (rigid models only).
+    pub extra_torque_world: Option<fn(&BodyState) -> Vector3<f64>>,
+}
+
+impl ModelConfig {
+    pub fn new(model: Model) -> Self {
+        ModelConfig {
+            model,
+            aero: true,
+            inflow: None,
+            reversed_load: None,
+            rtol: None,
+            tables: None,
+            rapier: RapierOptions::default(),
+            extra_torque_world: None,
+        }
+    }
+
+    /// The aerodynamic settings this configuration flies `b` with.
+    pub fn settings(&self, b: &Boomerang) -> AeroSettings {
+        let d = b.aero_defaults;
+        AeroSettings {
+            inflow: self.inflow.unwrap_or(d.inflow),
+            reversed_load: self.reversed_load.unwrap_or(d.reversed_load),
+        }
+    }
+
+    /// Checks the options against the model, the boomerang and the launch.
+    pub fn validate(&self, c: &Compiled, launch: &Launch) -> Result<(), InputError> {
+        let err = |field: &str, expected: &str, got: String| InputError::Flag {
+            source_name: "model options".into(),
+            field: field.into(),
+            expected: expected.into(),
+            got,
+        };
+        let rigid_model = self.model.is_rigid();
+        if !rigid_model && launch.omega_body_rad_s.is_some() {
+            return Err(err(
+                "omega_body_rad_s",
+                "no body angular velocity for the smoothed models (they carry the spin only); use --model rigid or rapier",
+                "a vector".into(),
+            ));
+        }
+        if self.tables.is_some() && self.model != Model::Smoothed {
+            return Err(err(
+                "--tables",
+                "tables only with --model smoothed (vassberg has closed forms; the rigid models apply the blade elements at every step)",
+                "a file".into(),
+            ));
+        }
+        if self.tables.is_some() && (self.inflow.is_some() || self.reversed_load.is_some()) {
+            return Err(err(
+                "--inflow",
+                "no --inflow or --reversed-load with --tables (the file's coefficients are what they are)",
+                "both".into(),
+            ));
+        }
+        if self.model == Model::Vassberg {
+            if let Some(i) = self.inflow.filter(|i| *i != InflowModel::None) {
+                return Err(err(
+                    "--inflow",
+                    "none with --model vassberg (its closed forms have no induced velocity)",
+                    i.to_string(),
+                ));
+            }
+        }
+        if let Some(t) = self.rtol {
+            if self.model == Model::Rapier {
+                return Err(err("--rtol", "a model with an adaptive integrator (smoothed, vassberg, rigid); rapier steps with --dt-s", t.to_string()));
+            }
+            if !(t.is_finite() && (1e-14..=1e-2).contains(&t)) {
+                return Err(err("--rtol", "a tolerance in [1e-14, 1e-2]", t.to_string()));
+            }
+        }
+        if !rigid_model && self.extra_torque_world.is_some() {
+            return Err(err(
+                "extra_torque_world",
+                "a rigid model",
+                self.model.to_string(),
+            ));
+        }
+        if rigid_model {
+            let clearance = rigid::clearance_m(&c.rigid, launch);
+            if clearance <= 0.0 {
+                return Err(InputError::Flag {
+                    source_name: "command line".into(),
+                    field: "position_m[2]".into(),
+                    expected: format!(
+                        "a height at which the whole body clears the ground (its lowest point is {:.4} m below z = 0 at this attitude)",
+                        -clearance
+                    ),
+                    got: launch.position_m[2].to_string(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn tolerance(&self, default: Tolerance) -> Tolerance {
+        match self.rtol {
+            Some(t) => Tolerance {
+                rtol: t,
+                atol: t,
+                ..default
+            },
+            None => default,
+        }
+    }
+}
+
+type TableSlot = Arc<OnceLock<Result<Arc<AeroTables>, String>>>;
+
+/// A boomerang compiled once for many flights.
+#[derive(Debug)]
+pub struct Compiled {
+    pub boomerang: Boomerang,
+    pub rigid: RigidBoomerang,
+    tables: Mutex<HashMap<AeroSettings, TableSlot>>,
+    tables_built: std::sync::atomic::AtomicUsize,
+}
+
+impl Compiled {
+    pub fn new(boomerang: Boomerang) -> Self {
+        let rigid = RigidBoomerang::new(&boomerang);
+        Compiled {
+            boomerang,
+            rigid,
+            tables: Mutex::new(HashMap::new()),
+            tables_built: Default::default(),
+        }
+    }
+
+    pub fn load(path: &Path) -> Result<Self, InputError> {
+        Ok(Self::new(Boomerang::load(path)?))
+    }
+
+    /// The default-mesh tables for `settings`, built on first use (once, even when many
+    /// threads ask at the same time).
+    pub fn tables(&self, settings: &AeroSettings) -> Result<Arc<AeroTables>, SimError> {
+        let slot = self
+            .tables
+            .lock()
+            .expect("tables lock")
+            .entry(*settings)
+            .or_default()
+            .clone();
+        slot.get_or_init(|| {
+            self.tables_built
+                .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            AeroTables::default_mesh_with(&self.boomerang, settings)
+                .map(Arc::new)
+                .map_err(|e| e.to_string())
+        })
+        .clone()
+        .map_err(|what| SimError::Inflow {
+            at: "building the tables".into(),
+            what,
+        })
+    }
+
+    /// How many tables this compiled boomerang has built (for tests of reuse).
+    pub fn tables_built(&self) -> usize {
+        self.tables_built.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+/// One flight of `launch` in the model `cfg` names.
+pub fn fly(c: &Compiled, launch: &Launch, cfg: &ModelConfig) -> Result<Flight, Error> {
+    cfg.validate(c, launch)?;
+    let b = &c.boomerang;
+    let settings = cfg.settings(b);
+    let env = Environment {
+        settings,
+        extra_torque_world: cfg.extra_torque_world,
+        ..Environment::from_launch(launch, cfg.aero)
+    };
+    Ok(match cfg.model {
+        Model::Smoothed | Model::Vassberg => {
+            let source = match (cfg.model, &cfg.tables) {
+                (Model::Vassberg, _) => {
+                    CoefficientSource::Vassberg(VassbergBlades::from_boomerang(b, None))
+                }
+                (_, Some(t)) => CoefficientSource::Tables((**t).clone()),
+                (_, None) => CoefficientSource::Tables((*c.tables(&settings)?).clone()),
+            };
+            let mut model = SmoothedModel::new(b, source);
+            model.aero = cfg.aero;
+            model.tolerance = cfg.tolerance(model.tolerance);
+            let mut flight = model.fly(launch)?;
+            flight.model = cfg.model.name().into();
+            flight
+        }
+        Model::Rigid => rigid::fly_reference(
+            &c.rigid,
+            launch,
+            &env,
+            cfg.tolerance(rigid::REFERENCE_TOLERANCE),
+        )?,
+        Model::Rapier => rapier_model::fly_compiled(&c.rigid, b, launch, &env, &cfg.rapier)?,
+    })
+}
