@@ -3,8 +3,8 @@
 
 use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
 use boomerang::flight::Flight;
-use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
+use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::rapier_model::{self, ForceApplication, GyroMode, RapierOptions};
 use boomerang::rigid::{self, Environment, RigidBoomerang};
 use boomerang::smoothed::{CoefficientSource, SmoothedModel};
@@ -317,6 +317,8 @@ struct SweepCli {
     #[arg(long)]
     no_progress: bool,
     #[command(flatten)]
+    aero: AeroFlags,
+    #[command(flatten)]
     launch_flags: LaunchFlags,
 }
 
@@ -341,6 +343,8 @@ struct ReturnArgs {
     /// Write the launch found as a launch file.
     #[arg(long)]
     out: Option<PathBuf>,
+    #[command(flatten)]
+    aero: AeroFlags,
     #[command(flatten)]
     launch_flags: LaunchFlags,
 }
@@ -798,11 +802,7 @@ fn compare(args: &CompareArgs) -> Result<(), Error> {
         let choice = ModelChoice {
             model: m,
             tables: None,
-            rtol: if m == Model::Rapier {
-                None
-            } else {
-                args.rtol
-            },
+            rtol: if m == Model::Rapier { None } else { args.rtol },
             no_aero: args.launch_flags.no_aero,
             rapier: if m == Model::Rapier {
                 &rapier
@@ -897,7 +897,7 @@ fn compare(args: &CompareArgs) -> Result<(), Error> {
 }
 
 fn sweep(args: &SweepCli) -> Result<(), Error> {
-    use crate::sweep::{self, SweepModel};
+    use crate::sweep;
     let (base, source) = match &args.launch {
         Some(p) => (LaunchFile::load(p)?, p.clone()),
         None => (
@@ -921,31 +921,30 @@ fn sweep(args: &SweepCli) -> Result<(), Error> {
             vary.len(),
         ));
     }
-    let model = match args.model {
-        Model::Smoothed => SweepModel::Smoothed,
-        Model::Vassberg => SweepModel::Vassberg,
-        Model::Rigid => SweepModel::Rigid,
-        Model::Rapier => SweepModel::Rapier,
-    };
+    let mut config = ModelConfig::new(args.model);
+    config.aero = !args.launch_flags.no_aero;
+    config.inflow = args.aero.inflow;
+    config.reversed_load = args.aero.reversed_load;
+    config.rapier.after_landing_s = 0.0;
     sweep::run(&sweep::SweepArgs {
         file: args.file.clone(),
         base,
         base_source: source,
         vary,
-        model,
+        config,
         out: args.out.clone(),
         plot: args.plot.clone(),
         shard: sweep::parse_shard(&args.shard)?,
-        no_aero: args.launch_flags.no_aero,
         progress: !args.no_progress,
     })
 }
 
 fn return_search(args: &ReturnArgs) -> Result<(), Error> {
-    use crate::sweep::{self, SweepModel};
+    use crate::sweep;
     // The launch keys among the sweep variables (not wind, air or the elbow angle).
     let free_keys = &sweep::VARIABLES[..7];
-    let b = Boomerang::load(&args.file)?;
+    let c = Compiled::load(&args.file)?;
+    let b = &c.boomerang;
     let (base, source) = match &args.launch {
         Some(p) => (LaunchFile::load(p)?, p.clone()),
         None => (
@@ -968,12 +967,12 @@ fn return_search(args: &ReturnArgs) -> Result<(), Error> {
     if args.free.is_empty() {
         return Err(flag_error("--free", "at least one launch key", "none"));
     }
-    let model = match args.model {
-        Model::Smoothed => SweepModel::Smoothed,
-        Model::Vassberg => SweepModel::Vassberg,
-        Model::Rigid => SweepModel::Rigid,
-        Model::Rapier => SweepModel::Rapier,
-    };
+    let mut config = ModelConfig::new(args.model);
+    config.aero = !args.launch_flags.no_aero;
+    config.inflow = args.aero.inflow;
+    config.reversed_load = args.aero.reversed_load;
+    config.rapier.after_landing_s = 0.0;
+    let model = args.model;
     let current = |name: &str| -> f64 {
         match name {
             "spin_rev_s" => start.spin_rad_s / (2.0 * std::f64::consts::PI),
@@ -1041,14 +1040,13 @@ fn return_search(args: &ReturnArgs) -> Result<(), Error> {
         }
         lf
     };
-    let aero = !args.launch_flags.no_aero;
     let miss = |x: &[f64]| -> f64 {
         // Outside the box: the miss at its edge plus a penalty that leads back in.
         let penalty = 100.0 * clamp(x).1;
         let Ok(l) = Launch::resolve(&launch_at(x), &source) else {
             return 1e6;
         };
-        match sweep::fly(&b, &l, model, aero) {
+        match models::fly(&c, &l, &config) {
             Ok(f) => {
                 let p = f
                     .impact

@@ -36,7 +36,12 @@ pub enum Model {
 }
 
 impl Model {
-    pub const ALL: [Model; 4] = [Model::Smoothed, Model::Vassberg, Model::Rigid, Model::Rapier];
+    pub const ALL: [Model; 4] = [
+        Model::Smoothed,
+        Model::Vassberg,
+        Model::Rigid,
+        Model::Rapier,
+    ];
     pub fn name(self) -> &'static str {
         match self {
             Model::Smoothed => "smoothed",
@@ -245,6 +250,13 @@ impl Compiled {
     /// How many tables this compiled boomerang has built (for tests of reuse).
     pub fn tables_built(&self) -> usize {
         self.tables_built.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+impl std::ops::Deref for Compiled {
+    type Target = Boomerang;
+    fn deref(&self) -> &Boomerang {
+        &self.boomerang
     }
 }
 

@@ -22,8 +22,8 @@ use crate::flight::{Flight, Impact, StopReason};
 use crate::launch::Launch;
 use crate::model::Boomerang;
 use crate::rigid::{
-    aero_eval, air_velocity_body, element_conditions, initial_inflow, initial_state, AeroEval, omega_dot, physical_launch, quaternion_dot, row,
-    BodyState, Environment, RigidBoomerang,
+    aero_eval, air_velocity_body, element_conditions, initial_inflow, initial_state, omega_dot,
+    physical_launch, quaternion_dot, row, AeroEval, BodyState, Environment, RigidBoomerang,
 };
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DQuat, DVec3};
@@ -288,8 +288,20 @@ fn rotate_rk4(
         Vector3::from(e1.inflow_rate.to_array()),
     );
     let half = 0.5 * h;
-    let k2 = stage(q0 + k1.0 * half, w0 + k1.1 * half, l0 + k1.2 * half, half, evals);
-    let k3 = stage(q0 + k2.0 * half, w0 + k2.1 * half, l0 + k2.2 * half, half, evals);
+    let k2 = stage(
+        q0 + k1.0 * half,
+        w0 + k1.1 * half,
+        l0 + k1.2 * half,
+        half,
+        evals,
+    );
+    let k3 = stage(
+        q0 + k2.0 * half,
+        w0 + k2.1 * half,
+        l0 + k2.2 * half,
+        half,
+        evals,
+    );
     let k4 = stage(q0 + k3.0 * h, w0 + k3.1 * h, l0 + k3.2 * h, h, evals);
     let q = q0 + (k1.0 + k2.0 * 2.0 + k3.0 * 2.0 + k4.0) * (h / 6.0);
     let w = w0 + (k1.1 + k2.1 * 2.0 + k3.1 * 2.0 + k4.1) * (h / 6.0);

@@ -565,6 +565,13 @@ fn fly_reference_n<const N: usize>(
     let stop;
     loop {
         let mut step = ode.step(&mut |t, y| rhs_at(&modes, t, y), l.t_max_s).map_err(|h| match bad.get() {
+            Some((t, i)) if matches!(env.settings.inflow, InflowModel::Uniform | InflowModel::Linear | InflowModel::PittPeters) => SimError::Inflow {
+                at: format!("at t = {t:.6} s"),
+                what: format!(
+                    "the {} momentum balance has no solution against the instantaneous loads (state component {i} non-finite); momentum theory has none in the vortex-ring state (descent through the disk): use --inflow pitt-peters-dynamic, which has no such limit",
+                    env.settings.inflow
+                ),
+            },
             Some((t, i)) => SimError::NonFinite {
                 t_s: t,
                 what: format!(

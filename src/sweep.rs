@@ -4,17 +4,16 @@
 
 use boomerang::flight::Flight;
 use boomerang::launch::{hess_default, Launch, LaunchFile, WindFile};
-use boomerang::rapier_model::{self, RapierOptions};
-use boomerang::rigid::{self, Environment, RigidBoomerang};
-use boomerang::smoothed::{CoefficientSource, SmoothedModel};
-use boomerang::tables::AeroTables;
-use boomerang::vassberg::VassbergBlades;
+use boomerang::model::boomerang::compile;
+use boomerang::model::file::BoomerangFile;
+use boomerang::models::{self, Compiled, ModelConfig};
 use boomerang::{Boomerang, Error, InputError};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::sync::Mutex;
 
 /// Names a sweep can vary (launch-file keys, the start height, and the elbow angle).
@@ -98,24 +97,16 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), Error> {
     Ok((i, n))
 }
 
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub enum SweepModel {
-    Smoothed,
-    Vassberg,
-    Rigid,
-    Rapier,
-}
-
 pub struct SweepArgs {
     pub file: PathBuf,
     pub base: LaunchFile,
     pub base_source: PathBuf,
     pub vary: Vec<Vary>,
-    pub model: SweepModel,
+    /// The model and its options (Rapier stops at first contact in a sweep).
+    pub config: ModelConfig,
     pub out: PathBuf,
     pub plot: Option<PathBuf>,
     pub shard: (usize, usize),
-    pub no_aero: bool,
     pub progress: bool,
 }
 
@@ -156,13 +147,12 @@ pub fn set(l: &mut LaunchFile, name: &str, v: f64) {
     }
 }
 
-/// The boomerang with a new elbow angle (a `[v_shape]` file only).
-fn with_elbow(text: &str, file: &Path, angle: f64) -> Result<Boomerang, String> {
-    let mut t: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
-    match t.get_mut("v_shape").and_then(|v| v.as_table_mut()) {
-        Some(v) => {
-            v.insert("elbow_angle_deg".into(), toml::Value::Float(angle));
-        }
+/// The boomerang with a new elbow angle (a `[v_shape]` file only), compiled through the
+/// file type.
+fn with_elbow(parsed: &BoomerangFile, file: &Path, angle: f64) -> Result<Boomerang, String> {
+    let mut f = parsed.clone();
+    match f.v_shape.as_mut() {
+        Some(v) => v.elbow_angle_deg = angle,
         None => {
             return Err(format!(
                 "{}: elbow_angle_deg can only be varied for a [v_shape] boomerang",
@@ -170,37 +160,7 @@ fn with_elbow(text: &str, file: &Path, angle: f64) -> Result<Boomerang, String> 
             ))
         }
     }
-    let s = toml::to_string(&t).map_err(|e| e.to_string())?;
-    Boomerang::from_toml_str(&s, file).map_err(|e| e.to_string())
-}
-
-pub fn fly(b: &Boomerang, l: &Launch, model: SweepModel, aero: bool) -> Result<Flight, String> {
-    let env = Environment::from_launch(l, aero);
-    let r = match model {
-        SweepModel::Smoothed | SweepModel::Vassberg => {
-            let src = if model == SweepModel::Smoothed {
-                CoefficientSource::Tables(AeroTables::default_mesh(b))
-            } else {
-                CoefficientSource::Vassberg(VassbergBlades::from_boomerang(b, None))
-            };
-            let mut m = SmoothedModel::new(b, src);
-            m.aero = aero;
-            m.fly(l)
-        }
-        SweepModel::Rigid => {
-            rigid::fly_reference(&RigidBoomerang::new(b), l, &env, rigid::REFERENCE_TOLERANCE)
-        }
-        SweepModel::Rapier => rapier_model::fly(
-            b,
-            l,
-            &env,
-            &RapierOptions {
-                after_landing_s: 0.0,
-                ..Default::default()
-            },
-        ),
-    };
-    r.map_err(|e| e.to_string())
+    compile(&f, file).map_err(|e| e.to_string())
 }
 
 fn summary(f: &Result<Flight, String>) -> String {
@@ -239,7 +199,8 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
             reason: e.to_string(),
         })
     })?;
-    let base_b = Boomerang::from_toml_str(&text, &a.file)?;
+    let parsed = BoomerangFile::parse(&text, &a.file)?;
+    let base = Arc::new(Compiled::new(compile(&parsed, &a.file)?));
     let mut seen = BTreeSet::new();
     for v in &a.vary {
         if !seen.insert(v.name.clone()) {
@@ -257,6 +218,7 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
         out
     };
     let mut jobs = Vec::new();
+    let mut compiled: std::collections::BTreeMap<u64, Arc<Compiled>> = Default::default();
     for k in (0..n_total).filter(|k| k % a.shard.1 == a.shard.0 - 1) {
         let values = point(k);
         let mut lf = a.base.clone();
@@ -269,16 +231,29 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
             }
         }
         let launch = Launch::resolve(&hess_default().overridden_by(&lf), &a.base_source)?;
-        if let Some(e) = elbow {
-            with_elbow(&text, &a.file, e).map_err(|why| {
-                flag(
-                    "--vary elbow_angle_deg",
-                    "a valid elbow angle for this boomerang",
-                    why,
-                )
-            })?;
-        }
-        jobs.push((k, values, launch, elbow));
+        // Each boomerang is compiled once, whatever the number of launches it flies.
+        let c = match elbow {
+            None => base.clone(),
+            Some(e) => match compiled.get(&e.to_bits()) {
+                Some(c) => Arc::clone(c),
+                None => {
+                    let b = with_elbow(&parsed, &a.file, e).map_err(|why| {
+                        flag(
+                            "--vary elbow_angle_deg",
+                            "a valid elbow angle for this boomerang",
+                            why,
+                        )
+                    })?;
+                    let c = Arc::new(Compiled::new(b));
+                    compiled.insert(e.to_bits(), Arc::clone(&c));
+                    c
+                }
+            },
+        };
+        a.config
+            .validate(&c, &launch)
+            .map_err(|e| flag("--vary", "launches every model option accepts", e))?;
+        jobs.push((k, values, launch, c));
     }
     let names: Vec<String> = a.vary.iter().map(|v| v.name.replace('.', "_")).collect();
     let header = format!("run,{},{SUMMARY}", names.join(","));
@@ -330,12 +305,8 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
             .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?,
     );
     let failures = Mutex::new(0usize);
-    todo.par_iter().for_each(|(k, values, launch, elbow)| {
-        let b = match elbow {
-            Some(e) => with_elbow(&text, &a.file, *e).map_err(|e| e.to_string()),
-            None => Ok(base_b.clone()),
-        };
-        let f = b.and_then(|b| fly(&b, launch, a.model, !a.no_aero));
+    todo.par_iter().for_each(|(k, values, launch, c)| {
+        let f = models::fly(c, launch, &a.config).map_err(|e| e.to_string());
         if f.is_err() {
             *failures.lock().expect("lock") += 1;
         }
@@ -357,7 +328,7 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
         failed
     );
     if let Some(p) = &a.plot {
-        plot_sweep(p, a, &base_b)?;
+        plot_sweep(p, a, &base.boomerang)?;
     }
     Ok(())
 }
@@ -384,7 +355,7 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
     let note = vec![format!(
         "boomerang {}; model {}; base launch {}",
         b.name,
-        format!("{:?}", a.model).to_lowercase(),
+        a.config.model.name(),
         a.base_source.display()
     )];
     let io = |e: String| Error::Io(e);

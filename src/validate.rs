@@ -6,11 +6,13 @@
 //! Application layer: this module (like `cli`) does I/O; the physics stays in the library.
 
 use crate::plot::{self, Series};
+use boomerang::aero::AeroSettings;
 use boomerang::closed_form::{measured_omega_period_s, torque_free_period_s};
 use boomerang::flight::{Flight, Impact};
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile};
+use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::ode::Tolerance;
-use boomerang::rapier_model::{self, GyroMode, RapierOptions};
+use boomerang::rapier_model::{GyroMode, RapierOptions};
 use boomerang::rigid::{self, BodyState, Environment, RigidBoomerang, REFERENCE_TOLERANCE};
 use boomerang::smoothed::{CoefficientSource, SmoothedModel};
 use boomerang::tables::{phase_average, AeroTables};
@@ -160,62 +162,95 @@ impl ModelSpec {
 
 #[derive(Clone)]
 struct RunSpec {
-    b: Arc<Boomerang>,
+    b: Arc<Compiled>,
     launch: Launch,
     model: ModelSpec,
     aero: bool,
+    /// Inflow and load point; `None`: the boomerang's defaults.
+    settings: Option<AeroSettings>,
     extra_torque: Option<fn(&BodyState) -> Vector3<f64>>,
 }
 
 impl RunSpec {
     /// A flight with aerodynamics and no extra torque (most experiments).
-    fn new(b: Arc<Boomerang>, launch: Launch, model: ModelSpec) -> Self {
+    fn new(b: Arc<Compiled>, launch: Launch, model: ModelSpec) -> Self {
         RunSpec {
             b,
             launch,
             model,
             aero: true,
+            settings: None,
             extra_torque: None,
         }
+    }
+
+    fn with_settings(mut self, settings: AeroSettings) -> Self {
+        self.settings = Some(settings);
+        self
+    }
+
+    fn config(&self) -> ModelConfig {
+        let (model, rtol, rapier) = match self.model {
+            ModelSpec::Smoothed => (Model::Smoothed, None, RapierOptions::default()),
+            ModelSpec::Rigid(tol) => (
+                Model::Rigid,
+                (tol.rtol != REFERENCE_TOLERANCE.rtol).then_some(tol.rtol),
+                RapierOptions::default(),
+            ),
+            ModelSpec::Rapier(o) => (Model::Rapier, None, o),
+        };
+        let mut c = ModelConfig::new(model);
+        c.aero = self.aero;
+        c.rtol = rtol;
+        c.rapier = rapier;
+        c.extra_torque_world = self.extra_torque;
+        if let Some(s) = self.settings {
+            c.inflow = Some(s.inflow);
+            c.reversed_load = Some(s.reversed_load);
+        }
+        c
     }
 }
 
 fn fly_spec(r: &RunSpec) -> Result<Flight, String> {
-    let env = Environment {
-        extra_torque_world: r.extra_torque,
-        ..Environment::from_launch(&r.launch, r.aero)
-    };
-    let out = match r.model {
-        ModelSpec::Smoothed => {
-            let mut m = SmoothedModel::new(
-                &r.b,
-                CoefficientSource::Tables(AeroTables::default_mesh(&r.b)),
-            );
-            m.aero = r.aero;
-            m.fly(&r.launch)
+    if let ModelSpec::Rigid(tol) = r.model {
+        // Tolerances other than the reference one with a new rtol = atol are not a
+        // ModelConfig option: fly them directly.
+        let as_config = Tolerance {
+            rtol: tol.rtol,
+            atol: tol.rtol,
+            ..REFERENCE_TOLERANCE
+        };
+        if (tol.atol, tol.h_max, tol.h_init) != (as_config.atol, as_config.h_max, as_config.h_init)
+        {
+            let cfg = r.config();
+            let env = Environment {
+                extra_torque_world: r.extra_torque,
+                settings: cfg.settings(&r.b.boomerang),
+                ..Environment::from_launch(&r.launch, r.aero)
+            };
+            return rigid::fly_reference(&r.b.rigid, &r.launch, &env, tol)
+                .map_err(|e| e.to_string());
         }
-        ModelSpec::Rigid(tol) => {
-            rigid::fly_reference(&RigidBoomerang::new(&r.b), &r.launch, &env, tol)
-        }
-        ModelSpec::Rapier(o) => rapier_model::fly(&r.b, &r.launch, &env, &o),
-    };
-    out.map_err(|e| e.to_string())
+    }
+    models::fly(&r.b, &r.launch, &r.config()).map_err(|e| e.to_string())
 }
 
 struct Runner {
     pb: ProgressBar,
     root: PathBuf,
-    cache: std::sync::Mutex<BTreeMap<String, Arc<Boomerang>>>,
+    cache: std::sync::Mutex<BTreeMap<String, Arc<Compiled>>>,
 }
 
 impl Runner {
-    fn boomerang(&self, name: &str) -> Result<Arc<Boomerang>, String> {
+    /// The boomerang `name` of boomerangs/, compiled once per validation run.
+    fn boomerang(&self, name: &str) -> Result<Arc<Compiled>, String> {
         let mut c = self.cache.lock().expect("cache");
         if let Some(b) = c.get(name) {
             return Ok(b.clone());
         }
         let p = self.root.join("boomerangs").join(format!("{name}.toml"));
-        let b = Arc::new(Boomerang::load(&p).map_err(|e| e.to_string())?);
+        let b = Arc::new(Compiled::load(&p).map_err(|e| e.to_string())?);
         c.insert(name.into(), b.clone());
         Ok(b)
     }
@@ -312,6 +347,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
                 },
                 model: *m,
                 aero: false,
+                settings: None,
                 extra_torque: None,
             })
             .collect();
@@ -421,6 +457,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
             launch: l.clone(),
             model: *m,
             aero: false,
+            settings: None,
             extra_torque: Some(top_torque),
         })
         .collect();
@@ -637,7 +674,7 @@ fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
                 output_interval_s: base.output_interval_s * sf,
                 ..base.clone()
             };
-            specs.push(RunSpec::new(Arc::new(bs), l, *m));
+            specs.push(RunSpec::new(Arc::new(Compiled::new(bs)), l, *m));
         }
     }
     let flights = r.run(&specs);
@@ -1286,6 +1323,7 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
             launch: l.clone(),
             model: ModelSpec::Rigid(REFERENCE_TOLERANCE),
             aero: false,
+            settings: None,
             extra_torque: None,
         });
         specs.push(RunSpec {
@@ -1296,6 +1334,7 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
                 ..RapierOptions::default()
             }),
             aero: false,
+            settings: None,
             extra_torque: None,
         });
     }

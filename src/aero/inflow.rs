@@ -410,39 +410,59 @@ pub fn solve_quasi_steady(
         }
     }
     const MAX_ITERATIONS: usize = 60;
+    let norm = |r: &Vector3<f64>| r.rows(0, n).norm();
     for it in 0..MAX_ITERATIONS {
-        let rn = r.rows(0, n).norm();
+        let rn = norm(&r);
         if rn <= 1e-13 * scale {
             return Ok(expand(model, disk, &x));
         }
-        let dx = match jac
+        let Some(dx) = jac
             .view((0, 0), (n, n))
             .clone_owned()
             .lu()
             .solve(&r.rows(0, n))
-        {
-            Some(d) => d,
-            None => {
-                return Err(InflowNotConverged {
-                    iterations: it,
-                    residual_m2_s2: rn,
-                })
-            }
+        else {
+            return Err(InflowNotConverged {
+                iterations: it,
+                residual_m2_s2: rn,
+            });
         };
-        let mut x_new = x;
-        for i in 0..n {
-            x_new[i] -= dx[i];
-        }
-        let r_new = res(&x_new, &mut loads_at);
-        // Broyden's good update: J += (Δr − J Δx) Δxᵀ / |Δx|².
-        let dxv: Vec<f64> = (0..n).map(|i| -dx[i]).collect();
-        let dx2: f64 = dxv.iter().map(|d| d * d).sum();
-        if dx2 > 0.0 {
+        // Backtracking: halve the step until the residual falls (near stall or hover the
+        // loads are far from linear in the inflow).
+        let mut t = 1.0;
+        let (x_new, r_new) = loop {
+            let mut x_try = x;
             for i in 0..n {
-                let jdx: f64 = (0..n).map(|k| jac[(i, k)] * dxv[k]).sum();
-                let u = (r_new[i] - r[i] - jdx) / dx2;
+                x_try[i] -= t * dx[i];
+            }
+            let r_try = res(&x_try, &mut loads_at);
+            if norm(&r_try) < rn || t < 1e-3 {
+                break (x_try, r_try);
+            }
+            t *= 0.5;
+        };
+        let step: Vec<f64> = (0..n).map(|i| x_new[i] - x[i]).collect();
+        let step2: f64 = step.iter().map(|d| d * d).sum();
+        if t < 1e-3 || step2 == 0.0 {
+            // No descent along the Broyden direction: a fresh finite-difference Jacobian.
+            for j in 0..n {
+                let mut xp = x;
+                xp[j] += h;
+                let rp = res(&xp, &mut loads_at);
+                for i in 0..n {
+                    jac[(i, j)] = (rp[i] - r[i]) / h;
+                }
+            }
+            if norm(&r_new) >= rn {
+                continue;
+            }
+        } else {
+            // Broyden's good update: J += (Δr − J Δx) Δxᵀ / |Δx|².
+            for i in 0..n {
+                let jdx: f64 = (0..n).map(|k| jac[(i, k)] * step[k]).sum();
+                let u = (r_new[i] - r[i] - jdx) / step2;
                 for k in 0..n {
-                    jac[(i, k)] += u * dxv[k];
+                    jac[(i, k)] += u * step[k];
                 }
             }
         }
@@ -451,7 +471,7 @@ pub fn solve_quasi_steady(
     }
     Err(InflowNotConverged {
         iterations: MAX_ITERATIONS,
-        residual_m2_s2: r.rows(0, n).norm(),
+        residual_m2_s2: norm(&r),
     })
 }
 

@@ -113,17 +113,7 @@ impl Boomerang {
     }
 
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Boomerang, InputError> {
-        if text.trim().is_empty() {
-            return Err(InputError::Syntax {
-                file: path.to_path_buf(),
-                reason: "the file is empty; expected a boomerang description in TOML".into(),
-            });
-        }
-        let parsed: BoomerangFile = toml::from_str(text).map_err(|e| InputError::Syntax {
-            file: path.to_path_buf(),
-            reason: e.to_string().trim().replace('\n', " "),
-        })?;
-        compile(&parsed, path)
+        compile(&BoomerangFile::parse(text, path)?, path)
     }
 }
 

@@ -54,6 +54,22 @@ pub struct AeroFile {
     pub reversed_load: Option<String>,
 }
 
+impl BoomerangFile {
+    /// Parse the TOML text of a boomerang file (`path` names it in errors); no validation.
+    pub fn parse(text: &str, path: &std::path::Path) -> Result<Self, crate::error::InputError> {
+        let syntax = |reason: String| crate::error::InputError::Syntax {
+            file: path.to_path_buf(),
+            reason,
+        };
+        if text.trim().is_empty() {
+            return Err(syntax(
+                "the file is empty; expected a boomerang description in TOML".into(),
+            ));
+        }
+        toml::from_str(text).map_err(|e| syntax(e.to_string().trim().replace('\n', " ")))
+    }
+}
+
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BallastFile {
