@@ -114,8 +114,72 @@ impl Flight {
     }
     /// Horizontal distance of the last point from the launch point.
     pub fn distance_from_thrower_m(&self) -> f64 {
-        let l = self.landing();
-        ((l.pos_m[0] - self.start_m[0]).powi(2) + (l.pos_m[1] - self.start_m[1]).powi(2)).sqrt()
+        self.horizontal_distance_m(&self.landing().pos_m)
+    }
+
+    /// Horizontal distance of a point from the launch point.
+    pub fn horizontal_distance_m(&self, p: &[f64; 3]) -> f64 {
+        (p[0] - self.start_m[0]).hypot(p[1] - self.start_m[1])
+    }
+
+    /// Where and when the flight met the ground: Rapier's first contact if it has one, else
+    /// the last row (the landing of the models that stop there).
+    pub fn touchdown(&self) -> (f64, [f64; 3]) {
+        match self
+            .impact
+            .as_ref()
+            .and_then(|i| i.first_contact_t_s.zip(i.first_contact_cm_m))
+        {
+            Some((t, p)) => (t, p),
+            None => (self.landing().t_s, self.landing().pos_m),
+        }
+    }
+
+    /// The rows up to the touchdown (Rapier goes on rolling on the ground after it).
+    pub fn airborne(&self) -> &[Row] {
+        let t = self.touchdown().0;
+        let n = self.rows.iter().take_while(|r| r.t_s <= t).count();
+        &self.rows[..n.max(1)]
+    }
+
+    /// The largest nutation in the air (rigid models; `None` for the smoothed ones).
+    pub fn max_nutation_deg(&self) -> Option<f64> {
+        self.airborne()
+            .iter()
+            .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
+            .reduce(f64::max)
+    }
+
+    /// The smallest θ (disk inclination, Hess's Euler angle) in the air: how far it lay over.
+    pub fn min_theta_deg(&self) -> f64 {
+        self.airborne()
+            .iter()
+            .map(|r| r.theta_deg)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The closest horizontal approach to the thrower after the farthest point of the
+    /// flight: (time s, distance m, height m). Where a thrower would catch a returning
+    /// boomerang.
+    pub fn closest_return(&self) -> (f64, f64, f64) {
+        let rows = self.airborne();
+        let d: Vec<f64> = rows
+            .iter()
+            .map(|r| self.horizontal_distance_m(&r.pos_m))
+            .collect();
+        let far = d
+            .iter()
+            .enumerate()
+            .fold(0, |best, (i, x)| if *x > d[best] { i } else { best });
+        let (i, _) = d[far..]
+            .iter()
+            .enumerate()
+            .fold(
+                (0, f64::INFINITY),
+                |b, (i, x)| if *x < b.1 { (i, *x) } else { b },
+            );
+        let r = &rows[far + i];
+        (r.t_s, d[far + i], r.pos_m[2])
     }
 
     /// CSV with units in every header; 12 significant digits.

@@ -318,7 +318,8 @@ fn rapier_converges_to_the_reference() {
     });
     let env = Environment::from_launch(&l, true);
     let reference = Vector3::from(fly_reference(&rb, &l, &env, TIGHT).unwrap().landing().pos_m);
-    let errors: Vec<f64> = [1e-3, 5e-4, 2.5e-4, 1.25e-4]
+    let dts = [1e-3, 5e-4, 2.5e-4, 1.25e-4, 6.25e-5, 3.125e-5];
+    let errors: Vec<f64> = dts
         .iter()
         .map(|&dt| {
             let f = rapier(
@@ -333,10 +334,24 @@ fn rapier_converges_to_the_reference() {
             (Vector3::from(f.landing().pos_m) - reference).norm()
         })
         .collect();
-    assert!(errors.windows(2).all(|e| e[1] < e[0]), "errors {errors:?}");
-    let order = (errors[0] / errors[3]).log2() / 3.0;
+    // Not monotone step by step: where a fixed step meets a jump decides its error (seen
+    // on hess-6402: 41 µm at 2.5e-4 s and 42 µm at 1.25e-4 s). The least-squares order
+    // over six halvings is the measure (as in `validate`, convergence).
+    let (x, y): (Vec<f64>, Vec<f64>) = dts
+        .iter()
+        .zip(&errors)
+        .map(|(d, e)| (d.log2(), e.log2()))
+        .unzip();
+    let (mx, my) = (x.iter().sum::<f64>() / 6.0, y.iter().sum::<f64>() / 6.0);
+    let order = x
+        .iter()
+        .zip(&y)
+        .map(|(a, b)| (a - mx) * (b - my))
+        .sum::<f64>()
+        / x.iter().map(|a| (a - mx).powi(2)).sum::<f64>();
     assert!(order > 1.2, "observed order {order:.2}, errors {errors:?}");
     assert!(errors[3] < 1e-4, "errors {errors:?}");
+    assert!(errors[5] < errors[0] / 10.0, "errors {errors:?}");
 }
 
 /// Cutting the steps at flow reversal (the default) and stepping across the force jumps

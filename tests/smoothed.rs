@@ -502,18 +502,21 @@ fn tables_csv_round_trips_and_drives_a_flight() {
         .unwrap();
     assert!(out.status.success());
     let text = std::fs::read_to_string(&csv).unwrap();
+    // The contract columns, then (with inflow, the default) the inflow and T0η without it.
     assert_eq!(
         text.lines().next().unwrap(),
-        "alpha_deg,reduced_spin,f_xi,f_eta,f_zeta,t_xi,t_eta,t_zeta"
+        "alpha_deg,reduced_spin,f_xi,f_eta,f_zeta,t_xi,t_eta,t_zeta,v0_over_v,vs_over_v,vc_over_v,t_eta_without_inflow"
     );
     assert_eq!(text.lines().count(), 1 + 48);
     let t = AeroTables::read_csv(&csv).unwrap();
-    let b = shipped("hess-6402.toml");
-    let direct = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
-    let read = SmoothedModel::new(&b, CoefficientSource::Tables(t));
+    let c = boomerang::models::Compiled::load(std::path::Path::new(file)).unwrap();
+    let b = &c.boomerang;
+    let default_tables = (*c.tables(&b.aero_defaults).unwrap()).clone();
+    let direct = SmoothedModel::new(b, CoefficientSource::Tables(default_tables));
+    let read = SmoothedModel::new(b, CoefficientSource::Tables(t));
     let l = launch(LaunchFile::default());
-    let (a, c) = (direct.fly(&l).unwrap(), read.fly(&l).unwrap());
-    assert!((a.landing().pos_m[0] - c.landing().pos_m[0]).abs() < 1e-6);
+    let (a, r) = (direct.fly(&l).unwrap(), read.fly(&l).unwrap());
+    assert!((a.landing().pos_m[0] - r.landing().pos_m[0]).abs() < 1e-6);
 }
 
 #[test]

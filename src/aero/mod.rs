@@ -57,9 +57,14 @@ impl AeroSettings {
     };
 }
 
-/// The project default when neither a flag nor the boomerang file says otherwise. Chosen by
-/// measurement (README, "Aerodynamic defaults").
-pub const DEFAULT_SETTINGS: AeroSettings = AeroSettings::PLAIN;
+/// The project default when neither a flag nor the boomerang file says otherwise: Pitt–Peters
+/// inflow (dynamic in the full body, its quasi-steady limit in the smoothed models) and the
+/// load at the upstream quarter chord. Chosen by measurement on Hess's launches (README,
+/// "Aerodynamic defaults"; validation experiment `inflow`).
+pub const DEFAULT_SETTINGS: AeroSettings = AeroSettings {
+    inflow: InflowModel::PittPetersDynamic,
+    reversed_load: ReversedLoad::Upstream,
+};
 
 impl std::fmt::Display for AeroSettings {
     fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {

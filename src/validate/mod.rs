@@ -5,6 +5,8 @@
 //!
 //! Application layer: this module (like `cli`) does I/O; the physics stays in the library.
 
+mod inflow;
+
 use crate::plot::{self, Series};
 use boomerang::aero::AeroSettings;
 use boomerang::closed_form::{measured_omega_period_s, torque_free_period_s};
@@ -1603,6 +1605,7 @@ fn kind(name: &str) -> Option<Kind> {
         "ground_impact" => ground_impact,
         "wind" => wind,
         "trim" => trim,
+        "inflow" => inflow::inflow,
         _ => return None,
     })
 }
@@ -1633,6 +1636,8 @@ fn compare_golden(new: &str, old: &str, tol: &BTreeMap<String, f64>) -> Result<(
     for (k, (a, b)) in n.iter().zip(&o).enumerate().skip(1) {
         for ((col, x), y) in header.iter().zip(a.split(',')).zip(b.split(',')) {
             match tol.get(*col) {
+                // The same text matches whatever it is (e.g. "—" where a model has no value).
+                Some(_) if x == y => {}
                 Some(t) => {
                     let (xv, yv): (f64, f64) =
                         (x.parse().unwrap_or(f64::NAN), y.parse().unwrap_or(f64::NAN));

@@ -1,0 +1,317 @@
+//! Induced velocity and the reversed-flow load point: the kernel without them is the kernel
+//! before them, bit for bit; with them it behaves as momentum theory and thin-aerofoil
+//! theory say; every model flies them, and mirror images stay mirror images.
+
+use boomerang::aero::inflow::{solve_quasi_steady, Disk, RotorLoads};
+use boomerang::aero::{
+    blade_element_wrench, blade_element_wrench_in, element_wrench_in, AeroSettings, Conditions,
+    InflowModel, PackedAero, ReversedLoad,
+};
+use boomerang::launch::{hess_default, Launch};
+use boomerang::models::{self, Compiled, Model, ModelConfig};
+use boomerang::tables::{phase_average_balanced, Quadrature};
+use boomerang::Boomerang;
+use nalgebra::Vector3;
+use std::path::{Path, PathBuf};
+
+fn path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("boomerangs")
+        .join(name)
+}
+
+fn shipped(name: &str) -> Boomerang {
+    Boomerang::load(&path(name)).unwrap()
+}
+
+fn default_launch() -> Launch {
+    Launch::resolve(&hess_default(), Path::new("test")).unwrap()
+}
+
+/// The states of tests/data/kernel-before-inflow.txt, in its order.
+fn states() -> [(Vector3<f64>, Vector3<f64>); 4] {
+    [
+        (Vector3::new(-28.0, 0.0, 0.0), Vector3::new(0.0, 0.0, 75.4)),
+        (
+            Vector3::new(-20.0, 3.0, -2.5),
+            Vector3::new(1.5, -2.0, 60.0),
+        ),
+        (
+            Vector3::new(-5.0, -1.0, -3.0),
+            Vector3::new(-4.0, 3.0, 55.0),
+        ),
+        (Vector3::new(12.0, 7.0, 1.0), Vector3::new(0.3, 0.2, -40.0)),
+    ]
+}
+
+#[test]
+fn the_kernel_without_inflow_is_the_kernel_before_inflow() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/kernel-before-inflow.txt"),
+    )
+    .unwrap();
+    let mut checked = 0;
+    for line in text.lines().filter(|l| l.starts_with('(')) {
+        let name = line.split('"').nth(1).unwrap();
+        let rest = line.split("\", ").nth(1).unwrap();
+        let k: usize = rest.split(',').next().unwrap().trim().parse().unwrap();
+        let bits: Vec<u64> = rest
+            .split("0x")
+            .skip(1)
+            .map(|h| u64::from_str_radix(&h[..16], 16).unwrap())
+            .collect();
+        assert_eq!(bits.len(), 12, "{line}");
+        let b = shipped(&format!("{name}.toml"));
+        let packed = PackedAero::new(&b.aero);
+        let (v, w) = states()[k];
+        let to_bits = |x: &Vector3<f64>| [x.x.to_bits(), x.y.to_bits(), x.z.to_bits()];
+        let scalar = blade_element_wrench(&b.aero, &v, &w, 1.2);
+        let scalar_in = blade_element_wrench_in(&b.aero, &v, &w, 1.2, &Conditions::PLAIN);
+        let fast = packed.wrench(&v, &w, 1.2, &Conditions::PLAIN);
+        assert_eq!(scalar, scalar_in);
+        // The packed kernel, which every flight steps with: the same bits.
+        let got: Vec<u64> = [to_bits(&fast.force_n), to_bits(&fast.torque_nm)].concat();
+        assert_eq!(got, bits[6..], "{name} state {k}: packed");
+        // The scalar kernel now computes u = v + ω × r through the one flow function, in
+        // the packed kernel's order of additions: (v + ω_y r_z) − ω_z r_y instead of
+        // v + (ω_y r_z − ω_z r_y). Its sums move by rounding only (≤ 1e-15 of the element
+        // magnitudes); tables and smoothed flights are unchanged at 12 digits.
+        let old = |i: usize| {
+            Vector3::new(
+                f64::from_bits(bits[i]),
+                f64::from_bits(bits[i + 1]),
+                f64::from_bits(bits[i + 2]),
+            )
+        };
+        let (mut f_scale, mut t_scale) = (0.0, 0.0);
+        for el in &b.aero.elements {
+            let e = element_wrench_in(el, &b.aero.profiles, &v, &w, 1.2, &Conditions::PLAIN);
+            f_scale += e.force_n.norm();
+            t_scale += e.torque_nm.norm();
+        }
+        assert!(
+            (scalar.force_n - old(0)).norm() <= 1e-15 * f_scale,
+            "{name} state {k}: scalar force"
+        );
+        assert!(
+            (scalar.torque_nm - old(3)).norm() <= 1e-15 * t_scale,
+            "{name} state {k}: scalar torque"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 20);
+}
+
+#[test]
+fn inflow_opposes_the_thrust_in_the_tables_and_in_the_instantaneous_loads() {
+    for name in ["hess-6402.toml", "azuma-2004.toml", "classic-110.toml"] {
+        let b = shipped(name);
+        for al in [0.0f64, 5.0, 10.0, 20.0] {
+            for om in [0.5, 1.0, 2.0, 4.0] {
+                let at = |m| {
+                    phase_average_balanced(
+                        &b.aero,
+                        b.radius_m,
+                        1.0,
+                        om,
+                        al.to_radians(),
+                        &Quadrature::DEFAULT,
+                        &AeroSettings {
+                            inflow: m,
+                            reversed_load: ReversedLoad::Upstream,
+                        },
+                    )
+                    .unwrap()
+                };
+                let (none, _) = at(InflowModel::None);
+                assert!(none[2] > 0.0);
+                for m in [
+                    InflowModel::Uniform,
+                    InflowModel::Linear,
+                    InflowModel::PittPeters,
+                ] {
+                    let (with, s) = at(m);
+                    assert!(s.v0_m_s > 0.0, "{name} {m} α {al} Ω {om}: {s:?}");
+                    assert!(
+                        with[2] < none[2],
+                        "{name} {m} α {al} Ω {om}: F0ζ {} vs {}",
+                        with[2],
+                        none[2]
+                    );
+                }
+            }
+        }
+    }
+    // One instant of Hess's launch: uniform inflow balanced against the thrust lowers it.
+    let b = shipped("hess-6402.toml");
+    let p = PackedAero::new(&b.aero);
+    let (v, w) = (Vector3::new(-28.0, 0.0, -1.0), Vector3::new(0.0, 0.0, 75.4));
+    let disk = Disk::new(&v, 1.0, b.radius_m);
+    let loads = |c: &Conditions| RotorLoads::from_wrench(&p.wrench(&v, &w, 1.2, c), &disk);
+    let plain = loads(&Conditions::PLAIN).thrust_n;
+    let s = solve_quasi_steady(InflowModel::Uniform, &disk, 1.2, |s| {
+        loads(&Conditions {
+            inflow: Some(s.field(&disk)),
+            reversed_load: ReversedLoad::Leading,
+        })
+    })
+    .unwrap();
+    let with = loads(&Conditions {
+        inflow: Some(s.field(&disk)),
+        reversed_load: ReversedLoad::Leading,
+    })
+    .thrust_n;
+    assert!(
+        plain > 0.0 && with < plain && with > 0.5 * plain,
+        "{plain} → {with}"
+    );
+}
+
+#[test]
+fn the_upstream_load_point_moves_the_torque_not_the_force() {
+    let b = shipped("hess-6402.toml");
+    let w = Vector3::new(0.0, 0.0, 60.0);
+    let v = Vector3::new(-25.0, 2.0, -1.5);
+    let (mut reversed, mut forward) = (0, 0);
+    for el in &b.aero.elements {
+        let at = |l| {
+            element_wrench_in(
+                el,
+                &b.aero.profiles,
+                &v,
+                &w,
+                1.2,
+                &Conditions {
+                    inflow: None,
+                    reversed_load: l,
+                },
+            )
+        };
+        let (lead, up) = (at(ReversedLoad::Leading), at(ReversedLoad::Upstream));
+        assert_eq!(lead.force_n, up.force_n);
+        let u_c = (v + w.cross(&el.pos_body_m)).dot(&el.chord_dir_body);
+        let shift = if u_c < 0.0 {
+            reversed += 1;
+            (-0.5 * el.chord_m * el.chord_dir_body).cross(&lead.force_n)
+        } else {
+            forward += 1;
+            Vector3::zeros()
+        };
+        assert!(
+            (up.torque_nm - lead.torque_nm - shift).norm() <= 1e-15 * (1.0 + lead.torque_nm.norm())
+        );
+    }
+    // At an advance ratio above 1 both kinds of element are present.
+    assert!(
+        reversed > 0 && forward > 0,
+        "{reversed} reversed, {forward} forward"
+    );
+}
+
+#[test]
+fn left_handed_flights_are_mirror_images_with_inflow_in_every_model() {
+    let right = Compiled::load(&path("classic-110.toml")).unwrap();
+    let left = Compiled::load(&path("lefty-110.toml")).unwrap();
+    let l = Launch {
+        t_max_s: 1.5,
+        ..default_launch()
+    };
+    for model in [Model::Smoothed, Model::Rigid] {
+        let cfg = ModelConfig::new(model);
+        let (a, b) = (
+            models::fly(&right, &l, &cfg).unwrap(),
+            models::fly(&left, &l, &cfg).unwrap(),
+        );
+        let (pa, pb) = (a.landing().pos_m, b.landing().pos_m);
+        assert!(
+            (pa[0] - pb[0]).abs() < 1e-6
+                && (pa[1] + pb[1]).abs() < 1e-6
+                && (pa[2] - pb[2]).abs() < 1e-6,
+            "{model}: {pa:?} vs {pb:?}"
+        );
+    }
+}
+
+#[test]
+fn boomerang_files_set_aero_defaults_and_flags_override_them() {
+    let text = std::fs::read_to_string(path("classic-110.toml")).unwrap();
+    let with = format!("{text}\n[aero]\ninflow = \"uniform\"\nreversed_load = \"leading\"\n");
+    let b = Boomerang::from_toml_str(&with, Path::new("x.toml")).unwrap();
+    assert_eq!(
+        b.aero_defaults,
+        AeroSettings {
+            inflow: InflowModel::Uniform,
+            reversed_load: ReversedLoad::Leading
+        }
+    );
+    let c = Compiled::new(b);
+    let mut cfg = ModelConfig::new(Model::Smoothed);
+    assert_eq!(cfg.settings(&c).inflow, InflowModel::Uniform);
+    cfg.inflow = Some(InflowModel::None);
+    assert_eq!(cfg.settings(&c).inflow, InflowModel::None);
+    let bad = format!("{text}\n[aero]\ninflow = \"drees\"\n");
+    let e = Boomerang::from_toml_str(&bad, Path::new("x.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("x.toml") && e.contains("aero.inflow") && e.contains("pitt-peters"),
+        "{e}"
+    );
+    // The project default: Pitt–Peters, load upstream.
+    let plain = shipped("classic-110.toml");
+    assert_eq!(plain.aero_defaults.inflow, InflowModel::PittPetersDynamic);
+    assert_eq!(plain.aero_defaults.reversed_load, ReversedLoad::Upstream);
+}
+
+#[test]
+fn a_compiled_boomerang_builds_each_table_once() {
+    let c = Compiled::load(&path("classic-110.toml")).unwrap();
+    let l = Launch {
+        t_max_s: 0.3,
+        ..default_launch()
+    };
+    let cfg = ModelConfig::new(Model::Smoothed);
+    std::thread::scope(|s| {
+        for _ in 0..4 {
+            s.spawn(|| models::fly(&c, &l, &cfg).unwrap());
+        }
+    });
+    assert_eq!(c.tables_built(), 1);
+    let mut none = cfg.clone();
+    none.inflow = Some(InflowModel::None);
+    models::fly(&c, &l, &none).unwrap();
+    models::fly(&c, &l, &none).unwrap();
+    assert_eq!(c.tables_built(), 2);
+}
+
+#[test]
+fn options_that_do_not_fit_the_model_are_refused() {
+    let c = Compiled::load(&path("classic-110.toml")).unwrap();
+    let l = default_launch();
+    let mut cfg = ModelConfig::new(Model::Vassberg);
+    cfg.inflow = Some(InflowModel::Linear);
+    let e = models::fly(&c, &l, &cfg).unwrap_err().to_string();
+    assert!(e.contains("--inflow") && e.contains("vassberg"), "{e}");
+    let mut cfg = ModelConfig::new(Model::Rapier);
+    cfg.rtol = Some(1e-9);
+    assert!(models::fly(&c, &l, &cfg).is_err());
+}
+
+#[test]
+fn quasi_steady_inflow_in_the_vortex_ring_state_stops_the_flight_saying_why() {
+    // Hess's ψ = −30°, θ = 100° launch descends onto its disk near the end (hover).
+    let c = Compiled::load(&path("hess-6402.toml")).unwrap();
+    let lf = boomerang::launch::LaunchFile::load(&path("launches/hess-1973/psi30-theta100.toml"))
+        .unwrap();
+    let l = Launch::resolve(&hess_default().overridden_by(&lf), Path::new("x")).unwrap();
+    let mut cfg = ModelConfig::new(Model::Rigid);
+    cfg.inflow = Some(InflowModel::PittPeters);
+    let e = models::fly(&c, &l, &cfg).unwrap_err().to_string();
+    assert!(
+        e.contains("t = ") && e.contains("vortex-ring") && e.contains("pitt-peters-dynamic"),
+        "{e}"
+    );
+    // The dynamic model flies through it.
+    cfg.inflow = Some(InflowModel::PittPetersDynamic);
+    assert!(models::fly(&c, &l, &cfg).is_ok());
+}
