@@ -6,7 +6,7 @@ use boomerang::flight::Flight;
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
 use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::rapier_model::{self, ForceApplication, GyroMode, RapierOptions};
-use boomerang::rigid::{self, Environment, RigidBoomerang};
+use boomerang::rigid;
 use boomerang::smoothed::{CoefficientSource, SmoothedModel};
 use boomerang::tables::{AeroTables, DEFAULT_ALPHA_DEG, DEFAULT_REDUCED_SPIN};
 use boomerang::vassberg::VassbergBlades;
@@ -1296,34 +1296,24 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
     use std::time::Instant;
-    let b = Boomerang::load(file)?;
+    let c = Compiled::load(file)?;
+    let b = &c.boomerang;
     let repeats = repeats.max(3);
-    let time_tables = || -> Vec<f64> {
+    let defaults = b.aero_defaults;
+    let plain = AeroSettings::PLAIN;
+    let time_tables = |settings: &AeroSettings| -> Result<Vec<f64>, Error> {
         (0..repeats.min(21))
             .map(|_| {
                 let t0 = Instant::now();
-                std::hint::black_box(AeroTables::default_mesh(&b));
-                t0.elapsed().as_secs_f64()
+                std::hint::black_box(AeroTables::default_mesh_with(b, settings)?);
+                Ok(t0.elapsed().as_secs_f64())
             })
             .collect()
     };
-    let build = time_tables();
-    let build_one = rayon::ThreadPoolBuilder::new()
+    let one_thread = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
-        .map_err(|e| Error::Io(e.to_string()))?
-        .install(time_tables);
-    let model = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
-    let launch = resolve_launch(None, &LaunchFlags::default())?;
-    let mut evals = 0;
-    let fly: Vec<f64> = (0..repeats)
-        .map(|_| {
-            let t0 = Instant::now();
-            let f = model.fly(&launch).expect("default flight");
-            evals = f.rhs_evals_total;
-            t0.elapsed().as_secs_f64()
-        })
-        .collect();
+        .map_err(|e| Error::Io(e.to_string()))?;
     println!(
         "machine: {} logical cores, {} {}",
         std::thread::available_parallelism()
@@ -1333,38 +1323,56 @@ fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
         std::env::consts::ARCH
     );
     println!(
-        "boomerang {}: {} blade elements; default launch θ = 90°, ψ = −20°",
+        "boomerang {}: {} blade elements; default launch θ = 90°, ψ = −20°; default aerodynamics: {defaults}",
         b.name,
         b.aero.elements.len()
     );
-    println!(
-        "default tables (8 × 6), median of {}: {:.3} ms on {} threads, {:.3} ms on one",
-        build.len(),
-        1e3 * median(build),
-        rayon::current_num_threads(),
-        1e3 * median(build_one)
-    );
-    let t_fly = median(fly);
-    println!(
-        "smoothed flight, median of {repeats}: {:.1} µs ({:.0} flights/s), {evals} RHS evaluations",
-        1e6 * t_fly,
-        1.0 / t_fly
-    );
-    bench_rigid(&b, &launch)
+    let launch = resolve_launch(None, &LaunchFlags::default())?;
+    for (label, settings) in [("no inflow, load leading", plain), ("default", defaults)] {
+        let build = time_tables(&settings)?;
+        let build_one = one_thread.install(|| time_tables(&settings))?;
+        println!(
+            "default tables (8 × 6), {label}, median of {}: {:.3} ms on {} threads, {:.3} ms on one",
+            build.len(),
+            1e3 * median(build),
+            rayon::current_num_threads(),
+            1e3 * median(build_one)
+        );
+        let model = SmoothedModel::new(
+            b,
+            CoefficientSource::Tables((*c.tables(&settings)?).clone()),
+        );
+        let mut evals = 0;
+        let fly: Vec<f64> = (0..repeats)
+            .map(|_| {
+                let t0 = Instant::now();
+                let f = model.fly(&launch).expect("default flight");
+                evals = f.rhs_evals_total;
+                t0.elapsed().as_secs_f64()
+            })
+            .collect();
+        let t_fly = median(fly);
+        println!(
+            "smoothed flight, {label}, median of {repeats}: {:.1} µs ({:.0} flights/s), {evals} RHS evaluations",
+            1e6 * t_fly,
+            1.0 / t_fly
+        );
+    }
+    bench_rigid(&c, &launch)
 }
 
 /// Full-model figures: time per flight of the default launch for `rigid` and `rapier`,
 /// steps, µs per step split into aerodynamics and the rest, heap allocations.
-fn bench_rigid(b: &Boomerang, launch: &Launch) -> Result<(), Error> {
+fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
     use boomerang::aero::blade_element_wrench;
     use std::sync::atomic::Ordering::Relaxed;
     use std::time::Instant;
+    let b = &c.boomerang;
     let allocs = || crate::ALLOCATIONS.load(Relaxed);
-    let env = Environment::from_launch(launch, true);
-    let rb = RigidBoomerang::new(b);
+    let rb = &c.rigid;
     // One blade-element evaluation (all elements), at the launch state: the packed
     // kernel the flights use, and the scalar one it is checked against.
-    let s0 = rigid::initial_state(&rb, launch);
+    let s0 = rigid::initial_state(rb, launch);
     let n_eval = 20_000;
     let time_eval = |f: &dyn Fn(&nalgebra::Vector3<f64>) -> boomerang::aero::Wrench| {
         let t0 = Instant::now();
@@ -1427,29 +1435,41 @@ fn bench_rigid(b: &Boomerang, launch: &Launch) -> Result<(), Error> {
         );
         Ok(())
     };
-    run("rigid (reference, DOPRI5 rtol 1e-9)", &|| {
-        Ok(rigid::fly_reference(
-            &rb,
-            launch,
-            &env,
-            rigid::REFERENCE_TOLERANCE,
-        )?)
-    })?;
     let o = RapierOptions {
         after_landing_s: 0.0,
         ..RapierOptions::default()
     };
-    run(
-        &format!("rapier (dt {:e} s, to first contact)", o.dt_s),
-        &|| Ok(rapier_model::fly(b, launch, &env, &o)?),
-    )?;
     let coarse = RapierOptions { dt_s: 1e-3, ..o };
-    run("rapier (dt 1e-3 s, to first contact)", &|| {
-        Ok(rapier_model::fly(b, launch, &env, &coarse)?)
-    })?;
+    let plain = ModelConfig {
+        inflow: Some(InflowModel::None),
+        reversed_load: Some(ReversedLoad::Leading),
+        ..ModelConfig::new(Model::Rigid)
+    };
+    let with_default = ModelConfig::new(Model::Rigid);
+    for (label, base) in [
+        ("no inflow, load leading", &plain),
+        ("default aerodynamics", &with_default),
+    ] {
+        let rigid_cfg = base.clone();
+        run(
+            &format!("rigid (reference, DOPRI5 rtol 1e-9), {label}"),
+            &|| models::fly(c, launch, &rigid_cfg),
+        )?;
+        for opts in [o, coarse] {
+            let cfg = ModelConfig {
+                model: Model::Rapier,
+                rapier: opts,
+                ..base.clone()
+            };
+            run(
+                &format!("rapier (dt {:e} s, to first contact), {label}", opts.dt_s),
+                &|| models::fly(c, launch, &cfg),
+            )?;
+        }
+    }
     // Rapier's own step, high above the ground with no forces: the floor under any
     // `rapier` flight at a given dt.
-    let mut high = rigid::initial_state(&rb, launch);
+    let mut high = rigid::initial_state(rb, launch);
     high.pos_m.z = 1000.0;
     let steps = 20_000;
     let step_us = |shapes: bool| {
