@@ -1266,6 +1266,22 @@ fn trim(
     if trims.is_empty() {
         println!("no trim angle of incidence in −5° … 45°");
     }
+    if let Some(v) = vassberg {
+        // Vassberg's level flight (α = 0) at this reduced spin.
+        let chi = reduced_spin * v.radius_m / b.radius_m;
+        match boomerang::vassberg::level_flight(&v, b.mass_kg, b.i3(), chi, rho, g) {
+            Some((theta, speed)) => {
+                println!("level-flight inclination: {:.4} deg", theta.to_degrees());
+                println!(
+                    "  (α = 0, sin²θ = (m R²/I3) κ/χ; the turn's speed {speed:.3} m/s, spin {:.3} rev/s)",
+                    chi * speed / v.radius_m / (2.0 * std::f64::consts::PI)
+                );
+            }
+            None => println!(
+                "level-flight inclination: none (sin²θ = (m R²/I3) κ/χ > 1 at χ = {chi:.4}: too little spin for level flight)"
+            ),
+        }
+    }
     for t in &trims {
         let c = m.coeffs(reduced_spin, t.alpha_rad);
         println!(

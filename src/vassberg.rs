@@ -38,6 +38,35 @@ pub fn cm_bar(chi: f64, alpha: f64, cl0: f64, cla: f64) -> f64 {
                 + (1.0 - ch * ch).sqrt() / (4.0 * PI) * (ch + 1.0 / (2.0 * ch)))
 }
 
+/// Level flight at α = 0 (the velocity in the disk plane, Hess's simple model (5.16)), from
+/// the stationary-α condition (5.2) with the forces of a steady horizontal turn: the lift
+/// L = ½ρV² N R C C̄L, tilted by θ from the vertical, carries the weight (L cos θ = m g)
+/// and turns the path (L sin θ = m V²/R_turn), and the precession of the spin,
+/// M/(I3 ω sin θ), keeps pace with the turn V/R_turn. Together
+///     sin²θ = (m R²/I3) κ/χ,  κ = C̄M/C̄L = 2χ/(3 + 2χ²) at α = 0,
+/// independent of C_l0 and C_lα (Vassberg's level-flight condition). Returns θ (rad) and the
+/// speed V (m/s) of that turn, or `None` where sin²θ > 1 (too little spin for level flight).
+pub fn level_flight(
+    blades: &VassbergBlades,
+    mass_kg: f64,
+    i3_kg_m2: f64,
+    chi: f64,
+    density_kg_m3: f64,
+    gravity_m_s2: f64,
+) -> Option<(f64, f64)> {
+    let (cl0, cla) = (blades.cl0, blades.cl_alpha_per_rad);
+    let kappa = cm_bar(chi, 0.0, cl0, cla) / cl_bar(chi, 0.0, cl0, cla);
+    let r = blades.radius_m;
+    let s2 = mass_kg * r * r * kappa / (i3_kg_m2 * chi);
+    if !(s2.is_finite() && (0.0..=1.0).contains(&s2)) {
+        return None;
+    }
+    let theta = s2.sqrt().asin();
+    let lift_per_q = blades.blades * r * blades.chord_m * cl_bar(chi, 0.0, cl0, cla);
+    let v2 = 2.0 * mass_kg * gravity_m_s2 / (density_kg_m3 * lift_per_q * theta.cos());
+    (v2.is_finite() && v2 > 0.0).then(|| (theta, v2.sqrt()))
+}
+
 /// ⟨∫₀¹ |a+bη|(a+bη) cos ψ dη⟩ and ⟨∫₀¹ |a+bη|(a+bη) η dη⟩ over ψ, a = cos ψ, b = χ:
 /// the in-plane drag along the flight path and the spin-down moment of a constant C_D.
 /// Inner integrals in closed form; the ψ average by Gauss–Legendre on the smooth pieces

@@ -325,3 +325,26 @@ fn inspect_json_has_the_contract_keys() {
     }
     assert_eq!(v["inertia_principal_kg_m2"].as_array().unwrap().len(), 3);
 }
+
+/// Vassberg's Table II boomerang, each figure within 2 % (issue 12).
+#[test]
+fn vassberg_2012_matches_his_table_ii() {
+    let b = shipped("vassberg-2012.toml");
+    let i = b.inertia_principal_kg_m2;
+    for (got, want, what) in [
+        (b.mass_kg, 0.3021, "m"),
+        (b.radius_m, 0.3048, "R"),
+        (b.area_m2, 0.03858, "planform area"),
+        (i.x, 9.60e-4, "I1"),
+        (i.y, 4.067e-3, "I2"),
+        (i.z, 5.028e-3, "I3"),
+    ] {
+        assert!(rel(got, want) < 0.02, "{what}: {got} vs {want}");
+    }
+    let v = boomerang::vassberg::VassbergBlades::from_boomerang(&b, None);
+    assert!(rel(v.cl0, 0.262) < 0.02 && rel(v.cl_alpha_per_rad, 3.056) < 0.02, "{v:?}");
+    assert_eq!(v.blades, 2.0);
+    // The blade elements reach R from the c.m. on the two radial blades.
+    let tip = b.aero.elements.iter().map(|e| e.pos_body_m.norm()).fold(0.0, f64::max);
+    assert!(rel(tip + 0.5 * b.aero.elements[0].span_m, 0.3048) < 0.002, "tip {tip}");
+}

@@ -668,3 +668,74 @@ fn alpha_identically_zero_reduces_to_the_simple_model() {
         );
     }
 }
+
+/// Vassberg's level flight (α = 0): launched at the inclination and speed that
+/// `vassberg::level_flight` gives, the vassberg model (no drag, no spin-down in Vassberg's
+/// model) circles at constant height, speed, α and θ, on the turn radius m V²/(L sin θ).
+#[test]
+fn vassberg_level_flight_inclination_gives_a_flight_that_stays_level() {
+    use boomerang::models::{self, Compiled, Model, ModelConfig};
+    use boomerang::vassberg::{cl_bar, level_flight, VassbergBlades};
+    let c = Compiled::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/vassberg-2012.toml"),
+    )
+    .unwrap();
+    let b = &c.boomerang;
+    let vb = VassbergBlades::from_boomerang(b, None);
+    assert_eq!(vb.cd0, 0.0);
+    assert!(
+        (vb.cl0 - 0.262).abs() < 0.262 * 0.02 && (vb.cl_alpha_per_rad - 3.056).abs() < 3.056 * 0.02
+    );
+    let (rho, g) = (1.2, 9.8);
+    for chi in [2.2, 2.5, 3.0] {
+        let (theta, v) = level_flight(&vb, b.mass_kg, b.i3(), chi, rho, g).unwrap();
+        let l = boomerang::launch::Launch {
+            spin_rad_s: chi * v / vb.radius_m,
+            speed_m_s: v,
+            alpha_rad: 0.0,
+            theta_rad: theta,
+            phi_rad: 0.0,
+            psi_rad: 0.0,
+            position_m: [0.0, 0.0, 10.0],
+            t_max_s: 2.0,
+            output_interval_s: 0.05,
+            density_kg_m3: rho,
+            gravity_m_s2: g,
+            ..launch(LaunchFile::default())
+        };
+        let f = models::fly(&c, &l, &ModelConfig::new(Model::Vassberg)).unwrap();
+        let lift = 0.5
+            * rho
+            * v
+            * v
+            * vb.blades
+            * vb.radius_m
+            * vb.chord_m
+            * cl_bar(chi, 0.0, vb.cl0, vb.cl_alpha_per_rad);
+        let turn = b.mass_kg * v * v / (lift * theta.sin());
+        for r in &f.rows {
+            assert!(
+                (r.pos_m[2] - 10.0).abs() < 1e-5,
+                "χ {chi}: z {} at t {}",
+                r.pos_m[2],
+                r.t_s
+            );
+            assert!(
+                (r.theta_deg - theta.to_degrees()).abs() < 1e-4,
+                "χ {chi}: θ {}",
+                r.theta_deg
+            );
+            assert!(r.alpha_deg.abs() < 1e-4 && (r.speed_m_s - v).abs() < 1e-6 * v);
+            // On a circle through the start, centred a turn radius away.
+            let d = r.pos_m[0].hypot(r.pos_m[1]);
+            let chord = 2.0 * turn * (0.5 * v * r.t_s / turn).sin();
+            assert!(
+                (d - chord).abs() < 1e-4 * turn,
+                "χ {chi}: {d} vs {chord} at t {}",
+                r.t_s
+            );
+        }
+    }
+    // Below the spin where sin²θ would exceed 1 there is no level flight.
+    assert!(level_flight(&vb, b.mass_kg, b.i3(), 1.0, rho, g).is_none());
+}

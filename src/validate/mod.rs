@@ -8,7 +8,7 @@
 mod inflow;
 
 use crate::plot::{self, Series};
-use boomerang::aero::AeroSettings;
+use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
 use boomerang::closed_form::{measured_omega_period_s, torque_free_period_s};
 use boomerang::flight::{Flight, Impact};
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile};
@@ -61,6 +61,17 @@ struct ExperimentFile {
     /// copy (columns not listed must match as text).
     #[serde(default)]
     golden: BTreeMap<String, BTreeMap<String, f64>>,
+    /// Aerodynamic options for every flight of the experiment that does not set its own
+    /// (default: each boomerang's defaults).
+    #[serde(default)]
+    aero: Option<AeroKeys>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AeroKeys {
+    inflow: Option<String>,
+    reversed_load: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -242,6 +253,8 @@ struct Runner {
     pb: ProgressBar,
     root: PathBuf,
     cache: std::sync::Mutex<BTreeMap<String, Arc<Compiled>>>,
+    /// The running experiment's `[aero]` keys: (inflow, reversed load), each optional.
+    aero: std::sync::Mutex<(Option<InflowModel>, Option<ReversedLoad>)>,
 }
 
 impl Runner {
@@ -265,6 +278,21 @@ impl Runner {
     /// As `run`, with the wall time of each flight (s).
     fn run_timed(&self, specs: &[RunSpec]) -> Vec<(Result<Flight, String>, f64)> {
         self.pb.inc_length(specs.len() as u64);
+        let (inflow, reversed_load) = *self.aero.lock().expect("aero");
+        let specs: Vec<RunSpec> = specs
+            .iter()
+            .map(|s| match s.settings {
+                Some(_) => s.clone(),
+                None if inflow.is_none() && reversed_load.is_none() => s.clone(),
+                None => {
+                    let d = s.b.aero_defaults;
+                    s.clone().with_settings(AeroSettings {
+                        inflow: inflow.unwrap_or(d.inflow),
+                        reversed_load: reversed_load.unwrap_or(d.reversed_load),
+                    })
+                }
+            })
+            .collect();
         specs
             .par_iter()
             .map(|s| {
@@ -1591,6 +1619,30 @@ fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), Stri
 
 // ---------------------------------------------------------------- runner and report
 
+/// An experiment's `[aero]` keys, checked.
+fn aero_keys(e: &ExperimentFile) -> Result<(Option<InflowModel>, Option<ReversedLoad>), String> {
+    let Some(a) = &e.aero else {
+        return Ok((None, None));
+    };
+    let inflow = a
+        .inflow
+        .as_ref()
+        .map(|s| {
+            s.parse::<InflowModel>()
+                .map_err(|x| format!("field `aero.inflow`: expected {x}, got \"{s}\""))
+        })
+        .transpose()?;
+    let reversed_load = a
+        .reversed_load
+        .as_ref()
+        .map(|s| {
+            s.parse::<ReversedLoad>()
+                .map_err(|x| format!("field `aero.reversed_load`: expected {x}, got \"{s}\""))
+        })
+        .transpose()?;
+    Ok((inflow, reversed_load))
+}
+
 type Kind = fn(&Runner, &Params, &Path, &mut Outcome) -> Result<(), String>;
 
 fn kind(name: &str) -> Option<Kind> {
@@ -1674,8 +1726,9 @@ pub fn run(args: &ValidateArgs) -> Result<bool, String> {
         let e: ExperimentFile = toml::from_str(&text)
             .map_err(|e| format!("{}: {}", f.display(), e.to_string().trim()))?;
         if kind(&e.kind).is_none() {
-            return Err(format!("{}: field `kind`: expected one of torque_free, convergence, scaling, vassberg, hess_launches, smoothing_map, instability, ground_impact, wind, trim, got {}", f.display(), e.kind));
+            return Err(format!("{}: field `kind`: expected one of torque_free, convergence, scaling, vassberg, hess_launches, smoothing_map, instability, ground_impact, wind, trim, inflow, got {}", f.display(), e.kind));
         }
+        aero_keys(&e).map_err(|why| format!("{}: {why}", f.display()))?;
         if args.only.as_ref().is_none_or(|o| *o == e.id) {
             exps.push(e);
         }
@@ -1712,6 +1765,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, String> {
         pb: pb.clone(),
         root: args.root.clone(),
         cache: Default::default(),
+        aero: Default::default(),
     };
     let started = std::time::Instant::now();
     let mut results = Vec::new();
@@ -1727,6 +1781,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, String> {
                 params.insert(k.clone(), v.clone());
             }
         }
+        *runner.aero.lock().expect("aero") = aero_keys(&e)?;
         let t0 = std::time::Instant::now();
         let mut o = Outcome::default();
         let outcome =
