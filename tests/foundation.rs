@@ -342,9 +342,20 @@ fn vassberg_2012_matches_his_table_ii() {
         assert!(rel(got, want) < 0.02, "{what}: {got} vs {want}");
     }
     let v = boomerang::vassberg::VassbergBlades::from_boomerang(&b, None);
-    assert!(rel(v.cl0, 0.262) < 0.02 && rel(v.cl_alpha_per_rad, 3.056) < 0.02, "{v:?}");
+    assert!(
+        rel(v.cl0, 0.262) < 0.02 && rel(v.cl_alpha_per_rad, 3.056) < 0.02,
+        "{v:?}"
+    );
     assert_eq!(v.blades, 2.0);
     // The blade elements reach R from the c.m. on the two radial blades.
-    let tip = b.aero.elements.iter().map(|e| e.pos_body_m.norm()).fold(0.0, f64::max);
-    assert!(rel(tip + 0.5 * b.aero.elements[0].span_m, 0.3048) < 0.002, "tip {tip}");
+    let tip = b
+        .aero
+        .elements
+        .iter()
+        .map(|e| e.pos_body_m.norm())
+        .fold(0.0, f64::max);
+    assert!(
+        rel(tip + 0.5 * b.aero.elements[0].span_m, 0.3048) < 0.002,
+        "tip {tip}"
+    );
 }

@@ -315,3 +315,68 @@ fn quasi_steady_inflow_in_the_vortex_ring_state_stops_the_flight_saying_why() {
     cfg.inflow = Some(InflowModel::PittPetersDynamic);
     assert!(models::fly(&c, &l, &cfg).is_ok());
 }
+
+/// The tables hold the inflow fixed in the (ξ, η, ζ) frame while the body turns under it;
+/// the full body builds its field from the disk at each instant. With the same inflow state
+/// the two must give the same average: the tables' exact phase average against a plain
+/// average of the instantaneous kernel over equal phases, each with its own disk.
+#[test]
+fn tables_and_the_full_body_read_the_same_inflow_field() {
+    use boomerang::aero::inflow::InflowState;
+    use boomerang::tables::phase_average_in;
+    use nalgebra::Rotation3;
+    use std::f64::consts::PI;
+    for name in ["hess-6402.toml", "lefty-110.toml"] {
+        let b = shipped(name);
+        let spin = b.handedness.spin_sign();
+        let state = InflowState {
+            v0_m_s: 0.02,
+            vs_m_s: 0.03,
+            vc_m_s: 0.04,
+        };
+        for (om, al) in [(1.0f64, 5f64), (2.0, 15.0)] {
+            let alpha = al.to_radians();
+            let exact = phase_average_in(
+                &b.aero,
+                b.radius_m,
+                spin,
+                om,
+                alpha,
+                &Quadrature::DEFAULT,
+                ReversedLoad::Upstream,
+                Some(&state),
+            );
+            let omega_body = Vector3::new(0.0, 0.0, spin * om / b.radius_m);
+            let v_frame = Vector3::new(-alpha.cos(), 0.0, -alpha.sin());
+            let n = 40_000;
+            let mut total = [0.0; 6];
+            for k in 0..n {
+                let rot = Rotation3::from_axis_angle(
+                    &Vector3::z_axis(),
+                    2.0 * PI * (k as f64 + 0.5) / n as f64,
+                );
+                let v_body = rot.inverse() * v_frame;
+                let disk = Disk::new(&v_body, spin, b.radius_m);
+                let c = Conditions {
+                    inflow: Some(state.field(&disk)),
+                    reversed_load: ReversedLoad::Upstream,
+                };
+                let w = blade_element_wrench_in(&b.aero, &v_body, &omega_body, 1.0, &c);
+                let (f, t) = (rot * w.force_n, rot * w.torque_nm);
+                for i in 0..3 {
+                    total[i] += f[i] / n as f64;
+                    total[i + 3] += t[i] / n as f64;
+                }
+            }
+            let a2 = b.radius_m * b.radius_m;
+            for i in 0..6 {
+                let brute = total[i] / if i < 3 { a2 } else { a2 * b.radius_m };
+                assert!(
+                    (brute - exact[i]).abs() < 2e-5 * (exact[2].abs() + 1e-3),
+                    "{name} Ω {om} α {al}: component {i}: {brute} vs {}",
+                    exact[i]
+                );
+            }
+        }
+    }
+}
