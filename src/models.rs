@@ -65,10 +65,7 @@ impl std::fmt::Display for Model {
 impl std::str::FromStr for Model {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        Model::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| "one of smoothed, vassberg, rigid, rapier".to_string())
+        crate::aero::inflow::parse_named(s, &Model::ALL, Model::name)
     }
 }
 

@@ -4,15 +4,16 @@
 //!
 //! Edge policy (JSBSim habit): outside the mesh the splines extrapolate linearly (Hess §8).
 
-use crate::aero::flow::{chord_normal, Sinusoid};
+use crate::aero::flow::PhaseFlow;
 use crate::aero::inflow::{solve_quasi_steady, Disk, InflowNotConverged, InflowState, RotorLoads};
 use crate::aero::{
     element_wrench_in, AeroSettings, Conditions, InflowField, InflowModel, ReversedLoad, Wrench,
 };
 use crate::error::InputError;
 use crate::error::SimError;
-use crate::model::boomerang::AeroModel;
+use crate::model::boomerang::{AeroModel, BladeElement};
 use crate::model::Boomerang;
+use crate::model::Profile;
 use crate::spline::DoublyCubicSpline;
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
@@ -139,7 +140,6 @@ pub fn phase_average_in(
     reversed_load: ReversedLoad,
     inflow: Option<&InflowState>,
 ) -> Coeffs {
-    let max_piece_rad = quadrature.max_piece_rad;
     let v = 1.0;
     let omega = spin_sign * reduced_spin * v / radius_m;
     let (v_xi, v_zeta) = (-v * alpha_rad.cos(), -v * alpha_rad.sin());
@@ -151,164 +151,31 @@ pub fn phase_average_in(
     let disk_frame = Disk::new(&Vector3::new(v_xi, 0.0, v_zeta), spin_sign, radius_m);
     let field_frame = inflow.map(|s| s.field(&disk_frame));
     for el in &aero.elements {
-        let c = el.chord_dir_body;
-        let beta = c.y.atan2(c.x);
-        let b = chord_normal(
-            &el.pos_body_m.into(),
-            &c.into(),
-            &[0.0; 3],
-            &omega_body.into(),
-        )
-        .0;
-        // u_n(φ) = v_ζ + v_i: v0 + g·R(φ) r, a sinusoid in φ (body → frame is R(φ)).
-        let r = el.pos_body_m;
-        let normal = match &field_frame {
-            None => Sinusoid {
-                a: 0.0,
-                b: 0.0,
-                c: v_zeta,
-            },
-            Some(f) => {
-                let g = f.gradient_per_s;
-                Sinusoid {
-                    a: g.x * r.x + g.y * r.y,
-                    b: g.y * r.x - g.x * r.y,
-                    c: v_zeta + f.v0_m_s + g.z * r.z,
-                }
-            }
+        let flow = PhaseFlow::of_element(
+            &el.pos_body_m,
+            &el.chord_dir_body,
+            v_xi,
+            v_zeta,
+            &omega_body,
+            field_frame.as_ref(),
+        );
+        element_cuts(
+            el,
+            &aero.profiles,
+            &flow,
+            v_xi,
+            quadrature,
+            &mut kinks,
+            &mut cuts,
+        );
+        let frame = Frame {
+            v_xi,
+            v_zeta,
+            omega_body,
+            field: field_frame,
+            reversed_load,
         };
-        let chordwise = Sinusoid {
-            a: v_xi * beta.cos(),
-            b: -v_xi * beta.sin(),
-            c: b,
-        };
-        let constant_normal = normal.a == 0.0 && normal.b == 0.0;
-        let u_n0 = normal.c;
-        // Chordwise speeds at which a coefficient has a kink: α* = κ − α0 for each kink κ
-        // of either profile, and u_c = 0 (reversal). Spurious extra cuts are harmless.
-        kinks.clear();
-        aero.profiles[el.profile].kink_angles(&mut kinks);
-        let n_normal = kinks.len();
-        aero.profiles[el.reversed_profile].kink_angles(&mut kinks);
-        cuts.clear();
-        cuts.push(0.0);
-        cuts.push(2.0 * PI);
-        let roots = |uc: f64| -> Option<[f64; 2]> {
-            if v_xi.abs() == 0.0 {
-                return None;
-            }
-            let cosv = (uc - b) / v_xi;
-            (cosv.abs() <= 1.0).then(|| {
-                let x = cosv.acos();
-                [
-                    (x - beta).rem_euclid(2.0 * PI),
-                    (-x - beta).rem_euclid(2.0 * PI),
-                ]
-            })
-        };
-        // Flow reversal (u_c = 0). Next to it the integrand has complex singularities at a
-        // distance δ ≈ |u_n|/|v_ξ| from the real axis (where u_c = ±i u_n): grade the cuts
-        // geometrically toward each reversal point so Gauss–Legendre stays at round-off.
-        // At u_n = 0 (α = 0) the reversal is a plain kink: one cut, no grading.
-        if let Some(rs) = roots(0.0) {
-            for r in rs {
-                let delta = if constant_normal {
-                    u_n0.abs() / v_xi.abs()
-                } else {
-                    normal.at(r).abs() / v_xi.abs()
-                };
-                cuts.push(r);
-                let mut d = if delta > 0.0 {
-                    quadrature.grade_start * delta
-                } else {
-                    1.0
-                };
-                while d < 0.5 {
-                    cuts.push((r + d).rem_euclid(2.0 * PI));
-                    cuts.push((r - d).rem_euclid(2.0 * PI));
-                    d *= quadrature.grade_ratio;
-                }
-            }
-        }
-        for (k, kappa) in kinks.iter().enumerate() {
-            let twist = if k < n_normal {
-                el.zero_lift_rad
-            } else {
-                el.reversed_zero_lift_rad
-            };
-            let t = (kappa - twist).tan();
-            if t != 0.0 && t.is_finite() {
-                if constant_normal {
-                    let m = (u_n0 / t).abs();
-                    for uc in [m, -m] {
-                        if let Some(rs) = roots(uc) {
-                            cuts.extend_from_slice(&rs);
-                        }
-                    }
-                } else {
-                    // u_n = ∓t u_c on either side: each a sinusoid.
-                    for k in [t, -t] {
-                        if let Some(rs) = normal.plus(&chordwise, k).roots() {
-                            cuts.extend_from_slice(&rs);
-                        }
-                    }
-                }
-            }
-        }
-        cuts.sort_by(f64::total_cmp);
-        for w in cuts.windows(2) {
-            let (lo, hi) = (w[0], w[1]);
-            if hi - lo < 1e-15 {
-                continue;
-            }
-            // Between kinks the integrand is analytic; split wide pieces so each is at
-            // most `max_piece_rad` (Gauss–Legendre's error falls geometrically with it).
-            let n_sub = ((hi - lo) / max_piece_rad).ceil().max(1.0) as usize;
-            let width = (hi - lo) / n_sub as f64;
-            for sub in 0..n_sub {
-                let mid = lo + width * (sub as f64 + 0.5);
-                let half = 0.5 * width;
-                // Narrow pieces (between close kinks) need fewer nodes for the same error.
-                let rule: &[(f64, f64)] = if width < quadrature.narrow_piece_rad {
-                    &GL5
-                } else {
-                    &GL10
-                };
-                for &(x, wt) in rule {
-                    let (sin_p, cos_p) = (mid + half * x).sin_cos();
-                    // Frame → body is a rotation by −φ1 about ζ.
-                    let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
-                    let conditions = Conditions {
-                        // Frame → body: the gradient turned by −φ1 about ζ.
-                        inflow: field_frame.map(|f| InflowField {
-                            v0_m_s: f.v0_m_s,
-                            gradient_per_s: Vector3::new(
-                                f.gradient_per_s.x * cos_p + f.gradient_per_s.y * sin_p,
-                                -f.gradient_per_s.x * sin_p + f.gradient_per_s.y * cos_p,
-                                f.gradient_per_s.z,
-                            ),
-                        }),
-                        reversed_load,
-                    };
-                    let wr = element_wrench_in(
-                        el,
-                        &aero.profiles,
-                        &vel_body,
-                        &omega_body,
-                        1.0,
-                        &conditions,
-                    );
-                    let s = wt * half;
-                    let (f, t) = (wr.force_n, wr.torque_nm);
-                    total[0] += s * (cos_p * f.x - sin_p * f.y);
-                    total[1] += s * (sin_p * f.x + cos_p * f.y);
-                    total[2] += s * f.z;
-                    total[3] += s * (cos_p * t.x - sin_p * t.y);
-                    total[4] += s * (sin_p * t.x + cos_p * t.y);
-                    total[5] += s * t.z;
-                }
-            }
-        }
+        integrate_element(el, &aero.profiles, &cuts, &frame, quadrature, &mut total);
     }
     let scale_f = 1.0 / (2.0 * PI * v * v * radius_m * radius_m);
     let scale_t = scale_f / radius_m;
@@ -320,6 +187,165 @@ pub fn phase_average_in(
         total[4] * scale_t,
         total[5] * scale_t,
     ]
+}
+
+/// The cut points in φ ∈ [0, 2π] of one element: where a coefficient has a kink
+/// (α* = κ − α0 for each kink κ of either profile) and flow reversal (u_c = 0), with graded
+/// cuts toward the reversals. Spurious extra cuts are harmless.
+fn element_cuts(
+    el: &BladeElement,
+    profiles: &[Profile],
+    flow: &PhaseFlow,
+    v_xi: f64,
+    quadrature: &Quadrature,
+    kinks: &mut Vec<f64>,
+    cuts: &mut Vec<f64>,
+) {
+    let (chordwise, normal) = (&flow.chordwise, &flow.normal);
+    let (b, beta) = (chordwise.c, flow.chord_angle_rad);
+    let constant_normal = normal.a == 0.0 && normal.b == 0.0;
+    let u_n0 = normal.c;
+    kinks.clear();
+    profiles[el.profile].kink_angles(kinks);
+    let n_normal = kinks.len();
+    profiles[el.reversed_profile].kink_angles(kinks);
+    cuts.clear();
+    cuts.push(0.0);
+    cuts.push(2.0 * PI);
+    // The phases where u_c = v_ξ cos(φ + β) + b takes the value uc.
+    let roots = |uc: f64| -> Option<[f64; 2]> {
+        if v_xi.abs() == 0.0 {
+            return None;
+        }
+        let cosv = (uc - b) / v_xi;
+        (cosv.abs() <= 1.0).then(|| {
+            let x = cosv.acos();
+            [
+                (x - beta).rem_euclid(2.0 * PI),
+                (-x - beta).rem_euclid(2.0 * PI),
+            ]
+        })
+    };
+    // Flow reversal (u_c = 0). Next to it the integrand has complex singularities at a
+    // distance δ ≈ |u_n|/|v_ξ| from the real axis (where u_c = ±i u_n): grade the cuts
+    // geometrically toward each reversal point so Gauss–Legendre stays at round-off.
+    // At u_n = 0 (α = 0) the reversal is a plain kink: one cut, no grading.
+    if let Some(rs) = roots(0.0) {
+        for r in rs {
+            let delta = if constant_normal {
+                u_n0.abs() / v_xi.abs()
+            } else {
+                normal.at(r).abs() / v_xi.abs()
+            };
+            cuts.push(r);
+            let mut d = if delta > 0.0 {
+                quadrature.grade_start * delta
+            } else {
+                1.0
+            };
+            while d < 0.5 {
+                cuts.push((r + d).rem_euclid(2.0 * PI));
+                cuts.push((r - d).rem_euclid(2.0 * PI));
+                d *= quadrature.grade_ratio;
+            }
+        }
+    }
+    for (k, kappa) in kinks.iter().enumerate() {
+        let twist = if k < n_normal {
+            el.zero_lift_rad
+        } else {
+            el.reversed_zero_lift_rad
+        };
+        let t = (kappa - twist).tan();
+        if t != 0.0 && t.is_finite() {
+            if constant_normal {
+                let m = (u_n0 / t).abs();
+                for uc in [m, -m] {
+                    if let Some(rs) = roots(uc) {
+                        cuts.extend_from_slice(&rs);
+                    }
+                }
+            } else {
+                // u_n = ∓t u_c on either side: each a sinusoid.
+                for k in [t, -t] {
+                    if let Some(rs) = normal.plus(chordwise, k).roots() {
+                        cuts.extend_from_slice(&rs);
+                    }
+                }
+            }
+        }
+    }
+    cuts.sort_by(f64::total_cmp);
+}
+
+/// The motion of the phase average, in the (ξ, η, ζ) frame.
+struct Frame {
+    v_xi: f64,
+    v_zeta: f64,
+    omega_body: Vector3<f64>,
+    /// The inflow field in the frame (it turns under the body).
+    field: Option<InflowField>,
+    reversed_load: ReversedLoad,
+}
+
+/// Adds ∫ (element force, torque in the frame) dφ to `total`, Gauss–Legendre on the
+/// smooth pieces between `cuts`.
+fn integrate_element(
+    el: &BladeElement,
+    profiles: &[Profile],
+    cuts: &[f64],
+    frame: &Frame,
+    quadrature: &Quadrature,
+    total: &mut [f64; 6],
+) {
+    let (v_xi, v_zeta) = (frame.v_xi, frame.v_zeta);
+    for w in cuts.windows(2) {
+        let (lo, hi) = (w[0], w[1]);
+        if hi - lo < 1e-15 {
+            continue;
+        }
+        // Between kinks the integrand is analytic; split wide pieces so each is at
+        // most `max_piece_rad` (Gauss–Legendre's error falls geometrically with it).
+        let n_sub = ((hi - lo) / quadrature.max_piece_rad).ceil().max(1.0) as usize;
+        let width = (hi - lo) / n_sub as f64;
+        for sub in 0..n_sub {
+            let mid = lo + width * (sub as f64 + 0.5);
+            let half = 0.5 * width;
+            // Narrow pieces (between close kinks) need fewer nodes for the same error.
+            let rule: &[(f64, f64)] = if width < quadrature.narrow_piece_rad {
+                &GL5
+            } else {
+                &GL10
+            };
+            for &(x, wt) in rule {
+                let (sin_p, cos_p) = (mid + half * x).sin_cos();
+                // Frame → body is a rotation by −φ1 about ζ.
+                let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
+                let conditions = Conditions {
+                    // Frame → body: the gradient turned by −φ1 about ζ.
+                    inflow: frame.field.map(|f| InflowField {
+                        v0_m_s: f.v0_m_s,
+                        gradient_per_s: Vector3::new(
+                            f.gradient_per_s.x * cos_p + f.gradient_per_s.y * sin_p,
+                            -f.gradient_per_s.x * sin_p + f.gradient_per_s.y * cos_p,
+                            f.gradient_per_s.z,
+                        ),
+                    }),
+                    reversed_load: frame.reversed_load,
+                };
+                let wr =
+                    element_wrench_in(el, profiles, &vel_body, &frame.omega_body, 1.0, &conditions);
+                let s = wt * half;
+                let (f, t) = (wr.force_n, wr.torque_nm);
+                total[0] += s * (cos_p * f.x - sin_p * f.y);
+                total[1] += s * (sin_p * f.x + cos_p * f.y);
+                total[2] += s * f.z;
+                total[3] += s * (cos_p * t.x - sin_p * t.y);
+                total[4] += s * (sin_p * t.x + cos_p * t.y);
+                total[5] += s * t.z;
+            }
+        }
+    }
 }
 
 /// A mesh point with the quasi-steady inflow of `settings` solved against the averaged

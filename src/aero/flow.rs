@@ -7,6 +7,8 @@
 //! which moves the air against the thrust, so it adds to u_n) its normal part. The
 //! spanwise part is dropped (independence principle).
 
+use super::InflowField;
+use nalgebra::Vector3;
 use std::ops::{Add, Mul, Sub};
 
 /// (u_c, u_n) of an element at `pos` with chord direction `chord`, for c.m. velocity `v`
@@ -33,6 +35,55 @@ where
 pub struct PhaseFlow {
     pub chordwise: Sinusoid,
     pub normal: Sinusoid,
+    /// β: the chord direction's angle in the body plane (u_c = v_ξ cos(φ + β) + c).
+    pub chord_angle_rad: f64,
+}
+
+impl PhaseFlow {
+    /// The flow of the element at `pos` with chord `chord` while the body turns under a
+    /// frame velocity (v_ξ, 0, v_ζ) at body rate `omega_body`, with an inflow field held in
+    /// the frame: u_n(φ) = v_ζ + v0 + g·R(φ) r (body → frame is R(φ)).
+    pub fn of_element(
+        pos: &Vector3<f64>,
+        chord: &Vector3<f64>,
+        v_xi: f64,
+        v_zeta: f64,
+        omega_body: &Vector3<f64>,
+        field_frame: Option<&InflowField>,
+    ) -> Self {
+        let beta = chord.y.atan2(chord.x);
+        let b = chord_normal(
+            &(*pos).into(),
+            &(*chord).into(),
+            &[0.0; 3],
+            &(*omega_body).into(),
+        )
+        .0;
+        let normal = match field_frame {
+            None => Sinusoid {
+                a: 0.0,
+                b: 0.0,
+                c: v_zeta,
+            },
+            Some(f) => {
+                let g = f.gradient_per_s;
+                Sinusoid {
+                    a: g.x * pos.x + g.y * pos.y,
+                    b: g.y * pos.x - g.x * pos.y,
+                    c: v_zeta + f.v0_m_s + g.z * pos.z,
+                }
+            }
+        };
+        PhaseFlow {
+            chordwise: Sinusoid {
+                a: v_xi * beta.cos(),
+                b: -v_xi * beta.sin(),
+                c: b,
+            },
+            normal,
+            chord_angle_rad: beta,
+        }
+    }
 }
 
 /// a cos φ + b sin φ + c.

@@ -72,11 +72,18 @@ impl std::fmt::Display for InflowModel {
 impl std::str::FromStr for InflowModel {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        InflowModel::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| format!("one of {}", InflowModel::ALL.map(|m| m.name()).join(", ")))
+        parse_named(s, &InflowModel::ALL, InflowModel::name)
     }
+}
+
+/// One of a closed set of named options, or "one of …" listing them.
+pub fn parse_named<T: Copy>(s: &str, all: &[T], name: fn(T) -> &'static str) -> Result<T, String> {
+    all.iter().copied().find(|m| name(*m) == s).ok_or_else(|| {
+        format!(
+            "one of {}",
+            all.iter().map(|m| name(*m)).collect::<Vec<_>>().join(", ")
+        )
+    })
 }
 
 /// Where the blade load acts when the flow meets the trailing edge first (u_c < 0).
@@ -109,10 +116,7 @@ impl std::fmt::Display for ReversedLoad {
 impl std::str::FromStr for ReversedLoad {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        ReversedLoad::ALL
-            .into_iter()
-            .find(|m| m.name() == s)
-            .ok_or_else(|| "one of leading, upstream".to_string())
+        parse_named(s, &ReversedLoad::ALL, ReversedLoad::name)
     }
 }
 

@@ -361,6 +361,19 @@ fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
         (other.clone(), "smoothed", vec![InflowModel::PittPeters]),
         (other.clone(), "rigid", vec![InflowModel::PittPetersDynamic]),
     ];
+    // Hess's second boomerang (measured mass properties on the same arms): without inflow
+    // and with the default, in every model.
+    let mut plan = plan;
+    if let Ok(second) = p.s("second_boomerang") {
+        for model in ["smoothed", "rigid", "rapier"] {
+            let default = if model == "smoothed" {
+                InflowModel::PittPeters
+            } else {
+                InflowModel::PittPetersDynamic
+            };
+            plan.push((second.clone(), model, vec![InflowModel::None, default]));
+        }
+    }
     let mut specs = Vec::new();
     let mut labels = Vec::new();
     for (name, l) in &launches {
