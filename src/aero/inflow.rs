@@ -402,17 +402,9 @@ pub fn solve_quasi_steady(
         residual(model, disk, &loads_at(&s), &s, rho_kg_m3)
     };
     let mut r = res(&x, &mut loads_at);
-    // Finite-difference Jacobian at the start.
     let h = 1e-7 * (speed + 1e-3);
     let mut jac = Matrix3::identity();
-    for j in 0..n {
-        let mut xp = x;
-        xp[j] += h;
-        let rp = res(&xp, &mut loads_at);
-        for i in 0..n {
-            jac[(i, j)] = (rp[i] - r[i]) / h;
-        }
-    }
+    fd_jacobian(&mut jac, &x, &r, h, n, &mut |x| res(x, &mut loads_at));
     const MAX_ITERATIONS: usize = 60;
     let norm = |r: &Vector3<f64>| r.rows(0, n).norm();
     for it in 0..MAX_ITERATIONS {
@@ -445,30 +437,17 @@ pub fn solve_quasi_steady(
             }
             t *= 0.5;
         };
-        let step: Vec<f64> = (0..n).map(|i| x_new[i] - x[i]).collect();
-        let step2: f64 = step.iter().map(|d| d * d).sum();
-        if t < 1e-3 || step2 == 0.0 {
+        let step = Vector3::from(x_new) - Vector3::from(x);
+        if t < 1e-3 || step == Vector3::zeros() {
             // No descent along the Broyden direction: a fresh finite-difference Jacobian.
-            for j in 0..n {
-                let mut xp = x;
-                xp[j] += h;
-                let rp = res(&xp, &mut loads_at);
-                for i in 0..n {
-                    jac[(i, j)] = (rp[i] - r[i]) / h;
-                }
-            }
+            fd_jacobian(&mut jac, &x, &r, h, n, &mut |x| res(x, &mut loads_at));
             if norm(&r_new) >= rn {
                 continue;
             }
         } else {
             // Broyden's good update: J += (Δr − J Δx) Δxᵀ / |Δx|².
-            for i in 0..n {
-                let jdx: f64 = (0..n).map(|k| jac[(i, k)] * step[k]).sum();
-                let u = (r_new[i] - r[i] - jdx) / step2;
-                for k in 0..n {
-                    jac[(i, k)] += u * step[k];
-                }
-            }
+            let u = (r_new - r - jac * step) / step.norm_squared();
+            jac += u * step.transpose();
         }
         x = x_new;
         r = r_new;
@@ -477,6 +456,25 @@ pub fn solve_quasi_steady(
         iterations: MAX_ITERATIONS,
         residual_m2_s2: norm(&r),
     })
+}
+
+/// Forward-difference Jacobian of `res` at `x` (residual `r`) in the first `n` unknowns.
+fn fd_jacobian(
+    jac: &mut Matrix3<f64>,
+    x: &[f64; 3],
+    r: &Vector3<f64>,
+    h: f64,
+    n: usize,
+    res: &mut dyn FnMut(&[f64; 3]) -> Vector3<f64>,
+) {
+    for j in 0..n {
+        let mut xp = *x;
+        xp[j] += h;
+        let rp = res(&xp);
+        for i in 0..n {
+            jac[(i, j)] = (rp[i] - r[i]) / h;
+        }
+    }
 }
 
 /// Pitt–Peters' dynamic inflow: dv/dt = (M R)⁻¹ diag(V_T, V_m, V_m) L⁻¹ (v_qs − v), where
