@@ -44,14 +44,24 @@ fn parse_inflows(p: &Params, key: &str) -> Result<Vec<InflowModel>, String> {
 /// Glauert's balance in the tables, the hover limit, a symmetric rotor's T0η, the dynamic
 /// inflow's relaxation and its eigenvalues.
 fn closed_forms(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(), String> {
+    let worst = uniform_balance(r, p, o)?;
+    let hover = hover_limit(r, p, o)?;
+    let (uniform_max, linear_min) = symmetric_rotor(r, p, o)?;
+    let tau = dynamic_relaxation(o)?;
+    let first_unstable_sym = eigenvalues(o)?;
+    o.findings.push(format!(
+        "Closed forms: the uniform balance holds in the tables to {worst:.1e} (relative), the hover limit to {hover:.1e}; a three-bladed rotor keeps T0η ≤ {uniform_max:.1e} with uniform inflow and gets T0η ≥ {linear_min:.2e} (laying down) from the fore–aft gradient; dynamic inflow relaxes to the quasi-steady value at its slowest eigenvalue's rate, time constant {tau:.3} R/V in edgewise flow (oscillatory: the gradient couples into the mean at χ = 90°); every eigenvalue has a negative real part for χ from 0 to 90°, while a symmetric L goes unstable from χ = {first_unstable_sym}°."
+    ));
+    Ok(())
+}
+
+/// Uniform inflow solved in the tables: v0 = T/(2ρA V′) at every mesh point (ρ = v = 1).
+fn uniform_balance(r: &Runner, p: &Params, o: &mut Outcome) -> Result<f64, String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
-    let alphas = p.fs("alpha_deg")?;
-    let spins = p.fs("reduced_spin")?;
     let a = b.radius_m;
-    // 1. Uniform inflow solved in the tables: v0 = T/(2ρA V′) at every mesh point (ρ = v = 1).
     let mut worst: f64 = 0.0;
-    for &al in &alphas {
-        for &om in &spins {
+    for &al in &p.fs("alpha_deg")? {
+        for &om in &p.fs("reduced_spin")? {
             let alpha = al.to_radians();
             let (c, s) = phase_average_balanced(
                 &b.aero,
@@ -70,10 +80,15 @@ fn closed_forms(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(), String> {
         }
     }
     o.fig("uniform_balance_relative_residual", worst, "");
-    // 2. Hover: a spinning body at rest, its instantaneous thrust, v0 = √(T/2ρA).
+    Ok(worst)
+}
+
+/// Hover: a spinning body at rest, its instantaneous thrust, v0 = √(T/2ρA).
+fn hover_limit(r: &Runner, p: &Params, o: &mut Outcome) -> Result<f64, String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
     let rho = 1.2;
     let omega = Vector3::new(0.0, 0.0, b.handedness.spin_sign() * 2.0 * PI * 10.0);
-    let disk = Disk::new(&Vector3::zeros(), b.handedness.spin_sign(), a);
+    let disk = Disk::new(&Vector3::zeros(), b.handedness.spin_sign(), b.radius_m);
     let loads = |s: &InflowState| {
         RotorLoads::from_wrench(
             &b.rigid.packed_aero.wrench(
@@ -90,19 +105,25 @@ fn closed_forms(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(), String> {
     };
     let hover = solve_quasi_steady(InflowModel::Uniform, &disk, rho, loads)
         .map_err(|e| format!("hover: {e:?}"))?;
-    let t_hover = loads(&hover).thrust_n;
-    let want = (t_hover / (2.0 * rho * disk.area_m2())).sqrt();
-    o.fig(
-        "hover_relative_residual",
-        (hover.v0_m_s - want).abs() / want,
-        "",
-    );
+    let want = (loads(&hover).thrust_n / (2.0 * rho * disk.area_m2())).sqrt();
+    let residual = (hover.v0_m_s - want).abs() / want;
+    o.fig("hover_relative_residual", residual, "");
     o.fig("hover_inflow_10_rev_s", hover.v0_m_s, "m/s");
-    // 3. A rotor with fore–aft symmetry (three radial blades): no T0η without a gradient.
+    Ok(residual)
+}
+
+/// A rotor with fore–aft symmetry (three radial blades): no T0η without a gradient. The
+/// load point would add its own T0η (reversed flow on the retreating side): it stays at
+/// the leading edge to see the inflow alone.
+fn symmetric_rotor(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(f64, f64), String> {
     let sym = r.boomerang(&p.s("symmetric_boomerang")?)?;
     let (mut uniform_max, mut linear_min): (f64, f64) = (0.0, f64::INFINITY);
-    for &al in alphas.iter().filter(|a| (0.0..=20.0).contains(*a)) {
-        for &om in &spins {
+    for &al in p
+        .fs("alpha_deg")?
+        .iter()
+        .filter(|a| (0.0..=20.0).contains(*a))
+    {
+        for &om in &p.fs("reduced_spin")? {
             let at = |m: InflowModel| {
                 phase_average_balanced(
                     &sym.aero,
@@ -111,8 +132,6 @@ fn closed_forms(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(), String> {
                     om,
                     al.to_radians(),
                     &Quadrature::DEFAULT,
-                    // The load point would add its own T0η (reversed flow on the
-                    // retreating side): keep it fixed to see the inflow alone.
                     &settings(m, ReversedLoad::Leading),
                 )
                 .map(|(c, _)| c)
@@ -124,8 +143,14 @@ fn closed_forms(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(), String> {
     }
     o.fig("symmetric_rotor_t_eta_uniform_max_abs", uniform_max, "");
     o.fig("symmetric_rotor_t_eta_linear_min", linear_min, "");
-    // 4. Dynamic inflow under constant loads relaxes to the quasi-steady value at the rate
-    //    of the slowest eigenvalue of its linear system (edgewise flow, V_T ≈ V_m ≈ u_p).
+    Ok((uniform_max, linear_min))
+}
+
+/// Dynamic inflow under constant loads relaxes to the quasi-steady value at the rate of
+/// the slowest eigenvalue of its linear system (edgewise flow, V_T ≈ V_m ≈ u_p). Returns
+/// that time constant in units of R/V.
+fn dynamic_relaxation(o: &mut Outcome) -> Result<f64, String> {
+    let rho = 1.2;
     let disk = Disk::new(&Vector3::new(-25.0, 0.0, 0.0), 1.0, 0.3);
     let fixed = RotorLoads {
         thrust_n: 2.0,
@@ -137,22 +162,20 @@ fn closed_forms(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(), String> {
     let lambda = disk.normal_m_s + qs.v0_m_s;
     let v_t = (disk.in_plane_m_s.powi(2) + lambda * lambda).sqrt();
     let v_m = (disk.in_plane_m_s.powi(2) + lambda * (lambda + qs.v0_m_s)) / v_t;
-    let a_lin = dynamic_matrix(v_t, v_m, lambda / v_t, disk.radius_m);
-    let slowest = a_lin
+    let slowest = dynamic_matrix(v_t, v_m, lambda / v_t, disk.radius_m)
         .complex_eigenvalues()
         .iter()
         .map(|e| e.re)
         .fold(f64::NEG_INFINITY, f64::max);
     let tau = 1.0 / -slowest;
     let dt = tau / 2000.0;
-    let mut v = Vector3::zeros();
     let rate = |v: &Vector3<f64>| {
         Vector3::from(
             dynamic_rate(&disk, &fixed, &InflowState::from_array((*v).into()), rho).to_array(),
         )
     };
     let err_at = |v: &Vector3<f64>| (v - Vector3::from(qs.to_array())).norm();
-    let (mut e5, mut e10) = (0.0, 0.0);
+    let (mut v, mut e5, mut e10) = (Vector3::zeros(), 0.0, 0.0);
     for k in 1..=(30.0 * tau / dt) as usize {
         let k1 = rate(&v);
         let k2 = rate(&(v + k1 * (0.5 * dt)));
@@ -177,17 +200,18 @@ fn closed_forms(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(), String> {
         err_at(&v) / qs.v0_m_s.abs(),
         "",
     );
-    o.fig(
-        "dynamic_time_constant_v_over_r",
-        tau * v_t / disk.radius_m,
-        "R/V",
-    );
-    // 5. Eigenvalues over the wake skew, and what a symmetric L would do.
+    let tau_r_v = tau * v_t / disk.radius_m;
+    o.fig("dynamic_time_constant_v_over_r", tau_r_v, "R/V");
+    Ok(tau_r_v)
+}
+
+/// Eigenvalues over the wake skew, and what a symmetric L would do. Returns the first skew
+/// (deg) at which the symmetric L has an unstable mode.
+fn eigenvalues(o: &mut Outcome) -> Result<f64, String> {
     let (mut max_re, mut first_unstable_sym) = (f64::NEG_INFINITY, f64::NAN);
     for k in 0..=90 {
         let c = (k as f64).to_radians().cos();
-        let m = dynamic_matrix(1.0, 1.0, c, 1.0);
-        max_re = m
+        max_re = dynamic_matrix(1.0, 1.0, c, 1.0)
             .complex_eigenvalues()
             .iter()
             .map(|e| e.re)
@@ -205,12 +229,7 @@ fn closed_forms(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(), String> {
     }
     o.fig("dynamic_max_eigenvalue_real_part", max_re, "V/R");
     o.fig("symmetric_l_first_unstable_skew", first_unstable_sym, "deg");
-    o.findings.push(format!(
-        "Closed forms: the uniform balance holds in the tables to {worst:.1e} (relative), the hover limit to {:.1e}; a three-bladed rotor keeps T0η ≤ {uniform_max:.1e} with uniform inflow and gets T0η ≥ {linear_min:.2e} (laying down) from the fore–aft gradient; dynamic inflow relaxes to the quasi-steady value at its slowest eigenvalue's rate, time constant {:.3} R/V in edgewise flow (oscillatory: the gradient couples into the mean at χ = 90°); every eigenvalue has a negative real part for χ from 0 to 90°, while a symmetric L goes unstable from χ = {first_unstable_sym}°.",
-        (hover.v0_m_s - want).abs() / want,
-        tau * v_t / disk.radius_m
-    ));
-    Ok(())
+    Ok(first_unstable_sym)
 }
 
 /// T0η (and T0ξ, F0ζ) for each option, split into load-point and inflow parts.
@@ -345,12 +364,16 @@ fn flight_row(
     row
 }
 
-/// Hess's launches in every model with each option, on both readings.
-fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
-    let launches = hess_launch_files(r, &p.ss("launches")?)?;
+/// Which boomerangs fly in which models with which inflow options.
+type Plan = Vec<(String, &'static str, Vec<InflowModel>)>;
+
+/// (launch, boomerang, model, inflow) of each flight.
+type Label = (String, String, String, InflowModel);
+
+fn flight_plan(p: &Params) -> Result<Plan, String> {
     let main = p.s("boomerang")?;
     let other = p.s("other_reading")?;
-    let plan: Vec<(String, &str, Vec<InflowModel>)> = vec![
+    let plan: Plan = vec![
         (
             main.clone(),
             "smoothed",
@@ -374,6 +397,13 @@ fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
             plan.push((second.clone(), model, vec![InflowModel::None, default]));
         }
     }
+    Ok(plan)
+}
+
+/// Hess's launches in every model with each option, on both readings.
+fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let launches = hess_launch_files(r, &p.ss("launches")?)?;
+    let plan = flight_plan(p)?;
     let mut specs = Vec::new();
     let mut labels = Vec::new();
     for (name, l) in &launches {
@@ -402,14 +432,36 @@ fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
         let _ = writeln!(csv, "{}", row.join(","));
         rows.push(row);
     }
-    // Per (boomerang, model, inflow): how many launches lie over (θ falls ≥ 40°) and come
-    // back (closest return ≤ 5 m).
+    let counts = count_returns(&plan, &labels, &flights, o);
+    rapier_agreement(&labels, &flights, o)?;
+    o.tables.push((
+        "Launches that lie over (θ falls by 40° or more) and come back (closest return to the thrower after the farthest point ≤ 5 m), out of Hess's launches".into(),
+        cols(&["boomerang", "model", "inflow", "launches", "no inflow balance", "lie over", "come back", "both"]),
+        counts,
+    ));
+    o.tables.push((
+        "Each flight (load at the upstream quarter chord; closest return: after the farthest point; landing: first contact)".into(),
+        cols(&["launch", "boomerang", "model", "inflow", "flight time (s)", "θ start (deg)", "θ min (deg)", "θ drop (deg)", "max nutation (deg)", "closest return (m)", "at t (s)", "at z (m)", "landing distance (m)"]),
+        rows,
+    ));
+    o.csvs.push(("flights.csv".into(), csv));
+    plot_launch(r, p, out, o, &launches, &labels, &flights)
+}
+
+/// Per (boomerang, model, inflow): how many launches lie over (θ falls ≥ 40°) and come
+/// back (closest return ≤ 5 m).
+fn count_returns(
+    plan: &Plan,
+    labels: &[Label],
+    flights: &[Result<Flight, String>],
+    o: &mut Outcome,
+) -> Vec<Vec<String>> {
     let mut counts = Vec::new();
-    for (bname, model, inflows) in &plan {
+    for (bname, model, inflows) in plan {
         for &m in inflows {
             let mine: Vec<&Flight> = labels
                 .iter()
-                .zip(&flights)
+                .zip(flights)
                 .filter(|((_, b2, mo, mm), _)| b2 == bname && mo == model && *mm == m)
                 .filter_map(|(_, f)| f.as_ref().ok())
                 .collect();
@@ -445,7 +497,16 @@ fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
             );
         }
     }
-    // Rapier against the reference, both with dynamic inflow: touchdown points.
+    counts
+}
+
+/// Rapier against the reference, both with dynamic inflow: the largest distance between
+/// their touchdown points.
+fn rapier_agreement(
+    labels: &[Label],
+    flights: &[Result<Flight, String>],
+    o: &mut Outcome,
+) -> Result<(), String> {
     let mut worst: f64 = 0.0;
     for (i, (launch, bname, model, m)) in labels.iter().enumerate() {
         if model == "rapier" && *m == InflowModel::PittPetersDynamic {
@@ -467,18 +528,20 @@ fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
         worst,
         "m",
     );
-    o.tables.push((
-        "Launches that lie over (θ falls by 40° or more) and come back (closest return to the thrower after the farthest point ≤ 5 m), out of Hess's launches".into(),
-        cols(&["boomerang", "model", "inflow", "launches", "no inflow balance", "lie over", "come back", "both"]),
-        counts,
-    ));
-    o.tables.push((
-        "Each flight (load at the upstream quarter chord; closest return: after the farthest point; landing: first contact)".into(),
-        cols(&["launch", "boomerang", "model", "inflow", "flight time (s)", "θ start (deg)", "θ min (deg)", "θ drop (deg)", "max nutation (deg)", "closest return (m)", "at t (s)", "at z (m)", "landing distance (m)"]),
-        rows,
-    ));
-    o.csvs.push(("flights.csv".into(), csv));
-    // The default launch drawn: paths and θ(t), without inflow and with the default.
+    Ok(())
+}
+
+/// The plotted launch: paths and θ(t), without inflow and with the default.
+fn plot_launch(
+    r: &Runner,
+    p: &Params,
+    out: &Path,
+    o: &mut Outcome,
+    launches: &[(String, Launch)],
+    labels: &[Label],
+    flights: &[Result<Flight, String>],
+) -> Result<(), String> {
+    let main = p.s("boomerang")?;
     let show = p.s("plot_launch")?;
     let picked: Vec<usize> = labels
         .iter()
