@@ -2,7 +2,7 @@
 //! errors to exit codes: 2 for bad input, 1 for a failed simulation or I/O.
 
 use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
-use boomerang::flight::Flight;
+use boomerang::flight::{horizontal_distance_m, Flight};
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile, WindFile};
 use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::rapier_model::{self, ForceApplication, GyroMode, RapierOptions};
@@ -813,26 +813,9 @@ fn compare(args: &CompareArgs) -> Result<(), Error> {
         };
         flights.push(fly_model(&c, &launch, &choice)?);
     }
-    let landing_xy = |f: &Flight| -> [f64; 2] {
-        let p = f
-            .impact
-            .as_ref()
-            .and_then(|i| i.first_contact_cm_m)
-            .unwrap_or(f.landing().pos_m);
-        [p[0], p[1]]
-    };
-    let landing_t = |f: &Flight| {
-        f.impact
-            .as_ref()
-            .and_then(|i| i.first_contact_t_s)
-            .unwrap_or(f.landing().t_s)
-    };
-    let nut = |f: &Flight| {
-        f.rows
-            .iter()
-            .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
-            .fold(f64::NAN, f64::max)
-    };
+    let landing_xy = |f: &Flight| -> [f64; 3] { f.touchdown().1 };
+    let landing_t = |f: &Flight| f.touchdown().0;
+    let nut = |f: &Flight| f.max_nutation_deg().unwrap_or(f64::NAN);
     let mut csv = String::from("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s\n");
     println!("boomerang {}  ({})", b.name, launch_note(&b, &launch));
     println!(
@@ -852,9 +835,8 @@ fn compare(args: &CompareArgs) -> Result<(), Error> {
     let (l0, t0) = (landing_xy(&flights[0]), landing_t(&flights[0]));
     for f in &flights {
         let (l, t) = (landing_xy(f), landing_t(f));
-        let dist =
-            ((l[0] - launch.position_m[0]).powi(2) + (l[1] - launch.position_m[1]).powi(2)).sqrt();
-        let dl = ((l[0] - l0[0]).powi(2) + (l[1] - l0[1]).powi(2)).sqrt();
+        let dist = horizontal_distance_m(&l, &launch.position_m);
+        let dl = horizontal_distance_m(&l, &l0);
         let n = nut(f);
         let n_text = if n.is_nan() {
             "—".to_string()
@@ -1047,15 +1029,7 @@ fn return_search(args: &ReturnArgs) -> Result<(), Error> {
             return 1e6;
         };
         match models::fly(&c, &l, &config) {
-            Ok(f) => {
-                let p = f
-                    .impact
-                    .as_ref()
-                    .and_then(|i| i.first_contact_cm_m)
-                    .unwrap_or(f.landing().pos_m);
-                ((p[0] - l.position_m[0]).powi(2) + (p[1] - l.position_m[1]).powi(2)).sqrt()
-                    + penalty
-            }
+            Ok(f) => horizontal_distance_m(&f.touchdown().1, &l.position_m) + penalty,
             Err(_) => 1e6,
         }
     };

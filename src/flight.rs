@@ -119,7 +119,7 @@ impl Flight {
 
     /// Horizontal distance of a point from the launch point.
     pub fn horizontal_distance_m(&self, p: &[f64; 3]) -> f64 {
-        (p[0] - self.start_m[0]).hypot(p[1] - self.start_m[1])
+        horizontal_distance_m(p, &self.start_m)
     }
 
     /// Where and when the flight met the ground: Rapier's first contact if it has one, else
@@ -135,11 +135,12 @@ impl Flight {
         }
     }
 
-    /// The rows up to the touchdown (Rapier goes on rolling on the ground after it).
+    /// The rows up to the touchdown and the first row at or after it (Rapier goes on
+    /// rolling on the ground after it; its first contact falls inside a step).
     pub fn airborne(&self) -> &[Row] {
         let t = self.touchdown().0;
-        let n = self.rows.iter().take_while(|r| r.t_s <= t).count();
-        &self.rows[..n.max(1)]
+        let n = self.rows.iter().take_while(|r| r.t_s < t).count() + 1;
+        &self.rows[..n.min(self.rows.len())]
     }
 
     /// The largest nutation in the air (rigid models; `None` for the smoothed ones).
@@ -268,6 +269,11 @@ impl Flight {
         }
         out
     }
+}
+
+/// Horizontal (x, y) distance between two points.
+pub fn horizontal_distance_m(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
 
 /// Unwrap an angle (degrees) to be continuous with the previous value.

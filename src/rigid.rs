@@ -9,7 +9,7 @@
 use crate::aero::inflow::{dynamic_rate, solve_quasi_steady, Disk, InflowState, RotorLoads};
 use crate::aero::{AeroSettings, Conditions, FlowModes, InflowModel, PackedAero, Wrench};
 use crate::error::SimError;
-use crate::flight::{unwrap_deg, Flight, RigidExtras, Row, StopReason};
+use crate::flight::{horizontal_distance_m, unwrap_deg, Flight, RigidExtras, Row, StopReason};
 use crate::frames::{euler_angles, euler_quaternion};
 use crate::launch::Launch;
 use crate::model::boomerang::AeroModel;
@@ -453,7 +453,7 @@ pub fn row(
         theta_deg: theta.to_degrees(),
         phi_deg: unwrap_deg(prev.map(|r| r.phi_deg), phi.to_degrees()),
         psi_deg: unwrap_deg(prev.map(|r| r.psi_deg), psi.to_degrees()),
-        range_m: ((s.pos_m.x - start_m[0]).powi(2) + (s.pos_m.y - start_m[1]).powi(2)).sqrt(),
+        range_m: horizontal_distance_m(&s.pos_m.into(), start_m),
         e_rot_j: 0.5 * w.dot(&l),
         e_trans_j: 0.5 * b.mass_kg * speed * speed,
         e_pot_j: b.mass_kg * env.gravity_m_s2 * s.pos_m.z,

@@ -6,7 +6,7 @@
 //! kept (`euler_rhs`) to check the two against each other away from θ = 0.
 
 use crate::error::SimError;
-use crate::flight::{unwrap_deg, Flight, Row, StopReason};
+use crate::flight::{horizontal_distance_m, unwrap_deg, Flight, Row, StopReason};
 use crate::frames::{euler_angles, euler_matrix, euler_quaternion};
 use crate::launch::Launch;
 use crate::ode::{locate_event, Dopri5, Tolerance};
@@ -211,7 +211,7 @@ impl SmoothedModel {
             theta_deg: theta.to_degrees(),
             phi_deg: unwrap_deg(prev.map(|r| r.phi_deg), phi.to_degrees()),
             psi_deg: unwrap_deg(prev.map(|r| r.psi_deg), psi.to_degrees()),
-            range_m: ((y[7] - p0[0]).powi(2) + (y[8] - p0[1]).powi(2)).sqrt(),
+            range_m: horizontal_distance_m(&[y[7], y[8], y[9]], &p0),
             e_rot_j: 0.5 * self.i3_kg_m2 * omega * omega,
             e_trans_j: 0.5 * self.mass_kg * v * v,
             e_pot_j: self.mass_kg * l.gravity_m_s2 * y[9],

@@ -167,11 +167,7 @@ fn summary(f: &Result<Flight, String>) -> String {
     match f {
         Ok(f) => {
             let l = f.landing();
-            let nut = f
-                .rows
-                .iter()
-                .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
-                .fold(f64::NAN, f64::max);
+            let nut = f.max_nutation_deg().unwrap_or(f64::NAN);
             format!(
                 "{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},",
                 l.t_s,

@@ -10,7 +10,7 @@ mod inflow;
 use crate::plot::{self, Series};
 use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
 use boomerang::closed_form::{measured_omega_period_s, torque_free_period_s};
-use boomerang::flight::{Flight, Impact};
+use boomerang::flight::{horizontal_distance_m, Flight, Impact};
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile};
 use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::ode::Tolerance;
@@ -589,12 +589,7 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     for (k, &dt) in dts.iter().enumerate() {
         let f = ok(&flights[2 + 2 * k])?;
         let c = ok(&flights[3 + 2 * k])?;
-        let cm = Vector3::from(
-            f.impact
-                .as_ref()
-                .and_then(|i| i.first_contact_cm_m)
-                .unwrap_or(f.landing().pos_m),
-        );
+        let cm = Vector3::from(f.touchdown().1);
         let e_land = (cm - ref_land).norm();
         let e_check = (Vector3::from(c.landing().pos_m) - ref_check).norm();
         let e_t = f.landing().t_s - reference.landing().t_s;
@@ -957,11 +952,7 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
             let f = ok(&flights[li * models.len() + mi])?;
             let land = f.landing();
             let max_alpha = f.rows.iter().map(|r| r.alpha_deg).fold(f64::MIN, f64::max);
-            let max_nut = f
-                .rows
-                .iter()
-                .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
-                .fold(0.0, f64::max);
+            let max_nut = f.max_nutation_deg().unwrap_or(0.0).max(0.0);
             rows.push(vec![
                 name.clone(),
                 m.name(),
@@ -996,7 +987,7 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
         }
         for k in 1..per_model.len() {
             let (a, b2) = (&per_model[0], &per_model[k]);
-            let d = ((a.1[0] - b2.1[0]).powi(2) + (a.1[1] - b2.1[1]).powi(2)).sqrt();
+            let d = (a.1[0] - b2.1[0]).hypot(a.1[1] - b2.1[1]);
             diffs.push(vec![
                 name.clone(),
                 format!("{} − {}", b2.0, a.0),
@@ -1006,7 +997,7 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
         }
         if per_model.len() >= 3 {
             let (a, b2) = (&per_model[1], &per_model[2]);
-            let d = ((a.1[0] - b2.1[0]).powi(2) + (a.1[1] - b2.1[1]).powi(2)).sqrt();
+            let d = (a.1[0] - b2.1[0]).hypot(a.1[1] - b2.1[1]);
             diffs.push(vec![
                 name.clone(),
                 format!("{} − {}", b2.0, a.0),
@@ -1109,12 +1100,8 @@ fn smoothing_map(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
                 .fold(0.0, f64::max)
                 / size;
             let (ls, lr) = (fs.landing().pos_m, fr.landing().pos_m);
-            let dland = ((ls[0] - lr[0]).powi(2) + (ls[1] - lr[1]).powi(2)).sqrt();
-            let nut = fr
-                .rows
-                .iter()
-                .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
-                .fold(0.0, f64::max);
+            let dland = horizontal_distance_m(&ls, &lr);
+            let nut = fr.max_nutation_deg().unwrap_or(0.0).max(0.0);
             grid[ni][ci] = div;
             let label = if *n == control {
                 format!("{} arms", b.arm_count)
@@ -1483,7 +1470,7 @@ fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), Strin
     for (k, m) in models.iter().enumerate() {
         let (fs, fw) = (ok(&flights[2 * k])?, ok(&flights[2 * k + 1])?);
         let (a, c) = (fs.landing().pos_m, fw.landing().pos_m);
-        let drift = ((c[0] - a[0]).powi(2) + (c[1] - a[1]).powi(2)).sqrt();
+        let drift = horizontal_distance_m(&c, &a);
         o.fig(format!("landing_shift_{}", m.name()), drift, "m");
         rows.push(vec![
             m.name(),
