@@ -14,7 +14,7 @@
 //! velocity instead, let contacts see the wrong angular velocity and gain energy.)
 //! `GyroMode::Native` leaves rotation to Rapier (gyroscopic forces on), to show its artefact.
 
-use crate::aero::element_wrench_in;
+use crate::aero::{element_wrench_in, Wrench};
 use crate::aero::inflow::InflowState;
 use crate::aero::InflowModel;
 use crate::error::SimError;
@@ -361,10 +361,9 @@ pub fn fly_compiled(
         InflowState::default()
     };
     let e0 = aero_eval(model, &s, env, None, Some(&inflow));
-    let w0 = e0.wrench;
     evals += 1;
-    check_finite(0.0, "the aerodynamic force", &w0.force_n)?;
-    let mut acc = s.attitude.transform_vector(&w0.force_n) / model.mass_kg + gravity;
+    check_finite(0.0, "the aerodynamic force", &e0.wrench.force_n)?;
+    let mut acc = s.attitude.transform_vector(&e0.wrench.force_n) / model.mass_kg + gravity;
     if opts.gyro == GyroMode::Accurate {
         let rb = &mut rw.world.bodies[rw.body];
         rb.set_linvel(to_glam(&(s.vel_m_s - 0.5 * h * acc)), true);
@@ -389,126 +388,34 @@ pub fn fly_compiled(
             evals += 1;
             aero_eval(model, &s, env, None, Some(&inflow))
         };
-        let w1 = e1.wrench;
-        check_finite(t, "the aerodynamic force", &w1.force_n)?;
-        check_finite(t, "the aerodynamic torque", &w1.torque_nm)?;
-        let r = s.attitude;
-        let force_world = r.transform_vector(&w1.force_n);
-        acc = force_world / model.mass_kg + gravity;
-
-        let angvel_set = {
-            let rb = &mut rw.world.bodies[rw.body];
-            rb.reset_forces(true);
-            rb.reset_torques(true);
-            match opts.force_application {
-                ForceApplication::Summed => {
-                    rb.add_force(to_glam(&force_world), true);
-                    if opts.gyro == GyroMode::Native {
-                        rb.add_torque(to_glam(&r.transform_vector(&w1.torque_nm)), true);
-                    }
-                }
-                ForceApplication::PerElement => {
-                    let vel_air = air_velocity_body(&s, env);
-                    if env.aero {
-                        let conditions = element_conditions(model, &s, env, &inflow);
-                        for el in &model.aero.elements {
-                            let we = element_wrench_in(
-                                el,
-                                &model.aero.profiles,
-                                &vel_air,
-                                &s.omega_body_rad_s,
-                                env.density_kg_m3,
-                                &conditions,
-                            );
-                            let p = s.pos_m + r.transform_vector(&el.pos_body_m);
-                            rb.add_force_at_point(
-                                to_glam(&r.transform_vector(&we.force_n)),
-                                to_glam(&p),
-                                true,
-                            );
-                        }
-                    }
-                    let extra = env.extra_torque_world.map(|f| f(&s)).unwrap_or_default();
-                    if opts.gyro == GyroMode::Accurate {
-                        // Rotation is integrated here: take the element torques back out.
-                        let aero_torque = r.transform_vector(&w1.torque_nm) - extra;
-                        rb.add_torque(to_glam(&(-aero_torque)), true);
-                    } else {
-                        rb.add_torque(to_glam(&extra), true);
-                    }
-                }
-            }
-            match opts.gyro {
-                GyroMode::Accurate => {
-                    // Rapier sees the true angular velocity (for contacts); the attitude it
-                    // computes is replaced after the step.
-                    let set = r.transform_vector(&s.omega_body_rad_s);
-                    rb.set_angvel(to_glam(&set), true);
-                    Some(set)
-                }
-                GyroMode::Native => None,
-            }
-        };
-
-        let near_ground = !opts.cull_contact_shapes
-            || impact.first_contact_t_s.is_some()
-            || s.pos_m.z - model.bound_radius_m
-                < CONTACT_SHAPES_MARGIN_M
-                    + 4.0
-                        * h
-                        * (s.vel_m_s.norm() + s.omega_body_rad_s.norm() * model.bound_radius_m);
-        rw.set_contact_shapes(near_ground);
+        check_finite(t, "the aerodynamic force", &e1.wrench.force_n)?;
+        check_finite(t, "the aerodynamic torque", &e1.wrench.torque_nm)?;
+        acc = s.attitude.transform_vector(&e1.wrench.force_n) / model.mass_kg + gravity;
+        let angvel_set = rw.apply_wrench(model, env, opts, &s, &e1.wrench, &inflow);
+        rw.set_contact_shapes(
+            !opts.cull_contact_shapes
+                || impact.first_contact_t_s.is_some()
+                || near_ground(model, &s, h),
+        );
         let linvel_expected = from_glam(&rw.world.bodies[rw.body].linvel()) + acc * h;
         rw.world.step();
         step += 1;
         let t1 = step as f64 * h;
-
-        rw.check_enabled(t1)?;
-        let rb = &rw.world.bodies[rw.body];
-        let (pos, att) = rw.pose();
-        let linvel = from_glam(&rb.linvel());
-        let angvel = from_glam(&rb.angvel());
-        check_finite(t1, "the Rapier position", &pos)?;
-        check_finite(t1, "the Rapier velocity", &linvel)?;
-        s.pos_m = pos;
-        s.attitude = att;
-        let mut omega_after_impulse = s_before.omega_body_rad_s;
-        match angvel_set {
-            Some(set) => {
-                // Impulse first, then free rotation (a splitting that keeps contacts
-                // dissipative): contact impulses changed Rapier's angular velocity by
-                // (angvel − set) at the step start; RK4 carries the result over the step.
-                let kick = angvel - set;
-                let mut start_state = s_before;
-                let mut e_start = e1;
-                if kick.norm() > 1e-12 * (1.0 + set.norm()) {
-                    start_state.omega_body_rad_s += r.inverse_transform_vector(&kick);
-                    omega_after_impulse = start_state.omega_body_rad_s;
-                    evals += 1;
-                    e_start = aero_eval(model, &start_state, env, None, Some(&inflow));
-                }
-                let (q1, w_next, inflow_next) = rotate_rk4(
-                    model,
-                    env,
-                    &start_state,
-                    &e_start,
-                    &inflow,
-                    &acc,
-                    h,
-                    &mut evals,
-                );
-                inflow = inflow_next;
-                rw.world.bodies[rw.body].set_rotation(to_glam_q(&q1), true);
-                s.attitude = q1;
-                s.omega_body_rad_s = w_next;
-                s.vel_m_s = linvel + 0.5 * h * acc;
-            }
-            None => {
-                s.omega_body_rad_s = att.inverse_transform_vector(&angvel);
-                s.vel_m_s = linvel;
-            }
-        }
-        check_finite(t1, "the body angular velocity", &s.omega_body_rad_s)?;
+        let (linvel, omega_after_impulse) = rw.advance_rotation(
+            &mut Rotation {
+                model,
+                env,
+                s: &mut s,
+                s_before: &s_before,
+                e1: &e1,
+                inflow: &mut inflow,
+                acc: &acc,
+                h,
+                evals: &mut evals,
+            },
+            t1,
+            angvel_set,
+        )?;
 
         // Only near the ground is the lowest point needed (and worth its cost).
         let lowest_z = if s.pos_m.z > model.bound_radius_m {
@@ -521,33 +428,8 @@ pub fn fly_compiled(
         // distance (2 cm) before touching.
         let contact = (linvel - linvel_expected).norm() > 1e-9 * (1.0 + linvel.norm());
         impact.max_penetration_m = impact.max_penetration_m.max(-lowest_z);
-        // The first contact is where the undisturbed flight from the last contact-free state
-        // first reaches z = 0 (t + δ, by bisection on its lowest point): the reference
-        // integrator's landing event, independent of how early Rapier's contact acts.
         if impact.first_contact_t_s.is_none() && (contact || lowest_z <= 0.0) {
-            let gap = |d: f64| {
-                let f = free_flight(&s_before, &acc, d);
-                model.lowest_point(&f.pos_m, &f.attitude)
-            };
-            // Rapier's contact can act up to about a step before the touch: search the
-            // undisturbed flight up to four steps ahead.
-            let reach = 4.0 * h;
-            let delta = if gap(reach).z > 0.0 {
-                h
-            } else {
-                let (mut lo, mut hi) = (0.0, reach);
-                for _ in 0..50 {
-                    let mid = 0.5 * (lo + hi);
-                    if gap(mid).z > 0.0 {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
-                hi
-            };
-            let s_land = free_flight(&s_before, &acc, delta);
-            let p = gap(delta);
+            let (delta, s_land, p) = first_contact(model, &s_before, &acc, h);
             impact.first_contact_t_s = Some(t + delta);
             impact.first_contact_point_m = Some([p.x, p.y, 0.0]);
             impact.first_contact_cm_m = Some([s_land.pos_m.x, s_land.pos_m.y, s_land.pos_m.z]);
@@ -566,18 +448,17 @@ pub fn fly_compiled(
         // Rapier pushes penetrations out by moving the body, not through its velocity: the
         // displacement not explained by the velocity. Its potential energy is booked apart.
         let push = (s.pos_m - s_before.pos_m) - h * linvel;
-        let push_energy = model.mass_kg * env.gravity_m_s2 * push.z;
         if push.z > 0.0 {
-            impact.position_correction_j += push_energy;
+            impact.position_correction_j += model.mass_kg * env.gravity_m_s2 * push.z;
         }
         if contact {
-            // The impulse acts on the velocities Rapier saw (its half-step velocity after
-            // the force kick, and the angular velocity at the step start), at a fixed pose.
-            let e_rot = |w: &Vector3<f64>| 0.5 * w.dot(&model.inertia_kg_m2.component_mul(w));
-            let kinetic = |v: &Vector3<f64>| 0.5 * model.mass_kg * v.norm_squared();
-            let gain = kinetic(&linvel) + e_rot(&omega_after_impulse)
-                - kinetic(&linvel_expected)
-                - e_rot(&s_before.omega_body_rad_s);
+            let gain = contact_energy_gain(
+                model,
+                &linvel,
+                &omega_after_impulse,
+                &linvel_expected,
+                &s_before.omega_body_rad_s,
+            );
             impact.max_energy_gain_in_contact_j = impact.max_energy_gain_in_contact_j.max(gain);
         }
         was_in_contact = contact;
@@ -630,6 +511,204 @@ pub fn fly_compiled(
         start_m: start,
         impact: Some(impact),
     })
+}
+
+/// Whether the body may touch the ground within the next few steps (its contact shapes
+/// must then be in the world).
+fn near_ground(model: &RigidBoomerang, s: &BodyState, h: f64) -> bool {
+    s.pos_m.z - model.bound_radius_m
+        < CONTACT_SHAPES_MARGIN_M
+            + 4.0 * h * (s.vel_m_s.norm() + s.omega_body_rad_s.norm() * model.bound_radius_m)
+}
+
+/// The first contact is where the undisturbed flight from the last contact-free state
+/// first reaches z = 0 (t + δ, by bisection on its lowest point): the reference
+/// integrator's landing event, independent of how early Rapier's contact acts. Returns δ,
+/// the state there and the touching point.
+fn first_contact(
+    model: &RigidBoomerang,
+    s_before: &BodyState,
+    acc: &Vector3<f64>,
+    h: f64,
+) -> (f64, BodyState, Vector3<f64>) {
+    let gap = |d: f64| {
+        let f = free_flight(s_before, acc, d);
+        model.lowest_point(&f.pos_m, &f.attitude)
+    };
+    // Rapier's contact can act up to about a step before the touch: search the undisturbed
+    // flight up to four steps ahead.
+    let reach = 4.0 * h;
+    let delta = if gap(reach).z > 0.0 {
+        h
+    } else {
+        let (mut lo, mut hi) = (0.0, reach);
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if gap(mid).z > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        hi
+    };
+    (delta, free_flight(s_before, acc, delta), gap(delta))
+}
+
+/// The kinetic energy a contact impulse added: it acts on the velocities Rapier saw (its
+/// half-step velocity after the force kick, and the angular velocity at the step start),
+/// at a fixed pose.
+fn contact_energy_gain(
+    model: &RigidBoomerang,
+    linvel: &Vector3<f64>,
+    omega_after_impulse: &Vector3<f64>,
+    linvel_expected: &Vector3<f64>,
+    omega_before: &Vector3<f64>,
+) -> f64 {
+    let e_rot = |w: &Vector3<f64>| 0.5 * w.dot(&model.inertia_kg_m2.component_mul(w));
+    let kinetic = |v: &Vector3<f64>| 0.5 * model.mass_kg * v.norm_squared();
+    kinetic(linvel) + e_rot(omega_after_impulse) - kinetic(linvel_expected) - e_rot(omega_before)
+}
+
+/// What the rotation update after a Rapier step reads and writes.
+struct Rotation<'a> {
+    model: &'a RigidBoomerang,
+    env: &'a Environment,
+    /// The state being advanced (pose from Rapier, rotation from RK4).
+    s: &'a mut BodyState,
+    s_before: &'a BodyState,
+    e1: &'a AeroEval,
+    inflow: &'a mut InflowState,
+    acc: &'a Vector3<f64>,
+    h: f64,
+    evals: &'a mut u64,
+}
+
+impl RapierWorld {
+    /// Sets this step's forces on the body (summed, or element by element) and, in
+    /// accurate mode, the true angular velocity (returned, world frame) for the contacts.
+    fn apply_wrench(
+        &mut self,
+        model: &RigidBoomerang,
+        env: &Environment,
+        opts: &RapierOptions,
+        s: &BodyState,
+        w1: &Wrench,
+        inflow: &InflowState,
+    ) -> Option<Vector3<f64>> {
+        let r = s.attitude;
+        let force_world = r.transform_vector(&w1.force_n);
+        let rb = &mut self.world.bodies[self.body];
+        rb.reset_forces(true);
+        rb.reset_torques(true);
+        match opts.force_application {
+            ForceApplication::Summed => {
+                rb.add_force(to_glam(&force_world), true);
+                if opts.gyro == GyroMode::Native {
+                    rb.add_torque(to_glam(&r.transform_vector(&w1.torque_nm)), true);
+                }
+            }
+            ForceApplication::PerElement => {
+                let vel_air = air_velocity_body(s, env);
+                if env.aero {
+                    let conditions = element_conditions(model, s, env, inflow);
+                    for el in &model.aero.elements {
+                        let we = element_wrench_in(
+                            el,
+                            &model.aero.profiles,
+                            &vel_air,
+                            &s.omega_body_rad_s,
+                            env.density_kg_m3,
+                            &conditions,
+                        );
+                        let p = s.pos_m + r.transform_vector(&el.pos_body_m);
+                        rb.add_force_at_point(
+                            to_glam(&r.transform_vector(&we.force_n)),
+                            to_glam(&p),
+                            true,
+                        );
+                    }
+                }
+                let extra = env.extra_torque_world.map(|f| f(s)).unwrap_or_default();
+                if opts.gyro == GyroMode::Accurate {
+                    // Rotation is integrated here: take the element torques back out.
+                    let aero_torque = r.transform_vector(&w1.torque_nm) - extra;
+                    rb.add_torque(to_glam(&(-aero_torque)), true);
+                } else {
+                    rb.add_torque(to_glam(&extra), true);
+                }
+            }
+        }
+        match opts.gyro {
+            GyroMode::Accurate => {
+                // Rapier sees the true angular velocity (for contacts); the attitude it
+                // computes is replaced after the step.
+                let set = r.transform_vector(&s.omega_body_rad_s);
+                rb.set_angvel(to_glam(&set), true);
+                Some(set)
+            }
+            GyroMode::Native => None,
+        }
+    }
+
+    /// After Rapier's step: the pose from Rapier and, in accurate mode, the rotation by
+    /// RK4 from the step start with any contact impulse applied first (a splitting that
+    /// keeps contacts dissipative). Returns Rapier's linear velocity and the angular
+    /// velocity after the impulse.
+    fn advance_rotation(
+        &mut self,
+        st: &mut Rotation,
+        t1: f64,
+        angvel_set: Option<Vector3<f64>>,
+    ) -> Result<(Vector3<f64>, Vector3<f64>), SimError> {
+        self.check_enabled(t1)?;
+        let rb = &self.world.bodies[self.body];
+        let (pos, att) = self.pose();
+        let linvel = from_glam(&rb.linvel());
+        let angvel = from_glam(&rb.angvel());
+        check_finite(t1, "the Rapier position", &pos)?;
+        check_finite(t1, "the Rapier velocity", &linvel)?;
+        st.s.pos_m = pos;
+        st.s.attitude = att;
+        let mut omega_after_impulse = st.s_before.omega_body_rad_s;
+        match angvel_set {
+            Some(set) => {
+                // Contact impulses changed Rapier's angular velocity by (angvel − set) at
+                // the step start; RK4 carries the result over the step.
+                let kick = angvel - set;
+                let mut start_state = *st.s_before;
+                let mut e_start = *st.e1;
+                if kick.norm() > 1e-12 * (1.0 + set.norm()) {
+                    start_state.omega_body_rad_s +=
+                        st.s_before.attitude.inverse_transform_vector(&kick);
+                    omega_after_impulse = start_state.omega_body_rad_s;
+                    *st.evals += 1;
+                    e_start = aero_eval(st.model, &start_state, st.env, None, Some(st.inflow));
+                }
+                let (q1, w_next, inflow_next) = rotate_rk4(
+                    st.model,
+                    st.env,
+                    &start_state,
+                    &e_start,
+                    st.inflow,
+                    st.acc,
+                    st.h,
+                    st.evals,
+                );
+                *st.inflow = inflow_next;
+                self.world.bodies[self.body].set_rotation(to_glam_q(&q1), true);
+                st.s.attitude = q1;
+                st.s.omega_body_rad_s = w_next;
+                st.s.vel_m_s = linvel + 0.5 * st.h * st.acc;
+            }
+            None => {
+                st.s.omega_body_rad_s = att.inverse_transform_vector(&angvel);
+                st.s.vel_m_s = linvel;
+            }
+        }
+        check_finite(t1, "the body angular velocity", &st.s.omega_body_rad_s)?;
+        Ok((linvel, omega_after_impulse))
+    }
 }
 
 /// The state `dt` after `s` in free flight: constant acceleration, rotation at the current
