@@ -14,9 +14,9 @@
 //! velocity instead, let contacts see the wrong angular velocity and gain energy.)
 //! `GyroMode::Native` leaves rotation to Rapier (gyroscopic forces on), to show its artefact.
 
-use crate::aero::{element_wrench_in, Wrench};
 use crate::aero::inflow::InflowState;
 use crate::aero::InflowModel;
+use crate::aero::{element_wrench_in, Wrench};
 use crate::error::SimError;
 use crate::flight::{Flight, Impact, StopReason};
 use crate::launch::Launch;

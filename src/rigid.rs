@@ -14,7 +14,7 @@ use crate::frames::{euler_angles, euler_quaternion};
 use crate::launch::Launch;
 use crate::model::boomerang::AeroModel;
 use crate::model::Boomerang;
-use crate::ode::{locate_event, locate_root, Dopri5, Tolerance};
+use crate::ode::{locate_event, locate_root, Dopri5, Step, Tolerance};
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 
@@ -466,6 +466,82 @@ pub fn row(
     }
 }
 
+/// The first element whose flow reverses inside `step` (time, element), u_c sampled along
+/// the dense output, not only at the step's end, because an element can reverse and come
+/// back within one step (seen at the tips).
+fn first_switch<const N: usize>(
+    b: &RigidBoomerang,
+    env: &Environment,
+    m: &FlowModes,
+    step: &Step<N>,
+) -> Option<(f64, usize)> {
+    let mut switch: Option<(f64, usize)> = None;
+    let chordwise = |e: usize, t: f64| {
+        let s = unpack(&step.dense(t));
+        b.packed_aero
+            .element_chordwise_flow(e, &air_velocity_body(&s, env), &s.omega_body_rad_s)
+    };
+    let (t0, t1) = (step.t0, step.t1());
+    for k in 1..=SWITCH_SAMPLES {
+        let (ta, tb) = (
+            t0 + (t1 - t0) * (k - 1) as f64 / SWITCH_SAMPLES as f64,
+            t0 + (t1 - t0) * k as f64 / SWITCH_SAMPLES as f64,
+        );
+        let s = unpack(&step.dense(tb));
+        let (v, omega) = (air_velocity_body(&s, env), s.omega_body_rad_s);
+        b.packed_aero.for_each_switched(m, &v, &omega, |e| {
+            // Held side's sign at ta, the other at tb: a root in between.
+            let side = chordwise(e, ta).signum();
+            let t_e = locate_root(
+                ta,
+                tb,
+                side * chordwise(e, ta),
+                side * chordwise(e, tb),
+                |t| side * chordwise(e, t),
+            );
+            if switch.is_none_or(|(t, _)| t_e < t) {
+                switch = Some((t_e, e));
+            }
+        });
+        if switch.is_some() {
+            break;
+        }
+    }
+    switch
+}
+
+/// Why a step of the reference integrator failed: a non-finite derivative (with the
+/// quasi-steady inflow: a momentum balance without solution), else step-size underflow.
+fn step_error(env: &Environment, bad: Option<(f64, usize)>, t_s: f64, h_s: f64) -> SimError {
+    match bad {
+        Some((t, i))
+            if matches!(
+                env.settings.inflow,
+                InflowModel::Uniform | InflowModel::Linear | InflowModel::PittPeters
+            ) =>
+        {
+            SimError::Inflow {
+                at: format!("at t = {t:.6} s"),
+                what: format!(
+                    "the {} momentum balance has no solution against the instantaneous loads (state component {i} non-finite); momentum theory has none in the vortex-ring state (descent through the disk): use --inflow pitt-peters-dynamic, which has no such limit",
+                    env.settings.inflow
+                ),
+            }
+        }
+        Some((t, i)) => SimError::NonFinite {
+            t_s: t,
+            what: format!(
+                "the equations of motion gave a non-finite derivative (state component {i}): check the forces and torques"
+            ),
+        },
+        None => SimError::StepUnderflow {
+            t_s,
+            h_s,
+            what: "the rigid-body equations could not be integrated further".into(),
+        },
+    }
+}
+
 /// Checked before a rigid flight: the body must start clear of the ground.
 pub fn clearance_m(b: &RigidBoomerang, l: &Launch) -> f64 {
     let s = initial_state(b, &physical_launch(b, l));
@@ -564,72 +640,17 @@ fn fly_reference_n<const N: usize>(
     let mut next_out = dt_out;
     let stop;
     loop {
-        let mut step = ode.step(&mut |t, y| rhs_at(&modes, t, y), l.t_max_s).map_err(|h| match bad.get() {
-            Some((t, i)) if matches!(env.settings.inflow, InflowModel::Uniform | InflowModel::Linear | InflowModel::PittPeters) => SimError::Inflow {
-                at: format!("at t = {t:.6} s"),
-                what: format!(
-                    "the {} momentum balance has no solution against the instantaneous loads (state component {i} non-finite); momentum theory has none in the vortex-ring state (descent through the disk): use --inflow pitt-peters-dynamic, which has no such limit",
-                    env.settings.inflow
-                ),
-            },
-            Some((t, i)) => SimError::NonFinite {
-                t_s: t,
-                what: format!(
-                    "the equations of motion gave a non-finite derivative (state component {i}): check the forces and torques"
-                ),
-            },
-            None => SimError::StepUnderflow {
-                t_s: ode.t,
-                h_s: h,
-                what: "the rigid-body equations could not be integrated further".into(),
-            },
-        })?;
+        let mut step = ode
+            .step(&mut |t, y| rhs_at(&modes, t, y), l.t_max_s)
+            .map_err(|h| step_error(env, bad.get(), ode.t, h))?;
         if let Some(i) = step.y1.iter().position(|x| !x.is_finite()) {
             return Err(SimError::NonFinite {
                 t_s: step.t1(),
                 what: format!("rigid-body state component {i} is {}", step.y1[i]),
             });
         }
-        // The first flow reversal inside the step, if any: cut the step there. u_c is
-        // sampled along the dense output, not only at the step's end, because an element can
-        // reverse and come back within one step (seen at the tips).
-        let mut switch: Option<(f64, usize)> = None;
-        if let Some(m) = &modes {
-            let chordwise = |e: usize, t: f64| {
-                let s = unpack(&step.dense(t));
-                b.packed_aero.element_chordwise_flow(
-                    e,
-                    &air_velocity_body(&s, env),
-                    &s.omega_body_rad_s,
-                )
-            };
-            let (t0, t1) = (step.t0, step.t1());
-            for k in 1..=SWITCH_SAMPLES {
-                let (ta, tb) = (
-                    t0 + (t1 - t0) * (k - 1) as f64 / SWITCH_SAMPLES as f64,
-                    t0 + (t1 - t0) * k as f64 / SWITCH_SAMPLES as f64,
-                );
-                let s = unpack(&step.dense(tb));
-                let (v, omega) = (air_velocity_body(&s, env), s.omega_body_rad_s);
-                b.packed_aero.for_each_switched(m, &v, &omega, |e| {
-                    // Held side's sign at ta, the other at tb: a root in between.
-                    let side = chordwise(e, ta).signum();
-                    let t_e = locate_root(
-                        ta,
-                        tb,
-                        side * chordwise(e, ta),
-                        side * chordwise(e, tb),
-                        |t| side * chordwise(e, t),
-                    );
-                    if switch.is_none_or(|(t, _)| t_e < t) {
-                        switch = Some((t_e, e));
-                    }
-                });
-                if switch.is_some() {
-                    break;
-                }
-            }
-        }
+        // The first flow reversal inside the step, if any: cut the step there.
+        let switch = modes.as_ref().and_then(|m| first_switch(b, env, m, &step));
         if let Some((t_switch, _)) = switch {
             step.truncate(t_switch);
         }
