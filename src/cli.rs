@@ -195,11 +195,7 @@ struct AeroFlags {
 
 impl AeroFlags {
     fn settings(&self, b: &Boomerang) -> AeroSettings {
-        let d = b.aero_defaults;
-        AeroSettings {
-            inflow: self.inflow.unwrap_or(d.inflow),
-            reversed_load: self.reversed_load.unwrap_or(d.reversed_load),
-        }
+        b.aero_defaults.overridden(self.inflow, self.reversed_load)
     }
 }
 
@@ -513,7 +509,7 @@ pub fn run() -> i32 {
                 Ok(false) => 1,
                 Err(e) => {
                     eprintln!("error: {e}");
-                    2
+                    exit_code(&e)
                 }
             };
         }
@@ -541,11 +537,16 @@ pub fn run() -> i32 {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("error: {e}");
-            match e {
-                Error::Input(_) => 2,
-                _ => 1,
-            }
+            exit_code(&e)
         }
+    }
+}
+
+/// 2 for bad input, 1 for a failed simulation or I/O (README).
+fn exit_code(e: &Error) -> i32 {
+    match e {
+        Error::Input(_) => 2,
+        _ => 1,
     }
 }
 
@@ -922,11 +923,7 @@ fn sweep(args: &SweepCli) -> Result<(), Error> {
 }
 
 fn return_search(args: &ReturnArgs) -> Result<(), Error> {
-    use crate::sweep;
-    // The launch keys among the sweep variables (not wind, air or the elbow angle).
-    let free_keys = &sweep::VARIABLES[..7];
     let c = Compiled::load(&args.file)?;
-    let b = &c.boomerang;
     let (base, source) = match &args.launch {
         Some(p) => (LaunchFile::load(p)?, p.clone()),
         None => (
@@ -936,122 +933,31 @@ fn return_search(args: &ReturnArgs) -> Result<(), Error> {
     };
     let base =
         hess_default().overridden_by(&base.overridden_by(&args.launch_flags.as_launch_file()?));
-    let start = Launch::resolve(&base, &source)?;
-    for f in &args.free {
-        if !free_keys.contains(&f.as_str()) {
-            return Err(flag_error(
-                "--free",
-                &format!("launch keys among {}", free_keys.join(", ")),
-                f,
-            ));
-        }
-    }
-    if args.free.is_empty() {
-        return Err(flag_error("--free", "at least one launch key", "none"));
-    }
     let mut config = ModelConfig::new(args.model);
     config.aero = !args.launch_flags.no_aero;
     config.inflow = args.aero.inflow;
     config.reversed_load = args.aero.reversed_load;
     config.rapier.after_landing_s = 0.0;
-    let model = args.model;
-    let current = |name: &str| -> f64 {
-        match name {
-            "spin_rev_s" => start.spin_rad_s / (2.0 * std::f64::consts::PI),
-            "speed_m_s" => start.speed_m_s,
-            "alpha_deg" => start.alpha_rad.to_degrees(),
-            "theta_deg" => start.theta_rad.to_degrees(),
-            "phi_deg" => start.phi_rad.to_degrees(),
-            "psi_deg" => start.psi_rad.to_degrees(),
-            _ => start.position_m[2],
-        }
-    };
-    let step = |name: &str| -> f64 {
-        match name {
-            "spin_rev_s" => 1.0,
-            "speed_m_s" => 2.0,
-            "z_m" => 0.3,
-            _ => 5.0,
-        }
-    };
-    // "Near the given launch": a box around it (spin and speed within ±50 %, angles within
-    // ±45°, θ in [0, 180]°, start height 0.3–3 m).
-    let bounds = |name: &str| -> (f64, f64) {
-        let c = current(name);
-        match name {
-            "spin_rev_s" | "speed_m_s" => (0.5 * c, 1.5 * c),
-            "theta_deg" => ((c - 45.0).max(0.0), (c + 45.0).min(180.0)),
-            "alpha_deg" => ((c - 45.0).max(-89.0), (c + 45.0).min(89.0)),
-            "z_m" => (0.3, 3.0),
-            _ => (c - 45.0, c + 45.0),
-        }
-    };
-    let x0: Vec<f64> = args.free.iter().map(|n| current(n)).collect();
-    let steps: Vec<f64> = args.free.iter().map(|n| step(n)).collect();
-    let clamp = |x: &[f64]| -> (Vec<f64>, f64) {
-        let mut outside = 0.0;
-        let y = args
-            .free
-            .iter()
-            .zip(x)
-            .map(|(n, v)| {
-                let (lo, hi) = bounds(n);
-                let c = v.clamp(lo, hi);
-                outside += (v - c).abs() / (hi - lo);
-                c
-            })
-            .collect();
-        (y, outside)
-    };
-    let launch_at = |x: &[f64]| -> LaunchFile {
-        let mut lf = base.clone();
-        for (n, v) in args.free.iter().zip(&clamp(x).0) {
-            sweep::set(&mut lf, n, *v);
-        }
-        if lf.wind.as_ref().is_some_and(|w| {
-            w.speed_m_s.is_none() && w.gradient_per_s.is_none() && w.direction_deg.is_none()
-        }) {
-            lf.wind = None;
-        }
-        if lf
-            .air
-            .as_ref()
-            .is_some_and(|a| a.density_kg_m3.is_none() && a.gravity_m_s2.is_none())
-        {
-            lf.air = None;
-        }
-        lf
-    };
-    let miss = |x: &[f64]| -> f64 {
-        // Outside the box: the miss at its edge plus a penalty that leads back in.
-        let penalty = 100.0 * clamp(x).1;
-        let Ok(l) = Launch::resolve(&launch_at(x), &source) else {
-            return 1e6;
-        };
-        match models::fly(&c, &l, &config) {
-            Ok(f) => horizontal_distance_m(&f.touchdown().1, &l.position_m) + penalty,
-            Err(_) => 1e6,
-        }
-    };
-    let first = miss(&x0);
-    let mut f = |x: &[f64]| miss(x);
-    let (x, best, n) = crate::search::nelder_mead(&mut f, &x0, &steps, args.max_flights, 1e-4);
-    let x = clamp(&x).0;
-    let found = launch_at(&x);
+    let found = boomerang::returning::find_return(
+        &c,
+        &base,
+        &source,
+        &args.free,
+        &config,
+        args.max_flights,
+    )?;
     let mut toml_text = String::from("# found by `boomerang return`\n");
-    for (name, v) in args.free.iter().zip(&x) {
-        toml_text += &format!("# free: {name} {:.6} -> {v:.6}\n", current(name));
+    for (name, from, to) in &found.changes {
+        toml_text += &format!("# free: {name} {from:.6} -> {to:.6}\n");
     }
-    toml_text += &toml::to_string(&found).map_err(|e| Error::Io(e.to_string()))?;
+    toml_text += &toml::to_string(&found.launch).map_err(|e| Error::Io(e.to_string()))?;
     println!(
         "boomerang {}, model {}; {} flights; search box: spin and speed ±50 %, angles ±45°",
-        b.name,
-        format!("{model:?}").to_lowercase(),
-        n
+        c.boomerang.name, args.model, found.flights
     );
-    println!("start: miss distance {first:.3} m");
+    println!("start: miss distance {:.3} m", found.start_miss_m);
     print!("{toml_text}");
-    println!("miss distance: {best:.4} m");
+    println!("miss distance: {:.4} m", found.miss_m);
     if let Some(out) = &args.out {
         write_output(Some(out), |w| w.write_all(toml_text.as_bytes()))?;
     }
@@ -1071,8 +977,7 @@ fn check_plot_path(p: &Path) -> Result<(), Error> {
 
 /// The projections sheet at `path` and the time-series sheet beside it.
 fn flight_plots(path: &Path, b: &Boomerang, l: &Launch, flights: &[&Flight]) -> Result<(), Error> {
-    use crate::plot::{self, Series};
-    let io = |e: String| Error::Io(e);
+    use boomerang::plot::{self, Series};
     let note = launch_note(b, l);
     let paths: Vec<(String, Vec<[f64; 3]>)> = flights
         .iter()
@@ -1083,8 +988,7 @@ fn flight_plots(path: &Path, b: &Boomerang, l: &Launch, flights: &[&Flight]) -> 
         &format!("{}: flight path", b.name),
         &[note.clone()],
         &paths,
-    )
-    .map_err(io)?;
+    )?;
     let series = |name: &str,
                   get: &dyn Fn(&boomerang::flight::Row) -> Option<f64>|
      -> (String, Vec<Series>) {
@@ -1126,8 +1030,7 @@ fn flight_plots(path: &Path, b: &Boomerang, l: &Launch, flights: &[&Flight]) -> 
         &[note],
         "t (s)",
         &panels,
-    )
-    .map_err(io)?;
+    )?;
     Ok(())
 }
 

@@ -65,6 +65,8 @@ pub enum Error {
     Sim(#[from] SimError),
     #[error("{0}")]
     Io(String),
+    #[error(transparent)]
+    Plot(#[from] crate::plot::PlotError),
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

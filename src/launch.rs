@@ -74,6 +74,60 @@ impl LaunchFile {
     }
 
     /// Keys present in `over` replace those here.
+    /// Set one launch key (a name of `LAUNCH_KEYS`; others are ignored) to `v`, in the
+    /// file's units.
+    pub fn set(&mut self, name: &str, v: f64) {
+        let l = self;
+        let wind = |l: &mut LaunchFile| l.wind.get_or_insert_with(WindFile::default).clone();
+        match name {
+            "spin_rev_s" => l.spin_rev_s = Some(v),
+            "speed_m_s" => l.speed_m_s = Some(v),
+            "alpha_deg" => l.alpha_deg = Some(v),
+            "theta_deg" => l.theta_deg = Some(v),
+            "phi_deg" => l.phi_deg = Some(v),
+            "psi_deg" => l.psi_deg = Some(v),
+            "z_m" => {
+                let p = l.position_m.unwrap_or([0.0, 0.0, 2.0]);
+                l.position_m = Some([p[0], p[1], v]);
+            }
+            "wind.speed_m_s" | "wind.gradient_per_s" | "wind.direction_deg" => {
+                let mut w = wind(l);
+                match name {
+                    "wind.speed_m_s" => w.speed_m_s = Some(v),
+                    "wind.gradient_per_s" => w.gradient_per_s = Some(v),
+                    _ => w.direction_deg = Some(v),
+                }
+                l.wind = Some(w);
+            }
+            "air.density_kg_m3" | "air.gravity_m_s2" => {
+                let mut a = l.air.clone().unwrap_or_default();
+                if name == "air.density_kg_m3" {
+                    a.density_kg_m3 = Some(v);
+                } else {
+                    a.gravity_m_s2 = Some(v);
+                }
+                l.air = Some(a);
+            }
+            _ => {}
+        }
+    }
+
+    /// Remove `[wind]` and `[air]` tables that set nothing (left by `set` on a copy).
+    pub fn drop_empty_tables(&mut self) {
+        if self.wind.as_ref().is_some_and(|w| {
+            w.speed_m_s.is_none() && w.gradient_per_s.is_none() && w.direction_deg.is_none()
+        }) {
+            self.wind = None;
+        }
+        if self
+            .air
+            .as_ref()
+            .is_some_and(|a| a.density_kg_m3.is_none() && a.gravity_m_s2.is_none())
+        {
+            self.air = None;
+        }
+    }
+
     pub fn overridden_by(mut self, over: &LaunchFile) -> Self {
         macro_rules! take {
             ($($f:ident),*) => { $( if over.$f.is_some() { self.$f = over.$f; } )* };
@@ -162,6 +216,22 @@ pub struct Launch {
     pub density_kg_m3: f64,
     pub gravity_m_s2: f64,
 }
+
+/// The launch keys that `LaunchFile::set` knows (`z_m`: the start height).
+pub const LAUNCH_KEYS: [&str; 12] = [
+    "spin_rev_s",
+    "speed_m_s",
+    "alpha_deg",
+    "theta_deg",
+    "phi_deg",
+    "psi_deg",
+    "z_m",
+    "wind.speed_m_s",
+    "wind.gradient_per_s",
+    "wind.direction_deg",
+    "air.density_kg_m3",
+    "air.gravity_m_s2",
+];
 
 /// Hess's default case: 12 rev/s, 28 m/s, α = 0, θ = 90°, φ = 0, ψ = −20°, from z = 2 m.
 pub fn hess_default() -> LaunchFile {

@@ -1,8 +1,6 @@
 //! The `boomerang` command: argument parsing and exit codes only; the work is in the library.
 
 mod cli;
-mod plot;
-mod search;
 mod sweep;
 mod validate;
 

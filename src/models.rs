@@ -104,11 +104,7 @@ impl ModelConfig {
 
     /// The aerodynamic settings this configuration flies `b` with.
     pub fn settings(&self, b: &Boomerang) -> AeroSettings {
-        let d = b.aero_defaults;
-        AeroSettings {
-            inflow: self.inflow.unwrap_or(d.inflow),
-            reversed_load: self.reversed_load.unwrap_or(d.reversed_load),
-        }
+        b.aero_defaults.overridden(self.inflow, self.reversed_load)
     }
 
     /// Checks the options against the model, the boomerang and the launch.

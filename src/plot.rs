@@ -5,7 +5,25 @@
 use plotters::prelude::*;
 use std::path::Path;
 
-pub type PlotResult = Result<(), String>;
+/// A figure that could not be drawn or written: the file and why.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: cannot write the figure: {reason}", path.display())]
+pub struct PlotError {
+    pub path: std::path::PathBuf,
+    pub reason: String,
+}
+
+/// The experiments of `validate` report errors as text.
+impl From<PlotError> for String {
+    fn from(e: PlotError) -> String {
+        e.to_string()
+    }
+}
+
+pub type PlotResult = Result<(), PlotError>;
+
+/// Drawing on a sheet (the file is named by the caller).
+type DrawResult = Result<(), String>;
 
 /// The font for PNG output, shipped in the repository (DejaVu Sans, free licence:
 /// assets/fonts/LICENSE): plotters' bitmap backend has no fonts of its own, and this keeps
@@ -42,22 +60,21 @@ macro_rules! with_backend {
     ($path:expr, $size:expr, |$root:ident| $body:expr) => {{
         let path: &Path = $path;
         register_font();
-        match path.extension().and_then(|e| e.to_str()) {
-            Some("png") => {
-                let $root = BitMapBackend::new(path, $size).into_drawing_area();
-                $body?;
-                $root.present().map_err(err)
+        (|| -> DrawResult {
+            match path.extension().and_then(|e| e.to_str()) {
+                Some("png") => {
+                    let $root = BitMapBackend::new(path, $size).into_drawing_area();
+                    $body?;
+                    $root.present().map_err(err)
+                }
+                Some("svg") => {
+                    let $root = SVGBackend::new(path, $size).into_drawing_area();
+                    $body?;
+                    $root.present().map_err(err)
+                }
+                _ => Err("expected a .svg or .png file name".to_string()),
             }
-            Some("svg") => {
-                let $root = SVGBackend::new(path, $size).into_drawing_area();
-                $body?;
-                $root.present().map_err(err)
-            }
-            _ => Err(format!(
-                "{}: expected a .svg or .png file name",
-                path.display()
-            )),
-        }
+        })()
     }};
 }
 
@@ -78,15 +95,15 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
-fn err<E: std::fmt::Debug>(e: E) -> String {
-    format!("plot: {e:?}")
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
 }
 
 /// The legend box, the same on every sheet.
 fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     font_px: u32,
-) -> PlotResult {
+) -> DrawResult {
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
@@ -193,7 +210,11 @@ pub fn lines(
     for p in targets(path) {
         with_backend!(&p, (900, 560), |root| lines_on(
             &root, title, notes, x_label, y_label, series, log_x, log_y
-        ))?;
+        ))
+        .map_err(|reason| PlotError {
+            path: p.clone(),
+            reason,
+        })?;
     }
     Ok(())
 }
@@ -208,7 +229,7 @@ fn lines_on<DB: DrawingBackend>(
     series: &[Series],
     log_x: bool,
     log_y: bool,
-) -> PlotResult {
+) -> DrawResult {
     root.fill(&WHITE).map_err(err)?;
     let area = header(root, title, notes)?;
     let (mut x0, mut x1, mut y0, mut y1) =
@@ -302,7 +323,12 @@ pub fn projections(
 ) -> PlotResult {
     let size = (2 * PANEL + 40, 2 * PANEL + 60 + 16 * notes.len() as u32);
     for p in targets(path) {
-        with_backend!(&p, size, |root| projections_on(&root, title, notes, series))?;
+        with_backend!(&p, size, |root| projections_on(&root, title, notes, series)).map_err(
+            |reason| PlotError {
+                path: p.clone(),
+                reason,
+            },
+        )?;
     }
     Ok(())
 }
@@ -314,7 +340,7 @@ fn projections_on<DB: DrawingBackend>(
     title: &str,
     notes: &[String],
     series: &[(String, Vec<[f64; 3]>)],
-) -> PlotResult {
+) -> DrawResult {
     root.fill(&WHITE).map_err(err)?;
     let area = header(root, title, notes)?;
     let all = || series.iter().flat_map(|s| s.1.iter());
@@ -439,7 +465,11 @@ pub fn heatmap(
             value_label,
             y_names,
             contour_rows
-        ))?;
+        ))
+        .map_err(|reason| PlotError {
+            path: p.clone(),
+            reason,
+        })?;
     }
     Ok(())
 }
@@ -458,7 +488,7 @@ fn heatmap_on<DB: DrawingBackend>(
     value_label: &str,
     y_names: &[String],
     contour_rows: usize,
-) -> PlotResult {
+) -> DrawResult {
     root.fill(&WHITE).map_err(err)?;
     let mut notes = notes.to_vec();
     notes.push(format!(
@@ -599,7 +629,11 @@ pub fn sheet(
     for p in targets(path) {
         with_backend!(&p, size, |root| sheet_on(
             &root, title, notes, x_label, panels
-        ))?;
+        ))
+        .map_err(|reason| PlotError {
+            path: p.clone(),
+            reason,
+        })?;
     }
     Ok(())
 }
@@ -610,7 +644,7 @@ fn sheet_on<DB: DrawingBackend>(
     notes: &[String],
     x_label: &str,
     panels: &[(String, Vec<Series>)],
-) -> PlotResult {
+) -> DrawResult {
     root.fill(&WHITE).map_err(err)?;
     let area = header(root, title, notes)?;
     let cells = area.split_evenly((panels.len().div_ceil(2), 2));

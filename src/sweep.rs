@@ -3,7 +3,7 @@
 //! nothing and a re-run skips the rows already there; `--shard i/N` for job arrays.
 
 use boomerang::flight::Flight;
-use boomerang::launch::{hess_default, Launch, LaunchFile, WindFile};
+use boomerang::launch::{hess_default, Launch, LaunchFile, LAUNCH_KEYS};
 use boomerang::model::boomerang::compile;
 use boomerang::model::file::BoomerangFile;
 use boomerang::models::{self, Compiled, ModelConfig};
@@ -17,21 +17,13 @@ use std::sync::Arc;
 use std::sync::Mutex;
 
 /// Names a sweep can vary (launch-file keys, the start height, and the elbow angle).
-pub const VARIABLES: [&str; 13] = [
-    "spin_rev_s",
-    "speed_m_s",
-    "alpha_deg",
-    "theta_deg",
-    "phi_deg",
-    "psi_deg",
-    "z_m",
-    "wind.speed_m_s",
-    "wind.gradient_per_s",
-    "wind.direction_deg",
-    "air.density_kg_m3",
-    "air.gravity_m_s2",
-    "elbow_angle_deg",
-];
+pub fn variables() -> Vec<&'static str> {
+    LAUNCH_KEYS
+        .iter()
+        .copied()
+        .chain(["elbow_angle_deg"])
+        .collect()
+}
 
 #[derive(Debug, Clone)]
 pub struct Vary {
@@ -52,10 +44,10 @@ fn flag(field: &str, expected: &str, got: impl std::fmt::Display) -> Error {
 pub fn parse_vary(s: &str) -> Result<Vary, Error> {
     let bad = || flag("--vary", "NAME=START:STOP:N, e.g. spin_rev_s=8:16:5", s);
     let (name, range) = s.split_once('=').ok_or_else(bad)?;
-    if !VARIABLES.contains(&name) {
+    if !variables().contains(&name) {
         return Err(flag(
             "--vary",
-            &format!("one of {}", VARIABLES.join(", ")),
+            &format!("one of {}", variables().join(", ")),
             name,
         ));
     }
@@ -111,41 +103,6 @@ pub struct SweepArgs {
 }
 
 const SUMMARY: &str = "flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,stop,error";
-
-pub fn set(l: &mut LaunchFile, name: &str, v: f64) {
-    let wind = |l: &mut LaunchFile| l.wind.get_or_insert_with(WindFile::default).clone();
-    match name {
-        "spin_rev_s" => l.spin_rev_s = Some(v),
-        "speed_m_s" => l.speed_m_s = Some(v),
-        "alpha_deg" => l.alpha_deg = Some(v),
-        "theta_deg" => l.theta_deg = Some(v),
-        "phi_deg" => l.phi_deg = Some(v),
-        "psi_deg" => l.psi_deg = Some(v),
-        "z_m" => {
-            let p = l.position_m.unwrap_or([0.0, 0.0, 2.0]);
-            l.position_m = Some([p[0], p[1], v]);
-        }
-        "wind.speed_m_s" | "wind.gradient_per_s" | "wind.direction_deg" => {
-            let mut w = wind(l);
-            match name {
-                "wind.speed_m_s" => w.speed_m_s = Some(v),
-                "wind.gradient_per_s" => w.gradient_per_s = Some(v),
-                _ => w.direction_deg = Some(v),
-            }
-            l.wind = Some(w);
-        }
-        "air.density_kg_m3" | "air.gravity_m_s2" => {
-            let mut a = l.air.clone().unwrap_or_default();
-            if name == "air.density_kg_m3" {
-                a.density_kg_m3 = Some(v);
-            } else {
-                a.gravity_m_s2 = Some(v);
-            }
-            l.air = Some(a);
-        }
-        _ => {}
-    }
-}
 
 /// The boomerang with a new elbow angle (a `[v_shape]` file only), compiled through the
 /// file type.
@@ -223,7 +180,7 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
             if v.name == "elbow_angle_deg" {
                 elbow = Some(*x);
             } else {
-                set(&mut lf, &v.name, *x);
+                lf.set(&v.name, *x);
             }
         }
         let launch = Launch::resolve(&hess_default().overridden_by(&lf), &a.base_source)?;
@@ -330,7 +287,7 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
 }
 
 fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
-    use crate::plot::{self, Series};
+    use boomerang::plot::{self, Series};
     let text = std::fs::read_to_string(&a.out).map_err(|e| Error::Io(e.to_string()))?;
     let mut rows: Vec<Vec<String>> = text
         .lines()
@@ -354,7 +311,6 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
         a.config.model.name(),
         a.base_source.display()
     )];
-    let io = |e: String| Error::Io(e);
     match nv {
         1 => {
             let pts = |name: &str| -> Vec<(f64, f64)> {
@@ -385,7 +341,7 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
                 false,
                 false,
             )
-            .map_err(io)
+            .map_err(Error::from)
         }
         2 => {
             let (xs, ys) = (&a.vary[1].values, &a.vary[0].values);
@@ -414,7 +370,7 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
                 &[],
                 usize::MAX,
             )
-            .map_err(io)
+            .map_err(Error::from)
         }
         _ => Err(flag(
             "--plot",

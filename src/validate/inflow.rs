@@ -5,13 +5,13 @@
 use super::{
     cols, g, hess_launch_files, launch_note, ok, path3, ModelSpec, Outcome, Params, RunSpec, Runner,
 };
-use crate::plot::{self, Series};
 use boomerang::aero::inflow::{
     dynamic_matrix, dynamic_rate, l_matrix, solve_quasi_steady, Disk, InflowState, RotorLoads,
 };
 use boomerang::aero::{AeroSettings, Conditions, InflowModel, ReversedLoad};
 use boomerang::flight::Flight;
 use boomerang::launch::Launch;
+use boomerang::plot::{self, Series};
 use boomerang::tables::{phase_average_balanced, Coeffs, Quadrature};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;

@@ -7,20 +7,20 @@
 
 mod inflow;
 
-use crate::plot::{self, Series};
 use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
 use boomerang::closed_form::{measured_omega_period_s, torque_free_period_s};
 use boomerang::flight::{horizontal_distance_m, Flight, Impact};
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile};
 use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::ode::Tolerance;
+use boomerang::plot::{self, Series};
 use boomerang::rapier_model::{GyroMode, RapierOptions};
 use boomerang::rigid::{self, BodyState, Environment, RigidBoomerang, REFERENCE_TOLERANCE};
 use boomerang::smoothed::{CoefficientSource, SmoothedModel};
 use boomerang::tables::{phase_average, AeroTables};
 use boomerang::trim::{find_trims, TrimCondition};
 use boomerang::vassberg::{cl_bar, cm_bar, VassbergBlades};
-use boomerang::Boomerang;
+use boomerang::{Boomerang, Error, InputError};
 use indicatif::{ProgressBar, ProgressStyle};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -284,13 +284,9 @@ impl Runner {
             .map(|s| match s.settings {
                 Some(_) => s.clone(),
                 None if inflow.is_none() && reversed_load.is_none() => s.clone(),
-                None => {
-                    let d = s.b.aero_defaults;
-                    s.clone().with_settings(AeroSettings {
-                        inflow: inflow.unwrap_or(d.inflow),
-                        reversed_load: reversed_load.unwrap_or(d.reversed_load),
-                    })
-                }
+                None => s
+                    .clone()
+                    .with_settings(s.b.aero_defaults.overridden(inflow, reversed_load)),
             })
             .collect();
         specs
@@ -1694,13 +1690,19 @@ fn compare_golden(new: &str, old: &str, tol: &BTreeMap<String, f64>) -> Result<(
     Ok(())
 }
 
-pub fn run(args: &ValidateArgs) -> Result<bool, String> {
+pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     let dir = args.root.join("validation/experiments");
+    let unreadable = |file: &Path, reason: String| {
+        Error::Input(InputError::Unreadable {
+            file: file.to_path_buf(),
+            reason,
+        })
+    };
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .map_err(|e| {
-            format!(
-                "{}: {e} (run from the repository root, or give --root)",
-                dir.display()
+            unreadable(
+                &dir,
+                format!("{e} (run from the repository root, or give --root)"),
             )
         })?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -1708,24 +1710,51 @@ pub fn run(args: &ValidateArgs) -> Result<bool, String> {
         .collect();
     files.sort();
     let mut exps = Vec::new();
+    let mut ids = Vec::new();
     for f in &files {
-        let text = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
-        let e: ExperimentFile = toml::from_str(&text)
-            .map_err(|e| format!("{}: {}", f.display(), e.to_string().trim()))?;
+        let text = std::fs::read_to_string(f).map_err(|e| unreadable(f, e.to_string()))?;
+        let e: ExperimentFile = toml::from_str(&text).map_err(|e| {
+            Error::Input(InputError::Syntax {
+                file: f.clone(),
+                reason: e.to_string().trim().to_string(),
+            })
+        })?;
         if kind(&e.kind).is_none() {
-            return Err(format!("{}: field `kind`: expected one of torque_free, convergence, scaling, vassberg, hess_launches, smoothing_map, instability, ground_impact, wind, trim, inflow, got {}", f.display(), e.kind));
+            return Err(Error::Input(InputError::field(
+                f,
+                "kind",
+                "one of torque_free, convergence, scaling, vassberg, hess_launches, smoothing_map, instability, ground_impact, wind, trim, inflow",
+                &e.kind,
+            )));
         }
-        aero_keys(&e).map_err(|why| format!("{}: {why}", f.display()))?;
-        if args.only.as_ref().is_none_or(|o| *o == e.id) {
+        aero_keys(&e).map_err(|why| {
+            Error::Input(InputError::Syntax {
+                file: f.clone(),
+                reason: why,
+            })
+        })?;
+        // An id may be given with or without its file's number (09-wind or wind).
+        let numbered = f
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or_default()
+            .to_string();
+        ids.push(e.id.clone());
+        if args
+            .only
+            .as_ref()
+            .is_none_or(|o| *o == e.id || *o == numbered)
+        {
             exps.push(e);
         }
     }
     if exps.is_empty() {
-        return Err(format!(
-            "no experiment with id {:?} in {}",
-            args.only,
-            dir.display()
-        ));
+        return Err(Error::Input(InputError::Flag {
+            source_name: "command line".into(),
+            field: "--only".into(),
+            expected: format!("an experiment id of {}: {}", dir.display(), ids.join(", ")),
+            got: args.only.clone().unwrap_or_default(),
+        }));
     }
     let mode = if args.quick { "quick" } else { "full" };
     plot::set_also_png(args.png);
@@ -1761,14 +1790,15 @@ pub fn run(args: &ValidateArgs) -> Result<bool, String> {
         let out = out_root.join(&e.id);
         // Start clean so that no stale figure survives a changed experiment.
         let _ = std::fs::remove_dir_all(&out);
-        std::fs::create_dir_all(&out).map_err(|err| format!("{}: {err}", out.display()))?;
+        std::fs::create_dir_all(&out)
+            .map_err(|err| Error::Io(format!("{}: {err}", out.display())))?;
         let mut params = e.params.clone();
         if args.quick {
             for (k, v) in &e.quick_params {
                 params.insert(k.clone(), v.clone());
             }
         }
-        *runner.aero.lock().expect("aero") = aero_keys(&e)?;
+        *runner.aero.lock().expect("aero") = aero_keys(&e).expect("checked when read");
         let t0 = std::time::Instant::now();
         let mut o = Outcome::default();
         let outcome =
@@ -1805,7 +1835,8 @@ pub fn run(args: &ValidateArgs) -> Result<bool, String> {
                 }
             }
             for (file, content) in &o.csvs {
-                std::fs::write(out.join(file), content).map_err(|err| err.to_string())?;
+                std::fs::write(out.join(file), content)
+                    .map_err(|err| Error::Io(format!("{}: {err}", out.join(file).display())))?;
             }
             for (file, tol) in &e.golden {
                 let new = o
@@ -1822,8 +1853,9 @@ pub fn run(args: &ValidateArgs) -> Result<bool, String> {
                     .join(file);
                 if args.bless {
                     std::fs::create_dir_all(gpath.parent().expect("parent"))
-                        .map_err(|err| err.to_string())?;
-                    std::fs::write(&gpath, &new).map_err(|err| err.to_string())?;
+                        .map_err(|err| Error::Io(format!("{}: {err}", gpath.display())))?;
+                    std::fs::write(&gpath, &new)
+                        .map_err(|err| Error::Io(format!("{}: {err}", gpath.display())))?;
                     golden.push((file.clone(), true, "blessed".into()));
                 } else {
                     match std::fs::read_to_string(&gpath) {
@@ -1850,7 +1882,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, String> {
                 out.join("summary.md"),
                 experiment_md(&e, o, &checks, &golden, seconds, ""),
             )
-            .map_err(|err| err.to_string())?;
+            .map_err(|err| Error::Io(format!("{}: {err}", out.join("summary.md").display())))?;
         }
         results.push(Result1 {
             e,
@@ -1876,7 +1908,8 @@ pub fn run(args: &ValidateArgs) -> Result<bool, String> {
     } else {
         args.root.join("validation/REPORT.md")
     };
-    std::fs::write(&report_path, report).map_err(|e| format!("{}: {e}", report_path.display()))?;
+    std::fs::write(&report_path, report)
+        .map_err(|e| Error::Io(format!("{}: {e}", report_path.display())))?;
     for r in &results {
         let status = match &r.outcome {
             Err(e) => format!("ERROR {e}"),

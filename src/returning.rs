@@ -1,0 +1,147 @@
+//! The return search: a launch near a given one whose touchdown is back at the thrower,
+//! by Nelder–Mead (`search`) on the horizontal miss distance, within a box around the start.
+
+use crate::error::{Error, InputError};
+use crate::flight::horizontal_distance_m;
+use crate::launch::{Launch, LaunchFile, LAUNCH_KEYS};
+use crate::models::{self, Compiled, ModelConfig};
+use std::path::Path;
+
+/// The launch keys a return search may change (not wind, air or the elbow angle).
+pub const FREE_KEYS: [&str; 7] = [
+    "spin_rev_s",
+    "speed_m_s",
+    "alpha_deg",
+    "theta_deg",
+    "phi_deg",
+    "psi_deg",
+    "z_m",
+];
+
+/// What the search found.
+#[derive(Debug, Clone)]
+pub struct ReturnFound {
+    /// The launch found, as a launch file.
+    pub launch: LaunchFile,
+    /// (key, start value, found value) of each free key.
+    pub changes: Vec<(String, f64, f64)>,
+    pub start_miss_m: f64,
+    pub miss_m: f64,
+    pub flights: usize,
+}
+
+/// The value of a free key in a resolved launch (degrees, rev/s and metres, as in files).
+fn current(start: &Launch, name: &str) -> f64 {
+    match name {
+        "spin_rev_s" => start.spin_rad_s / (2.0 * std::f64::consts::PI),
+        "speed_m_s" => start.speed_m_s,
+        "alpha_deg" => start.alpha_rad.to_degrees(),
+        "theta_deg" => start.theta_rad.to_degrees(),
+        "phi_deg" => start.phi_rad.to_degrees(),
+        "psi_deg" => start.psi_rad.to_degrees(),
+        _ => start.position_m[2],
+    }
+}
+
+/// The first step of the simplex along a key.
+fn step(name: &str) -> f64 {
+    match name {
+        "spin_rev_s" => 1.0,
+        "speed_m_s" => 2.0,
+        "z_m" => 0.3,
+        _ => 5.0,
+    }
+}
+
+/// "Near the given launch": a box around it (spin and speed within ±50 %, angles within
+/// ±45°, θ in [0, 180]°, start height 0.3–3 m).
+fn bounds(c: f64, name: &str) -> (f64, f64) {
+    match name {
+        "spin_rev_s" | "speed_m_s" => (0.5 * c, 1.5 * c),
+        "theta_deg" => ((c - 45.0).max(0.0), (c + 45.0).min(180.0)),
+        "alpha_deg" => ((c - 45.0).max(-89.0), (c + 45.0).min(89.0)),
+        "z_m" => (0.3, 3.0),
+        _ => (c - 45.0, c + 45.0),
+    }
+}
+
+/// Search `free` keys of `base` (a complete launch file; `source` names it in errors) for a
+/// launch that lands back at the thrower in the model `config`, within `max_flights`.
+pub fn find_return(
+    c: &Compiled,
+    base: &LaunchFile,
+    source: &Path,
+    free: &[String],
+    config: &ModelConfig,
+    max_flights: usize,
+) -> Result<ReturnFound, Error> {
+    let flag = |expected: String, got: String| {
+        Error::Input(InputError::Flag {
+            source_name: "command line".into(),
+            field: "--free".into(),
+            expected,
+            got,
+        })
+    };
+    if free.is_empty() {
+        return Err(flag("at least one launch key".into(), "none".into()));
+    }
+    if let Some(f) = free.iter().find(|f| !FREE_KEYS.contains(&f.as_str())) {
+        return Err(flag(
+            format!("launch keys among {}", FREE_KEYS.join(", ")),
+            f.clone(),
+        ));
+    }
+    debug_assert!(FREE_KEYS.iter().all(|k| LAUNCH_KEYS.contains(k)));
+    let start = Launch::resolve(base, source)?;
+    let x0: Vec<f64> = free.iter().map(|n| current(&start, n)).collect();
+    let steps: Vec<f64> = free.iter().map(|n| step(n)).collect();
+    let clamp = |x: &[f64]| -> (Vec<f64>, f64) {
+        let mut outside = 0.0;
+        let y = free
+            .iter()
+            .zip(x.iter().zip(&x0))
+            .map(|(n, (v, c0))| {
+                let (lo, hi) = bounds(*c0, n);
+                let c = v.clamp(lo, hi);
+                outside += (v - c).abs() / (hi - lo);
+                c
+            })
+            .collect();
+        (y, outside)
+    };
+    let launch_at = |x: &[f64]| -> LaunchFile {
+        let mut lf = base.clone();
+        for (n, v) in free.iter().zip(&clamp(x).0) {
+            lf.set(n, *v);
+        }
+        lf.drop_empty_tables();
+        lf
+    };
+    let miss = |x: &[f64]| -> f64 {
+        // Outside the box: the miss at its edge plus a penalty that leads back in.
+        let penalty = 100.0 * clamp(x).1;
+        let Ok(l) = Launch::resolve(&launch_at(x), source) else {
+            return 1e6;
+        };
+        match models::fly(c, &l, config) {
+            Ok(f) => horizontal_distance_m(&f.touchdown().1, &l.position_m) + penalty,
+            Err(_) => 1e6,
+        }
+    };
+    let start_miss_m = miss(&x0);
+    let mut f = |x: &[f64]| miss(x);
+    let (x, miss_m, flights) = crate::search::nelder_mead(&mut f, &x0, &steps, max_flights, 1e-4);
+    let x = clamp(&x).0;
+    Ok(ReturnFound {
+        launch: launch_at(&x),
+        changes: free
+            .iter()
+            .zip(x0.iter().zip(&x))
+            .map(|(n, (a, b))| (n.clone(), *a, *b))
+            .collect(),
+        start_miss_m,
+        miss_m,
+        flights,
+    })
+}
