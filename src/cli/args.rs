@@ -1,0 +1,467 @@
+//! The command line as clap types, and their translation into the library's types.
+
+use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
+use boomerang::launch::{AirFile, LaunchFile, WindFile};
+use boomerang::models::Model;
+use boomerang::rapier_model::{ForceApplication, GyroMode, RapierOptions};
+use boomerang::{Boomerang, Error, InputError};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "boomerang",
+    version,
+    about = "Boomerang flight dynamics: Hess's smoothed theory beside a full rigid body"
+)]
+pub(super) struct Cli {
+    #[command(subcommand)]
+    pub(super) command: Command,
+}
+
+#[derive(Subcommand)]
+pub(super) enum Command {
+    /// Mass properties, radius, λ and blade elements of a boomerang file.
+    Inspect {
+        file: PathBuf,
+        /// One JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Phase-averaged coefficient tables F0, T0 over (α, Ω), as CSV.
+    Tables {
+        file: PathBuf,
+        /// Comma-separated angles of incidence (default Hess's −5,0,5,10,15,20,30,45).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        alpha_deg: Option<Vec<f64>>,
+        /// Comma-separated reduced spins Ω = ωa/v (default 0.5,1,1.5,2,3,4).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        reduced_spin: Option<Vec<f64>>,
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        aero: AeroFlags,
+    },
+    /// Fly one launch and print a summary; the path goes to --out as CSV.
+    Fly(FlyArgs),
+    /// Fly one launch in several models, overlay the paths and print their differences.
+    Compare(CompareArgs),
+    /// Fly a grid of launches (and elbow angles) in parallel; one CSV row per run.
+    Sweep(SweepCli),
+    /// Find a launch near the given one that lands back at the thrower.
+    Return(ReturnArgs),
+    /// Benchmark figures: table build time, time and RHS evaluations per smoothed flight.
+    Bench {
+        #[arg(default_value = "boomerangs/hess-6402.toml")]
+        file: PathBuf,
+        #[arg(long, default_value_t = 200)]
+        repeats: usize,
+    },
+    /// Run the validation experiments (validation/experiments/*.toml) and write REPORT.md.
+    Validate {
+        /// The quick subset (smaller grids; what `cargo test` runs).
+        #[arg(long)]
+        quick: bool,
+        /// Only the experiment with this id.
+        #[arg(long)]
+        only: Option<String>,
+        /// Store this run's CSVs as the blessed copies in validation/golden/.
+        #[arg(long)]
+        bless: bool,
+        /// Repository root (holds boomerangs/ and validation/).
+        #[arg(long, default_value = ".")]
+        root: PathBuf,
+        /// Output directory (default validation/out, or validation/out-quick with --quick).
+        #[arg(long)]
+        out_dir: Option<PathBuf>,
+        /// No progress bar.
+        #[arg(long)]
+        no_progress: bool,
+        /// Also write a PNG beside every SVG.
+        #[arg(long)]
+        png: bool,
+    },
+    /// Trim angle of incidence (Hess (5.2)/(5.7)/(5.8)), its stability (5.3), path radius (5.13).
+    Trim {
+        file: PathBuf,
+        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
+        reduced_spin: f64,
+        #[arg(long, default_value_t = 90.0, allow_hyphen_values = true)]
+        theta_deg: f64,
+        #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+        psi_deg: f64,
+        /// Needed for the gravity term when θ ≠ 90°.
+        #[arg(long, default_value_t = 28.0, allow_hyphen_values = true)]
+        speed_m_s: f64,
+        #[arg(long, value_parser = model_value(), default_value = "smoothed")]
+        model: Model,
+        #[arg(long)]
+        tables: Option<PathBuf>,
+        #[command(flatten)]
+        aero: AeroFlags,
+    },
+}
+
+/// Model names as the library spells them (clap lists them in --help).
+use clap::builder::TypedValueParser as _;
+
+pub(super) fn model_value() -> impl clap::builder::TypedValueParser<Value = Model> {
+    clap::builder::PossibleValuesParser::new(Model::ALL.map(|m| m.name()))
+        .map(|s| s.parse::<Model>().expect("a listed model"))
+}
+
+pub(super) fn inflow_value() -> impl clap::builder::TypedValueParser<Value = InflowModel> {
+    clap::builder::PossibleValuesParser::new(InflowModel::ALL.map(|m| m.name()))
+        .map(|s| s.parse::<InflowModel>().expect("a listed inflow model"))
+}
+
+pub(super) fn reversed_load_value() -> impl clap::builder::TypedValueParser<Value = ReversedLoad> {
+    clap::builder::PossibleValuesParser::new(ReversedLoad::ALL.map(|m| m.name()))
+        .map(|s| s.parse::<ReversedLoad>().expect("a listed load point"))
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
+pub(super) enum GyroName {
+    /// Rotation integrated accurately outside Rapier and fed to it (default).
+    Accurate,
+    /// Rapier's own gyroscopic step (to show its drift).
+    Native,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
+pub(super) enum ForceName {
+    Summed,
+    PerElement,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
+pub(super) enum ContactShapesName {
+    /// Only while the body is near the ground (faster; the same flight to first contact).
+    NearGround,
+    /// At every step.
+    Always,
+}
+
+#[derive(Args)]
+pub(super) struct FlyArgs {
+    pub(super) file: PathBuf,
+    /// Launch file (default: Hess's θ = 90°, ψ = −20° case).
+    #[arg(long)]
+    pub(super) launch: Option<PathBuf>,
+    #[arg(long, value_parser = model_value(), default_value = "smoothed")]
+    pub(super) model: Model,
+    /// Coefficient tables CSV (format of `boomerang tables`) instead of computing them.
+    #[arg(long)]
+    pub(super) tables: Option<PathBuf>,
+    #[arg(long)]
+    pub(super) out: Option<PathBuf>,
+    /// Draw the flight: Hess's fig. 10.1 layout (three projections, one scale) to FILE
+    /// (.svg or .png) and a time-series sheet to FILE-series.svg|png.
+    #[arg(long)]
+    pub(super) plot: Option<PathBuf>,
+    /// Relative and absolute tolerance of the adaptive integrator (smoothed, vassberg,
+    /// rigid; defaults 1e-7 smoothed, 1e-9 rigid).
+    #[arg(long)]
+    pub(super) rtol: Option<f64>,
+    #[command(flatten)]
+    pub(super) launch_flags: LaunchFlags,
+    #[command(flatten)]
+    pub(super) rapier: RapierFlags,
+    #[command(flatten)]
+    pub(super) aero: AeroFlags,
+}
+
+/// The aerodynamic options shared by every command that flies or averages.
+#[derive(Args, Default, Clone)]
+pub(super) struct AeroFlags {
+    /// Induced velocity: none, uniform (Glauert), linear (+ fore–aft gradient
+    /// k_x = 15π/32 tan(χ/2)), pitt-peters (quasi-steady), pitt-peters-dynamic (three states;
+    /// the smoothed models use its quasi-steady limit). Default: the boomerang file's
+    /// [aero] inflow, else the project default (README).
+    #[arg(long, value_parser = inflow_value())]
+    pub(super) inflow: Option<InflowModel>,
+    /// Where the load acts in reversed flow: upstream (quarter chord from the edge the air
+    /// meets first) or leading (geometric quarter chord). Default: the file's [aero], else
+    /// the project default.
+    #[arg(long, value_parser = reversed_load_value())]
+    pub(super) reversed_load: Option<ReversedLoad>,
+}
+
+impl AeroFlags {
+    pub(super) fn settings(&self, b: &Boomerang) -> AeroSettings {
+        b.aero_defaults.overridden(self.inflow, self.reversed_load)
+    }
+}
+
+/// Options of `--model rapier`.
+#[derive(Args, Default, Clone)]
+pub(super) struct RapierFlags {
+    /// Rapier: how rotation is integrated.
+    #[arg(long, value_enum)]
+    pub(super) rapier_gyro: Option<GyroName>,
+    /// Rapier: physics time step in seconds (default 2.5e-4, chosen by measurement).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) dt_s: Option<f64>,
+    /// Rapier: seconds simulated after the first ground contact (default 3; 0 stops there).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) after_landing_s: Option<f64>,
+    /// Rapier: ground and body friction coefficient (default 0.5).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) friction: Option<f64>,
+    /// Rapier: restitution (default 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) restitution: Option<f64>,
+    /// Rapier: apply the blade-element forces summed or one per element.
+    #[arg(long, value_enum)]
+    pub(super) force_application: Option<ForceName>,
+    /// Rapier: continuous collision detection on (default off: the ground is a halfspace).
+    #[arg(long)]
+    pub(super) ccd: bool,
+    /// Rapier: when the body's contact shapes are in the world (default near-ground).
+    #[arg(long, value_enum)]
+    pub(super) contact_shapes: Option<ContactShapesName>,
+}
+
+impl RapierFlags {
+    pub(super) fn any(&self) -> bool {
+        self.rapier_gyro.is_some()
+            || self.dt_s.is_some()
+            || self.after_landing_s.is_some()
+            || self.friction.is_some()
+            || self.restitution.is_some()
+            || self.force_application.is_some()
+            || self.ccd
+            || self.contact_shapes.is_some()
+    }
+
+    pub(super) fn options(&self) -> Result<RapierOptions, Error> {
+        let mut o = RapierOptions {
+            ccd: self.ccd,
+            ..RapierOptions::default()
+        };
+        if let Some(dt) = self.dt_s {
+            if !(dt.is_finite() && dt > 0.0 && dt <= 0.01) {
+                return Err(flag_error("--dt-s", "a time step in (0, 0.01] s", dt));
+            }
+            o.dt_s = dt;
+        }
+        if let Some(t) = self.after_landing_s {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(flag_error("--after-landing-s", "a time ≥ 0 s", t));
+            }
+            o.after_landing_s = t;
+        }
+        if let Some(f) = self.friction {
+            if !(f.is_finite() && f >= 0.0) {
+                return Err(flag_error("--friction", "a coefficient ≥ 0", f));
+            }
+            o.friction = f;
+        }
+        if let Some(r) = self.restitution {
+            if !(0.0..=1.0).contains(&r) {
+                return Err(flag_error("--restitution", "a coefficient in [0, 1]", r));
+            }
+            o.restitution = r;
+        }
+        if let Some(g) = self.rapier_gyro {
+            o.gyro = match g {
+                GyroName::Accurate => GyroMode::Accurate,
+                GyroName::Native => GyroMode::Native,
+            };
+        }
+        if let Some(c) = self.contact_shapes {
+            o.cull_contact_shapes = c == ContactShapesName::NearGround;
+        }
+        if let Some(f) = self.force_application {
+            o.force_application = match f {
+                ForceName::Summed => ForceApplication::Summed,
+                ForceName::PerElement => ForceApplication::PerElement,
+            };
+        }
+        Ok(o)
+    }
+}
+
+#[derive(Args)]
+pub(super) struct SweepCli {
+    pub(super) file: PathBuf,
+    /// Base launch file (default: Hess's θ = 90°, ψ = −20° case); launch flags adjust it.
+    #[arg(long)]
+    pub(super) launch: Option<PathBuf>,
+    /// NAME=START:STOP:N; NAME is a launch key (spin_rev_s, speed_m_s, alpha_deg, theta_deg,
+    /// phi_deg, psi_deg, z_m, wind.speed_m_s, wind.gradient_per_s, wind.direction_deg,
+    /// air.density_kg_m3, air.gravity_m_s2) or elbow_angle_deg ([v_shape] files). Repeat.
+    #[arg(long, required = true)]
+    pub(super) vary: Vec<String>,
+    #[arg(long, value_parser = model_value(), default_value = "smoothed")]
+    pub(super) model: Model,
+    /// The sweep CSV; if it exists (same header) the runs in it are skipped.
+    #[arg(long)]
+    pub(super) out: PathBuf,
+    /// One variable: lines; two: a heat map of the distance from the thrower.
+    #[arg(long)]
+    pub(super) plot: Option<PathBuf>,
+    /// Run only the i-th of N disjoint parts (i from 1), e.g. for a job array.
+    #[arg(long, default_value = "1/1")]
+    pub(super) shard: String,
+    #[arg(long)]
+    pub(super) no_progress: bool,
+    #[command(flatten)]
+    pub(super) aero: AeroFlags,
+    #[command(flatten)]
+    pub(super) launch_flags: LaunchFlags,
+}
+
+#[derive(Args)]
+pub(super) struct ReturnArgs {
+    pub(super) file: PathBuf,
+    /// Starting launch (default: Hess's θ = 90°, ψ = −20° case); launch flags adjust it.
+    #[arg(long)]
+    pub(super) launch: Option<PathBuf>,
+    #[arg(long, value_parser = model_value(), default_value = "smoothed")]
+    pub(super) model: Model,
+    /// Launch keys the search may change.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "spin_rev_s,speed_m_s,theta_deg,psi_deg"
+    )]
+    pub(super) free: Vec<String>,
+    /// Most flights to try.
+    #[arg(long, default_value_t = 300)]
+    pub(super) max_flights: usize,
+    /// Write the launch found as a launch file.
+    #[arg(long)]
+    pub(super) out: Option<PathBuf>,
+    #[command(flatten)]
+    pub(super) aero: AeroFlags,
+    #[command(flatten)]
+    pub(super) launch_flags: LaunchFlags,
+}
+
+#[derive(Args)]
+pub(super) struct CompareArgs {
+    pub(super) file: PathBuf,
+    /// Launch file (default: Hess's θ = 90°, ψ = −20° case).
+    #[arg(long)]
+    pub(super) launch: Option<PathBuf>,
+    /// Comma-separated models.
+    #[arg(
+        long,
+        value_parser = model_value(),
+        value_delimiter = ',',
+        default_value = "smoothed,rigid,rapier"
+    )]
+    pub(super) models: Vec<Model>,
+    /// Overlay the paths (Hess's fig. 10.1 layout) in FILE.svg|png, series in FILE-series.
+    #[arg(long)]
+    pub(super) plot: Option<PathBuf>,
+    /// The comparison table as CSV.
+    #[arg(long)]
+    pub(super) out: Option<PathBuf>,
+    /// Relative and absolute tolerance of the adaptive integrators (defaults 1e-7
+    /// smoothed, 1e-9 rigid).
+    #[arg(long)]
+    pub(super) rtol: Option<f64>,
+    #[command(flatten)]
+    pub(super) launch_flags: LaunchFlags,
+    #[command(flatten)]
+    pub(super) rapier: RapierFlags,
+    #[command(flatten)]
+    pub(super) aero: AeroFlags,
+}
+
+/// Every launch key as a flag of the same name.
+#[derive(Args, Default)]
+pub(super) struct LaunchFlags {
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) spin_rev_s: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) speed_m_s: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) alpha_deg: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) theta_deg: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) phi_deg: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) psi_deg: Option<f64>,
+    /// x,y,z in metres.
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_hyphen_values = true)]
+    pub(super) position_m: Option<Vec<f64>>,
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) t_max_s: Option<f64>,
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) output_interval_s: Option<f64>,
+    /// [wind] speed_m_s
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) wind_speed_m_s: Option<f64>,
+    /// [wind] gradient_per_s
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) wind_gradient_per_s: Option<f64>,
+    /// [wind] direction_deg
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) wind_direction_deg: Option<f64>,
+    /// [air] density_kg_m3
+    #[arg(long, allow_hyphen_values = true)]
+    density_kg_m3: Option<f64>,
+    /// [air] gravity_m_s2
+    #[arg(long, allow_hyphen_values = true)]
+    gravity_m_s2: Option<f64>,
+    /// Rigid models: body angular velocity at release, w1,w2,w3 in rad/s (principal axes).
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_hyphen_values = true)]
+    pub(super) omega_body_rad_s: Option<Vec<f64>>,
+    /// Rigid models: azimuth of the body 1-axis from ξ at release, degrees.
+    #[arg(long, allow_hyphen_values = true)]
+    pub(super) spin_phase_deg: Option<f64>,
+    /// Turn aerodynamics off (gravity only).
+    #[arg(long)]
+    pub(super) no_aero: bool,
+}
+
+impl LaunchFlags {
+    pub(super) fn as_launch_file(&self) -> Result<LaunchFile, Error> {
+        let triple = |name: &str, v: &Option<Vec<f64>>| -> Result<Option<[f64; 3]>, Error> {
+            match v {
+                None => Ok(None),
+                Some(v) if v.len() == 3 => Ok(Some([v[0], v[1], v[2]])),
+                Some(v) => Err(flag_error(
+                    name,
+                    "three comma-separated numbers",
+                    format!("{} values", v.len()),
+                )),
+            }
+        };
+        Ok(LaunchFile {
+            spin_rev_s: self.spin_rev_s,
+            speed_m_s: self.speed_m_s,
+            alpha_deg: self.alpha_deg,
+            theta_deg: self.theta_deg,
+            phi_deg: self.phi_deg,
+            psi_deg: self.psi_deg,
+            position_m: triple("--position-m", &self.position_m)?,
+            t_max_s: self.t_max_s,
+            output_interval_s: self.output_interval_s,
+            omega_body_rad_s: triple("--omega-body-rad-s", &self.omega_body_rad_s)?,
+            spin_phase_deg: self.spin_phase_deg,
+            wind: Some(WindFile {
+                speed_m_s: self.wind_speed_m_s,
+                gradient_per_s: self.wind_gradient_per_s,
+                direction_deg: self.wind_direction_deg,
+            }),
+            air: Some(AirFile {
+                density_kg_m3: self.density_kg_m3,
+                gravity_m_s2: self.gravity_m_s2,
+            }),
+        })
+    }
+}
+
+pub(super) fn flag_error(field: &str, expected: &str, got: impl std::fmt::Display) -> Error {
+    Error::Input(InputError::Flag {
+        source_name: "command line".into(),
+        field: field.into(),
+        expected: expected.into(),
+        got: got.to_string(),
+    })
+}

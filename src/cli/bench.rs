@@ -1,0 +1,215 @@
+//! `boomerang bench`: figures of cost, printed.
+
+use super::args::*;
+use super::commands::resolve_launch;
+use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
+use boomerang::flight::Flight;
+use boomerang::launch::Launch;
+use boomerang::models::{self, Compiled, Model, ModelConfig};
+use boomerang::rapier_model::{self, RapierOptions};
+use boomerang::rigid;
+use boomerang::smoothed::{CoefficientSource, SmoothedModel};
+use boomerang::tables::AeroTables;
+use boomerang::Error;
+use std::path::Path;
+
+pub(super) fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+pub(super) fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
+    use std::time::Instant;
+    let c = Compiled::load(file)?;
+    let b = &c.boomerang;
+    let repeats = repeats.max(3);
+    let defaults = b.aero_defaults;
+    let plain = AeroSettings::PLAIN;
+    let time_tables = |settings: &AeroSettings| -> Result<Vec<f64>, Error> {
+        (0..repeats.min(21))
+            .map(|_| {
+                let t0 = Instant::now();
+                std::hint::black_box(AeroTables::default_mesh_with(b, settings)?);
+                Ok(t0.elapsed().as_secs_f64())
+            })
+            .collect()
+    };
+    let one_thread = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| Error::Io(e.to_string()))?;
+    println!(
+        "machine: {} logical cores, {} {}",
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    );
+    println!(
+        "boomerang {}: {} blade elements; default launch θ = 90°, ψ = −20°; default aerodynamics: {defaults}",
+        b.name,
+        b.aero.elements.len()
+    );
+    let launch = resolve_launch(None, &LaunchFlags::default())?;
+    for (label, settings) in [("no inflow, load leading", plain), ("default", defaults)] {
+        let build = time_tables(&settings)?;
+        let build_one = one_thread.install(|| time_tables(&settings))?;
+        println!(
+            "default tables (8 × 6), {label}, median of {}: {:.3} ms on {} threads, {:.3} ms on one",
+            build.len(),
+            1e3 * median(build),
+            rayon::current_num_threads(),
+            1e3 * median(build_one)
+        );
+        let model = SmoothedModel::new(
+            b,
+            CoefficientSource::Tables((*c.tables(&settings)?).clone()),
+        );
+        let mut evals = 0;
+        let fly: Vec<f64> = (0..repeats)
+            .map(|_| {
+                let t0 = Instant::now();
+                let f = model.fly(&launch).expect("default flight");
+                evals = f.rhs_evals_total;
+                t0.elapsed().as_secs_f64()
+            })
+            .collect();
+        let t_fly = median(fly);
+        println!(
+            "smoothed flight, {label}, median of {repeats}: {:.1} µs ({:.0} flights/s), {evals} RHS evaluations",
+            1e6 * t_fly,
+            1.0 / t_fly
+        );
+    }
+    bench_rigid(&c, &launch)
+}
+
+/// Full-model figures: time per flight of the default launch for `rigid` and `rapier`,
+/// steps, µs per step split into aerodynamics and the rest, heap allocations.
+pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
+    use boomerang::aero::blade_element_wrench;
+    use std::sync::atomic::Ordering::Relaxed;
+    use std::time::Instant;
+    let b = &c.boomerang;
+    let allocs = || crate::ALLOCATIONS.load(Relaxed);
+    let rb = &c.rigid;
+    // One blade-element evaluation (all elements), at the launch state: the packed
+    // kernel the flights use, and the scalar one it is checked against.
+    let s0 = rigid::initial_state(rb, launch);
+    let n_eval = 20_000;
+    let time_eval = |f: &dyn Fn(&nalgebra::Vector3<f64>) -> boomerang::aero::Wrench| {
+        let t0 = Instant::now();
+        for k in 0..n_eval {
+            let w = nalgebra::Vector3::new(0.0, 0.0, 75.0 + 1e-9 * k as f64);
+            std::hint::black_box(f(std::hint::black_box(&w)));
+        }
+        t0.elapsed().as_secs_f64() / n_eval as f64
+    };
+    let scalar_s = time_eval(&|w| blade_element_wrench(&rb.aero, &s0.vel_m_s, w, 1.2));
+    let eval_s = time_eval(&|w| {
+        rb.packed_aero
+            .wrench(&s0.vel_m_s, w, 1.2, &boomerang::aero::Conditions::PLAIN)
+    });
+    println!(
+        "blade-element wrench ({} elements): {:.2} µs per evaluation packed four wide ({:.2} µs scalar, {:.1}x)",
+        rb.aero.elements.len(),
+        1e6 * eval_s,
+        1e6 * scalar_s,
+        scalar_s / eval_s
+    );
+    let repeats = 5;
+    let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| -> Result<(), Error> {
+        let mut times = Vec::new();
+        let mut last = None;
+        let mut alloc_count = 0;
+        for _ in 0..repeats {
+            let a0 = allocs();
+            let t0 = Instant::now();
+            let f = fly()?;
+            times.push(t0.elapsed().as_secs_f64());
+            alloc_count = allocs() - a0;
+            last = Some(f);
+        }
+        let f = last.expect("repeats > 0");
+        let t = median(times);
+        let flight_s = f.landing().t_s;
+        let steps = f.impact.as_ref().map(|i| i.steps);
+        let aero_s = f.rhs_evals_total as f64 * eval_s;
+        println!(
+            "{name}: {:.1} ms per flight of {:.2} s ({:.2} flights/s; {:.1} ms per 10 s of flight), {} RHS/wrench evaluations{}",
+            1e3 * t,
+            flight_s,
+            1.0 / t,
+            1e3 * t * 10.0 / flight_s,
+            f.rhs_evals_total,
+            steps.map(|n| format!(", {n} steps")).unwrap_or_default()
+        );
+        // The adaptive integrator's steps include rejected and cut ones: count per six
+        // evaluations (one DOPRI5 attempt).
+        let per = steps.unwrap_or(f.rhs_evals_total / 6).max(1) as f64;
+        println!(
+            "    per {}: {:.2} µs = {:.2} µs aerodynamics + {:.2} µs the rest; {} heap allocations in the flight ({} output rows)",
+            if steps.is_some() { "step" } else { "6 evaluations (a DOPRI5 step)" },
+            1e6 * t / per,
+            1e6 * aero_s / per,
+            1e6 * (t - aero_s) / per,
+            alloc_count,
+            f.rows.len()
+        );
+        Ok(())
+    };
+    let o = RapierOptions {
+        after_landing_s: 0.0,
+        ..RapierOptions::default()
+    };
+    let coarse = RapierOptions { dt_s: 1e-3, ..o };
+    let plain = ModelConfig {
+        inflow: Some(InflowModel::None),
+        reversed_load: Some(ReversedLoad::Leading),
+        ..ModelConfig::new(Model::Rigid)
+    };
+    let with_default = ModelConfig::new(Model::Rigid);
+    for (label, base) in [
+        ("no inflow, load leading", &plain),
+        ("default aerodynamics", &with_default),
+    ] {
+        let rigid_cfg = base.clone();
+        run(
+            &format!("rigid (reference, DOPRI5 rtol 1e-9), {label}"),
+            &|| models::fly(c, launch, &rigid_cfg),
+        )?;
+        for opts in [o, coarse] {
+            let cfg = ModelConfig {
+                model: Model::Rapier,
+                rapier: opts,
+                ..base.clone()
+            };
+            run(
+                &format!("rapier (dt {:e} s, to first contact), {label}", opts.dt_s),
+                &|| models::fly(c, launch, &cfg),
+            )?;
+        }
+    }
+    // Rapier's own step, high above the ground with no forces: the floor under any
+    // `rapier` flight at a given dt.
+    let mut high = rigid::initial_state(rb, launch);
+    high.pos_m.z = 1000.0;
+    let steps = 20_000;
+    let step_us = |shapes: bool| {
+        let mut w = rapier_model::RapierWorld::new(b, &high, launch.gravity_m_s2, &o);
+        w.set_contact_shapes(shapes);
+        let t0 = Instant::now();
+        for _ in 0..steps {
+            w.step();
+        }
+        1e6 * t0.elapsed().as_secs_f64() / steps as f64
+    };
+    let (with, without) = (step_us(true), step_us(false));
+    println!(
+        "Rapier's own step in flight: {with:.2} µs with the contact shapes, {without:.2} µs without; at dt {:e} s Rapier alone takes {:.0} ms per 10 s of flight",
+        o.dt_s,
+        1e-3 * without * 10.0 / o.dt_s
+    );
+    Ok(())
+}

@@ -1,0 +1,644 @@
+//! One function a command (bench apart): load, fly through `models`, print and write.
+
+use super::args::*;
+use boomerang::aero::{AeroSettings, InflowModel};
+use boomerang::flight::{horizontal_distance_m, Flight};
+use boomerang::launch::{hess_default, Launch, LaunchFile};
+use boomerang::models::{self, Compiled, Model, ModelConfig};
+use boomerang::smoothed::{CoefficientSource, SmoothedModel};
+use boomerang::tables::{AeroTables, DEFAULT_ALPHA_DEG, DEFAULT_REDUCED_SPIN};
+use boomerang::vassberg::VassbergBlades;
+use boomerang::{Boomerang, Error};
+use std::path::{Path, PathBuf};
+
+pub(super) fn inspect(file: &PathBuf, json: bool) -> Result<(), Error> {
+    let b = Boomerang::load(file)?;
+    let i = b.inertia_principal_kg_m2;
+    let ax = b.principal_axes_drawing;
+    if json {
+        let v = serde_json::json!({
+            "name": b.name,
+            "file": b.file.display().to_string(),
+            "handedness": format!("{:?}", b.handedness).to_lowercase(),
+            "arms": b.arm_count,
+            "mass_kg": b.mass_kg,
+            "density_kg_m3": b.density_kg_m3,
+            "com_m": [b.com_drawing_m.x, b.com_drawing_m.y, b.com_drawing_m.z],
+            "inertia_principal_kg_m2": [i.x, i.y, i.z],
+            "principal_axes": [
+                [ax[(0, 0)], ax[(1, 0)], ax[(2, 0)]],
+                [ax[(0, 1)], ax[(1, 1)], ax[(2, 1)]],
+                [ax[(0, 2)], ax[(1, 2)], ax[(2, 2)]],
+            ],
+            "radius_m": b.radius_m,
+            "lambda": b.lambda(),
+            "inertia_gap": b.inertia_gap(),
+            "area_m2": b.area_m2,
+            "elements": b.aero.elements.len(),
+            "elements_per_arm": b.aero.elements.len() / b.arm_count,
+            "mass_overridden": b.mass_overridden,
+        });
+        println!("{}", serde_json::to_string_pretty(&v).expect("json"));
+        return Ok(());
+    }
+    println!("boomerang        {} ({})", b.name, b.file.display());
+    if let Some(s) = &b.source {
+        println!("source           {s}");
+    }
+    println!("handedness       {:?}, {} arms", b.handedness, b.arm_count);
+    println!(
+        "mass             {:.6} kg{}   (density {:.1} kg/m³)",
+        b.mass_kg,
+        if b.mass_overridden { " (override)" } else { "" },
+        b.density_kg_m3
+    );
+    println!(
+        "c.m. (drawing)   [{:.6}, {:.6}, {:.6}] m",
+        b.com_drawing_m.x, b.com_drawing_m.y, b.com_drawing_m.z
+    );
+    println!(
+        "I1, I2, I3       {:.6e}, {:.6e}, {:.6e} kg m²",
+        i.x, i.y, i.z
+    );
+    for k in 0..3 {
+        println!(
+            "axis {}           [{:+.6}, {:+.6}, {:+.6}]",
+            k + 1,
+            ax[(0, k)],
+            ax[(1, k)],
+            ax[(2, k)]
+        );
+    }
+    println!("radius a         {:.6} m", b.radius_m);
+    println!("λ = I3/(m a²)    {:.6}", b.lambda());
+    println!("(I3 − I2)/I3     {:.6}", b.inertia_gap());
+    println!("planform area    {:.6e} m²", b.area_m2);
+    println!(
+        "blade elements   {} ({} per arm)",
+        b.aero.elements.len(),
+        b.aero.elements.len() / b.arm_count
+    );
+    Ok(())
+}
+
+pub(super) fn check_mesh(field: &str, v: &[f64], positive: bool) -> Result<(), Error> {
+    if v.len() < 2 {
+        return Err(flag_error(field, "at least two values", v.len()));
+    }
+    for w in v.windows(2) {
+        if !(w[1] > w[0]) {
+            return Err(flag_error(
+                field,
+                "strictly increasing finite values",
+                format!("{} then {}", w[0], w[1]),
+            ));
+        }
+    }
+    if v.iter().any(|x| !x.is_finite() || (positive && *x <= 0.0)) {
+        return Err(flag_error(
+            field,
+            if positive {
+                "finite values > 0"
+            } else {
+                "finite values"
+            },
+            format!("{v:?}"),
+        ));
+    }
+    Ok(())
+}
+
+pub(super) fn tables(
+    file: &Path,
+    alpha_deg: Option<Vec<f64>>,
+    spin: Option<Vec<f64>>,
+    out: Option<PathBuf>,
+    aero: &AeroFlags,
+) -> Result<(), Error> {
+    let b = Boomerang::load(file)?;
+    let alpha = alpha_deg.unwrap_or_else(|| DEFAULT_ALPHA_DEG.to_vec());
+    let spin = spin.unwrap_or_else(|| DEFAULT_REDUCED_SPIN.to_vec());
+    check_mesh("--alpha-deg", &alpha, false)?;
+    if alpha.iter().any(|a| a.abs() >= 90.0) {
+        return Err(flag_error(
+            "--alpha-deg",
+            "angles with |α| < 90°",
+            format!("{alpha:?}"),
+        ));
+    }
+    check_mesh("--reduced-spin", &spin, true)?;
+    let a: Vec<f64> = alpha.iter().map(|d| d.to_radians()).collect();
+    let settings = aero.settings(&b);
+    let t = AeroTables::compute_with(&b, &a, &spin, &settings)?;
+    let without = (settings.inflow != InflowModel::None)
+        .then(|| {
+            AeroTables::compute_with(
+                &b,
+                &a,
+                &spin,
+                &AeroSettings {
+                    inflow: InflowModel::None,
+                    ..settings
+                },
+            )
+        })
+        .transpose()?;
+    write_output(out.as_deref(), |w| t.write_csv_beside(w, without.as_ref()))
+}
+
+/// Write to a file only once everything is computed (no partial output), or to stdout.
+pub(super) fn write_output(
+    out: Option<&Path>,
+    f: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> Result<(), Error> {
+    match out {
+        None => f(&mut std::io::stdout().lock()).map_err(|e| Error::Io(e.to_string())),
+        Some(p) => {
+            let mut buf = Vec::new();
+            f(&mut buf).map_err(|e| Error::Io(e.to_string()))?;
+            std::fs::write(p, buf).map_err(|e| Error::Io(format!("{}: {e}", p.display())))
+        }
+    }
+}
+
+pub(super) fn coefficient_source(
+    c: &Compiled,
+    model: Model,
+    tables: Option<&Path>,
+    aero: &AeroFlags,
+) -> Result<CoefficientSource, Error> {
+    let b = &c.boomerang;
+    Ok(match (model, tables) {
+        (Model::Vassberg, None) => {
+            if let Some(i) = aero.inflow.filter(|i| *i != InflowModel::None) {
+                return Err(flag_error(
+                    "--inflow",
+                    "none with --model vassberg (its closed forms have no induced velocity)",
+                    i,
+                ));
+            }
+            CoefficientSource::Vassberg(VassbergBlades::from_boomerang(b, None))
+        }
+        (Model::Vassberg, Some(_)) => {
+            return Err(flag_error(
+                "--tables",
+                "no tables with --model vassberg (its coefficients are closed forms)",
+                "a file",
+            ))
+        }
+        (Model::Smoothed, Some(p)) => CoefficientSource::Tables(AeroTables::read_csv(p)?),
+        (Model::Smoothed, None) => {
+            CoefficientSource::Tables((*c.tables(&aero.settings(b))?).clone())
+        }
+        (Model::Rigid | Model::Rapier, _) => {
+            return Err(flag_error(
+                "--model",
+                "smoothed or vassberg (trim and coefficient tables belong to the smoothed theory)",
+                "a rigid model",
+            ))
+        }
+    })
+}
+
+pub(super) fn resolve_launch(launch: Option<&Path>, flags: &LaunchFlags) -> Result<Launch, Error> {
+    let (base, source) = match launch {
+        Some(p) => (LaunchFile::load(p)?, p.to_path_buf()),
+        None => (
+            hess_default(),
+            PathBuf::from("(default launch + command line)"),
+        ),
+    };
+    Ok(Launch::resolve(
+        &base.overridden_by(&flags.as_launch_file()?),
+        &source,
+    )?)
+}
+
+pub(super) fn fly(args: &FlyArgs) -> Result<(), Error> {
+    let c = Compiled::load(&args.file)?;
+    let b = &c.boomerang;
+    let launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
+    if let Some(p) = &args.plot {
+        check_plot_path(p)?;
+    }
+    let flight = fly_model(&c, &launch, &ModelChoice::of(args))?;
+    if let Some(out) = &args.out {
+        write_output(Some(out), |w| flight.write_csv(w))?;
+    }
+    if let Some(p) = &args.plot {
+        flight_plots(p, b, &launch, &[&flight])?;
+    }
+    print!("boomerang               {}\n{}", b.name, flight.summary());
+    Ok(())
+}
+
+pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
+    let c = Compiled::load(&args.file)?;
+    let b = &c.boomerang;
+    let mut launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
+    // Rows at least every 10 ms, so that the largest nutation is seen.
+    launch.output_interval_s = launch.output_interval_s.min(0.01);
+    if let Some(p) = &args.plot {
+        check_plot_path(p)?;
+    }
+    if args.models.is_empty() {
+        return Err(flag_error("--models", "at least one model", "none"));
+    }
+    // Rapier stops at first contact here unless told otherwise: the landings compare.
+    let rapier = RapierFlags {
+        after_landing_s: args.rapier.after_landing_s.or(Some(0.0)),
+        ..args.rapier.clone()
+    };
+    let no_rapier = RapierFlags::default();
+    let mut flights = Vec::new();
+    for &m in &args.models {
+        let choice = ModelChoice {
+            model: m,
+            tables: None,
+            rtol: if m == Model::Rapier { None } else { args.rtol },
+            no_aero: args.launch_flags.no_aero,
+            rapier: if m == Model::Rapier {
+                &rapier
+            } else {
+                &no_rapier
+            },
+            aero: &args.aero,
+        };
+        flights.push(fly_model(&c, &launch, &choice)?);
+    }
+    let landing_xy = |f: &Flight| -> [f64; 3] { f.touchdown().1 };
+    let landing_t = |f: &Flight| f.touchdown().0;
+    let nut = |f: &Flight| f.max_nutation_deg().unwrap_or(f64::NAN);
+    let mut csv = String::from("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s\n");
+    println!("boomerang {}  ({})", b.name, launch_note(&b, &launch));
+    println!(
+        "{:10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<8} {:>9} {:>9}",
+        "model",
+        "time s",
+        "land x m",
+        "land y m",
+        "dist m",
+        "range m",
+        "height m",
+        "nut deg",
+        flights[0].model,
+        "Δland m",
+        "Δtime s"
+    );
+    let (l0, t0) = (landing_xy(&flights[0]), landing_t(&flights[0]));
+    for f in &flights {
+        let (l, t) = (landing_xy(f), landing_t(f));
+        let dist = horizontal_distance_m(&l, &launch.position_m);
+        let dl = horizontal_distance_m(&l, &l0);
+        let n = nut(f);
+        let n_text = if n.is_nan() {
+            "—".to_string()
+        } else {
+            format!("{n:.2}")
+        };
+        println!(
+            "{:10} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9} | {:>20.3} {:>9.3}",
+            f.model,
+            t,
+            l[0],
+            l[1],
+            dist,
+            f.max_range_m(),
+            f.max_height_m(),
+            n_text,
+            dl,
+            t - t0
+        );
+        csv += &format!(
+            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e}\n",
+            f.model,
+            l[0],
+            l[1],
+            f.max_range_m(),
+            f.max_height_m(),
+            nut(f),
+            t - t0
+        );
+    }
+    println!("landing: smoothed = c.m. reaches z = 0; rigid and rapier = the lowest point of the body reaches z = 0 (c.m. position given)");
+    if let Some(out) = &args.out {
+        write_output(Some(out), |w| w.write_all(csv.as_bytes()))?;
+    }
+    if let Some(p) = &args.plot {
+        let refs: Vec<&Flight> = flights.iter().collect();
+        flight_plots(p, &b, &launch, &refs)?;
+    }
+    Ok(())
+}
+
+pub(super) fn sweep(args: &SweepCli) -> Result<(), Error> {
+    use crate::sweep;
+    let (base, source) = match &args.launch {
+        Some(p) => (LaunchFile::load(p)?, p.clone()),
+        None => (
+            hess_default(),
+            PathBuf::from("(default launch + command line)"),
+        ),
+    };
+    let base = base.overridden_by(&args.launch_flags.as_launch_file()?);
+    if let Some(p) = &args.plot {
+        check_plot_path(p)?;
+    }
+    let vary = args
+        .vary
+        .iter()
+        .map(|v| sweep::parse_vary(v))
+        .collect::<Result<Vec<_>, _>>()?;
+    if args.plot.is_some() && vary.len() > 2 {
+        return Err(flag_error(
+            "--plot",
+            "a sweep over one or two variables",
+            vary.len(),
+        ));
+    }
+    let mut config = ModelConfig::new(args.model);
+    config.aero = !args.launch_flags.no_aero;
+    config.inflow = args.aero.inflow;
+    config.reversed_load = args.aero.reversed_load;
+    config.rapier.after_landing_s = 0.0;
+    sweep::run(&sweep::SweepArgs {
+        file: args.file.clone(),
+        base,
+        base_source: source,
+        vary,
+        config,
+        out: args.out.clone(),
+        plot: args.plot.clone(),
+        shard: sweep::parse_shard(&args.shard)?,
+        progress: !args.no_progress,
+    })
+}
+
+pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
+    let c = Compiled::load(&args.file)?;
+    let (base, source) = match &args.launch {
+        Some(p) => (LaunchFile::load(p)?, p.clone()),
+        None => (
+            hess_default(),
+            PathBuf::from("(default launch + command line)"),
+        ),
+    };
+    let base =
+        hess_default().overridden_by(&base.overridden_by(&args.launch_flags.as_launch_file()?));
+    let mut config = ModelConfig::new(args.model);
+    config.aero = !args.launch_flags.no_aero;
+    config.inflow = args.aero.inflow;
+    config.reversed_load = args.aero.reversed_load;
+    config.rapier.after_landing_s = 0.0;
+    let found = boomerang::returning::find_return(
+        &c,
+        &base,
+        &source,
+        &args.free,
+        &config,
+        args.max_flights,
+    )?;
+    let mut toml_text = String::from("# found by `boomerang return`\n");
+    for (name, from, to) in &found.changes {
+        toml_text += &format!("# free: {name} {from:.6} -> {to:.6}\n");
+    }
+    toml_text += &toml::to_string(&found.launch).map_err(|e| Error::Io(e.to_string()))?;
+    println!(
+        "boomerang {}, model {}; {} flights; search box: spin and speed ±50 %, angles ±45°",
+        c.boomerang.name, args.model, found.flights
+    );
+    println!("start: miss distance {:.3} m", found.start_miss_m);
+    print!("{toml_text}");
+    println!("miss distance: {:.4} m", found.miss_m);
+    if let Some(out) = &args.out {
+        write_output(Some(out), |w| w.write_all(toml_text.as_bytes()))?;
+    }
+    Ok(())
+}
+
+pub(super) fn check_plot_path(p: &Path) -> Result<(), Error> {
+    match p.extension().and_then(|e| e.to_str()) {
+        Some("svg" | "png") => Ok(()),
+        _ => Err(flag_error(
+            "--plot",
+            "a file name ending in .svg or .png",
+            p.display(),
+        )),
+    }
+}
+
+/// The projections sheet at `path` and the time-series sheet beside it.
+pub(super) fn flight_plots(
+    path: &Path,
+    b: &Boomerang,
+    l: &Launch,
+    flights: &[&Flight],
+) -> Result<(), Error> {
+    use boomerang::plot::{self, Series};
+    let note = launch_note(b, l);
+    let paths: Vec<(String, Vec<[f64; 3]>)> = flights
+        .iter()
+        .map(|f| (f.model.clone(), f.rows.iter().map(|r| r.pos_m).collect()))
+        .collect();
+    plot::projections(
+        path,
+        &format!("{}: flight path", b.name),
+        &[note.clone()],
+        &paths,
+    )?;
+    let series = |name: &str,
+                  get: &dyn Fn(&boomerang::flight::Row) -> Option<f64>|
+     -> (String, Vec<Series>) {
+        (
+            name.to_string(),
+            flights
+                .iter()
+                .map(|f| Series {
+                    name: f.model.clone(),
+                    points: f
+                        .rows
+                        .iter()
+                        .filter_map(|r| get(r).map(|v| (r.t_s, v)))
+                        .collect(),
+                })
+                .collect(),
+        )
+    };
+    let mut panels = vec![
+        series("speed (m/s)", &|r| Some(r.speed_m_s)),
+        series("spin (rev/s)", &|r| Some(r.spin_rev_s)),
+        series("reduced spin Ω = ωa/v", &|r| Some(r.reduced_spin)),
+        series("α (deg)", &|r| Some(r.alpha_deg)),
+        series("θ (deg)", &|r| Some(r.theta_deg)),
+        series("nutation (deg)", &|r| r.rigid.map(|x| x.nutation_deg)),
+        series("total energy (J)", &|r| Some(r.e_total_j())),
+        series("rotational energy (J)", &|r| Some(r.e_rot_j)),
+    ];
+    panels.retain(|p| p.1.iter().any(|s| !s.points.is_empty()));
+    let stem = path
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("flight");
+    let ext = path.extension().and_then(|s| s.to_str()).unwrap_or("svg");
+    let series_path = path.with_file_name(format!("{stem}-series.{ext}"));
+    plot::sheet(
+        &series_path,
+        &format!("{}: time series", b.name),
+        &[note],
+        "t (s)",
+        &panels,
+    )?;
+    Ok(())
+}
+
+pub(super) fn launch_note(b: &Boomerang, l: &Launch) -> String {
+    l.describe(&b.name)
+}
+
+/// Which model and its settings, as the flags give them.
+pub(super) struct ModelChoice<'a> {
+    pub(super) model: Model,
+    pub(super) tables: Option<&'a Path>,
+    pub(super) rtol: Option<f64>,
+    pub(super) no_aero: bool,
+    pub(super) rapier: &'a RapierFlags,
+    pub(super) aero: &'a AeroFlags,
+}
+
+impl<'a> ModelChoice<'a> {
+    pub(super) fn of(args: &'a FlyArgs) -> Self {
+        ModelChoice {
+            model: args.model,
+            tables: args.tables.as_deref(),
+            rtol: args.rtol,
+            no_aero: args.launch_flags.no_aero,
+            rapier: &args.rapier,
+            aero: &args.aero,
+        }
+    }
+
+    /// The library's configuration (flag ranges checked here, the rest by the library).
+    pub(super) fn config(&self) -> Result<ModelConfig, Error> {
+        if self.model != Model::Rapier && self.rapier.any() {
+            return Err(flag_error(
+                "--model",
+                "rapier when Rapier options (--dt-s, --rapier-gyro, --after-landing-s, --friction, --restitution, --force-application, --ccd, --contact-shapes) are given",
+                "another model",
+            ));
+        }
+        let mut cfg = ModelConfig::new(self.model);
+        cfg.aero = !self.no_aero;
+        cfg.rtol = self.rtol;
+        cfg.inflow = self.aero.inflow;
+        cfg.reversed_load = self.aero.reversed_load;
+        cfg.rapier = self.rapier.options()?;
+        if let Some(p) = self.tables {
+            if self.model != Model::Smoothed {
+                return Err(flag_error(
+                    "--tables",
+                    "tables only with --model smoothed (vassberg has closed forms; the rigid models apply the blade elements at every step)",
+                    "a file",
+                ));
+            }
+            cfg.tables = Some(std::sync::Arc::new(AeroTables::read_csv(p)?));
+        }
+        Ok(cfg)
+    }
+}
+
+/// One flight in the model the flags name.
+pub(super) fn fly_model(
+    c: &Compiled,
+    launch: &Launch,
+    args: &ModelChoice,
+) -> Result<Flight, Error> {
+    models::fly(c, launch, &args.config()?)
+}
+
+pub(super) fn trim(
+    file: &Path,
+    reduced_spin: f64,
+    theta_deg: f64,
+    psi_deg: f64,
+    speed: f64,
+    model: Model,
+    tables: Option<&Path>,
+    aero: &AeroFlags,
+) -> Result<(), Error> {
+    if !(reduced_spin.is_finite() && reduced_spin > 0.0) {
+        return Err(flag_error(
+            "--reduced-spin",
+            "a reduced spin > 0",
+            reduced_spin,
+        ));
+    }
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(flag_error("--speed-m-s", "a speed > 0 m/s", speed));
+    }
+    if !(0.0..=180.0).contains(&theta_deg) {
+        return Err(flag_error("--theta-deg", "θ from 0° to 180°", theta_deg));
+    }
+    let c = Compiled::load(file)?;
+    let b = &c.boomerang;
+    let src = coefficient_source(&c, model, tables, aero)?;
+    let vassberg = if let CoefficientSource::Vassberg(v) = &src {
+        Some(*v)
+    } else {
+        None
+    };
+    let m = SmoothedModel::new(b, src);
+    let (rho, g) = (boomerang::RHO_AIR_KG_M3, boomerang::G_M_S2);
+    let condition = boomerang::trim::TrimCondition {
+        reduced_spin,
+        speed_m_s: speed,
+        theta_rad: theta_deg.to_radians(),
+        psi_rad: psi_deg.to_radians(),
+        density_kg_m3: rho,
+        gravity_m_s2: g,
+    };
+    let trims = boomerang::trim::find_trims(&m, &condition);
+    println!("boomerang {}  Ω = {reduced_spin}  θ = {theta_deg}°  ψ = {psi_deg}°  v = {speed} m/s  λ = {:.4}", b.name, b.lambda());
+    // (5.8): T0ξ/F0ζ = λΩ, gravity-free small-α form, for comparison.
+    let lam_omega = b.lambda() * reduced_spin;
+    println!("(5.8) target T0ξ/F0ζ = λΩ = {lam_omega:.5}");
+    if trims.is_empty() {
+        println!("no trim angle of incidence in −5° … 45°");
+    }
+    if let Some(v) = vassberg {
+        // Vassberg's level flight (α = 0) at this reduced spin.
+        let chi = reduced_spin * v.radius_m / b.radius_m;
+        match boomerang::vassberg::level_flight(&v, b.mass_kg, b.i3(), chi, rho, g) {
+            Some((theta, speed)) => {
+                println!("level-flight inclination: {:.4} deg", theta.to_degrees());
+                println!(
+                    "  (α = 0, sin²θ = (m R²/I3) κ/χ; the turn's speed {speed:.3} m/s, spin {:.3} rev/s)",
+                    chi * speed / v.radius_m / (2.0 * std::f64::consts::PI)
+                );
+            }
+            None => println!(
+                "level-flight inclination: none (sin²θ = (m R²/I3) κ/χ > 1 at χ = {chi:.4}: too little spin for level flight)"
+            ),
+        }
+    }
+    for t in &trims {
+        let c = m.coeffs(reduced_spin, t.alpha_rad);
+        println!(
+            "trim α = {:.4}°  d(F1/mv)/dα = {:.5} /s  d(Tξ/I3ω)/dα = {:.5} /s  {}  T0ξ/F0ζ = {:.5}  radius (5.13) = {:.3} m",
+            t.alpha_rad.to_degrees(),
+            t.slope_force,
+            t.slope_torque,
+            if t.stable { "stable" } else { "unstable" },
+            c[3] / c[2],
+            t.radius_m
+        );
+        if let Some(v) = vassberg {
+            let chi = reduced_spin * v.radius_m / b.radius_m;
+            let (dk, ok) = v.stability(chi, t.alpha_rad);
+            println!(
+                "  Vassberg (35): ∂κ/∂α = {dk:.5} → {}",
+                if ok { "stable" } else { "unstable" }
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,99 @@
+//! Command-line front end. Parses flags into the library's config types, runs, and maps
+//! errors to exit codes: 2 for bad input, 1 for a failed simulation or I/O.
+//! `args`: the clap types and their checks; `commands`: one function a command; `bench`.
+
+mod args;
+mod bench;
+mod commands;
+
+use args::{Cli, Command};
+use boomerang::Error;
+use clap::Parser;
+use commands::*;
+
+pub fn run() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return code;
+        }
+    };
+    let result = match cli.command {
+        Command::Inspect { file, json } => inspect(&file, json),
+        Command::Tables {
+            file,
+            alpha_deg,
+            reduced_spin,
+            out,
+            aero,
+        } => tables(&file, alpha_deg, reduced_spin, out, &aero),
+        Command::Fly(args) => fly(&args),
+        Command::Compare(args) => compare(&args),
+        Command::Sweep(args) => sweep(&args),
+        Command::Return(args) => return_search(&args),
+        Command::Bench { file, repeats } => bench::bench(&file, repeats),
+        Command::Validate {
+            quick,
+            only,
+            bless,
+            root,
+            out_dir,
+            no_progress,
+            png,
+        } => {
+            let args = crate::validate::ValidateArgs {
+                quick,
+                only,
+                bless,
+                root,
+                out_dir,
+                progress: !no_progress,
+                png,
+            };
+            return match crate::validate::run(&args) {
+                Ok(true) => 0,
+                Ok(false) => 1,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    exit_code(&e)
+                }
+            };
+        }
+        Command::Trim {
+            file,
+            reduced_spin,
+            theta_deg,
+            psi_deg,
+            speed_m_s,
+            model,
+            tables,
+            aero,
+        } => trim(
+            &file,
+            reduced_spin,
+            theta_deg,
+            psi_deg,
+            speed_m_s,
+            model,
+            tables.as_deref(),
+            &aero,
+        ),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("error: {e}");
+            exit_code(&e)
+        }
+    }
+}
+
+/// 2 for bad input, 1 for a failed simulation or I/O (README).
+fn exit_code(e: &Error) -> i32 {
+    match e {
+        Error::Input(_) => 2,
+        _ => 1,
+    }
+}
