@@ -1,6 +1,6 @@
 //! Validation of a `BoomerangFile` and compilation into the immutable `Boomerang`.
 
-use super::file::{AeroFile, BoomerangFile, MassOverrideFile, ProfileFile, SectionFile};
+use super::file::{AeroFile, ArmFile, BoomerangFile, MassOverrideFile, ProfileFile, SectionFile};
 use super::geometry::{self, Piece2d};
 use super::profile::{HessProfile, PolarTable, Profile};
 use crate::aero::{AeroSettings, InflowModel, ReversedLoad};
@@ -440,157 +440,20 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
     }
 
     // Arms in the drawing frame (right-handed sense; mirrored at the end for left-handed).
-    let mut arms: Vec<ArmGeom> = Vec::new();
-    let mut hub_override: Option<Vec<Point2<f64>>> = None;
-    match (&bf.v_shape, bf.arms.is_empty()) {
-        (Some(_), false) => {
-            return Err(c.err("v_shape", "either [v_shape] or [[arms]], not both", "both"))
-        }
-        (None, true) => {
-            return Err(c.err("arms", "at least two [[arms]] (or a [v_shape])", "none"))
-        }
-        (Some(v), true) => {
-            let s = compile_section(&c, "v_shape", &v.section(), thickness, &names, &profiles)?;
-            let length = c.positive("v_shape.arm_length_m", v.arm_length_m)?;
-            let elbow = v.elbow_angle_deg;
-            if !(elbow.is_finite() && (30.0..=180.0).contains(&elbow)) {
-                return Err(c.err(
-                    "v_shape.elbow_angle_deg",
-                    "an angle from 30 to 180 degrees",
-                    elbow,
-                ));
-            }
-            let (arm_a, arm_b, hub) = v_arms(length, elbow * DEG, &s).ok_or_else(|| {
-                c.err(
-                    "v_shape.root_chord_m",
-                    "chords small enough for arms that meet at the elbow",
-                    s.chord.0,
-                )
-            })?;
-            arms.push(arm_a);
-            arms.push(arm_b);
-            hub_override = Some(hub);
-        }
-        (None, false) => {
-            if bf.arms.len() < 2 {
-                return Err(c.err("arms", "at least two [[arms]]", bf.arms.len()));
-            }
-            for (i, a) in bf.arms.iter().enumerate() {
-                let p = format!("arms[{i}]");
-                let s = compile_section(&c, &p, &a.section(), thickness, &names, &profiles)?;
-                let dir_deg = c.finite(&format!("{p}.direction_deg"), a.direction_deg)?;
-                let dir = Vector2::new((dir_deg * DEG).cos(), (dir_deg * DEG).sin());
-                let lead = Vector2::new(-dir.y, dir.x);
-                let forms = [
-                    a.eccentricity_m.is_some(),
-                    a.root_m.is_some(),
-                    a.root_radius_m.is_some(),
-                ];
-                if forms.iter().filter(|x| **x).count() != 1 {
-                    return Err(c.err(
-                        &p,
-                        "exactly one of eccentricity_m, root_m, root_radius_m",
-                        format!("{} of them", forms.iter().filter(|x| **x).count()),
-                    ));
-                }
-                let root = if let Some(e) = a.eccentricity_m {
-                    // Hess: the line passes at signed distance e from the c.m.; the arm
-                    // starts at the foot of the perpendicular.
-                    Point2::from(-lead * c.finite(&format!("{p}.eccentricity_m"), e)?)
-                } else if let Some(r) = a.root_m {
-                    Point2::new(
-                        c.finite(&format!("{p}.root_m[0]"), r[0])?,
-                        c.finite(&format!("{p}.root_m[1]"), r[1])?,
-                    )
-                } else {
-                    let r0 =
-                        c.non_negative(&format!("{p}.root_radius_m"), a.root_radius_m.unwrap())?;
-                    Point2::from(dir * r0)
-                };
-                arms.push(ArmGeom {
-                    root,
-                    dir,
-                    length_m: c.positive(&format!("{p}.length_m"), a.length_m)?,
-                    chord_root_m: s.chord.0,
-                    chord_tip_m: s.chord.1,
-                    t_root_m: s.thickness.0,
-                    t_tip_m: s.thickness.1,
-                    zero_lift: s.zero_lift,
-                    reversed_zero_lift: s.reversed_zero_lift,
-                    profile: s.profile,
-                    reversed_profile: s.reversed_profile,
-                    polygon: None,
-                });
-            }
-        }
-    }
-
+    let (arms, hub_override) = compile_arms(&c, bf, thickness, &names, &profiles)?;
     let hub = match hub_override {
         Some(h) => h,
         None => hub_polygon(&c, &arms)?,
     };
     let mirror = handedness == Handedness::Left;
     let m2 = |p: Point2<f64>| if mirror { Point2::new(p.x, -p.y) } else { p };
-    let mut pieces2d = Vec::new();
-    for a in &arms {
-        let (k, mut t) = a.planform();
-        let mut poly: Vec<Point2<f64>> = k.iter().map(|p| m2(*p)).collect();
-        if mirror {
-            poly.reverse();
-            t.reverse();
-        }
-        pieces2d.push(Piece2d {
-            polygon: poly,
-            thickness_m: t,
-        });
-    }
-    if geometry::polygon_area(&hub).abs() > 1e-12 {
-        let mut poly: Vec<Point2<f64>> = hub.iter().map(|p| m2(*p)).collect();
-        if mirror {
-            poly.reverse();
-        }
-        // The centre piece has the boomerang's default thickness.
-        let t_hub = thickness;
-        pieces2d.push(Piece2d {
-            thickness_m: vec![t_hub; poly.len()],
-            polygon: poly,
-        });
-    }
+    let pieces2d = planform_pieces(&arms, &hub, thickness, mirror);
 
     // Mass properties from the pieces and the ballast.
-    let mut ballast = Vec::new();
-    for (i, bl) in bf.ballast.iter().enumerate() {
-        let f = |k: &str| format!("ballast[{i}].{k}");
-        let p = Point2::new(
-            c.finite(&f("position_m[0]"), bl.position_m[0])?,
-            c.finite(&f("position_m[1]"), bl.position_m[1])?,
-        );
-        ballast.push(geometry::Ballast {
-            mass_kg: c.positive(&f("mass_kg"), bl.mass_kg)?,
-            position_m: m2(p),
-            radius_m: c.positive(&f("radius_m"), bl.radius_m.unwrap_or(0.5 * thickness))?,
-        });
-    }
+    let ballast = compile_ballast(&c, bf, thickness, &m2)?;
     let ballast_kg: f64 = ballast.iter().map(|b| b.mass_kg).sum();
     let volume = geometry::volume_m3(&pieces2d);
-    let density = match (bf.mass_kg, bf.density_kg_m3) {
-        (Some(m), None) => {
-            let m = c.positive("mass_kg", m)?;
-            if m <= ballast_kg {
-                return Err(c.err("mass_kg", "a total mass greater than the ballast", m));
-            }
-            (m - ballast_kg) / volume
-        }
-        (None, Some(d)) => c.positive("density_kg_m3", d)?,
-        (Some(_), Some(_)) => {
-            return Err(c.err(
-                "mass_kg",
-                "either mass_kg or density_kg_m3, not both",
-                "both",
-            ))
-        }
-        (None, None) => return Err(c.err("mass_kg", "mass_kg or density_kg_m3", "neither")),
-    };
+    let density = compile_density(&c, bf, ballast_kg, volume)?;
     let (mass, com, inertia) = geometry::mass_properties(&pieces2d, density, &ballast);
     let (mut moments, axes) = geometry::principal_axes(&inertia, mirror);
     let to_body = |p: Vector3<f64>| axes.transpose() * (p - com);
@@ -612,34 +475,7 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
     }
 
     // Blade elements: equal spans along each arm's quarter-chord line.
-    let mut elements = Vec::with_capacity(arms.len() * n_elem);
-    for (ia, a) in arms.iter().enumerate() {
-        let lead = a.lead_normal();
-        for k in 0..n_elem {
-            let t = (k as f64 + 0.5) / n_elem as f64;
-            let p = m2(a.root + a.dir * (t * a.length_m));
-            let (dir, lead) = if mirror {
-                (
-                    Vector2::new(a.dir.x, -a.dir.y),
-                    Vector2::new(lead.x, -lead.y),
-                )
-            } else {
-                (a.dir, lead)
-            };
-            elements.push(BladeElement {
-                pos_body_m: to_body(Vector3::new(p.x, p.y, 0.0)),
-                span_dir_body: dir_body(Vector3::new(dir.x, dir.y, 0.0)),
-                chord_dir_body: dir_body(Vector3::new(lead.x, lead.y, 0.0)),
-                chord_m: a.chord_root_m + (a.chord_tip_m - a.chord_root_m) * t,
-                span_m: a.length_m / n_elem as f64,
-                zero_lift_rad: lerp(a.zero_lift, t),
-                reversed_zero_lift_rad: lerp(a.reversed_zero_lift, t),
-                profile: a.profile,
-                reversed_profile: a.reversed_profile,
-                arm: ia,
-            });
-        }
-    }
+    let elements = blade_elements(&arms, n_elem, mirror, &to_body, &dir_body);
     let pieces = pieces2d
         .iter()
         .map(|p| BodyPiece {
@@ -674,6 +510,244 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
         aero: AeroModel { elements, profiles },
         aero_defaults: compile_aero(&c, bf.aero.as_ref())?,
     })
+}
+
+/// The arms of a `[v_shape]` or of `[[arms]]`, in the drawing frame, and the centre piece
+/// of a V (`None`: built from the arm roots).
+type Arms = (Vec<ArmGeom>, Option<Vec<Point2<f64>>>);
+
+fn compile_arms(
+    c: &Check,
+    bf: &BoomerangFile,
+    thickness: f64,
+    names: &BTreeMap<String, usize>,
+    profiles: &[Profile],
+) -> Result<Arms, InputError> {
+    let mut arms: Vec<ArmGeom> = Vec::new();
+    let mut hub_override: Option<Vec<Point2<f64>>> = None;
+    match (&bf.v_shape, bf.arms.is_empty()) {
+        (Some(_), false) => {
+            return Err(c.err("v_shape", "either [v_shape] or [[arms]], not both", "both"))
+        }
+        (None, true) => {
+            return Err(c.err("arms", "at least two [[arms]] (or a [v_shape])", "none"))
+        }
+        (Some(v), true) => {
+            let s = compile_section(c, "v_shape", &v.section(), thickness, names, profiles)?;
+            let length = c.positive("v_shape.arm_length_m", v.arm_length_m)?;
+            let elbow = v.elbow_angle_deg;
+            if !(elbow.is_finite() && (30.0..=180.0).contains(&elbow)) {
+                return Err(c.err(
+                    "v_shape.elbow_angle_deg",
+                    "an angle from 30 to 180 degrees",
+                    elbow,
+                ));
+            }
+            let (arm_a, arm_b, hub) = v_arms(length, elbow * DEG, &s).ok_or_else(|| {
+                c.err(
+                    "v_shape.root_chord_m",
+                    "chords small enough for arms that meet at the elbow",
+                    s.chord.0,
+                )
+            })?;
+            arms.push(arm_a);
+            arms.push(arm_b);
+            hub_override = Some(hub);
+        }
+        (None, false) => {
+            if bf.arms.len() < 2 {
+                return Err(c.err("arms", "at least two [[arms]]", bf.arms.len()));
+            }
+            for (i, a) in bf.arms.iter().enumerate() {
+                arms.push(compile_arm(c, i, a, thickness, names, profiles)?);
+            }
+        }
+    }
+
+    Ok((arms, hub_override))
+}
+
+/// One `[[arms]]` entry: its quarter-chord line from Hess's eccentricity, a root point or a
+/// root radius.
+fn compile_arm(
+    c: &Check,
+    i: usize,
+    a: &ArmFile,
+    thickness: f64,
+    names: &BTreeMap<String, usize>,
+    profiles: &[Profile],
+) -> Result<ArmGeom, InputError> {
+    let p = format!("arms[{i}]");
+    let s = compile_section(c, &p, &a.section(), thickness, names, profiles)?;
+    let dir_deg = c.finite(&format!("{p}.direction_deg"), a.direction_deg)?;
+    let dir = Vector2::new((dir_deg * DEG).cos(), (dir_deg * DEG).sin());
+    let lead = Vector2::new(-dir.y, dir.x);
+    let forms = [
+        a.eccentricity_m.is_some(),
+        a.root_m.is_some(),
+        a.root_radius_m.is_some(),
+    ];
+    if forms.iter().filter(|x| **x).count() != 1 {
+        return Err(c.err(
+            &p,
+            "exactly one of eccentricity_m, root_m, root_radius_m",
+            format!("{} of them", forms.iter().filter(|x| **x).count()),
+        ));
+    }
+    let root = if let Some(e) = a.eccentricity_m {
+        // Hess: the line passes at signed distance e from the c.m.; the arm
+        // starts at the foot of the perpendicular.
+        Point2::from(-lead * c.finite(&format!("{p}.eccentricity_m"), e)?)
+    } else if let Some(r) = a.root_m {
+        Point2::new(
+            c.finite(&format!("{p}.root_m[0]"), r[0])?,
+            c.finite(&format!("{p}.root_m[1]"), r[1])?,
+        )
+    } else {
+        let r0 = c.non_negative(&format!("{p}.root_radius_m"), a.root_radius_m.unwrap())?;
+        Point2::from(dir * r0)
+    };
+    Ok(ArmGeom {
+        root,
+        dir,
+        length_m: c.positive(&format!("{p}.length_m"), a.length_m)?,
+        chord_root_m: s.chord.0,
+        chord_tip_m: s.chord.1,
+        t_root_m: s.thickness.0,
+        t_tip_m: s.thickness.1,
+        zero_lift: s.zero_lift,
+        reversed_zero_lift: s.reversed_zero_lift,
+        profile: s.profile,
+        reversed_profile: s.reversed_profile,
+        polygon: None,
+    })
+}
+
+/// The convex pieces of the planform (arms, then the centre piece), mirrored for a
+/// left-handed boomerang.
+fn planform_pieces(
+    arms: &[ArmGeom],
+    hub: &[Point2<f64>],
+    thickness: f64,
+    mirror: bool,
+) -> Vec<Piece2d> {
+    let m2 = |p: Point2<f64>| if mirror { Point2::new(p.x, -p.y) } else { p };
+    let mut pieces2d = Vec::new();
+    for a in arms {
+        let (k, mut t) = a.planform();
+        let mut poly: Vec<Point2<f64>> = k.iter().map(|p| m2(*p)).collect();
+        if mirror {
+            poly.reverse();
+            t.reverse();
+        }
+        pieces2d.push(Piece2d {
+            polygon: poly,
+            thickness_m: t,
+        });
+    }
+    if geometry::polygon_area(&hub).abs() > 1e-12 {
+        let mut poly: Vec<Point2<f64>> = hub.iter().map(|p| m2(*p)).collect();
+        if mirror {
+            poly.reverse();
+        }
+        // The centre piece has the boomerang's default thickness.
+        let t_hub = thickness;
+        pieces2d.push(Piece2d {
+            thickness_m: vec![t_hub; poly.len()],
+            polygon: poly,
+        });
+    }
+
+    pieces2d
+}
+
+fn compile_ballast(
+    c: &Check,
+    bf: &BoomerangFile,
+    thickness: f64,
+    m2: &dyn Fn(Point2<f64>) -> Point2<f64>,
+) -> Result<Vec<geometry::Ballast>, InputError> {
+    let mut ballast = Vec::new();
+    for (i, bl) in bf.ballast.iter().enumerate() {
+        let f = |k: &str| format!("ballast[{i}].{k}");
+        let p = Point2::new(
+            c.finite(&f("position_m[0]"), bl.position_m[0])?,
+            c.finite(&f("position_m[1]"), bl.position_m[1])?,
+        );
+        ballast.push(geometry::Ballast {
+            mass_kg: c.positive(&f("mass_kg"), bl.mass_kg)?,
+            position_m: m2(p),
+            radius_m: c.positive(&f("radius_m"), bl.radius_m.unwrap_or(0.5 * thickness))?,
+        });
+    }
+    Ok(ballast)
+}
+
+/// The material density: from the total mass (less the ballast) or as given.
+fn compile_density(
+    c: &Check,
+    bf: &BoomerangFile,
+    ballast_kg: f64,
+    volume: f64,
+) -> Result<f64, InputError> {
+    Ok(match (bf.mass_kg, bf.density_kg_m3) {
+        (Some(m), None) => {
+            let m = c.positive("mass_kg", m)?;
+            if m <= ballast_kg {
+                return Err(c.err("mass_kg", "a total mass greater than the ballast", m));
+            }
+            (m - ballast_kg) / volume
+        }
+        (None, Some(d)) => c.positive("density_kg_m3", d)?,
+        (Some(_), Some(_)) => {
+            return Err(c.err(
+                "mass_kg",
+                "either mass_kg or density_kg_m3, not both",
+                "both",
+            ))
+        }
+        (None, None) => return Err(c.err("mass_kg", "mass_kg or density_kg_m3", "neither")),
+    })
+}
+
+/// Equal spans along each arm's quarter-chord line, in body coordinates.
+fn blade_elements(
+    arms: &[ArmGeom],
+    n_elem: usize,
+    mirror: bool,
+    to_body: &dyn Fn(Vector3<f64>) -> Vector3<f64>,
+    dir_body: &dyn Fn(Vector3<f64>) -> Vector3<f64>,
+) -> Vec<BladeElement> {
+    let m2 = |p: Point2<f64>| if mirror { Point2::new(p.x, -p.y) } else { p };
+    let mut elements = Vec::with_capacity(arms.len() * n_elem);
+    for (ia, a) in arms.iter().enumerate() {
+        let lead = a.lead_normal();
+        for k in 0..n_elem {
+            let t = (k as f64 + 0.5) / n_elem as f64;
+            let p = m2(a.root + a.dir * (t * a.length_m));
+            let (dir, lead) = if mirror {
+                (
+                    Vector2::new(a.dir.x, -a.dir.y),
+                    Vector2::new(lead.x, -lead.y),
+                )
+            } else {
+                (a.dir, lead)
+            };
+            elements.push(BladeElement {
+                pos_body_m: to_body(Vector3::new(p.x, p.y, 0.0)),
+                span_dir_body: dir_body(Vector3::new(dir.x, dir.y, 0.0)),
+                chord_dir_body: dir_body(Vector3::new(lead.x, lead.y, 0.0)),
+                chord_m: a.chord_root_m + (a.chord_tip_m - a.chord_root_m) * t,
+                span_m: a.length_m / n_elem as f64,
+                zero_lift_rad: lerp(a.zero_lift, t),
+                reversed_zero_lift_rad: lerp(a.reversed_zero_lift, t),
+                profile: a.profile,
+                reversed_profile: a.reversed_profile,
+                arm: ia,
+            });
+        }
+    }
+    elements
 }
 
 fn compile_aero(c: &Check, a: Option<&AeroFile>) -> Result<AeroSettings, InputError> {
