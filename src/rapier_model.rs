@@ -442,25 +442,21 @@ pub fn fly_compiled(
                 break;
             }
         }
-        if contact && !was_in_contact {
-            impact.contacts += 1;
-        }
-        // Rapier pushes penetrations out by moving the body, not through its velocity: the
-        // displacement not explained by the velocity. Its potential energy is booked apart.
-        let push = (s.pos_m - s_before.pos_m) - h * linvel;
-        if push.z > 0.0 {
-            impact.position_correction_j += model.mass_kg * env.gravity_m_s2 * push.z;
-        }
-        if contact {
-            let gain = contact_energy_gain(
-                model,
-                &linvel,
-                &omega_after_impulse,
-                &linvel_expected,
-                &s_before.omega_body_rad_s,
-            );
-            impact.max_energy_gain_in_contact_j = impact.max_energy_gain_in_contact_j.max(gain);
-        }
+        book_contact(
+            &mut impact,
+            model,
+            env,
+            &StepMotion {
+                s: &s,
+                s_before: &s_before,
+                linvel: &linvel,
+                linvel_expected: &linvel_expected,
+                omega_after_impulse: &omega_after_impulse,
+                h,
+            },
+            contact,
+            was_in_contact,
+        );
         was_in_contact = contact;
 
         if t1 + 0.5 * h >= next_out {
@@ -470,24 +466,9 @@ pub fn fly_compiled(
                 next_out += dt_out;
             }
         }
-        if let Some(tl) = impact.first_contact_t_s {
-            let at_rest =
-                s.vel_m_s.norm() < REST_SPEED_M_S && s.omega_body_rad_s.norm() < REST_OMEGA_RAD_S;
-            rest_since = if at_rest {
-                rest_since.or(Some(t1))
-            } else {
-                None
-            };
-            if let Some(tr) = rest_since.filter(|tr| t1 - tr >= REST_WINDOW_S) {
-                impact.rest_t_s = Some(tr);
-                impact.rest_position_m = Some([s.pos_m.x, s.pos_m.y, s.pos_m.z]);
-                stop = StopReason::AtRest;
-                break;
-            }
-            if t1 - tl >= opts.after_landing_s {
-                stop = StopReason::AfterLandingLimit;
-                break;
-            }
+        if let Some(why) = after_landing(&mut impact, &mut rest_since, &s, t1, opts) {
+            stop = why;
+            break;
         }
         if t1 >= l.t_max_s - 0.5 * h {
             stop = StopReason::TimeLimit;
@@ -511,6 +492,71 @@ pub fn fly_compiled(
         start_m: start,
         impact: Some(impact),
     })
+}
+
+/// The motion over one Rapier step, as the contact bookkeeping reads it.
+struct StepMotion<'a> {
+    s: &'a BodyState,
+    s_before: &'a BodyState,
+    linvel: &'a Vector3<f64>,
+    linvel_expected: &'a Vector3<f64>,
+    omega_after_impulse: &'a Vector3<f64>,
+    h: f64,
+}
+
+/// Count separate contacts, the energy Rapier's push-out adds and the largest energy a
+/// contact impulse added.
+fn book_contact(
+    impact: &mut Impact,
+    model: &RigidBoomerang,
+    env: &Environment,
+    m: &StepMotion,
+    contact: bool,
+    was_in_contact: bool,
+) {
+    if contact && !was_in_contact {
+        impact.contacts += 1;
+    }
+    // Rapier pushes penetrations out by moving the body, not through its velocity: the
+    // displacement not explained by the velocity. Its potential energy is booked apart.
+    let push = (m.s.pos_m - m.s_before.pos_m) - m.h * m.linvel;
+    if push.z > 0.0 {
+        impact.position_correction_j += model.mass_kg * env.gravity_m_s2 * push.z;
+    }
+    if contact {
+        let gain = contact_energy_gain(
+            model,
+            m.linvel,
+            m.omega_after_impulse,
+            m.linvel_expected,
+            &m.s_before.omega_body_rad_s,
+        );
+        impact.max_energy_gain_in_contact_j = impact.max_energy_gain_in_contact_j.max(gain);
+    }
+}
+
+/// After the first contact: the body at rest for `REST_WINDOW_S`, or `after_landing_s`
+/// elapsed, ends the flight.
+fn after_landing(
+    impact: &mut Impact,
+    rest_since: &mut Option<f64>,
+    s: &BodyState,
+    t1: f64,
+    opts: &RapierOptions,
+) -> Option<StopReason> {
+    let tl = impact.first_contact_t_s?;
+    let at_rest = s.vel_m_s.norm() < REST_SPEED_M_S && s.omega_body_rad_s.norm() < REST_OMEGA_RAD_S;
+    *rest_since = if at_rest {
+        rest_since.or(Some(t1))
+    } else {
+        None
+    };
+    if let Some(tr) = rest_since.filter(|tr| t1 - tr >= REST_WINDOW_S) {
+        impact.rest_t_s = Some(tr);
+        impact.rest_position_m = Some([s.pos_m.x, s.pos_m.y, s.pos_m.z]);
+        return Some(StopReason::AtRest);
+    }
+    (t1 - tl >= opts.after_landing_s).then_some(StopReason::AfterLandingLimit)
 }
 
 /// Whether the body may touch the ground within the next few steps (its contact shapes
