@@ -154,84 +154,10 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
     })?;
     let parsed = BoomerangFile::parse(&text, &a.file)?;
     let base = Arc::new(Compiled::new(compile(&parsed, &a.file)?));
-    let mut seen = BTreeSet::new();
-    for v in &a.vary {
-        if !seen.insert(v.name.clone()) {
-            return Err(flag("--vary", "each name once", &v.name));
-        }
-    }
-    // The grid, row-major in the order given; each point checked before anything runs.
-    let n_total: usize = a.vary.iter().map(|v| v.values.len()).product();
-    let point = |mut k: usize| -> Vec<f64> {
-        let mut out = vec![0.0; a.vary.len()];
-        for (i, v) in a.vary.iter().enumerate().rev() {
-            out[i] = v.values[k % v.values.len()];
-            k /= v.values.len();
-        }
-        out
-    };
-    let mut jobs = Vec::new();
-    let mut compiled: std::collections::BTreeMap<u64, Arc<Compiled>> = Default::default();
-    for k in (0..n_total).filter(|k| k % a.shard.1 == a.shard.0 - 1) {
-        let values = point(k);
-        let mut lf = a.base.clone();
-        let mut elbow = None;
-        for (v, x) in a.vary.iter().zip(&values) {
-            if v.name == "elbow_angle_deg" {
-                elbow = Some(*x);
-            } else {
-                lf.set(&v.name, *x);
-            }
-        }
-        let launch = Launch::resolve(&hess_default().overridden_by(&lf), &a.base_source)?;
-        // Each boomerang is compiled once, whatever the number of launches it flies.
-        let c = match elbow {
-            None => base.clone(),
-            Some(e) => match compiled.get(&e.to_bits()) {
-                Some(c) => Arc::clone(c),
-                None => {
-                    let b = with_elbow(&parsed, &a.file, e).map_err(|why| {
-                        flag(
-                            "--vary elbow_angle_deg",
-                            "a valid elbow angle for this boomerang",
-                            why,
-                        )
-                    })?;
-                    let c = Arc::new(Compiled::new(b));
-                    compiled.insert(e.to_bits(), Arc::clone(&c));
-                    c
-                }
-            },
-        };
-        a.config
-            .validate(&c, &launch)
-            .map_err(|e| flag("--vary", "launches every model option accepts", e))?;
-        jobs.push((k, values, launch, c));
-    }
+    let jobs = plan_jobs(a, &parsed, &base)?;
     let names: Vec<String> = a.vary.iter().map(|v| v.name.replace('.', "_")).collect();
     let header = format!("run,{},{SUMMARY}", names.join(","));
-    // Resume: rows already in the file (same header) are not run again.
-    let mut done = BTreeSet::new();
-    if a.out.exists() {
-        let old = std::fs::read_to_string(&a.out)
-            .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?;
-        let mut lines = old.lines();
-        if lines.next() != Some(header.as_str()) {
-            return Err(flag(
-                "--out",
-                &format!("a new file, or a sweep file with the header {header}"),
-                a.out.display(),
-            ));
-        }
-        for l in lines {
-            if let Some(k) = l.split(',').next().and_then(|x| x.parse::<usize>().ok()) {
-                done.insert(k);
-            }
-        }
-    } else {
-        std::fs::write(&a.out, format!("{header}\n"))
-            .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?;
-    }
+    let done = resume_rows(&a.out, &header)?;
     let todo: Vec<_> = jobs.iter().filter(|j| !done.contains(&j.0)).collect();
     let pb = if a.progress {
         ProgressBar::new(todo.len() as u64)
@@ -284,6 +210,99 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
         plot_sweep(p, a, &base.boomerang)?;
     }
     Ok(())
+}
+
+/// One run of the grid: its row number, the varied values, the launch and the boomerang.
+type Job = (usize, Vec<f64>, Launch, Arc<Compiled>);
+
+/// This shard's runs, each launch resolved and checked against the model options before
+/// anything flies; each boomerang (one per elbow angle) compiled once.
+fn plan_jobs(
+    a: &SweepArgs,
+    parsed: &BoomerangFile,
+    base: &Arc<Compiled>,
+) -> Result<Vec<Job>, Error> {
+    let mut seen = BTreeSet::new();
+    for v in &a.vary {
+        if !seen.insert(v.name.clone()) {
+            return Err(flag("--vary", "each name once", &v.name));
+        }
+    }
+    // The grid, row-major in the order given; each point checked before anything runs.
+    let n_total: usize = a.vary.iter().map(|v| v.values.len()).product();
+    let point = |mut k: usize| -> Vec<f64> {
+        let mut out = vec![0.0; a.vary.len()];
+        for (i, v) in a.vary.iter().enumerate().rev() {
+            out[i] = v.values[k % v.values.len()];
+            k /= v.values.len();
+        }
+        out
+    };
+    let mut jobs = Vec::new();
+    let mut compiled: std::collections::BTreeMap<u64, Arc<Compiled>> = Default::default();
+    for k in (0..n_total).filter(|k| k % a.shard.1 == a.shard.0 - 1) {
+        let values = point(k);
+        let mut lf = a.base.clone();
+        let mut elbow = None;
+        for (v, x) in a.vary.iter().zip(&values) {
+            if v.name == "elbow_angle_deg" {
+                elbow = Some(*x);
+            } else {
+                lf.set(&v.name, *x);
+            }
+        }
+        let launch = Launch::resolve(&hess_default().overridden_by(&lf), &a.base_source)?;
+        // Each boomerang is compiled once, whatever the number of launches it flies.
+        let c = match elbow {
+            None => base.clone(),
+            Some(e) => match compiled.get(&e.to_bits()) {
+                Some(c) => Arc::clone(c),
+                None => {
+                    let b = with_elbow(parsed, &a.file, e).map_err(|why| {
+                        flag(
+                            "--vary elbow_angle_deg",
+                            "a valid elbow angle for this boomerang",
+                            why,
+                        )
+                    })?;
+                    let c = Arc::new(Compiled::new(b));
+                    compiled.insert(e.to_bits(), Arc::clone(&c));
+                    c
+                }
+            },
+        };
+        a.config
+            .validate(&c, &launch)
+            .map_err(|e| flag("--vary", "launches every model option accepts", e))?;
+        jobs.push((k, values, launch, c));
+    }
+    Ok(jobs)
+}
+
+/// The rows already in a sweep file (same header): not run again.
+fn resume_rows(out: &Path, header: &str) -> Result<BTreeSet<usize>, Error> {
+    let mut done = BTreeSet::new();
+    if out.exists() {
+        let old = std::fs::read_to_string(out)
+            .map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+        let mut lines = old.lines();
+        if lines.next() != Some(header) {
+            return Err(flag(
+                "--out",
+                &format!("a new file, or a sweep file with the header {header}"),
+                out.display(),
+            ));
+        }
+        for l in lines {
+            if let Some(k) = l.split(',').next().and_then(|x| x.parse::<usize>().ok()) {
+                done.insert(k);
+            }
+        }
+    } else {
+        std::fs::write(&out, format!("{header}\n"))
+            .map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+    }
+    Ok(done)
 }
 
 fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
