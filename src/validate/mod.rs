@@ -1691,6 +1691,103 @@ fn compare_golden(new: &str, old: &str, tol: &BTreeMap<String, f64>) -> Result<(
 }
 
 pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
+    let exps = load_experiments(args)?;
+    let mode = if args.quick { "quick" } else { "full" };
+    plot::set_also_png(args.png);
+    let out_root = args.out_dir.clone().unwrap_or_else(|| {
+        args.root.join(if args.quick {
+            "validation/out-quick"
+        } else {
+            "validation/out"
+        })
+    });
+    let pb = if args.progress {
+        ProgressBar::new(0)
+    } else {
+        ProgressBar::hidden()
+    };
+    pb.set_style(
+        ProgressStyle::with_template(
+            "{msg:20} [{bar:30}] {pos}/{len} flights, {per_sec}, ETA {eta}",
+        )
+        .expect("template")
+        .progress_chars("=> "),
+    );
+    let runner = Runner {
+        pb: pb.clone(),
+        root: args.root.clone(),
+        cache: Default::default(),
+        aero: Default::default(),
+    };
+    let started = std::time::Instant::now();
+    let mut results = Vec::new();
+    for e in exps {
+        pb.set_message(e.id.clone());
+        let out = out_root.join(&e.id);
+        // Start clean so that no stale figure survives a changed experiment.
+        let _ = std::fs::remove_dir_all(&out);
+        std::fs::create_dir_all(&out)
+            .map_err(|err| Error::Io(format!("{}: {err}", out.display())))?;
+        let mut params = e.params.clone();
+        if args.quick {
+            for (k, v) in &e.quick_params {
+                params.insert(k.clone(), v.clone());
+            }
+        }
+        *runner.aero.lock().expect("aero") = aero_keys(&e).expect("checked when read");
+        let t0 = std::time::Instant::now();
+        let mut o = Outcome::default();
+        let outcome =
+            kind(&e.kind).expect("checked")(&runner, &Params(params), &out, &mut o).map(|_| o);
+        let seconds = t0.elapsed().as_secs_f64();
+        let mut checks = Vec::new();
+        let mut golden = Vec::new();
+        if let Ok(o) = &outcome {
+            checks = evaluate_checks(&e, o);
+            for (file, content) in &o.csvs {
+                std::fs::write(out.join(file), content)
+                    .map_err(|err| Error::Io(format!("{}: {err}", out.join(file).display())))?;
+            }
+            golden = compare_goldens(args, mode, &e, o)?;
+            std::fs::write(
+                out.join("summary.md"),
+                experiment_md(&e, o, &checks, &golden, seconds, ""),
+            )
+            .map_err(|err| Error::Io(format!("{}: {err}", out.join("summary.md").display())))?;
+        }
+        results.push(Result1 {
+            e,
+            outcome,
+            checks,
+            golden,
+            seconds,
+        });
+    }
+    pb.finish_and_clear();
+    let all_pass = results
+        .iter()
+        .all(|r| r.outcome.is_ok() && r.checks.iter().all(|c| c.3) && r.golden.iter().all(|g| g.1));
+    let report = report_md(
+        &results,
+        mode,
+        started.elapsed().as_secs_f64(),
+        &out_root,
+        &args.root,
+    );
+    let report_path = if args.quick || args.out_dir.is_some() || args.only.is_some() {
+        out_root.join("REPORT.md")
+    } else {
+        args.root.join("validation/REPORT.md")
+    };
+    std::fs::write(&report_path, report)
+        .map_err(|e| Error::Io(format!("{}: {e}", report_path.display())))?;
+    print_results(&results);
+    println!("report: {}", report_path.display());
+    Ok(all_pass)
+}
+
+/// Every experiment file (checked: syntax, kind, [aero]), or the one `--only` names.
+fn load_experiments(args: &ValidateArgs) -> Result<Vec<ExperimentFile>, Error> {
     let dir = args.root.join("validation/experiments");
     let unreadable = |file: &Path, reason: String| {
         Error::Input(InputError::Unreadable {
@@ -1756,161 +1853,97 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
             got: args.only.clone().unwrap_or_default(),
         }));
     }
-    let mode = if args.quick { "quick" } else { "full" };
-    plot::set_also_png(args.png);
-    let out_root = args.out_dir.clone().unwrap_or_else(|| {
-        args.root.join(if args.quick {
-            "validation/out-quick"
-        } else {
-            "validation/out"
-        })
-    });
-    let pb = if args.progress {
-        ProgressBar::new(0)
-    } else {
-        ProgressBar::hidden()
-    };
-    pb.set_style(
-        ProgressStyle::with_template(
-            "{msg:20} [{bar:30}] {pos}/{len} flights, {per_sec}, ETA {eta}",
-        )
-        .expect("template")
-        .progress_chars("=> "),
-    );
-    let runner = Runner {
-        pb: pb.clone(),
-        root: args.root.clone(),
-        cache: Default::default(),
-        aero: Default::default(),
-    };
-    let started = std::time::Instant::now();
-    let mut results = Vec::new();
-    for e in exps {
-        pb.set_message(e.id.clone());
-        let out = out_root.join(&e.id);
-        // Start clean so that no stale figure survives a changed experiment.
-        let _ = std::fs::remove_dir_all(&out);
-        std::fs::create_dir_all(&out)
-            .map_err(|err| Error::Io(format!("{}: {err}", out.display())))?;
-        let mut params = e.params.clone();
-        if args.quick {
-            for (k, v) in &e.quick_params {
-                params.insert(k.clone(), v.clone());
+    Ok(exps)
+}
+
+/// The experiment's checks against its figures: (figure, value, bound, pass, why).
+fn evaluate_checks(e: &ExperimentFile, o: &Outcome) -> Vec<(String, f64, String, bool, String)> {
+    let mut checks = Vec::new();
+    for (name, c) in &e.checks {
+        match o.figures.iter().find(|f| f.0 == *name) {
+            Some((_, v, unit)) => {
+                let pass = c.min.is_none_or(|m| *v >= m) && c.max.is_none_or(|m| *v <= m);
+                let bound = match (c.min, c.max) {
+                    (Some(a), Some(b)) => format!("{} … {}", g(a), g(b)),
+                    (Some(a), None) => format!("≥ {}", g(a)),
+                    (None, Some(b)) => format!("≤ {}", g(b)),
+                    _ => "—".into(),
+                };
+                checks.push((
+                    name.clone(),
+                    *v,
+                    format!("{bound} {unit}"),
+                    pass,
+                    c.why.clone(),
+                ));
             }
+            None => checks.push((
+                name.clone(),
+                f64::NAN,
+                "figure missing".into(),
+                false,
+                c.why.clone(),
+            )),
         }
-        *runner.aero.lock().expect("aero") = aero_keys(&e).expect("checked when read");
-        let t0 = std::time::Instant::now();
-        let mut o = Outcome::default();
-        let outcome =
-            kind(&e.kind).expect("checked")(&runner, &Params(params), &out, &mut o).map(|_| o);
-        let seconds = t0.elapsed().as_secs_f64();
-        let mut checks = Vec::new();
-        let mut golden = Vec::new();
-        if let Ok(o) = &outcome {
-            for (name, c) in &e.checks {
-                match o.figures.iter().find(|f| f.0 == *name) {
-                    Some((_, v, unit)) => {
-                        let pass = c.min.is_none_or(|m| *v >= m) && c.max.is_none_or(|m| *v <= m);
-                        let bound = match (c.min, c.max) {
-                            (Some(a), Some(b)) => format!("{} … {}", g(a), g(b)),
-                            (Some(a), None) => format!("≥ {}", g(a)),
-                            (None, Some(b)) => format!("≤ {}", g(b)),
-                            _ => "—".into(),
-                        };
-                        checks.push((
-                            name.clone(),
-                            *v,
-                            format!("{bound} {unit}"),
-                            pass,
-                            c.why.clone(),
-                        ));
-                    }
-                    None => checks.push((
-                        name.clone(),
-                        f64::NAN,
-                        "figure missing".into(),
-                        false,
-                        c.why.clone(),
-                    )),
-                }
-            }
-            for (file, content) in &o.csvs {
-                std::fs::write(out.join(file), content)
-                    .map_err(|err| Error::Io(format!("{}: {err}", out.join(file).display())))?;
-            }
-            for (file, tol) in &e.golden {
-                let new = o
-                    .csvs
-                    .iter()
-                    .find(|c| c.0 == *file)
-                    .map(|c| c.1.clone())
-                    .unwrap_or_default();
-                let gpath = args
-                    .root
-                    .join("validation/golden")
-                    .join(mode)
-                    .join(&e.id)
-                    .join(file);
-                if args.bless {
-                    std::fs::create_dir_all(gpath.parent().expect("parent"))
-                        .map_err(|err| Error::Io(format!("{}: {err}", gpath.display())))?;
-                    std::fs::write(&gpath, &new)
-                        .map_err(|err| Error::Io(format!("{}: {err}", gpath.display())))?;
-                    golden.push((file.clone(), true, "blessed".into()));
-                } else {
-                    match std::fs::read_to_string(&gpath) {
-                        Ok(old) => match compare_golden(&new, &old, tol) {
-                            Ok(()) => golden.push((
-                                file.clone(),
-                                true,
-                                format!(
-                                    "matches {}",
-                                    gpath.strip_prefix(&args.root).unwrap_or(&gpath).display()
-                                ),
-                            )),
-                            Err(why) => golden.push((file.clone(), false, why)),
-                        },
-                        Err(_) => golden.push((
-                            file.clone(),
-                            false,
-                            format!("no blessed copy at {} (run with --bless)", gpath.display()),
-                        )),
-                    }
-                }
-            }
-            std::fs::write(
-                out.join("summary.md"),
-                experiment_md(&e, o, &checks, &golden, seconds, ""),
-            )
-            .map_err(|err| Error::Io(format!("{}: {err}", out.join("summary.md").display())))?;
-        }
-        results.push(Result1 {
-            e,
-            outcome,
-            checks,
-            golden,
-            seconds,
-        });
     }
-    pb.finish_and_clear();
-    let all_pass = results
-        .iter()
-        .all(|r| r.outcome.is_ok() && r.checks.iter().all(|c| c.3) && r.golden.iter().all(|g| g.1));
-    let report = report_md(
-        &results,
-        mode,
-        started.elapsed().as_secs_f64(),
-        &out_root,
-        &args.root,
-    );
-    let report_path = if args.quick || args.out_dir.is_some() || args.only.is_some() {
-        out_root.join("REPORT.md")
-    } else {
-        args.root.join("validation/REPORT.md")
-    };
-    std::fs::write(&report_path, report)
-        .map_err(|e| Error::Io(format!("{}: {e}", report_path.display())))?;
-    for r in &results {
+    checks
+}
+
+/// Each golden CSV of the experiment against its blessed copy (or blessed now):
+/// (file, pass, what).
+fn compare_goldens(
+    args: &ValidateArgs,
+    mode: &str,
+    e: &ExperimentFile,
+    o: &Outcome,
+) -> Result<Vec<(String, bool, String)>, Error> {
+    let mut golden = Vec::new();
+    for (file, tol) in &e.golden {
+        let new = o
+            .csvs
+            .iter()
+            .find(|c| c.0 == *file)
+            .map(|c| c.1.clone())
+            .unwrap_or_default();
+        let gpath = args
+            .root
+            .join("validation/golden")
+            .join(mode)
+            .join(&e.id)
+            .join(file);
+        if args.bless {
+            std::fs::create_dir_all(gpath.parent().expect("parent"))
+                .map_err(|err| Error::Io(format!("{}: {err}", gpath.display())))?;
+            std::fs::write(&gpath, &new)
+                .map_err(|err| Error::Io(format!("{}: {err}", gpath.display())))?;
+            golden.push((file.clone(), true, "blessed".into()));
+        } else {
+            match std::fs::read_to_string(&gpath) {
+                Ok(old) => match compare_golden(&new, &old, tol) {
+                    Ok(()) => golden.push((
+                        file.clone(),
+                        true,
+                        format!(
+                            "matches {}",
+                            gpath.strip_prefix(&args.root).unwrap_or(&gpath).display()
+                        ),
+                    )),
+                    Err(why) => golden.push((file.clone(), false, why)),
+                },
+                Err(_) => golden.push((
+                    file.clone(),
+                    false,
+                    format!("no blessed copy at {} (run with --bless)", gpath.display()),
+                )),
+            }
+        }
+    }
+    Ok(golden)
+}
+
+/// One line an experiment, with what failed.
+fn print_results(results: &[Result1]) {
+    for r in results {
         let status = match &r.outcome {
             Err(e) => format!("ERROR {e}"),
             Ok(_) if r.checks.iter().all(|c| c.3) && r.golden.iter().all(|g| g.1) => "pass".into(),
@@ -1924,8 +1957,6 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
             println!("    golden {}: {}", gl.0, gl.2);
         }
     }
-    println!("report: {}", report_path.display());
-    Ok(all_pass)
 }
 
 fn table_md(title: &str, header: &[String], rows: &[Vec<String>]) -> String {
