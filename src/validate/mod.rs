@@ -150,6 +150,14 @@ enum ModelSpec {
 }
 
 impl ModelSpec {
+    /// A name usable in figure names: the model, or `native_<dt>` for Rapier's own step.
+    fn key(&self) -> String {
+        match self {
+            ModelSpec::Rapier(o) if o.gyro == GyroMode::Native => format!("native_{:e}", o.dt_s),
+            _ => self.name(),
+        }
+    }
+
     fn name(&self) -> String {
         match self {
             ModelSpec::Smoothed => "smoothed".into(),
@@ -336,107 +344,23 @@ fn launch_note(b: &Boomerang, l: &Launch) -> String {
 /// Torque-free body (LL §37) and fast-top precession, against Rapier's own gyroscopic step.
 fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
-    let i = b.inertia_principal_kg_m2;
     let periods = p.f("periods")?;
     let native_dts = p.fs("native_dt_s")?;
     let cases = [
         ("stable", [8.0, 0.0, 60.0], 0usize),
         ("flip", [0.3, 20.0, 0.3], 1usize),
     ];
-    let default_dt = RapierOptions::default().dt_s;
     let mut rows = Vec::new();
     for (case, w0, axis) in cases {
-        let w = Vector3::from(w0);
-        let exact = torque_free_period_s(&i, &w);
-        let l = r.launch(LaunchFile {
-            omega_body_rad_s: Some(w0),
-            position_m: Some([0.0, 0.0, 1e4]),
-            t_max_s: Some(periods * exact),
-            output_interval_s: Some(exact / 400.0),
-            air: Some(AirFile {
-                gravity_m_s2: Some(0.0),
-                density_kg_m3: None,
-            }),
-            ..Default::default()
-        })?;
-        let models = gyro_models(&native_dts);
-        let specs: Vec<RunSpec> = models
-            .iter()
-            .map(|m| RunSpec {
-                b: b.clone(),
-                launch: Launch {
-                    output_interval_s: match m {
-                        ModelSpec::Rapier(o) => o.dt_s.max(exact / 400.0),
-                        _ => exact / 400.0,
-                    },
-                    ..l.clone()
-                },
-                model: *m,
-                aero: false,
-                settings: None,
-                extra_torque: None,
-            })
-            .collect();
-        let flights = r.run(&specs);
-        let mut nut = Vec::new();
-        for (m, f) in models.iter().zip(&flights) {
-            let f = ok(f)?;
-            let period_err = (measured_omega_period_s(f, axis) / exact - 1.0).abs();
-            let e0 = f.rows[0].e_rot_j;
-            let drift = f
-                .rows
-                .iter()
-                .map(|r| (r.e_rot_j / e0 - 1.0).abs())
-                .fold(0.0, f64::max);
-            let n0 = f.rows[0].rigid.unwrap().nutation_deg;
-            let n_max = f
-                .rows
-                .iter()
-                .map(|r| r.rigid.unwrap().nutation_deg)
-                .fold(0.0, f64::max);
-            let key = match m {
-                ModelSpec::Rapier(o) if o.gyro == GyroMode::Native => {
-                    format!("native_{:e}", o.dt_s)
-                }
-                _ => m.name(),
-            };
-            o.fig(format!("{case}_period_error_{key}"), period_err, "relative");
-            o.fig(format!("{case}_energy_drift_{key}"), drift, "relative");
-            let dt = match m {
-                ModelSpec::Rapier(o) => g(o.dt_s),
-                _ => "adaptive".into(),
-            };
-            rows.push(vec![
-                case.into(),
-                m.name(),
-                dt,
-                g(exact),
-                g(period_err),
-                g(drift),
-                g(n0),
-                g(n_max),
-            ]);
-            nut.push(Series {
-                name: m.name(),
-                points: f
-                    .rows
-                    .iter()
-                    .map(|r| (r.t_s, r.rigid.unwrap().nutation_deg))
-                    .collect(),
-            });
-        }
-        let file = format!("nutation-{case}.svg");
-        plot::lines(
-            &out.join(&file),
-            &format!("Torque-free {case} spin: nutation (the closed form is periodic and bounded)"),
-            &[format!("boomerang {}, I = ({:.3e}, {:.3e}, {:.3e}) kg m², ω0 = {:?} rad/s, no gravity, no air; Rapier dt {default_dt:e} s unless named", b.name, i.x, i.y, i.z, w0)],
-            "t (s)",
-            "nutation (deg)",
-            &nut,
-            false,
-            false,
-        )?;
-        o.plots.push((file, format!("Nutation of the torque-free {case} case; the closed form keeps the angle between L and the 3-axis periodic.")));
+        rows.extend(torque_free_case(
+            r,
+            &b,
+            (case, w0, axis),
+            periods,
+            &native_dts,
+            out,
+            o,
+        )?);
     }
     o.tables.push((
         "Torque-free body against Landau & Lifshitz §37".into(),
@@ -453,6 +377,114 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         rows,
     ));
 
+    fast_top(r, p, &native_dts, o)
+}
+
+/// One torque-free case (name, ω0 in body axes, the ω component whose period is measured)
+/// in every rotation integrator: table rows, figures and the nutation plot.
+fn torque_free_case(
+    r: &Runner,
+    b: &Arc<Compiled>,
+    (case, w0, axis): (&str, [f64; 3], usize),
+    periods: f64,
+    native_dts: &[f64],
+    out: &Path,
+    o: &mut Outcome,
+) -> Result<Vec<Vec<String>>, String> {
+    let i = b.inertia_principal_kg_m2;
+    let default_dt = RapierOptions::default().dt_s;
+    let mut rows = Vec::new();
+    let w = Vector3::from(w0);
+    let exact = torque_free_period_s(&i, &w);
+    let l = r.launch(LaunchFile {
+        omega_body_rad_s: Some(w0),
+        position_m: Some([0.0, 0.0, 1e4]),
+        t_max_s: Some(periods * exact),
+        output_interval_s: Some(exact / 400.0),
+        air: Some(AirFile {
+            gravity_m_s2: Some(0.0),
+            density_kg_m3: None,
+        }),
+        ..Default::default()
+    })?;
+    let models = gyro_models(&native_dts);
+    let specs: Vec<RunSpec> = models
+        .iter()
+        .map(|m| RunSpec {
+            b: b.clone(),
+            launch: Launch {
+                output_interval_s: match m {
+                    ModelSpec::Rapier(o) => o.dt_s.max(exact / 400.0),
+                    _ => exact / 400.0,
+                },
+                ..l.clone()
+            },
+            model: *m,
+            aero: false,
+            settings: None,
+            extra_torque: None,
+        })
+        .collect();
+    let flights = r.run(&specs);
+    let mut nut = Vec::new();
+    for (m, f) in models.iter().zip(&flights) {
+        let f = ok(f)?;
+        let period_err = (measured_omega_period_s(f, axis) / exact - 1.0).abs();
+        let e0 = f.rows[0].e_rot_j;
+        let drift = f
+            .rows
+            .iter()
+            .map(|r| (r.e_rot_j / e0 - 1.0).abs())
+            .fold(0.0, f64::max);
+        let n0 = f.rows[0].rigid.unwrap().nutation_deg;
+        let n_max = f
+            .rows
+            .iter()
+            .map(|r| r.rigid.unwrap().nutation_deg)
+            .fold(0.0, f64::max);
+        let key = m.key();
+        o.fig(format!("{case}_period_error_{key}"), period_err, "relative");
+        o.fig(format!("{case}_energy_drift_{key}"), drift, "relative");
+        let dt = match m {
+            ModelSpec::Rapier(o) => g(o.dt_s),
+            _ => "adaptive".into(),
+        };
+        rows.push(vec![
+            case.into(),
+            m.name(),
+            dt,
+            g(exact),
+            g(period_err),
+            g(drift),
+            g(n0),
+            g(n_max),
+        ]);
+        nut.push(Series {
+            name: m.name(),
+            points: f
+                .rows
+                .iter()
+                .map(|r| (r.t_s, r.rigid.unwrap().nutation_deg))
+                .collect(),
+        });
+    }
+    let file = format!("nutation-{case}.svg");
+    plot::lines(
+        &out.join(&file),
+        &format!("Torque-free {case} spin: nutation (the closed form is periodic and bounded)"),
+        &[format!("boomerang {}, I = ({:.3e}, {:.3e}, {:.3e}) kg m², ω0 = {:?} rad/s, no gravity, no air; Rapier dt {default_dt:e} s unless named", b.name, i.x, i.y, i.z, w0)],
+        "t (s)",
+        "nutation (deg)",
+        &nut,
+        false,
+        false,
+    )?;
+    o.plots.push((file, format!("Nutation of the torque-free {case} case; the closed form keeps the angle between L and the 3-axis periodic.")));
+    Ok(rows)
+}
+
+/// Precession of a fast symmetric top under a constant torque ⊥ its axis: T/(I3 ω).
+fn fast_top(r: &Runner, p: &Params, native_dts: &[f64], o: &mut Outcome) -> Result<(), String> {
     // Precession of a fast symmetric top under c (e_z × ζ).
     let top = r.boomerang(&p.s("top_boomerang")?)?;
     let rb = RigidBoomerang::new(&top);
@@ -475,7 +507,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         omega_body_rad_s: Some([wb.x, wb.y, wb.z]),
         ..l0
     };
-    let models = gyro_models(&native_dts);
+    let models = gyro_models(native_dts);
     let specs: Vec<RunSpec> = models
         .iter()
         .map(|m| RunSpec {
@@ -493,10 +525,7 @@ fn torque_free(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         let (a, z) = (&f.rows[0], f.landing());
         let rate = (z.phi_deg - a.phi_deg).to_radians() / (z.t_s - a.t_s);
         let err = (rate / omega_p - 1.0).abs();
-        let key = match m {
-            ModelSpec::Rapier(o) if o.gyro == GyroMode::Native => format!("native_{:e}", o.dt_s),
-            _ => m.name(),
-        };
+        let key = m.key();
         o.fig(format!("precession_error_{key}"), err, "relative");
         rows.push(vec![m.name(), g(omega_p), g(rate), g(err)]);
     }
