@@ -970,94 +970,13 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
     let mut csv = String::from("launch,model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_alpha_deg,max_nutation_deg\n");
     let mut diffs = Vec::new();
     for (li, (name, l)) in launches.iter().enumerate() {
-        let mut paths = Vec::new();
-        let mut alphas = Vec::new();
-        let mut per_model: Vec<(String, [f64; 2], f64)> = Vec::new();
-        for (mi, m) in models.iter().enumerate() {
-            let f = ok(&flights[li * models.len() + mi])?;
-            let land = f.landing();
-            let max_alpha = f.rows.iter().map(|r| r.alpha_deg).fold(f64::MIN, f64::max);
-            let max_nut = f.max_nutation_deg().unwrap_or(0.0).max(0.0);
-            rows.push(vec![
-                name.clone(),
-                m.name(),
-                g(land.t_s),
-                g(land.pos_m[0]),
-                g(land.pos_m[1]),
-                g(f.distance_from_thrower_m()),
-                g(f.max_range_m()),
-                g(f.max_height_m()),
-                g(max_alpha),
-                g(max_nut),
-            ]);
-            let _ = writeln!(
-                csv,
-                "{name},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
-                m.name(),
-                land.t_s,
-                land.pos_m[0],
-                land.pos_m[1],
-                f.distance_from_thrower_m(),
-                f.max_range_m(),
-                f.max_height_m(),
-                max_alpha,
-                max_nut
-            );
-            paths.push((m.name(), path3(f)));
-            alphas.push(Series {
-                name: m.name(),
-                points: f.rows.iter().map(|r| (r.t_s, r.alpha_deg)).collect(),
-            });
-            per_model.push((m.name(), [land.pos_m[0], land.pos_m[1]], land.t_s));
-        }
-        for k in 1..per_model.len() {
-            let (a, b2) = (&per_model[0], &per_model[k]);
-            let d = (a.1[0] - b2.1[0]).hypot(a.1[1] - b2.1[1]);
-            diffs.push(vec![
-                name.clone(),
-                format!("{} − {}", b2.0, a.0),
-                g(d),
-                g(b2.2 - a.2),
-            ]);
-        }
-        if per_model.len() >= 3 {
-            let (a, b2) = (&per_model[1], &per_model[2]);
-            let d = (a.1[0] - b2.1[0]).hypot(a.1[1] - b2.1[1]);
-            diffs.push(vec![
-                name.clone(),
-                format!("{} − {}", b2.0, a.0),
-                g(d),
-                g(b2.2 - a.2),
-            ]);
-        }
-        let file = format!("paths-{}.svg", name.replace('/', "-"));
-        plot::projections(
-            &out.join(&file),
-            &format!("Hess 1973 launch {name}: paths in each model"),
-            &[launch_note(&b, l)],
-            &paths,
-        )?;
-        o.plots.push((
-            file,
-            format!("{name}: three orthogonal projections, one scale (Hess's fig. 10.1 layout)."),
-        ));
-        if li == 0 {
-            let file = format!("alpha-{}.svg", name.replace('/', "-"));
-            plot::lines(
-                &out.join(&file),
-                &format!("Angle of incidence, launch {name}"),
-                &[launch_note(&b, l)],
-                "t (s)",
-                "α (deg)",
-                &alphas,
-                false,
-                false,
-            )?;
-            o.plots.push((
-                file,
-                "α history in each model (the rigid models' α oscillates with the wobble).".into(),
-            ));
-        }
+        let mine = &flights[li * models.len()..(li + 1) * models.len()];
+        let t = HessTables {
+            rows: &mut rows,
+            csv: &mut csv,
+            diffs: &mut diffs,
+        };
+        hess_launch(&b, (li, name, l), &models, mine, t, out, o)?;
     }
     o.tables.push((
         "Landing and extent of each flight (smoothed: c.m. reaches z = 0; rigid models: lowest point reaches z = 0)".into(),
@@ -1082,6 +1001,115 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
         .fold(0.0, f64::max);
     o.fig("max_landing_distance_rapier_vs_rigid", worst, "m");
     o.csvs.push(("landings.csv".into(), csv));
+    Ok(())
+}
+
+/// Where `hess_launch` appends its rows.
+struct HessTables<'a> {
+    rows: &'a mut Vec<Vec<String>>,
+    csv: &'a mut String,
+    diffs: &'a mut Vec<Vec<String>>,
+}
+
+/// One launch in every model: landing rows, differences between models, the paths plot
+/// (and for the first launch the α history).
+fn hess_launch(
+    b: &Arc<Compiled>,
+    (li, name, l): (usize, &String, &Launch),
+    models: &[ModelSpec],
+    flights: &[Result<Flight, String>],
+    t: HessTables,
+    out: &Path,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let mut paths = Vec::new();
+    let mut alphas = Vec::new();
+    let mut per_model: Vec<(String, [f64; 2], f64)> = Vec::new();
+    for (mi, m) in models.iter().enumerate() {
+        let f = ok(&flights[mi])?;
+        let land = f.landing();
+        let max_alpha = f.rows.iter().map(|r| r.alpha_deg).fold(f64::MIN, f64::max);
+        let max_nut = f.max_nutation_deg().unwrap_or(0.0).max(0.0);
+        t.rows.push(vec![
+            name.clone(),
+            m.name(),
+            g(land.t_s),
+            g(land.pos_m[0]),
+            g(land.pos_m[1]),
+            g(f.distance_from_thrower_m()),
+            g(f.max_range_m()),
+            g(f.max_height_m()),
+            g(max_alpha),
+            g(max_nut),
+        ]);
+        let _ = writeln!(
+            t.csv,
+            "{name},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
+            m.name(),
+            land.t_s,
+            land.pos_m[0],
+            land.pos_m[1],
+            f.distance_from_thrower_m(),
+            f.max_range_m(),
+            f.max_height_m(),
+            max_alpha,
+            max_nut
+        );
+        paths.push((m.name(), path3(f)));
+        alphas.push(Series {
+            name: m.name(),
+            points: f.rows.iter().map(|r| (r.t_s, r.alpha_deg)).collect(),
+        });
+        per_model.push((m.name(), [land.pos_m[0], land.pos_m[1]], land.t_s));
+    }
+    for k in 1..per_model.len() {
+        let (a, b2) = (&per_model[0], &per_model[k]);
+        let d = (a.1[0] - b2.1[0]).hypot(a.1[1] - b2.1[1]);
+        t.diffs.push(vec![
+            name.clone(),
+            format!("{} − {}", b2.0, a.0),
+            g(d),
+            g(b2.2 - a.2),
+        ]);
+    }
+    if per_model.len() >= 3 {
+        let (a, b2) = (&per_model[1], &per_model[2]);
+        let d = (a.1[0] - b2.1[0]).hypot(a.1[1] - b2.1[1]);
+        t.diffs.push(vec![
+            name.clone(),
+            format!("{} − {}", b2.0, a.0),
+            g(d),
+            g(b2.2 - a.2),
+        ]);
+    }
+    let file = format!("paths-{}.svg", name.replace('/', "-"));
+    plot::projections(
+        &out.join(&file),
+        &format!("Hess 1973 launch {name}: paths in each model"),
+        &[launch_note(&b, l)],
+        &paths,
+    )?;
+    o.plots.push((
+        file,
+        format!("{name}: three orthogonal projections, one scale (Hess's fig. 10.1 layout)."),
+    ));
+    if li == 0 {
+        let file = format!("alpha-{}.svg", name.replace('/', "-"));
+        plot::lines(
+            &out.join(&file),
+            &format!("Angle of incidence, launch {name}"),
+            &[launch_note(&b, l)],
+            "t (s)",
+            "α (deg)",
+            &alphas,
+            false,
+            false,
+        )?;
+        o.plots.push((
+            file,
+            "α history in each model (the rigid models' α oscillates with the wobble).".into(),
+        ));
+    }
     Ok(())
 }
 
