@@ -876,7 +876,12 @@ fn vassberg(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), S
         "Lift and rolling-moment coefficients against the advance ratio.".into(),
     ));
 
-    // Trims of a real boomerang from both sources.
+    vassberg_trims(r, p, o)
+}
+
+/// Trims of a real boomerang from both sources: its phase-averaged blade elements (no
+/// inflow, as Vassberg's forms have none) and Vassberg's coefficients.
+fn vassberg_trims(r: &Runner, p: &Params, o: &mut Outcome) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
     let tables = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
     let vb = VassbergBlades::from_boomerang(&b, None);
