@@ -87,6 +87,8 @@ pub struct Boomerang {
     pub aero: AeroModel,
     /// The file's `[aero]` defaults, else the project's (`aero::DEFAULT_SETTINGS`).
     pub aero_defaults: AeroSettings,
+    /// The elbow angle of a `[v_shape]` boomerang (degrees, as in the file).
+    pub elbow_angle_deg: Option<f64>,
 }
 
 impl Boomerang {
@@ -509,6 +511,7 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
             .collect(),
         aero: AeroModel { elements, profiles },
         aero_defaults: compile_aero(&c, bf.aero.as_ref())?,
+        elbow_angle_deg: bf.v_shape.as_ref().map(|v| v.elbow_angle_deg),
     })
 }
 

@@ -974,12 +974,14 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
     let mut rows = Vec::new();
     let mut csv = String::from("launch,model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_alpha_deg,max_nutation_deg\n");
     let mut diffs = Vec::new();
+    let mut worst = 0.0f64;
     for (li, (name, l)) in launches.iter().enumerate() {
         let mine = &flights[li * models.len()..(li + 1) * models.len()];
         let t = HessTables {
             rows: &mut rows,
             csv: &mut csv,
             diffs: &mut diffs,
+            worst_rapier_rigid: &mut worst,
         };
         hess_launch(&b, (li, name, l), &models, mine, t, out, o)?;
     }
@@ -996,14 +998,8 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
             "landing-point distance (m)",
             "flight-time difference (s)",
         ]),
-        diffs.clone(),
+        diffs,
     ));
-    // rapier − rigid agreement as a figure.
-    let worst = diffs
-        .iter()
-        .filter(|d| d[1].starts_with("rapier − rigid"))
-        .filter_map(|d| d[2].parse::<f64>().ok())
-        .fold(0.0, f64::max);
     o.fig("max_landing_distance_rapier_vs_rigid", worst, "m");
     o.csvs.push(("landings.csv".into(), csv));
     Ok(())
@@ -1014,6 +1010,8 @@ struct HessTables<'a> {
     rows: &'a mut Vec<Vec<String>>,
     csv: &'a mut String,
     diffs: &'a mut Vec<Vec<String>>,
+    /// The largest landing-point distance between rapier and rigid so far.
+    worst_rapier_rigid: &'a mut f64,
 }
 
 /// One launch in every model: landing rows, differences between models, the paths plot
@@ -1067,8 +1065,7 @@ fn hess_launch(
         });
         per_model.push((m.name(), [land.pos_m[0], land.pos_m[1]], land.t_s));
     }
-    for k in 1..per_model.len() {
-        let (a, b2) = (&per_model[0], &per_model[k]);
+    let mut diff = |a: &(String, [f64; 2], f64), b2: &(String, [f64; 2], f64)| {
         let d = (a.1[0] - b2.1[0]).hypot(a.1[1] - b2.1[1]);
         t.diffs.push(vec![
             name.clone(),
@@ -1076,16 +1073,15 @@ fn hess_launch(
             g(d),
             g(b2.2 - a.2),
         ]);
+        if a.0 == "rigid" && b2.0 == "rapier" {
+            *t.worst_rapier_rigid = t.worst_rapier_rigid.max(d);
+        }
+    };
+    for k in 1..per_model.len() {
+        diff(&per_model[0], &per_model[k]);
     }
     if per_model.len() >= 3 {
-        let (a, b2) = (&per_model[1], &per_model[2]);
-        let d = (a.1[0] - b2.1[0]).hypot(a.1[1] - b2.1[1]);
-        t.diffs.push(vec![
-            name.clone(),
-            format!("{} − {}", b2.0, a.0),
-            g(d),
-            g(b2.2 - a.2),
-        ]);
+        diff(&per_model[1], &per_model[2]);
     }
     let file = format!("paths-{}.svg", name.replace('/', "-"));
     plot::projections(
@@ -1161,10 +1157,9 @@ fn smoothing_map(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
             let dland = horizontal_distance_m(&ls, &lr);
             let nut = fr.max_nutation_deg().unwrap_or(0.0).max(0.0);
             grid[ni][ci] = div;
-            let label = if *n == control {
-                format!("{} arms", b.arm_count)
-            } else {
-                n.trim_start_matches("classic-").to_string()
+            let label = match b.elbow_angle_deg {
+                Some(e) if *n != control => format!("{e:03}"),
+                _ => format!("{} arms", b.arm_count),
             };
             rows.push(vec![
                 n.clone(),
@@ -1322,14 +1317,14 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         worst_disagreement,
         "deg",
     );
-    // The first elbow angle (from the names classic-NNN) at which the body tumbles: peak
+    // The first elbow angle (of the [v_shape]) at which the body tumbles: peak
     // nutation beyond 90°, the spin axis turned over.
     for (si, s) in spins.iter().enumerate() {
         let first = names
             .iter()
             .zip(&series[si].points)
             .find(|(_, p)| p.1 > 90.0)
-            .and_then(|(n, _)| n.trim_start_matches("classic-").parse::<f64>().ok());
+            .and_then(|(n, _)| r.boomerang(n).ok()?.elbow_angle_deg);
         match first {
             Some(e) => {
                 o.fig(format!("first_tumbling_elbow_deg_spin{s}"), e, "deg");
