@@ -151,6 +151,26 @@ impl Flight {
             .reduce(f64::max)
     }
 
+    /// Peak nutation over the first `t_obs` s and its growth rate ln(peak in the last 30 % /
+    /// peak in the first 10 %) / (0.8 t_obs) (rigid models; zeros for the smoothed ones).
+    pub fn nutation_growth(&self, t_obs: f64) -> (f64, f64) {
+        let nut: Vec<(f64, f64)> = self
+            .rows
+            .iter()
+            .filter_map(|r| r.rigid.map(|x| (r.t_s, x.nutation_deg)))
+            .collect();
+        let max_in = |a: f64, b: f64| {
+            nut.iter()
+                .filter(|x| x.0 >= a && x.0 <= b)
+                .map(|x| x.1)
+                .fold(0.0, f64::max)
+        };
+        let early = max_in(0.0, 0.1 * t_obs).max(1e-6);
+        let late = max_in(0.7 * t_obs, t_obs).max(1e-6);
+        let peak = nut.iter().map(|x| x.1).fold(0.0, f64::max);
+        (peak, (late / early).ln() / (0.8 * t_obs))
+    }
+
     /// The smallest θ (disk inclination, Hess's Euler angle) in the air: how far it lay over.
     pub fn min_theta_deg(&self) -> f64 {
         self.airborne()

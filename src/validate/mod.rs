@@ -1275,21 +1275,7 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
             for m in models {
                 let f = ok(&flights[k])?;
                 k += 1;
-                let nut: Vec<(f64, f64)> = f
-                    .rows
-                    .iter()
-                    .map(|r| (r.t_s, r.rigid.unwrap().nutation_deg))
-                    .collect();
-                let max_in = |a: f64, b2: f64| {
-                    nut.iter()
-                        .filter(|x| x.0 >= a && x.0 <= b2)
-                        .map(|x| x.1)
-                        .fold(0.0, f64::max)
-                };
-                let early = max_in(0.0, 0.1 * t_obs).max(1e-6);
-                let late = max_in(0.7 * t_obs, t_obs).max(1e-6);
-                let growth = (late / early).ln() / (0.8 * t_obs);
-                let peak = nut.iter().map(|x| x.1).fold(0.0, f64::max);
+                let (peak, growth) = f.nutation_growth(t_obs);
                 let _ = writeln!(
                     csv,
                     "{n},{:.6},{s},{},{peak:.6},{growth:.6}",
@@ -1317,26 +1303,7 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         worst_disagreement,
         "deg",
     );
-    // The first elbow angle (of the [v_shape]) at which the body tumbles: peak
-    // nutation beyond 90°, the spin axis turned over.
-    for (si, s) in spins.iter().enumerate() {
-        let first = names
-            .iter()
-            .zip(&series[si].points)
-            .find(|(_, p)| p.1 > 90.0)
-            .and_then(|(n, _)| r.boomerang(n).ok()?.elbow_angle_deg);
-        match first {
-            Some(e) => {
-                o.fig(format!("first_tumbling_elbow_deg_spin{s}"), e, "deg");
-                o.findings.push(format!(
-                    "At {s} rev/s the body first tumbles (peak nutation > 90°) at an elbow angle of {e}°."
-                ));
-            }
-            None => o.findings.push(format!(
-                "At {s} rev/s no member of the family tumbled within {t_obs} s."
-            )),
-        }
-    }
+    first_tumbling(r, &names, &spins, &series, t_obs, o);
     o.tables.push((
         format!("Nutation in the first {t_obs} s of Hess's default launch (growth rate: ln(peak in the last 30 % / peak in the first 10 %) / (0.8 t))"),
         cols(&["boomerang", "(I3 − I2)/I3", "spin (rev/s)", "peak nutation rigid (deg)", "peak nutation rapier (deg)", "growth rigid (1/s)", "growth rapier (1/s)"]),
@@ -1361,6 +1328,36 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
 }
 
 /// The ground-impact cases of the full-model issue.
+/// The first elbow angle (of the [v_shape]) at which the body tumbles at each spin: peak
+/// nutation beyond 90°, the spin axis turned over.
+fn first_tumbling(
+    r: &Runner,
+    names: &[String],
+    spins: &[f64],
+    series: &[Series],
+    t_obs: f64,
+    o: &mut Outcome,
+) {
+    for (si, s) in spins.iter().enumerate() {
+        let first = names
+            .iter()
+            .zip(&series[si].points)
+            .find(|(_, p)| p.1 > 90.0)
+            .and_then(|(n, _)| r.boomerang(n).ok()?.elbow_angle_deg);
+        match first {
+            Some(e) => {
+                o.fig(format!("first_tumbling_elbow_deg_spin{s}"), e, "deg");
+                o.findings.push(format!(
+                    "At {s} rev/s the body first tumbles (peak nutation > 90°) at an elbow angle of {e}°."
+                ));
+            }
+            None => o.findings.push(format!(
+                "At {s} rev/s no member of the family tumbled within {t_obs} s."
+            )),
+        }
+    }
+}
+
 fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
     let dir = r.root.join("boomerangs/launches/impact");
