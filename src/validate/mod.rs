@@ -636,15 +636,7 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     if check_pts.len() >= 2 {
         // Least-squares slope of log error against log dt (the errors scatter: the force
         // jumps at flow reversal fall at a different place in the step for each dt).
-        let pts: Vec<(f64, f64)> = check_pts.iter().map(|(d, e)| (d.ln(), e.ln())).collect();
-        let n = pts.len() as f64;
-        let (mx, my) = (
-            pts.iter().map(|p| p.0).sum::<f64>() / n,
-            pts.iter().map(|p| p.1).sum::<f64>() / n,
-        );
-        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-        let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-        o.fig("observed_order_at_check", sxy / sxx, "");
+        o.fig("observed_order_at_check", log_log_slope(&check_pts), "");
     }
     let default_dt = RapierOptions::default().dt_s;
     if let Some(k) = dts.iter().position(|d| (*d - default_dt).abs() < 1e-15) {
@@ -656,6 +648,40 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         rows,
     ));
     o.csvs.push(("convergence.csv".into(), csv));
+    plot_convergence(
+        out,
+        o,
+        &launch_note(&b, &l),
+        &dts,
+        t_check,
+        land_pts,
+        check_pts,
+    )
+}
+
+/// Least-squares slope of ln y against ln x.
+fn log_log_slope(points: &[(f64, f64)]) -> f64 {
+    let pts: Vec<(f64, f64)> = points.iter().map(|(d, e)| (d.ln(), e.ln())).collect();
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    sxy / sxx
+}
+
+/// Errors against dt on log axes, with slopes 1 and 2 for reference.
+fn plot_convergence(
+    out: &Path,
+    o: &mut Outcome,
+    note: &str,
+    dts: &[f64],
+    t_check: f64,
+    land_pts: Vec<(f64, f64)>,
+    check_pts: Vec<(f64, f64)>,
+) -> Result<(), String> {
     let slope = |order: f64, k: f64| -> Series {
         Series {
             name: format!("slope {order}"),
@@ -669,13 +695,13 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     plot::lines(
         &out.join(&file),
         "Rapier model: error against the reference integrator",
-        &[launch_note(&b, &l)],
+        &[note.to_string()],
         "dt (s)",
         "error (m)",
         &[
             Series {
                 name: "landing point (c.m. at first contact)".into(),
-                points: land_pts.clone(),
+                points: land_pts,
             },
             Series {
                 name: format!("position at t = {t_check} s"),
