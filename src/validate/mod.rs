@@ -1384,8 +1384,8 @@ fn first_tumbling(
     }
 }
 
-fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), String> {
-    let b = r.boomerang(&p.s("boomerang")?)?;
+/// The ground-impact launch files of boomerangs/launches/impact, by name.
+fn impact_cases(r: &Runner) -> Result<Vec<(String, LaunchFile)>, String> {
     let dir = r.root.join("boomerangs/launches/impact");
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .map_err(|e| format!("{}: {e}", dir.display()))?
@@ -1393,7 +1393,7 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
-    let cases: Vec<(String, LaunchFile)> = files
+    files
         .iter()
         .map(|p| {
             let name = p
@@ -1404,9 +1404,18 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
                 .map(|f| (name, f))
                 .map_err(|e| e.to_string())
         })
-        .collect::<Result<_, _>>()?;
+        .collect()
+}
+
+/// Each impact case without air in the reference integrator and in Rapier (5 s after the
+/// first contact).
+fn impact_specs(
+    r: &Runner,
+    b: &Arc<Compiled>,
+    cases: &[(String, LaunchFile)],
+) -> Result<Vec<RunSpec>, String> {
     let mut specs = Vec::new();
-    for (_, lf) in &cases {
+    for (_, lf) in cases {
         let l = r.launch(LaunchFile {
             t_max_s: Some(10.0),
             ..lf.clone()
@@ -1431,6 +1440,13 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
             extra_torque: None,
         });
     }
+    Ok(specs)
+}
+
+fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let cases = impact_cases(r)?;
+    let mut specs = impact_specs(r, &b, &cases)?;
     // Hess's default flight with air through landing to rest, twice: the contact shapes
     // always in the world, and (the default) only near the ground. The flights are the same
     // to the first contact; Rapier then meets the contact pairs in another order.
