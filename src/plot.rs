@@ -582,9 +582,26 @@ fn heatmap_on<DB: DrawingBackend>(
                 .map_err(err)?;
         }
     }
-    // Marching squares on the grid of cell centres.
+    let segs = contour_segments(xs, ys, values, level, contour_rows);
+    for s in segs {
+        chart
+            .draw_series(std::iter::once(PathElement::new(s, BLACK.stroke_width(3))))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// The `level` contour of `values[iy][ix]` at cell centres (xs, ys) by marching squares,
+/// over the first `rows` rows: line segments.
+fn contour_segments(
+    xs: &[f64],
+    ys: &[f64],
+    values: &[Vec<f64>],
+    level: f64,
+    rows: usize,
+) -> Vec<Vec<(f64, f64)>> {
     let mut segs = Vec::new();
-    for iy in 0..ys.len().min(contour_rows).saturating_sub(1) {
+    for iy in 0..ys.len().min(rows).saturating_sub(1) {
         for ix in 0..xs.len().saturating_sub(1) {
             let corner = [
                 (xs[ix], ys[iy], values[iy][ix]),
@@ -608,12 +625,7 @@ fn heatmap_on<DB: DrawingBackend>(
             }
         }
     }
-    for s in segs {
-        chart
-            .draw_series(std::iter::once(PathElement::new(s, BLACK.stroke_width(3))))
-            .map_err(err)?;
-    }
-    Ok(())
+    segs
 }
 
 /// A sheet of line charts sharing the x axis quantity: `panels` = (y label, series).
