@@ -88,36 +88,10 @@ pub(super) fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
 /// Full-model figures: time per flight of the default launch for `rigid` and `rapier`,
 /// steps, µs per step split into aerodynamics and the rest, heap allocations.
 pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
-    use boomerang::aero::blade_element_wrench;
     use std::sync::atomic::Ordering::Relaxed;
     use std::time::Instant;
-    let b = &c.boomerang;
     let allocs = || crate::ALLOCATIONS.load(Relaxed);
-    let rb = &c.rigid;
-    // One blade-element evaluation (all elements), at the launch state: the packed
-    // kernel the flights use, and the scalar one it is checked against.
-    let s0 = rigid::initial_state(rb, launch);
-    let n_eval = 20_000;
-    let time_eval = |f: &dyn Fn(&nalgebra::Vector3<f64>) -> boomerang::aero::Wrench| {
-        let t0 = Instant::now();
-        for k in 0..n_eval {
-            let w = nalgebra::Vector3::new(0.0, 0.0, 75.0 + 1e-9 * k as f64);
-            std::hint::black_box(f(std::hint::black_box(&w)));
-        }
-        t0.elapsed().as_secs_f64() / n_eval as f64
-    };
-    let scalar_s = time_eval(&|w| blade_element_wrench(&rb.aero, &s0.vel_m_s, w, 1.2));
-    let eval_s = time_eval(&|w| {
-        rb.packed_aero
-            .wrench(&s0.vel_m_s, w, 1.2, &boomerang::aero::Conditions::PLAIN)
-    });
-    println!(
-        "blade-element wrench ({} elements): {:.2} µs per evaluation packed four wide ({:.2} µs scalar, {:.1}x)",
-        rb.aero.elements.len(),
-        1e6 * eval_s,
-        1e6 * scalar_s,
-        scalar_s / eval_s
-    );
+    let eval_s = time_kernels(c, launch);
     let repeats = 5;
     let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| -> Result<(), Error> {
         let mut times = Vec::new();
@@ -191,13 +165,51 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
             )?;
         }
     }
-    // Rapier's own step, high above the ground with no forces: the floor under any
-    // `rapier` flight at a given dt.
+    time_rapier_step(c, launch, &o);
+    Ok(())
+}
+
+/// One blade-element evaluation (all elements) at the launch state: the packed kernel the
+/// flights use, and the scalar one it is checked against. Returns the packed time (s).
+fn time_kernels(c: &Compiled, launch: &Launch) -> f64 {
+    use boomerang::aero::blade_element_wrench;
+    use std::time::Instant;
+    let rb = &c.rigid;
+    let s0 = rigid::initial_state(rb, launch);
+    let n_eval = 20_000;
+    let time_eval = |f: &dyn Fn(&nalgebra::Vector3<f64>) -> boomerang::aero::Wrench| {
+        let t0 = Instant::now();
+        for k in 0..n_eval {
+            let w = nalgebra::Vector3::new(0.0, 0.0, 75.0 + 1e-9 * k as f64);
+            std::hint::black_box(f(std::hint::black_box(&w)));
+        }
+        t0.elapsed().as_secs_f64() / n_eval as f64
+    };
+    let scalar_s = time_eval(&|w| blade_element_wrench(&rb.aero, &s0.vel_m_s, w, 1.2));
+    let eval_s = time_eval(&|w| {
+        rb.packed_aero
+            .wrench(&s0.vel_m_s, w, 1.2, &boomerang::aero::Conditions::PLAIN)
+    });
+    println!(
+        "blade-element wrench ({} elements): {:.2} µs per evaluation packed four wide ({:.2} µs scalar, {:.1}x)",
+        rb.aero.elements.len(),
+        1e6 * eval_s,
+        1e6 * scalar_s,
+        scalar_s / eval_s
+    );
+    eval_s
+}
+
+/// Rapier's own step, high above the ground with no forces: the floor under any `rapier`
+/// flight at a given dt.
+fn time_rapier_step(c: &Compiled, launch: &Launch, o: &RapierOptions) {
+    use std::time::Instant;
+    let (b, rb) = (&c.boomerang, &c.rigid);
     let mut high = rigid::initial_state(rb, launch);
     high.pos_m.z = 1000.0;
     let steps = 20_000;
     let step_us = |shapes: bool| {
-        let mut w = rapier_model::RapierWorld::new(b, &high, launch.gravity_m_s2, &o);
+        let mut w = rapier_model::RapierWorld::new(b, &high, launch.gravity_m_s2, o);
         w.set_contact_shapes(shapes);
         let t0 = Instant::now();
         for _ in 0..steps {
@@ -211,5 +223,4 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
         o.dt_s,
         1e-3 * without * 10.0 / o.dt_s
     );
-    Ok(())
 }
