@@ -7,16 +7,11 @@ use crate::launch::{Launch, LaunchFile, LAUNCH_KEYS};
 use crate::models::{self, Compiled, ModelConfig};
 use std::path::Path;
 
-/// The launch keys a return search may change (not wind, air or the elbow angle).
-pub const FREE_KEYS: [&str; 7] = [
-    "spin_rev_s",
-    "speed_m_s",
-    "alpha_deg",
-    "theta_deg",
-    "phi_deg",
-    "psi_deg",
-    "z_m",
-];
+/// The launch keys a return search may change: the first seven of `LAUNCH_KEYS` (not
+/// wind or air).
+pub fn free_keys() -> &'static [&'static str] {
+    &LAUNCH_KEYS[..7]
+}
 
 /// What the search found.
 #[derive(Debug, Clone)]
@@ -86,13 +81,12 @@ pub fn find_return(
     if free.is_empty() {
         return Err(flag("at least one launch key".into(), "none".into()));
     }
-    if let Some(f) = free.iter().find(|f| !FREE_KEYS.contains(&f.as_str())) {
+    if let Some(f) = free.iter().find(|f| !free_keys().contains(&f.as_str())) {
         return Err(flag(
-            format!("launch keys among {}", FREE_KEYS.join(", ")),
+            format!("launch keys among {}", free_keys().join(", ")),
             f.clone(),
         ));
     }
-    debug_assert!(FREE_KEYS.iter().all(|k| LAUNCH_KEYS.contains(k)));
     let start = Launch::resolve(base, source)?;
     let x0: Vec<f64> = free.iter().map(|n| current(&start, n)).collect();
     let steps: Vec<f64> = free.iter().map(|n| step(n)).collect();
