@@ -79,8 +79,10 @@ pub struct ModelConfig {
     pub inflow: Option<InflowModel>,
     /// Reversed-flow load point; `None`: the boomerang file's default.
     pub reversed_load: Option<ReversedLoad>,
-    /// Tolerance of the adaptive integrators (smoothed, vassberg, rigid).
+    /// Tolerance of the adaptive integrators (smoothed, vassberg, rigid): rtol = atol.
     pub rtol: Option<f64>,
+    /// The whole tolerance, for studies of the integrators (overrides `rtol`).
+    pub tolerance: Option<Tolerance>,
     /// Coefficient tables to use instead of computing them (smoothed only).
     pub tables: Option<Arc<AeroTables>>,
     pub rapier: RapierOptions,
@@ -96,6 +98,7 @@ impl ModelConfig {
             inflow: None,
             reversed_load: None,
             rtol: None,
+            tolerance: None,
             tables: None,
             rapier: RapierOptions::default(),
             extra_torque_world: None,
@@ -179,6 +182,9 @@ impl ModelConfig {
     }
 
     fn tolerance(&self, default: Tolerance) -> Tolerance {
+        if let Some(t) = self.tolerance {
+            return t;
+        }
         match self.rtol {
             Some(t) => Tolerance {
                 rtol: t,

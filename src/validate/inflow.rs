@@ -3,7 +3,8 @@
 //! Hess's launches with each option in every model, on both readings of hess-6402.
 
 use super::{
-    cols, g, hess_launch_files, launch_note, ok, path3, ModelSpec, Outcome, Params, RunSpec, Runner,
+    cols, g, hess_launch_files, launch_note, ok, parse_model, path3, Outcome, Params, RunSpec,
+    Runner,
 };
 use boomerang::aero::inflow::{
     dynamic_matrix, dynamic_rate, l_matrix, solve_quasi_steady, Disk, InflowState, RotorLoads,
@@ -416,7 +417,7 @@ fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
                         output_interval_s: 0.01,
                         ..l.clone()
                     },
-                    ModelSpec::parse(model)?,
+                    parse_model(model)?,
                 )
                 .with_settings(settings(m, ReversedLoad::Upstream));
                 specs.push(spec);

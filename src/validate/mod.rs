@@ -15,7 +15,7 @@ use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::ode::Tolerance;
 use boomerang::plot::{self, Series};
 use boomerang::rapier_model::{GyroMode, RapierOptions};
-use boomerang::rigid::{self, BodyState, Environment, RigidBoomerang, REFERENCE_TOLERANCE};
+use boomerang::rigid::{self, BodyState, RigidBoomerang, REFERENCE_TOLERANCE};
 use boomerang::smoothed::{CoefficientSource, SmoothedModel};
 use boomerang::tables::{phase_average, AeroTables};
 use boomerang::trim::{find_trims, TrimCondition};
@@ -142,50 +142,65 @@ impl Outcome {
     }
 }
 
-#[derive(Clone, Copy)]
-enum ModelSpec {
-    Smoothed,
-    Rigid(Tolerance),
-    Rapier(RapierOptions),
+/// Validation's names for model configurations (a Rapier run with its own gyroscopic step
+/// is named by its dt).
+trait SpecName {
+    fn name(&self) -> String;
+    /// A name usable in figure names: the model, or `native_<dt>` for Rapier's own step.
+    fn key(&self) -> String;
 }
 
-impl ModelSpec {
-    /// A name usable in figure names: the model, or `native_<dt>` for Rapier's own step.
+impl SpecName for ModelConfig {
+    fn name(&self) -> String {
+        match (self.model, self.rapier.gyro) {
+            (Model::Rapier, GyroMode::Native) => format!("rapier-native dt {:e}", self.rapier.dt_s),
+            (m, _) => m.to_string(),
+        }
+    }
     fn key(&self) -> String {
-        match self {
-            ModelSpec::Rapier(o) if o.gyro == GyroMode::Native => format!("native_{:e}", o.dt_s),
+        match (self.model, self.rapier.gyro) {
+            (Model::Rapier, GyroMode::Native) => format!("native_{:e}", self.rapier.dt_s),
             _ => self.name(),
         }
     }
+}
 
-    fn name(&self) -> String {
-        match self {
-            ModelSpec::Smoothed => "smoothed".into(),
-            ModelSpec::Rigid(_) => "rigid".into(),
-            ModelSpec::Rapier(o) => match o.gyro {
-                GyroMode::Accurate => "rapier".into(),
-                GyroMode::Native => format!("rapier-native dt {:e}", o.dt_s),
-            },
-        }
+fn smoothed() -> ModelConfig {
+    ModelConfig::new(Model::Smoothed)
+}
+
+fn rigid(tolerance: Tolerance) -> ModelConfig {
+    ModelConfig {
+        tolerance: Some(tolerance),
+        ..ModelConfig::new(Model::Rigid)
     }
-    fn parse(s: &str) -> Result<ModelSpec, String> {
-        match s {
-            "smoothed" => Ok(ModelSpec::Smoothed),
-            "rigid" => Ok(ModelSpec::Rigid(REFERENCE_TOLERANCE)),
-            "rapier" => Ok(ModelSpec::Rapier(RapierOptions {
-                after_landing_s: 0.0,
-                ..RapierOptions::default()
-            })),
-            _ => Err(format!("unknown model {s}")),
-        }
+}
+
+fn rapier(options: RapierOptions) -> ModelConfig {
+    ModelConfig {
+        rapier: options,
+        ..ModelConfig::new(Model::Rapier)
     }
+}
+
+/// A model named in an experiment file (Rapier stops at the first contact).
+fn parse_model(s: &str) -> Result<ModelConfig, String> {
+    let model = s
+        .parse::<Model>()
+        .map_err(|e| format!("model {s}: expected {e}"))?;
+    let mut c = ModelConfig::new(model);
+    c.rapier.after_landing_s = 0.0;
+    if model == Model::Rigid {
+        c.tolerance = Some(REFERENCE_TOLERANCE);
+    }
+    Ok(c)
 }
 
 #[derive(Clone)]
 struct RunSpec {
     b: Arc<Compiled>,
     launch: Launch,
-    model: ModelSpec,
+    model: ModelConfig,
     aero: bool,
     /// Inflow and load point; `None`: the boomerang's defaults.
     settings: Option<AeroSettings>,
@@ -194,7 +209,7 @@ struct RunSpec {
 
 impl RunSpec {
     /// A flight with aerodynamics and no extra torque (most experiments).
-    fn new(b: Arc<Compiled>, launch: Launch, model: ModelSpec) -> Self {
+    fn new(b: Arc<Compiled>, launch: Launch, model: ModelConfig) -> Self {
         RunSpec {
             b,
             launch,
@@ -211,19 +226,8 @@ impl RunSpec {
     }
 
     fn config(&self) -> ModelConfig {
-        let (model, rtol, rapier) = match self.model {
-            ModelSpec::Smoothed => (Model::Smoothed, None, RapierOptions::default()),
-            ModelSpec::Rigid(tol) => (
-                Model::Rigid,
-                (tol.rtol != REFERENCE_TOLERANCE.rtol).then_some(tol.rtol),
-                RapierOptions::default(),
-            ),
-            ModelSpec::Rapier(o) => (Model::Rapier, None, o),
-        };
-        let mut c = ModelConfig::new(model);
+        let mut c = self.model.clone();
         c.aero = self.aero;
-        c.rtol = rtol;
-        c.rapier = rapier;
         c.extra_torque_world = self.extra_torque;
         if let Some(s) = self.settings {
             c.inflow = Some(s.inflow);
@@ -234,26 +238,6 @@ impl RunSpec {
 }
 
 fn fly_spec(r: &RunSpec) -> Result<Flight, String> {
-    if let ModelSpec::Rigid(tol) = r.model {
-        // Tolerances other than the reference one with a new rtol = atol are not a
-        // ModelConfig option: fly them directly.
-        let as_config = Tolerance {
-            rtol: tol.rtol,
-            atol: tol.rtol,
-            ..REFERENCE_TOLERANCE
-        };
-        if (tol.atol, tol.h_max, tol.h_init) != (as_config.atol, as_config.h_max, as_config.h_init)
-        {
-            let cfg = r.config();
-            let env = Environment {
-                extra_torque_world: r.extra_torque,
-                settings: cfg.settings(&r.b.boomerang),
-                ..Environment::from_launch(&r.launch, r.aero)
-            };
-            return rigid::fly_reference(&r.b.rigid, &r.launch, &env, tol)
-                .map_err(|e| e.to_string());
-        }
-    }
     models::fly(&r.b, &r.launch, &r.config()).map_err(|e| e.to_string())
 }
 
@@ -413,13 +397,14 @@ fn torque_free_case(
         .map(|m| RunSpec {
             b: b.clone(),
             launch: Launch {
-                output_interval_s: match m {
-                    ModelSpec::Rapier(o) => o.dt_s.max(exact / 400.0),
-                    _ => exact / 400.0,
+                output_interval_s: if m.model == Model::Rapier {
+                    m.rapier.dt_s.max(exact / 400.0)
+                } else {
+                    exact / 400.0
                 },
                 ..l.clone()
             },
-            model: *m,
+            model: m.clone(),
             aero: false,
             settings: None,
             extra_torque: None,
@@ -445,9 +430,10 @@ fn torque_free_case(
         let key = m.key();
         o.fig(format!("{case}_period_error_{key}"), period_err, "relative");
         o.fig(format!("{case}_energy_drift_{key}"), drift, "relative");
-        let dt = match m {
-            ModelSpec::Rapier(o) => g(o.dt_s),
-            _ => "adaptive".into(),
+        let dt = if m.model == Model::Rapier {
+            g(m.rapier.dt_s)
+        } else {
+            "adaptive".into()
         };
         rows.push(vec![
             case.into(),
@@ -513,7 +499,7 @@ fn fast_top(r: &Runner, p: &Params, native_dts: &[f64], o: &mut Outcome) -> Resu
         .map(|m| RunSpec {
             b: top.clone(),
             launch: l.clone(),
-            model: *m,
+            model: m.clone(),
             aero: false,
             settings: None,
             extra_torque: Some(top_torque),
@@ -538,13 +524,10 @@ fn fast_top(r: &Runner, p: &Params, native_dts: &[f64], o: &mut Outcome) -> Resu
 }
 
 /// The reference, the Rapier model, and Rapier's native gyroscopic step at each dt.
-fn gyro_models(native_dts: &[f64]) -> Vec<ModelSpec> {
-    let mut models = vec![
-        ModelSpec::Rigid(REFERENCE_TOLERANCE),
-        ModelSpec::Rapier(RapierOptions::default()),
-    ];
+fn gyro_models(native_dts: &[f64]) -> Vec<ModelConfig> {
+    let mut models = vec![rigid(REFERENCE_TOLERANCE), rapier(RapierOptions::default())];
     for &dt in native_dts {
-        models.push(ModelSpec::Rapier(RapierOptions {
+        models.push(rapier(RapierOptions {
             gyro: GyroMode::Native,
             dt_s: dt,
             ..RapierOptions::default()
@@ -574,14 +557,14 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     // own landing error is 0.4 mm (rtol 1e-12 against 1e-11: 0.4 µm), as large as the
     // finest dt's error, and round-off moved it by 0.3 mm.
     let mut specs = vec![
-        RunSpec::new(b.clone(), l.clone(), ModelSpec::Rigid(tight)),
+        RunSpec::new(b.clone(), l.clone(), rigid(tight)),
         RunSpec::new(
             b.clone(),
             Launch {
                 t_max_s: t_check,
                 ..l.clone()
             },
-            ModelSpec::Rigid(tight),
+            rigid(tight),
         ),
     ];
     for &dt in &dts {
@@ -590,14 +573,14 @@ fn convergence(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
             after_landing_s: 0.0,
             ..RapierOptions::default()
         };
-        specs.push(RunSpec::new(b.clone(), l.clone(), ModelSpec::Rapier(ro)));
+        specs.push(RunSpec::new(b.clone(), l.clone(), rapier(ro)));
         specs.push(RunSpec::new(
             b.clone(),
             Launch {
                 t_max_s: t_check,
                 ..l.clone()
             },
-            ModelSpec::Rapier(ro),
+            rapier(ro),
         ));
     }
     let timed = r.run_timed(&specs);
@@ -724,10 +707,10 @@ fn plot_convergence(
 fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
     let factors = p.fs("factors")?;
-    let models: Vec<ModelSpec> = p
+    let models: Vec<ModelConfig> = p
         .ss("models")?
         .iter()
-        .map(|m| ModelSpec::parse(m))
+        .map(|m| parse_model(m))
         .collect::<Result<_, _>>()?;
     let base = r.launch(LaunchFile {
         output_interval_s: Some(0.05),
@@ -735,7 +718,7 @@ fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
     })?;
     let mut specs = Vec::new();
     for m in &models {
-        specs.push(RunSpec::new(b.clone(), base.clone(), *m));
+        specs.push(RunSpec::new(b.clone(), base.clone(), m.clone()));
         for &f in &factors {
             let mut bs = (*b).clone();
             bs.mass_kg *= f;
@@ -750,7 +733,7 @@ fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
                 output_interval_s: base.output_interval_s * sf,
                 ..base.clone()
             };
-            specs.push(RunSpec::new(Arc::new(Compiled::new(bs)), l, *m));
+            specs.push(RunSpec::new(Arc::new(Compiled::new(bs)), l, m.clone()));
         }
     }
     let flights = r.run(&specs);
@@ -977,10 +960,10 @@ fn hess_launch_files(r: &Runner, names: &[String]) -> Result<Vec<(String, Launch
 /// Hess's table 10.1 launches in all three models.
 fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
-    let models: Vec<ModelSpec> = p
+    let models: Vec<ModelConfig> = p
         .ss("models")?
         .iter()
-        .map(|m| ModelSpec::parse(m))
+        .map(|m| parse_model(m))
         .collect::<Result<_, _>>()?;
     let launches = hess_launch_files(r, &p.ss("launches")?)?;
     let mut specs = Vec::new();
@@ -992,7 +975,7 @@ fn hess_launches(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
                     output_interval_s: 0.02,
                     ..l.clone()
                 },
-                *m,
+                m.clone(),
             ));
         }
     }
@@ -1045,7 +1028,7 @@ struct HessTables<'a> {
 fn hess_launch(
     b: &Arc<Compiled>,
     (li, name, l): (usize, &String, &Launch),
-    models: &[ModelSpec],
+    models: &[ModelConfig],
     flights: &[Result<Flight, String>],
     t: HessTables,
     out: &Path,
@@ -1158,7 +1141,7 @@ fn smoothing_map(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<
                 output_interval_s: Some(0.01),
                 ..Default::default()
             })?;
-            for m in [ModelSpec::Smoothed, ModelSpec::Rigid(REFERENCE_TOLERANCE)] {
+            for m in [smoothed(), rigid(REFERENCE_TOLERANCE)] {
                 specs.push(RunSpec::new(b.clone(), l.clone(), m));
             }
         }
@@ -1253,8 +1236,8 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
     let spins = p.fs("spin_rev_s")?;
     let t_obs = p.f("t_observe_s")?;
     let models = [
-        ModelSpec::Rigid(REFERENCE_TOLERANCE),
-        ModelSpec::Rapier(RapierOptions {
+        rigid(REFERENCE_TOLERANCE),
+        rapier(RapierOptions {
             after_landing_s: 0.0,
             ..RapierOptions::default()
         }),
@@ -1269,8 +1252,8 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
                 output_interval_s: Some(0.002),
                 ..Default::default()
             })?;
-            for m in models {
-                specs.push(RunSpec::new(b.clone(), l.clone(), m));
+            for m in &models {
+                specs.push(RunSpec::new(b.clone(), l.clone(), m.clone()));
             }
         }
     }
@@ -1298,7 +1281,7 @@ fn instability(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<()
         let b = r.boomerang(n)?;
         for (si, &s) in spins.iter().enumerate() {
             let mut vals = Vec::new();
-            for m in models {
+            for m in &models {
                 let f = ok(&flights[k])?;
                 k += 1;
                 let (peak, growth) = f.nutation_growth(t_obs);
@@ -1423,7 +1406,7 @@ fn impact_specs(
         specs.push(RunSpec {
             b: b.clone(),
             launch: l.clone(),
-            model: ModelSpec::Rigid(REFERENCE_TOLERANCE),
+            model: rigid(REFERENCE_TOLERANCE),
             aero: false,
             settings: None,
             extra_torque: None,
@@ -1431,7 +1414,7 @@ fn impact_specs(
         specs.push(RunSpec {
             b: b.clone(),
             launch: l,
-            model: ModelSpec::Rapier(RapierOptions {
+            model: rapier(RapierOptions {
                 after_landing_s: 5.0,
                 ..RapierOptions::default()
             }),
@@ -1455,7 +1438,7 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
         specs.push(RunSpec::new(
             b.clone(),
             hess.clone(),
-            ModelSpec::Rapier(RapierOptions {
+            rapier(RapierOptions {
                 after_landing_s: 5.0,
                 cull_contact_shapes,
                 ..RapierOptions::default()
@@ -1529,10 +1512,10 @@ fn ground_impact(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result
 /// Hess's wind case against still air.
 fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
-    let models: Vec<ModelSpec> = p
+    let models: Vec<ModelConfig> = p
         .ss("models")?
         .iter()
-        .map(|m| ModelSpec::parse(m))
+        .map(|m| parse_model(m))
         .collect::<Result<_, _>>()?;
     let (_, windy) = hess_launch_files(r, &[p.s("launch")?])?.remove(0);
     let still = Launch {
@@ -1552,7 +1535,7 @@ fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), Strin
                     output_interval_s: 0.02,
                     ..l.clone()
                 },
-                *m,
+                m.clone(),
             ));
         }
     }
@@ -1606,10 +1589,10 @@ fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), Strin
 /// Hess (5.8)/(5.2) trim angle against the mean α of the near-horizontal part of flights.
 fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
-    let models: Vec<ModelSpec> = p
+    let models: Vec<ModelConfig> = p
         .ss("models")?
         .iter()
-        .map(|m| ModelSpec::parse(m))
+        .map(|m| parse_model(m))
         .collect::<Result<_, _>>()?;
     let spins = p.fs("spin_rev_s")?;
     let sm = SmoothedModel::new(&b, CoefficientSource::Tables(AeroTables::default_mesh(&b)));
@@ -1621,7 +1604,7 @@ fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), Stri
             ..Default::default()
         })?;
         for m in &models {
-            specs.push(RunSpec::new(b.clone(), l.clone(), *m));
+            specs.push(RunSpec::new(b.clone(), l.clone(), m.clone()));
         }
     }
     let flights = r.run(&specs);
@@ -1673,7 +1656,7 @@ fn trim(r: &Runner, p: &Params, _out: &Path, o: &mut Outcome) -> Result<(), Stri
                 .iter()
                 .map(|t| t.alpha_rad.to_degrees())
                 .min_by(|a, b2| (a - al).abs().total_cmp(&(b2 - al).abs()));
-            if let (Some(t), ModelSpec::Smoothed) = (t, m) {
+            if let (Some(t), Model::Smoothed) = (t, m.model) {
                 worst = (t - al).abs().max(if worst.is_nan() { 0.0 } else { worst });
             }
             rows.push(vec![
