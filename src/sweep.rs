@@ -199,12 +199,13 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
     pb.finish_and_clear();
     let failed = failures.into_inner().expect("lock");
     println!(
-        "{}: {} runs in this shard ({} new, {} skipped), {} failed",
+        "{}: {} runs in this shard ({} new, {} skipped), {} failed; {} boomerang(s) compiled",
         a.out.display(),
         jobs.len(),
         todo.len(),
         jobs.len() - todo.len(),
-        failed
+        failed,
+        boomerang::model::boomerang::compilations()
     );
     if let Some(p) = &a.plot {
         plot_sweep(p, a, &base.boomerang)?;

@@ -107,6 +107,8 @@ fn sweep_resumes_and_shards_are_disjoint() {
         .map(String::as_str)
         .collect::<Vec<_>>());
     assert!(o.status.success(), "{}", text(&o));
+    // Each boomerang compiled once: the file as given and one per elbow angle.
+    assert!(text(&o).contains("3 boomerang(s) compiled"), "{}", text(&o));
     let all = rows(&full);
     assert_eq!(all.len(), 6);
     let header = std::fs::read_to_string(&full)

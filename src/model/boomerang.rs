@@ -408,9 +408,17 @@ fn lerp(a: (f64, f64), t: f64) -> f64 {
     a.0 + (a.1 - a.0) * t
 }
 
+static COMPILATIONS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+
+/// How many boomerangs this process has compiled (sweeps report it: each boomerang once).
+pub fn compilations() -> usize {
+    COMPILATIONS.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 /// Validate a parsed file and build the model (`path` names the file in errors). Public so
 /// that a sweep can vary a geometry parameter through the file type, not through text.
 pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
+    COMPILATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let c = Check { file: path };
     if bf.name.trim().is_empty() {
         return Err(c.err("name", "a non-empty name", "\"\""));
