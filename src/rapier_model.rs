@@ -345,29 +345,12 @@ pub fn fly_compiled(
 ) -> Result<Flight, SimError> {
     let l = physical_launch(model, launch);
     let h = opts.dt_s;
-    let s0 = initial_state(model, &l);
-    let mut rw = RapierWorld::new(b, &s0, env.gravity_m_s2, opts);
     let start = l.position_m;
     let gravity = Vector3::new(0.0, 0.0, -env.gravity_m_s2);
-    let mut evals: u64 = 0;
-
+    let mut evals: u64 = 1;
     // State at step start. In accurate mode `s.vel_m_s` is the full-step velocity estimate
     // and Rapier holds the half-step one.
-    let mut s = s0;
-    // The dynamic inflow states (zero and unused for the other inflow models).
-    let mut inflow = if env.settings.inflow == InflowModel::PittPetersDynamic {
-        initial_inflow(model, &s, env)
-    } else {
-        InflowState::default()
-    };
-    let e0 = aero_eval(model, &s, env, None, Some(&inflow));
-    evals += 1;
-    check_finite(0.0, "the aerodynamic force", &e0.wrench.force_n)?;
-    let mut acc = s.attitude.transform_vector(&e0.wrench.force_n) / model.mass_kg + gravity;
-    if opts.gyro == GyroMode::Accurate {
-        let rb = &mut rw.world.bodies[rw.body];
-        rb.set_linvel(to_glam(&(s.vel_m_s - 0.5 * h * acc)), true);
-    }
+    let (mut rw, mut s, mut inflow, e0) = start_flight(model, b, &l, env, opts)?;
 
     let mut rows = vec![row(model, 0.0, &s, env, &start, None, false)];
     let dt_out = l.output_interval_s;
@@ -390,7 +373,7 @@ pub fn fly_compiled(
         };
         check_finite(t, "the aerodynamic force", &e1.wrench.force_n)?;
         check_finite(t, "the aerodynamic torque", &e1.wrench.torque_nm)?;
-        acc = s.attitude.transform_vector(&e1.wrench.force_n) / model.mass_kg + gravity;
+        let acc = s.attitude.transform_vector(&e1.wrench.force_n) / model.mass_kg + gravity;
         let angvel_set = rw.apply_wrench(model, env, opts, &s, &e1.wrench, &inflow);
         rw.set_contact_shapes(
             !opts.cull_contact_shapes
@@ -557,6 +540,34 @@ fn after_landing(
         return Some(StopReason::AtRest);
     }
     (t1 - tl >= opts.after_landing_s).then_some(StopReason::AfterLandingLimit)
+}
+
+/// The world, the state at release, the dynamic inflow states (zero and unused for the
+/// other inflow models), the first wrench and the acceleration; in accurate mode Rapier is
+/// given the half-step velocity.
+fn start_flight(
+    model: &RigidBoomerang,
+    b: &Boomerang,
+    l: &Launch,
+    env: &Environment,
+    opts: &RapierOptions,
+) -> Result<(RapierWorld, BodyState, InflowState, AeroEval), SimError> {
+    let s = initial_state(model, l);
+    let mut rw = RapierWorld::new(b, &s, env.gravity_m_s2, opts);
+    let inflow = if env.settings.inflow == InflowModel::PittPetersDynamic {
+        initial_inflow(model, &s, env)
+    } else {
+        InflowState::default()
+    };
+    let e0 = aero_eval(model, &s, env, None, Some(&inflow));
+    check_finite(0.0, "the aerodynamic force", &e0.wrench.force_n)?;
+    let gravity = Vector3::new(0.0, 0.0, -env.gravity_m_s2);
+    let acc = s.attitude.transform_vector(&e0.wrench.force_n) / model.mass_kg + gravity;
+    if opts.gyro == GyroMode::Accurate {
+        let rb = &mut rw.world.bodies[rw.body];
+        rb.set_linvel(to_glam(&(s.vel_m_s - 0.5 * opts.dt_s * acc)), true);
+    }
+    Ok((rw, s, inflow, e0))
 }
 
 /// Whether the body may touch the ground within the next few steps (its contact shapes
