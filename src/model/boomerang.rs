@@ -252,6 +252,31 @@ struct ArmGeom {
 }
 
 impl ArmGeom {
+    /// An arm along `dir` from `root` (its quarter-chord line), with the section's chords,
+    /// thicknesses, zero-lift angles and profiles.
+    fn of_section(
+        root: Point2<f64>,
+        dir: Vector2<f64>,
+        length_m: f64,
+        s: &Section,
+        polygon: Option<Vec<Point2<f64>>>,
+    ) -> Self {
+        ArmGeom {
+            root,
+            dir,
+            length_m,
+            chord_root_m: s.chord.0,
+            chord_tip_m: s.chord.1,
+            t_root_m: s.thickness.0,
+            t_tip_m: s.thickness.1,
+            zero_lift: s.zero_lift,
+            reversed_zero_lift: s.reversed_zero_lift,
+            profile: s.profile,
+            reversed_profile: s.reversed_profile,
+            polygon,
+        }
+    }
+
     fn lead_normal(&self) -> Vector2<f64> {
         Vector2::new(-self.dir.y, self.dir.x)
     }
@@ -618,20 +643,8 @@ fn compile_arm(
         let r0 = c.non_negative(&format!("{p}.root_radius_m"), a.root_radius_m.unwrap())?;
         Point2::from(dir * r0)
     };
-    Ok(ArmGeom {
-        root,
-        dir,
-        length_m: c.positive(&format!("{p}.length_m"), a.length_m)?,
-        chord_root_m: s.chord.0,
-        chord_tip_m: s.chord.1,
-        t_root_m: s.thickness.0,
-        t_tip_m: s.thickness.1,
-        zero_lift: s.zero_lift,
-        reversed_zero_lift: s.reversed_zero_lift,
-        profile: s.profile,
-        reversed_profile: s.reversed_profile,
-        polygon: None,
-    })
+    let length = c.positive(&format!("{p}.length_m"), a.length_m)?;
+    Ok(ArmGeom::of_section(root, dir, length, &s, None))
 }
 
 /// The convex pieces of the planform (arms, then the centre piece), mirrored for a
@@ -852,20 +865,13 @@ fn v_arms(length: f64, elbow: f64, s: &Section) -> Option<(ArmGeom, ArmGeom, Vec
         if geometry::polygon_area(&poly) < 0.0 {
             poly.reverse();
         }
-        ArmGeom {
-            root: Point2::origin() + lead * (0.25 * s.chord.0),
-            dir: d,
-            length_m: length,
-            chord_root_m: s.chord.0,
-            chord_tip_m: s.chord.1,
-            t_root_m: s.thickness.0,
-            t_tip_m: s.thickness.1,
-            zero_lift: s.zero_lift,
-            reversed_zero_lift: s.reversed_zero_lift,
-            profile: s.profile,
-            reversed_profile: s.reversed_profile,
-            polygon: Some(poly),
-        }
+        ArmGeom::of_section(
+            Point2::origin() + lead * (0.25 * s.chord.0),
+            d,
+            length,
+            s,
+            Some(poly),
+        )
     };
     let d_a = Vector2::new(half.cos(), -half.sin());
     let d_b = Vector2::new(half.cos(), half.sin());
