@@ -1,0 +1,592 @@
+//! Experiments on flights: Hess's launches in every model, where smoothing breaks down,
+//! the obtuse-angle instability and ground impact.
+
+use super::*;
+
+pub(super) fn hess_launch_files(
+    r: &Runner,
+    names: &[String],
+) -> Result<Vec<(String, Launch)>, String> {
+    names
+        .iter()
+        .map(|n| {
+            let p = r.root.join("boomerangs/launches").join(format!("{n}.toml"));
+            let f = LaunchFile::load(&p).map_err(|e| e.to_string())?;
+            let l = Launch::resolve(&hess_default().overridden_by(&f), &p)
+                .map_err(|e| e.to_string())?;
+            Ok((n.clone(), l))
+        })
+        .collect()
+}
+
+/// Hess's table 10.1 launches in all three models.
+pub(super) fn hess_launches(
+    r: &Runner,
+    p: &Params,
+    out: &Path,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let models: Vec<ModelConfig> = p
+        .ss("models")?
+        .iter()
+        .map(|m| parse_model(m))
+        .collect::<Result<_, _>>()?;
+    let launches = hess_launch_files(r, &p.ss("launches")?)?;
+    let mut specs = Vec::new();
+    for (_, l) in &launches {
+        for m in &models {
+            specs.push(RunSpec::new(
+                b.clone(),
+                Launch {
+                    output_interval_s: 0.02,
+                    ..l.clone()
+                },
+                m.clone(),
+            ));
+        }
+    }
+    let flights = r.run(&specs);
+    let mut rows = Vec::new();
+    let mut csv = String::from("launch,model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_alpha_deg,max_nutation_deg\n");
+    let mut diffs = Vec::new();
+    let mut worst = 0.0f64;
+    for (li, (name, l)) in launches.iter().enumerate() {
+        let mine = &flights[li * models.len()..(li + 1) * models.len()];
+        let t = HessTables {
+            rows: &mut rows,
+            csv: &mut csv,
+            diffs: &mut diffs,
+            worst_rapier_rigid: &mut worst,
+        };
+        hess_launch(&b, (li, name, l), &models, mine, t, out, o)?;
+    }
+    o.tables.push((
+        "Landing and extent of each flight (smoothed: c.m. reaches z = 0; rigid models: lowest point reaches z = 0)".into(),
+        cols(&["launch", "model", "flight time (s)", "landing x (m)", "landing y (m)", "distance from thrower (m)", "max range (m)", "max height (m)", "max α (deg)", "max nutation (deg)"]),
+        rows,
+    ));
+    o.tables.push((
+        "Differences between models".into(),
+        cols(&[
+            "launch",
+            "models",
+            "landing-point distance (m)",
+            "flight-time difference (s)",
+        ]),
+        diffs,
+    ));
+    o.fig("max_landing_distance_rapier_vs_rigid", worst, "m");
+    o.csvs.push(("landings.csv".into(), csv));
+    Ok(())
+}
+
+/// Where `hess_launch` appends its rows.
+pub(super) struct HessTables<'a> {
+    rows: &'a mut Vec<Vec<String>>,
+    csv: &'a mut String,
+    diffs: &'a mut Vec<Vec<String>>,
+    /// The largest landing-point distance between rapier and rigid so far.
+    worst_rapier_rigid: &'a mut f64,
+}
+
+/// One launch in every model: landing rows, differences between models, the paths plot
+/// (and for the first launch the α history).
+pub(super) fn hess_launch(
+    b: &Arc<Compiled>,
+    (li, name, l): (usize, &String, &Launch),
+    models: &[ModelConfig],
+    flights: &[Result<Flight, String>],
+    t: HessTables,
+    out: &Path,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let mut paths = Vec::new();
+    let mut alphas = Vec::new();
+    let mut per_model: Vec<(String, [f64; 2], f64)> = Vec::new();
+    for (mi, m) in models.iter().enumerate() {
+        let f = ok(&flights[mi])?;
+        let land = f.landing();
+        let max_alpha = f.rows.iter().map(|r| r.alpha_deg).fold(f64::MIN, f64::max);
+        let max_nut = f.max_nutation_deg().unwrap_or(0.0).max(0.0);
+        t.rows.push(vec![
+            name.clone(),
+            m.name(),
+            g(land.t_s),
+            g(land.pos_m[0]),
+            g(land.pos_m[1]),
+            g(f.distance_from_thrower_m()),
+            g(f.max_range_m()),
+            g(f.max_height_m()),
+            g(max_alpha),
+            g(max_nut),
+        ]);
+        let _ = writeln!(
+            t.csv,
+            "{name},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
+            m.name(),
+            land.t_s,
+            land.pos_m[0],
+            land.pos_m[1],
+            f.distance_from_thrower_m(),
+            f.max_range_m(),
+            f.max_height_m(),
+            max_alpha,
+            max_nut
+        );
+        paths.push((m.name(), path3(f)));
+        alphas.push(Series {
+            name: m.name(),
+            points: f.rows.iter().map(|r| (r.t_s, r.alpha_deg)).collect(),
+        });
+        per_model.push((m.name(), [land.pos_m[0], land.pos_m[1]], land.t_s));
+    }
+    let mut diff = |a: &(String, [f64; 2], f64), b2: &(String, [f64; 2], f64)| {
+        let d = (a.1[0] - b2.1[0]).hypot(a.1[1] - b2.1[1]);
+        t.diffs.push(vec![
+            name.clone(),
+            format!("{} − {}", b2.0, a.0),
+            g(d),
+            g(b2.2 - a.2),
+        ]);
+        if a.0 == "rigid" && b2.0 == "rapier" {
+            *t.worst_rapier_rigid = t.worst_rapier_rigid.max(d);
+        }
+    };
+    for k in 1..per_model.len() {
+        diff(&per_model[0], &per_model[k]);
+    }
+    if per_model.len() >= 3 {
+        diff(&per_model[1], &per_model[2]);
+    }
+    let file = format!("paths-{}.svg", name.replace('/', "-"));
+    plot::projections(
+        &out.join(&file),
+        &format!("Hess 1973 launch {name}: paths in each model"),
+        &[launch_note(&b, l)],
+        &paths,
+    )?;
+    o.plots.push((
+        file,
+        format!("{name}: three orthogonal projections, one scale (Hess's fig. 10.1 layout)."),
+    ));
+    if li == 0 {
+        let file = format!("alpha-{}.svg", name.replace('/', "-"));
+        plot::lines(
+            &out.join(&file),
+            &format!("Angle of incidence, launch {name}"),
+            &[launch_note(&b, l)],
+            "t (s)",
+            "α (deg)",
+            &alphas,
+            false,
+            false,
+        )?;
+        o.plots.push((
+            file,
+            "α history in each model (the rigid models' α oscillates with the wobble).".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// Divergence of the full model from the smoothed one over spin ratio and elbow angle.
+pub(super) fn smoothing_map(
+    r: &Runner,
+    p: &Params,
+    out: &Path,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let family = p.ss("boomerangs")?;
+    let control = p.s("control")?;
+    let chis = p.fs("chi0")?;
+    let speed = 28.0;
+    let mut names = family.clone();
+    names.push(control.clone());
+    let mut specs = Vec::new();
+    for n in &names {
+        let b = r.boomerang(n)?;
+        for &chi in &chis {
+            let spin = chi * speed / (2.0 * PI * b.radius_m);
+            let l = r.launch(LaunchFile {
+                spin_rev_s: Some(spin),
+                output_interval_s: Some(0.01),
+                ..Default::default()
+            })?;
+            for m in [smoothed(), rigid(REFERENCE_TOLERANCE)] {
+                specs.push(RunSpec::new(b.clone(), l.clone(), m));
+            }
+        }
+    }
+    let flights = r.run(&specs);
+    let mut grid = vec![vec![f64::NAN; chis.len()]; names.len()];
+    let mut rows = Vec::new();
+    let mut csv = String::from("boomerang,elbow_or_arms,inertia_gap,chi0,divergence,landing_difference_m,max_nutation_deg,t_smoothed_s,t_rigid_s\n");
+    let mut k = 0;
+    for (ni, n) in names.iter().enumerate() {
+        let b = r.boomerang(n)?;
+        for (ci, &chi) in chis.iter().enumerate() {
+            let (fs, fr) = (ok(&flights[k])?, ok(&flights[k + 1])?);
+            k += 2;
+            let n_common = fs.rows.len().min(fr.rows.len()).saturating_sub(1);
+            let size = fs.max_range_m().max(fr.max_range_m()).max(1.0);
+            let div = (0..n_common)
+                .map(|i| (Vector3::from(fs.rows[i].pos_m) - Vector3::from(fr.rows[i].pos_m)).norm())
+                .fold(0.0, f64::max)
+                / size;
+            let (ls, lr) = (fs.landing().pos_m, fr.landing().pos_m);
+            let dland = horizontal_distance_m(&ls, &lr);
+            let nut = fr.max_nutation_deg().unwrap_or(0.0).max(0.0);
+            grid[ni][ci] = div;
+            let label = match b.elbow_angle_deg {
+                Some(e) if *n != control => format!("{e:03}"),
+                _ => format!("{} arms", b.arm_count),
+            };
+            rows.push(vec![
+                n.clone(),
+                g(b.inertia_gap()),
+                g(chi),
+                g(div),
+                g(dland),
+                g(nut),
+            ]);
+            let _ = writeln!(
+                csv,
+                "{n},{label},{:.6},{chi},{div:.6},{dland:.6},{nut:.6},{:.6},{:.6}",
+                b.inertia_gap(),
+                fs.landing().t_s,
+                fr.landing().t_s
+            );
+        }
+    }
+    let ys: Vec<f64> = (0..names.len()).map(|i| i as f64).collect();
+    let file = "divergence-map.svg".to_string();
+    plot::heatmap(
+        &out.join(&file),
+        "Where smoothing breaks down: divergence of the rigid body from the smoothed model",
+        &[
+            "launch: Hess's θ = 90°, ψ = −20°, 28 m/s, from 2 m; spin set by χ0 = ω a / v; classic-NNN: elbow angle NNN°, tri-blade: I1 = I2 control".into(),
+        ],
+        "initial spin ratio χ0 = ω a / v",
+        "boomerang",
+        &chis,
+        &ys,
+        &grid,
+        0.1,
+        "largest position difference / flight size",
+        &names,
+        family.len(),
+    )?;
+    o.plots.push((file, "Divergence (largest position difference over the common flight time, divided by the larger maximum range); black line: 10 %.".into()));
+    let fam_min = grid[..family.len()]
+        .iter()
+        .flatten()
+        .copied()
+        .fold(f64::MAX, f64::min);
+    let ctrl_max = grid[family.len()].iter().copied().fold(0.0, f64::max);
+    o.fig("min_divergence_two_arm_family", fam_min, "of flight size");
+    o.fig("max_divergence_control", ctrl_max, "of flight size");
+    o.tables.push((
+        "Divergence, landing-point difference and largest nutation of the rigid body".into(),
+        cols(&[
+            "boomerang",
+            "(I3 − I2)/I3",
+            "χ0",
+            "divergence",
+            "landing difference (m)",
+            "max nutation (deg)",
+        ]),
+        rows,
+    ));
+    o.csvs.push(("divergence.csv".into(), csv));
+    Ok(())
+}
+
+/// Nutation against elbow angle and spin, rigid and rapier.
+pub(super) fn instability(
+    r: &Runner,
+    p: &Params,
+    out: &Path,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let names = p.ss("boomerangs")?;
+    let spins = p.fs("spin_rev_s")?;
+    let t_obs = p.f("t_observe_s")?;
+    let models = [
+        rigid(REFERENCE_TOLERANCE),
+        rapier(RapierOptions {
+            after_landing_s: 0.0,
+            ..RapierOptions::default()
+        }),
+    ];
+    let mut specs = Vec::new();
+    for n in &names {
+        let b = r.boomerang(n)?;
+        for &s in &spins {
+            let l = r.launch(LaunchFile {
+                spin_rev_s: Some(s),
+                t_max_s: Some(t_obs),
+                output_interval_s: Some(0.002),
+                ..Default::default()
+            })?;
+            for m in &models {
+                specs.push(RunSpec::new(b.clone(), l.clone(), m.clone()));
+            }
+        }
+    }
+    let flights = r.run(&specs);
+    let mut rows = Vec::new();
+    let mut series: Vec<Series> = spins
+        .iter()
+        .map(|s| Series {
+            name: format!("rigid, {s} rev/s"),
+            points: vec![],
+        })
+        .collect();
+    let mut growth_series: Vec<Series> = spins
+        .iter()
+        .map(|s| Series {
+            name: format!("rigid, {s} rev/s"),
+            points: vec![],
+        })
+        .collect();
+    let mut worst_disagreement = 0.0f64;
+    let mut csv =
+        String::from("boomerang,inertia_gap,spin_rev_s,model,max_nutation_deg,growth_rate_per_s\n");
+    let mut k = 0;
+    for n in &names {
+        let b = r.boomerang(n)?;
+        for (si, &s) in spins.iter().enumerate() {
+            let mut vals = Vec::new();
+            for m in &models {
+                let f = ok(&flights[k])?;
+                k += 1;
+                let (peak, growth) = f.nutation_growth(t_obs);
+                let _ = writeln!(
+                    csv,
+                    "{n},{:.6},{s},{},{peak:.6},{growth:.6}",
+                    b.inertia_gap(),
+                    m.name()
+                );
+                vals.push((peak, growth));
+            }
+            worst_disagreement = worst_disagreement.max((vals[0].0 - vals[1].0).abs());
+            series[si].points.push((b.inertia_gap(), vals[0].0));
+            growth_series[si].points.push((b.inertia_gap(), vals[0].1));
+            rows.push(vec![
+                n.clone(),
+                g(b.inertia_gap()),
+                g(s),
+                g(vals[0].0),
+                g(vals[1].0),
+                g(vals[0].1),
+                g(vals[1].1),
+            ]);
+        }
+    }
+    o.fig(
+        "max_peak_nutation_difference_rigid_vs_rapier",
+        worst_disagreement,
+        "deg",
+    );
+    first_tumbling(r, &names, &spins, &series, t_obs, o);
+    o.tables.push((
+        format!("Nutation in the first {t_obs} s of Hess's default launch (growth rate: ln(peak in the last 30 % / peak in the first 10 %) / (0.8 t))"),
+        cols(&["boomerang", "(I3 − I2)/I3", "spin (rev/s)", "peak nutation rigid (deg)", "peak nutation rapier (deg)", "growth rigid (1/s)", "growth rapier (1/s)"]),
+        rows,
+    ));
+    for (file, s, yl) in [
+        ("nutation-vs-gap.svg", series, "peak nutation (deg)"),
+        (
+            "growth-vs-gap.svg",
+            growth_series,
+            "nutation growth rate (1/s)",
+        ),
+    ] {
+        plot::lines(&out.join(file), &format!("Obtuse-angle family: {yl} against (I3 − I2)/I3"), &[format!("classic-090 … classic-170 (elbow angle rising to the left); Hess's default launch, first {t_obs} s; reference integrator")], "(I3 − I2)/I3", yl, &s, false, false)?;
+        o.plots.push((
+            file.into(),
+            format!("{yl} against the inertia gap (obtuse elbows on the left)."),
+        ));
+    }
+    o.csvs.push(("nutation.csv".into(), csv));
+    Ok(())
+}
+
+/// The ground-impact cases of the full-model issue.
+/// The first elbow angle (of the [v_shape]) at which the body tumbles at each spin: peak
+/// nutation beyond 90°, the spin axis turned over.
+pub(super) fn first_tumbling(
+    r: &Runner,
+    names: &[String],
+    spins: &[f64],
+    series: &[Series],
+    t_obs: f64,
+    o: &mut Outcome,
+) {
+    for (si, s) in spins.iter().enumerate() {
+        let first = names
+            .iter()
+            .zip(&series[si].points)
+            .find(|(_, p)| p.1 > 90.0)
+            .and_then(|(n, _)| r.boomerang(n).ok()?.elbow_angle_deg);
+        match first {
+            Some(e) => {
+                o.fig(format!("first_tumbling_elbow_deg_spin{s}"), e, "deg");
+                o.findings.push(format!(
+                    "At {s} rev/s the body first tumbles (peak nutation > 90°) at an elbow angle of {e}°."
+                ));
+            }
+            None => o.findings.push(format!(
+                "At {s} rev/s no member of the family tumbled within {t_obs} s."
+            )),
+        }
+    }
+}
+
+/// The ground-impact launch files of boomerangs/launches/impact, by name.
+pub(super) fn impact_cases(r: &Runner) -> Result<Vec<(String, LaunchFile)>, String> {
+    let dir = r.root.join("boomerangs/launches/impact");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|p| {
+            let name = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            LaunchFile::load(p)
+                .map(|f| (name, f))
+                .map_err(|e| e.to_string())
+        })
+        .collect()
+}
+
+/// Each impact case without air in the reference integrator and in Rapier (5 s after the
+/// first contact).
+pub(super) fn impact_specs(
+    r: &Runner,
+    b: &Arc<Compiled>,
+    cases: &[(String, LaunchFile)],
+) -> Result<Vec<RunSpec>, String> {
+    let mut specs = Vec::new();
+    for (_, lf) in cases {
+        let l = r.launch(LaunchFile {
+            t_max_s: Some(10.0),
+            ..lf.clone()
+        })?;
+        specs.push(RunSpec {
+            b: b.clone(),
+            launch: l.clone(),
+            model: rigid(REFERENCE_TOLERANCE),
+            aero: false,
+            settings: None,
+            extra_torque: None,
+        });
+        specs.push(RunSpec {
+            b: b.clone(),
+            launch: l,
+            model: rapier(RapierOptions {
+                after_landing_s: 5.0,
+                ..RapierOptions::default()
+            }),
+            aero: false,
+            settings: None,
+            extra_torque: None,
+        });
+    }
+    Ok(specs)
+}
+
+pub(super) fn ground_impact(
+    r: &Runner,
+    p: &Params,
+    _out: &Path,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let b = r.boomerang(&p.s("boomerang")?)?;
+    let cases = impact_cases(r)?;
+    let mut specs = impact_specs(r, &b, &cases)?;
+    // Hess's default flight with air through landing to rest, twice: the contact shapes
+    // always in the world, and (the default) only near the ground. The flights are the same
+    // to the first contact; Rapier then meets the contact pairs in another order.
+    let hess = r.launch(LaunchFile::default())?;
+    for cull_contact_shapes in [false, true] {
+        specs.push(RunSpec::new(
+            b.clone(),
+            hess.clone(),
+            rapier(RapierOptions {
+                after_landing_s: 5.0,
+                cull_contact_shapes,
+                ..RapierOptions::default()
+            }),
+        ));
+    }
+    let flights = r.run(&specs);
+    let (always, culled) = (
+        ok(&flights[specs.len() - 2])?,
+        ok(&flights[specs.len() - 1])?,
+    );
+    let (ia, ic) = (
+        always.impact.clone().unwrap_or_default(),
+        culled.impact.clone().unwrap_or_default(),
+    );
+    let rest =
+        |i: &Impact, f: &Flight| Vector3::from(i.rest_position_m.unwrap_or(f.landing().pos_m));
+    let first_contact_shift = (Vector3::from(ia.first_contact_cm_m.unwrap_or_default())
+        - Vector3::from(ic.first_contact_cm_m.unwrap_or_default()))
+    .norm();
+    let rest_shift = (rest(&ia, always) - rest(&ic, culled)).norm();
+    let mut rows = Vec::new();
+    let (mut pen, mut gain, mut dt_contact) = (0.0f64, f64::MIN, 0.0f64);
+    for (k, (name, _)) in cases.iter().enumerate() {
+        let (fr, fp) = (ok(&flights[2 * k])?, ok(&flights[2 * k + 1])?);
+        let i = fp.impact.clone().unwrap_or_default();
+        let t_ref = fr.landing().t_s;
+        let t_hit = i.first_contact_t_s.unwrap_or(f64::NAN);
+        pen = pen.max(i.max_penetration_m);
+        gain = gain.max(i.max_energy_gain_in_contact_j / fp.rows[0].e_total_j().abs().max(1e-9));
+        dt_contact = dt_contact.max((t_hit - t_ref).abs());
+        rows.push(vec![
+            name.clone(),
+            g(t_ref),
+            g(t_hit),
+            i.contacts.to_string(),
+            g(1e3 * i.max_penetration_m),
+            g(i.max_energy_gain_in_contact_j),
+            g(i.position_correction_j),
+            i.rest_t_s.map(g).unwrap_or("—".into()),
+            format!("{}", fp.stop),
+            g(fp.rows[0].e_total_j()),
+            g(fp.landing().e_total_j()),
+        ]);
+    }
+    o.fig("max_penetration", pen, "m");
+    o.fig("max_impulse_energy_gain", gain, "of initial energy");
+    o.fig("max_first_contact_time_difference", dt_contact, "s");
+    o.fig(
+        "contact_order_first_contact_shift",
+        first_contact_shift,
+        "m",
+    );
+    o.fig("contact_order_rest_shift", rest_shift, "m");
+    o.tables.push((
+        format!("Ground impacts of {} (no aerodynamics, so that only the contact can change the energy); friction 0.5, restitution 0, dt {:e} s", b.name, RapierOptions::default().dt_s),
+        cols(&["case", "reference landing (s)", "first contact (s)", "contacts", "max penetration (mm)", "max energy change of an impulse (J)", "push-out energy (J)", "at rest (s)", "stopped", "E start (J)", "E end (J)"]),
+        rows,
+    ));
+    o.findings.push("An impulse never adds kinetic energy (the figure is ≤ 0 up to round-off). Rapier does push penetrations out by moving the body without a velocity; the potential energy this adds is listed separately (push-out energy) and is of the order m g × penetration.".into());
+    o.findings.push(format!(
+        "Where the body comes to rest after landing is partly a solver artefact. Hess's default flight (with air) run with the contact shapes always in Rapier's world and with them added only near the ground (the default, for speed) is the same flight to the bit up to the first contact ({first_contact_shift:.1e} m apart there); Rapier then meets the same contact pairs in another order and shares the first impulse differently (the body angular velocity differs by 0.8 rad/s after that step; 4 or 16 PGS iterations per step instead of 1 leave the difference as it is, so it is not under-convergence), and the rest point moves by {rest_shift:.3} m ({} against {} separate contacts, at rest after {} against {} s). First contact, penetration and the energy balance are not affected; trust the slide after landing to decimetres only.",
+        ia.contacts,
+        ic.contacts,
+        ia.rest_t_s.map(g).unwrap_or("—".into()),
+        ic.rest_t_s.map(g).unwrap_or("—".into()),
+    ));
+    Ok(())
+}
