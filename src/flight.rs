@@ -291,6 +291,49 @@ impl Flight {
     }
 }
 
+/// When the step loops write output rows: every `dt` from the start. Dense-output models
+/// write at the exact times (the n-th row after the first at n·dt, not accumulated);
+/// fixed-step models at the first step end within half a step of each time.
+#[derive(Debug, Clone, Copy)]
+pub struct OutputClock {
+    dt_s: f64,
+    next_s: f64,
+}
+
+impl OutputClock {
+    pub fn new(dt_s: f64) -> Self {
+        OutputClock { dt_s, next_s: dt_s }
+    }
+
+    /// Appends `make(t, last row)` to `rows` for each output time t ≤ `t1` (a step's end)
+    /// before `t_stop` (a landing inside the step), `rows` holding every row so far.
+    pub fn dense_rows(
+        &mut self,
+        t1: f64,
+        t_stop: f64,
+        rows: &mut Vec<Row>,
+        mut make: impl FnMut(f64, Option<&Row>) -> Row,
+    ) {
+        while self.next_s <= t1 + 1e-12 && self.next_s < t_stop {
+            let r = make(self.next_s, rows.last());
+            rows.push(r);
+            self.next_s = (rows.len() as f64) * self.dt_s;
+        }
+    }
+
+    /// Whether the fixed step of length `h` ending at `t1` is due for a row (and if so,
+    /// on to the next output time after it).
+    pub fn step_due(&mut self, t1: f64, h: f64) -> bool {
+        if t1 + 0.5 * h < self.next_s {
+            return false;
+        }
+        while self.next_s <= t1 + 0.5 * h {
+            self.next_s += self.dt_s;
+        }
+        true
+    }
+}
+
 /// Horizontal (x, y) distance between two points.
 pub fn horizontal_distance_m(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()

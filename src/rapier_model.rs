@@ -18,7 +18,7 @@ use crate::aero::inflow::InflowState;
 use crate::aero::InflowModel;
 use crate::aero::{element_wrench_in, Wrench};
 use crate::error::SimError;
-use crate::flight::{Flight, Impact, StopReason};
+use crate::flight::{Flight, Impact, OutputClock, StopReason};
 use crate::launch::Launch;
 use crate::model::Boomerang;
 use crate::rigid::{
@@ -353,8 +353,7 @@ pub fn fly_compiled(
     let (mut rw, mut s, mut inflow, e0) = start_flight(model, b, &l, env, opts)?;
 
     let mut rows = vec![row(model, 0.0, &s, env, &start, None, false)];
-    let dt_out = l.output_interval_s;
-    let mut next_out = dt_out;
+    let mut clock = OutputClock::new(l.output_interval_s);
     let mut impact = Impact::default();
     let mut was_in_contact = false;
     let mut rest_since: Option<f64> = None;
@@ -442,12 +441,9 @@ pub fn fly_compiled(
         );
         was_in_contact = contact;
 
-        if t1 + 0.5 * h >= next_out {
+        if clock.step_due(t1, h) {
             let r = row(model, t1, &s, env, &start, rows.last(), contact);
             rows.push(r);
-            while next_out <= t1 + 0.5 * h {
-                next_out += dt_out;
-            }
         }
         if let Some(why) = after_landing(&mut impact, &mut rest_since, &s, t1, opts) {
             stop = why;

@@ -9,7 +9,9 @@
 use crate::aero::inflow::{dynamic_rate, solve_quasi_steady, Disk, InflowState, RotorLoads};
 use crate::aero::{AeroSettings, Conditions, FlowModes, InflowModel, PackedAero, Wrench};
 use crate::error::SimError;
-use crate::flight::{horizontal_distance_m, unwrap_deg, Flight, RigidExtras, Row, StopReason};
+use crate::flight::{
+    horizontal_distance_m, unwrap_deg, Flight, OutputClock, RigidExtras, Row, StopReason,
+};
 use crate::frames::{euler_angles, euler_quaternion};
 use crate::launch::Launch;
 use crate::model::boomerang::AeroModel;
@@ -636,8 +638,7 @@ fn fly_reference_n<const N: usize>(
     let mut ode = Dopri5::new(0.0, y0, tol, &mut |t, y| rhs_at(&modes, t, y));
     let start = l.position_m;
     let mut rows = vec![row(b, 0.0, &s0, env, &start, None, false)];
-    let dt_out = l.output_interval_s;
-    let mut next_out = dt_out;
+    let mut clock = OutputClock::new(l.output_interval_s);
     let stop;
     loop {
         let mut step = ode
@@ -660,12 +661,10 @@ fn fly_reference_n<const N: usize>(
         } else {
             f64::INFINITY
         };
-        while next_out <= step.t1() + 1e-12 && next_out < t_land {
-            let s = unpack(&step.dense(next_out.min(step.t1())));
-            let r = row(b, next_out, &s, env, &start, rows.last(), false);
-            rows.push(r);
-            next_out = (rows.len() as f64) * dt_out;
-        }
+        clock.dense_rows(step.t1(), t_land, &mut rows, |t, last| {
+            let s = unpack(&step.dense(t.min(step.t1())));
+            row(b, t, &s, env, &start, last, false)
+        });
         if landed {
             let s = unpack(&step.dense(t_land));
             rows.push(row(b, t_land, &s, env, &start, rows.last(), true));

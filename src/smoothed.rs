@@ -6,7 +6,7 @@
 //! kept (`euler_rhs`) to check the two against each other away from θ = 0.
 
 use crate::error::SimError;
-use crate::flight::{horizontal_distance_m, unwrap_deg, Flight, Row, StopReason};
+use crate::flight::{horizontal_distance_m, unwrap_deg, Flight, OutputClock, Row, StopReason};
 use crate::frames::{euler_angles, euler_matrix, euler_quaternion};
 use crate::launch::Launch;
 use crate::ode::{locate_event, Dopri5, Tolerance};
@@ -232,7 +232,7 @@ impl SmoothedModel {
         let y0 = self.initial_state(&l);
         let mut ode = Dopri5::new(0.0, y0, self.tolerance, &mut f);
         let mut rows = vec![self.row(0.0, &y0, &l, None)];
-        let mut next_out = l.output_interval_s;
+        let mut clock = OutputClock::new(l.output_interval_s);
         let mut evals_at_last_row = ode.rhs_evals;
         let stop;
         loop {
@@ -248,18 +248,12 @@ impl SmoothedModel {
             } else {
                 f64::INFINITY
             };
-            while next_out <= step.t1() + 1e-12 && next_out < t_land {
-                let mut r = self.row(
-                    next_out,
-                    &step.dense(next_out.min(step.t1())),
-                    &l,
-                    rows.last(),
-                );
+            clock.dense_rows(step.t1(), t_land, &mut rows, |t, last| {
+                let mut r = self.row(t, &step.dense(t.min(step.t1())), &l, last);
                 r.rhs_evals = Some(ode.rhs_evals - evals_at_last_row);
                 evals_at_last_row = ode.rhs_evals;
-                rows.push(r);
-                next_out = (rows.len() as f64) * l.output_interval_s;
-            }
+                r
+            });
             if landed {
                 let mut y = step.dense(t_land);
                 y[9] = 0.0;
