@@ -383,44 +383,31 @@ pub fn fly_compiled(
         rw.world.step();
         step += 1;
         let t1 = step as f64 * h;
-        let (linvel, omega_after_impulse) = rw.advance_rotation(
-            &mut Rotation {
-                model,
-                env,
-                s: &mut s,
-                s_before: &s_before,
-                e1: &e1,
-                inflow: &mut inflow,
-                acc: &acc,
-                h,
-                evals: &mut evals,
-            },
-            t1,
-            angvel_set,
-        )?;
-
-        // Only near the ground is the lowest point needed (and worth its cost).
-        let lowest_z = if s.pos_m.z > model.bound_radius_m {
-            f64::INFINITY
-        } else {
-            model.lowest_point(&s.pos_m, &s.attitude).z
+        let mut rotation = Rotation {
+            model,
+            env,
+            s: &mut s,
+            s_before: &s_before,
+            e1: &e1,
+            inflow: &mut inflow,
+            acc: &acc,
+            h,
+            evals: &mut evals,
         };
+        let (linvel, omega_after_impulse) = rw.advance_rotation(&mut rotation, t1, angvel_set)?;
+
         // In contact = a contact impulse acted in this step (the velocity is not the free
         // kick). Rapier's narrow-phase pairs alone would say so up to its prediction
         // distance (2 cm) before touching.
         let contact = (linvel - linvel_expected).norm() > 1e-9 * (1.0 + linvel.norm());
-        impact.max_penetration_m = impact.max_penetration_m.max(-lowest_z);
-        if impact.first_contact_t_s.is_none() && (contact || lowest_z <= 0.0) {
-            let (delta, s_land, p) = first_contact(model, &s_before, &acc, h);
-            impact.first_contact_t_s = Some(t + delta);
-            impact.first_contact_point_m = Some([p.x, p.y, 0.0]);
-            impact.first_contact_cm_m = Some([s_land.pos_m.x, s_land.pos_m.y, s_land.pos_m.z]);
-            let r = row(model, t + delta, &s_land, env, &start, rows.last(), true);
+        let touched = touchdown(&mut impact, model, &s, &s_before, &acc, (t, h), contact);
+        if let Some((t_land, s_land)) = touched {
+            let r = row(model, t_land, &s_land, env, &start, rows.last(), true);
             rows.push(r);
             if opts.after_landing_s == 0.0 {
                 stop = StopReason::Landed;
                 s = s_land;
-                step_end_t = Some(t + delta);
+                step_end_t = Some(t_land);
                 break;
             }
         }
@@ -461,16 +448,49 @@ pub fn fly_compiled(
     }
     impact.steps = step;
     Ok(Flight {
-        model: match opts.gyro {
-            GyroMode::Accurate => "rapier".into(),
-            GyroMode::Native => "rapier-native".into(),
-        },
+        model: flight_name(opts).into(),
         rows,
         stop,
         rhs_evals_total: evals,
         start_m: start,
         impact: Some(impact),
     })
+}
+
+fn flight_name(opts: &RapierOptions) -> &'static str {
+    match opts.gyro {
+        GyroMode::Accurate => "rapier",
+        GyroMode::Native => "rapier-native",
+    }
+}
+
+/// Penetration and the first contact: where the undisturbed flight from the step start
+/// first touches (its time and state), the first time the body touches or a contact
+/// impulse acts. `(t, h)`: the step's start and length.
+fn touchdown(
+    impact: &mut Impact,
+    model: &RigidBoomerang,
+    s: &BodyState,
+    s_before: &BodyState,
+    acc: &Vector3<f64>,
+    (t, h): (f64, f64),
+    contact: bool,
+) -> Option<(f64, BodyState)> {
+    // Only near the ground is the lowest point needed (and worth its cost).
+    let lowest_z = if s.pos_m.z > model.bound_radius_m {
+        f64::INFINITY
+    } else {
+        model.lowest_point(&s.pos_m, &s.attitude).z
+    };
+    impact.max_penetration_m = impact.max_penetration_m.max(-lowest_z);
+    if impact.first_contact_t_s.is_some() || !(contact || lowest_z <= 0.0) {
+        return None;
+    }
+    let (delta, s_land, p) = first_contact(model, s_before, acc, h);
+    impact.first_contact_t_s = Some(t + delta);
+    impact.first_contact_point_m = Some([p.x, p.y, 0.0]);
+    impact.first_contact_cm_m = Some([s_land.pos_m.x, s_land.pos_m.y, s_land.pos_m.z]);
+    Some((t + delta, s_land))
 }
 
 /// The motion over one Rapier step, as the contact bookkeeping reads it.
