@@ -126,13 +126,6 @@ impl Environment {
     }
 }
 
-/// Aerodynamic (+ extra) wrench in the body frame at a state. Pure. With dynamic inflow
-/// this is the wrench at zero inflow states; see [`aero_eval`].
-#[inline]
-pub fn body_wrench(b: &RigidBoomerang, s: &BodyState, env: &Environment) -> Wrench {
-    aero_eval(b, s, env, None, None).wrench
-}
-
 /// Air velocity at the c.m. in body coordinates.
 #[inline]
 pub fn air_velocity_body(s: &BodyState, env: &Environment) -> Vector3<f64> {
