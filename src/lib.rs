@@ -14,6 +14,7 @@ pub mod launch;
 pub mod model;
 pub mod models;
 pub mod ode;
+pub mod output;
 pub mod plot;
 pub mod rapier_model;
 pub mod returning;

@@ -45,6 +45,14 @@ pub fn set_also_png(on: bool) {
     ALSO_PNG.store(on, std::sync::atomic::Ordering::Relaxed);
 }
 
+/// Draw a sheet into a temporary file beside `p` and rename it over `p` when complete.
+fn atomically(p: &Path, draw: impl FnOnce(&Path) -> DrawResult) -> PlotResult {
+    crate::output::produce_atomic(p, draw, |e| e.to_string()).map_err(|reason| PlotError {
+        path: p.to_path_buf(),
+        reason,
+    })
+}
+
 fn targets(path: &Path) -> Vec<std::path::PathBuf> {
     let mut v = vec![path.to_path_buf()];
     if ALSO_PNG.load(std::sync::atomic::Ordering::Relaxed)
@@ -208,12 +216,10 @@ pub fn lines(
     log_y: bool,
 ) -> PlotResult {
     for p in targets(path) {
-        with_backend!(&p, (900, 560), |root| lines_on(
-            &root, title, notes, x_label, y_label, series, log_x, log_y
-        ))
-        .map_err(|reason| PlotError {
-            path: p.clone(),
-            reason,
+        atomically(&p, |tmp| {
+            with_backend!(tmp, (900, 560), |root| lines_on(
+                &root, title, notes, x_label, y_label, series, log_x, log_y
+            ))
         })?;
     }
     Ok(())
@@ -323,12 +329,11 @@ pub fn projections(
 ) -> PlotResult {
     let size = (2 * PANEL + 40, 2 * PANEL + 60 + 16 * notes.len() as u32);
     for p in targets(path) {
-        with_backend!(&p, size, |root| projections_on(&root, title, notes, series)).map_err(
-            |reason| PlotError {
-                path: p.clone(),
-                reason,
-            },
-        )?;
+        atomically(&p, |tmp| {
+            with_backend!(tmp, size, |root| projections_on(
+                &root, title, notes, series
+            ))
+        })?;
     }
     Ok(())
 }
@@ -452,23 +457,21 @@ pub fn heatmap(
     contour_rows: usize,
 ) -> PlotResult {
     for p in targets(path) {
-        with_backend!(&p, (900, 620), |root| heatmap_on(
-            &root,
-            title,
-            notes,
-            x_label,
-            y_label,
-            xs,
-            ys,
-            values,
-            level,
-            value_label,
-            y_names,
-            contour_rows
-        ))
-        .map_err(|reason| PlotError {
-            path: p.clone(),
-            reason,
+        atomically(&p, |tmp| {
+            with_backend!(tmp, (900, 620), |root| heatmap_on(
+                &root,
+                title,
+                notes,
+                x_label,
+                y_label,
+                xs,
+                ys,
+                values,
+                level,
+                value_label,
+                y_names,
+                contour_rows
+            ))
         })?;
     }
     Ok(())
@@ -639,12 +642,10 @@ pub fn sheet(
     let rows = panels.len().div_ceil(2) as u32;
     let size = (1100, 60 + 16 * notes.len() as u32 + 300 * rows);
     for p in targets(path) {
-        with_backend!(&p, size, |root| sheet_on(
-            &root, title, notes, x_label, panels
-        ))
-        .map_err(|reason| PlotError {
-            path: p.clone(),
-            reason,
+        atomically(&p, |tmp| {
+            with_backend!(tmp, size, |root| sheet_on(
+                &root, title, notes, x_label, panels
+            ))
         })?;
     }
     Ok(())

@@ -223,3 +223,43 @@ fn return_search_reduces_the_miss_distance() {
         .unwrap();
     assert!((dist - found).abs() < 1e-3, "{dist} vs {found}");
 }
+
+/// Outputs are checked before anything flies, and written whole: `fly --out p.csv --plot
+/// nodir/p.svg` refuses at once and writes no CSV; a good run leaves no temporary files.
+#[test]
+fn outputs_are_checked_first_and_written_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("p.csv");
+    let svg = dir.path().join("nodir").join("p.svg");
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--t-max-s",
+        "0.2",
+        "--out",
+        s(&csv),
+        "--plot",
+        s(&svg),
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("nodir"), "{}", text(&o));
+    assert!(!csv.exists());
+    let svg = dir.path().join("p.svg");
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--t-max-s",
+        "0.2",
+        "--out",
+        s(&csv),
+        "--plot",
+        s(&svg),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let mut names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["p-series.svg", "p.csv", "p.svg"]);
+}

@@ -156,7 +156,8 @@ pub(super) fn write_output(
         Some(p) => {
             let mut buf = Vec::new();
             f(&mut buf).map_err(|e| Error::Io(e.to_string()))?;
-            std::fs::write(p, buf).map_err(|e| Error::Io(format!("{}: {e}", p.display())))
+            boomerang::output::write_atomic(p, &buf)
+                .map_err(|e| Error::Io(format!("{}: {e}", p.display())))
         }
     }
 }
@@ -221,6 +222,9 @@ pub(super) fn fly(args: &FlyArgs) -> Result<(), Error> {
     if let Some(p) = &args.plot {
         check_plot_path(p)?;
     }
+    if let Some(p) = &args.out {
+        check_out_path("--out", p)?;
+    }
     let flight = fly_model(&c, &launch, &ModelChoice::of(args))?;
     if let Some(out) = &args.out {
         write_output(Some(out), |w| flight.write_csv(w))?;
@@ -240,6 +244,9 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     launch.output_interval_s = launch.output_interval_s.min(0.01);
     if let Some(p) = &args.plot {
         check_plot_path(p)?;
+    }
+    if let Some(p) = &args.out {
+        check_out_path("--out", p)?;
     }
     if args.models.is_empty() {
         return Err(flag_error("--models", "at least one model", "none"));
@@ -418,12 +425,29 @@ pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
 
 pub(super) fn check_plot_path(p: &Path) -> Result<(), Error> {
     match p.extension().and_then(|e| e.to_str()) {
-        Some("svg" | "png") => Ok(()),
+        Some("svg" | "png") => check_out_path("--plot", p),
         _ => Err(flag_error(
             "--plot",
             "a file name ending in .svg or .png",
             p.display(),
         )),
+    }
+}
+
+/// Checked before anything flies: an output goes into a folder that exists.
+pub(super) fn check_out_path(flag: &str, p: &Path) -> Result<(), Error> {
+    let dir = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if dir.is_dir() {
+        Ok(())
+    } else {
+        Err(flag_error(
+            flag,
+            "a file in a folder that exists",
+            format!("{} (no folder {})", p.display(), dir.display()),
+        ))
     }
 }
 

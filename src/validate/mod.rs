@@ -442,11 +442,11 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
         if let Ok(o) = &outcome {
             checks = evaluate_checks(&e, o);
             for (file, content) in &o.csvs {
-                std::fs::write(out.join(file), content)
+                boomerang::output::write_atomic(out.join(file), content)
                     .map_err(|err| Error::Io(format!("{}: {err}", out.join(file).display())))?;
             }
             golden = compare_goldens(args, mode, &e, o)?;
-            std::fs::write(
+            boomerang::output::write_atomic(
                 out.join("summary.md"),
                 experiment_md(&e, o, &checks, &golden, seconds, ""),
             )
@@ -476,7 +476,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     } else {
         args.root.join("validation/REPORT.md")
     };
-    std::fs::write(&report_path, report)
+    boomerang::output::write_atomic(&report_path, report)
         .map_err(|e| Error::Io(format!("{}: {e}", report_path.display())))?;
     print_results(&results);
     println!("report: {}", report_path.display());
@@ -611,7 +611,7 @@ fn compare_goldens(
         if args.bless {
             std::fs::create_dir_all(gpath.parent().expect("parent"))
                 .map_err(|err| Error::Io(format!("{}: {err}", gpath.display())))?;
-            std::fs::write(&gpath, &new)
+            boomerang::output::write_atomic(&gpath, &new)
                 .map_err(|err| Error::Io(format!("{}: {err}", gpath.display())))?;
             golden.push((file.clone(), true, "blessed".into()));
         } else {
