@@ -412,12 +412,9 @@ pub fn solve_quasi_steady(
         if rn <= 1e-13 * scale {
             return Ok(expand(model, disk, &x));
         }
-        let Some(dx) = jac
-            .view((0, 0), (n, n))
-            .clone_owned()
-            .lu()
-            .solve(&r.rows(0, n))
-        else {
+        // The full 3 × 3 system (on the stack): with one unknown the other rows stay the
+        // identity against a zero residual.
+        let Some(dx) = jac.lu().solve(&r) else {
             return Err(InflowNotConverged {
                 iterations: it,
                 residual_m2_s2: rn,
