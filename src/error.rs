@@ -53,6 +53,8 @@ pub enum SimError {
     Domain { t_s: f64, what: String },
     #[error("the Rapier body was disabled at t = {t_s:.6} s: {what}")]
     Quarantined { t_s: f64, what: String },
+    #[error("stopped at t = {t_s:.6} s after {evals} evaluations of the equations (the bound on one flight): {what}")]
+    Budget { t_s: f64, evals: u64, what: String },
     #[error("the induced-velocity balance did not converge {at}: {what}")]
     Inflow { at: String, what: String },
 }

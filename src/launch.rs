@@ -217,6 +217,11 @@ pub struct Launch {
     pub gravity_m_s2: f64,
 }
 
+/// The longest time limit of a flight (s).
+pub const MAX_T_MAX_S: f64 = 3600.0;
+/// The most output rows a flight may ask for.
+pub const MAX_ROWS: f64 = 1e6;
+
 /// The launch keys that `LaunchFile::set` knows (`z_m`: the start height).
 pub const LAUNCH_KEYS: [&str; 12] = [
     "spin_rev_s",
@@ -296,12 +301,23 @@ impl Launch {
             return Err(err("position_m[2]", "a height z ≥ 0 m", p[2]));
         }
         let t_max = get("t_max_s", f.t_max_s, Some(30.0))?;
-        if t_max <= 0.0 {
-            return Err(err("t_max_s", "a time > 0 s", t_max));
+        if !(t_max > 0.0 && t_max <= MAX_T_MAX_S) {
+            return Err(err(
+                "t_max_s",
+                "a time limit from 0 to 3600 s (a boomerang flight lasts a minute at most)",
+                t_max,
+            ));
         }
         let dt_out = get("output_interval_s", f.output_interval_s, Some(0.1))?;
-        if dt_out <= 0.0 {
-            return Err(err("output_interval_s", "an interval > 0 s", dt_out));
+        if !(dt_out > 0.0 && t_max / dt_out <= MAX_ROWS) {
+            return Err(err(
+                "output_interval_s",
+                &format!(
+                    "an interval ≥ t_max_s / {MAX_ROWS:.0} = {:e} s (at most a million rows)",
+                    t_max / MAX_ROWS
+                ),
+                dt_out,
+            ));
         }
         let omega_body = match f.omega_body_rad_s {
             Some(w) => {

@@ -157,6 +157,14 @@ impl ModelConfig {
                 return Err(err("--rtol", "a tolerance in [1e-14, 1e-2]", t.to_string()));
             }
         }
+        let dt = self.rapier.dt_s;
+        if self.model == Model::Rapier && !(dt.is_finite() && (1e-6..=0.01).contains(&dt)) {
+            return Err(err(
+                "--dt-s",
+                "a time step from 1e-6 to 0.01 s",
+                dt.to_string(),
+            ));
+        }
         if !rigid_model && self.extra_torque_world.is_some() {
             return Err(err(
                 "extra_torque_world",

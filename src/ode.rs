@@ -98,6 +98,9 @@ fn comb<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f6
 }
 
 /// The integrator's state between steps.
+///
+/// `max_rhs_evals` bounds the work of one integration: a step asked for beyond it fails
+/// like an underflow, and `exhausted()` tells the two apart.
 pub struct Dopri5<const N: usize> {
     pub t: f64,
     pub y: [f64; N],
@@ -106,7 +109,12 @@ pub struct Dopri5<const N: usize> {
     pub tol: Tolerance,
     pub rhs_evals: u64,
     pub rejected: u64,
+    pub max_rhs_evals: u64,
 }
+
+/// The default bound on the evaluations of one integration: 100 times what the longest
+/// shipped flight needs in the reference integrator (about 2e5).
+pub const MAX_RHS_EVALS: u64 = 20_000_000;
 
 impl<const N: usize> Dopri5<N> {
     pub fn new<F: FnMut(f64, &[f64; N]) -> [f64; N]>(
@@ -124,7 +132,13 @@ impl<const N: usize> Dopri5<N> {
             tol,
             rhs_evals: 1,
             rejected: 0,
+            max_rhs_evals: MAX_RHS_EVALS,
         }
+    }
+
+    /// Whether the evaluation budget `max_rhs_evals` is spent.
+    pub fn exhausted(&self) -> bool {
+        self.rhs_evals >= self.max_rhs_evals
     }
 
     /// Continue from (t, y) with a fresh derivative: after a truncated step, or when the
@@ -149,6 +163,9 @@ impl<const N: usize> Dopri5<N> {
         t_limit: f64,
     ) -> Result<Step<N>, f64> {
         loop {
+            if self.exhausted() {
+                return Err(self.h);
+            }
             // A step that would stop just short of the limit goes to it (no slivers).
             let remaining = t_limit - self.t;
             let wanted = self.h.min(self.tol.h_max);

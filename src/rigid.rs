@@ -636,7 +636,17 @@ fn fly_reference_n<const N: usize>(
     loop {
         let mut step = ode
             .step(&mut |t, y| rhs_at(&modes, t, y), l.t_max_s)
-            .map_err(|h| step_error(env, bad.get(), ode.t, h))?;
+            .map_err(|h| {
+                if ode.exhausted() {
+                    SimError::Budget {
+                        t_s: ode.t,
+                        evals: ode.rhs_evals,
+                        what: "the launch is far outside what the models were validated for, or --t-max-s is far beyond a flight".into(),
+                    }
+                } else {
+                    step_error(env, bad.get(), ode.t, h)
+                }
+            })?;
         if let Some(i) = step.y1.iter().position(|x| !x.is_finite()) {
             return Err(SimError::NonFinite {
                 t_s: step.t1(),

@@ -231,15 +231,27 @@ impl SmoothedModel {
         let mut f = |_t: f64, y: &[f64; 10]| self.quaternion_rhs(y, &l);
         let y0 = self.initial_state(&l);
         let mut ode = Dopri5::new(0.0, y0, self.tolerance, &mut f);
+        // A smoothed flight takes a few hundred evaluations.
+        ode.max_rhs_evals = 2_000_000;
         let mut rows = vec![self.row(0.0, &y0, &l, None)];
         let mut clock = OutputClock::new(l.output_interval_s);
         let mut evals_at_last_row = ode.rhs_evals;
         let stop;
         loop {
-            let step = ode.step(&mut f, l.t_max_s).map_err(|h| SimError::StepUnderflow {
-                t_s: ode.t,
-                h_s: h,
-                what: "the smoothed equations could not be integrated further (state near a singularity of (7.1)?)".into(),
+            let step = ode.step(&mut f, l.t_max_s).map_err(|h| {
+                if ode.exhausted() {
+                    SimError::Budget {
+                        t_s: ode.t,
+                        evals: ode.rhs_evals,
+                        what: "the launch is far outside what the models were validated for (a few to a few tens of rev/s and m/s, a boomerang's size and density)".into(),
+                    }
+                } else {
+                    SimError::StepUnderflow {
+                        t_s: ode.t,
+                        h_s: h,
+                        what: "the smoothed equations could not be integrated further (state near a singularity of (7.1)?)".into(),
+                    }
+                }
             })?;
             check_domain(step.t1(), &step.y1)?;
             let landed = step.y1[9] <= 0.0 && step.y0[9] > 0.0;

@@ -16,6 +16,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::Mutex;
 
+/// The most runs one sweep may plan (its grid is planned before anything flies).
+const MAX_RUNS: usize = 1_000_000;
+
 /// Names a sweep can vary (launch-file keys, the start height, and the elbow angle).
 pub fn variables() -> Vec<&'static str> {
     LAUNCH_KEYS
@@ -62,6 +65,13 @@ pub fn parse_vary(s: &str) -> Result<Vary, Error> {
     let n: usize = parts[2].parse().map_err(|_| bad())?;
     if n == 0 || !a.is_finite() || !b.is_finite() {
         return Err(bad());
+    }
+    if n > MAX_RUNS {
+        return Err(flag(
+            "--vary",
+            &format!("at most {MAX_RUNS} values of one variable (N counts points)"),
+            s,
+        ));
     }
     let values = (0..n)
         .map(|k| {
@@ -230,7 +240,18 @@ fn plan_jobs(
         }
     }
     // The grid, row-major in the order given; each point checked before anything runs.
-    let n_total: usize = a.vary.iter().map(|v| v.values.len()).product();
+    let n_total = a
+        .vary
+        .iter()
+        .try_fold(1usize, |n, v| n.checked_mul(v.values.len()))
+        .filter(|n| *n <= MAX_RUNS)
+        .ok_or_else(|| {
+            flag(
+                "--vary",
+                &format!("a grid of at most {MAX_RUNS} runs"),
+                "more",
+            )
+        })?;
     let point = |mut k: usize| -> Vec<f64> {
         let mut out = vec![0.0; a.vary.len()];
         for (i, v) in a.vary.iter().enumerate().rev() {

@@ -263,3 +263,79 @@ fn outputs_are_checked_first_and_written_whole() {
     names.sort();
     assert_eq!(names, ["p-series.svg", "p.csv", "p.svg"]);
 }
+
+/// Every run ends in bounded time and memory (each of these hung or aborted before): limits
+/// checked up front with exit 2, an evaluation budget in the adaptive integrators with exit 1
+/// saying when and why.
+#[test]
+fn absurd_inputs_end_quickly_with_a_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    let cases: [(&[&str], i32, &str); 5] = [
+        (
+            &[
+                "fly",
+                "boomerangs/hess-6402.toml",
+                "--spin-rev-s",
+                "123456789",
+            ],
+            1,
+            "evaluations",
+        ),
+        (
+            &[
+                "fly",
+                "boomerangs/hess-6402.toml",
+                "--model",
+                "rigid",
+                "--gravity-m-s2",
+                "0",
+                "--t-max-s",
+                "1e9",
+            ],
+            2,
+            "t_max_s",
+        ),
+        (
+            &[
+                "fly",
+                "boomerangs/hess-6402.toml",
+                "--model",
+                "rapier",
+                "--dt-s",
+                "1e-9",
+            ],
+            2,
+            "--dt-s",
+        ),
+        (
+            &[
+                "fly",
+                "boomerangs/hess-6402.toml",
+                "--output-interval-s",
+                "1e-9",
+            ],
+            2,
+            "output_interval_s",
+        ),
+        (
+            &[
+                "sweep",
+                "boomerangs/hess-6402.toml",
+                "--vary",
+                "spin_rev_s=8:16:1000000000",
+                "--out",
+                s(&out),
+            ],
+            2,
+            "--vary",
+        ),
+    ];
+    for (args, code, field) in cases {
+        let o = bin(args);
+        assert_eq!(o.status.code(), Some(code), "{args:?}: {}", text(&o));
+        assert!(text(&o).contains(field), "{args:?}: {}", text(&o));
+        assert!(o.stdout.is_empty(), "{args:?}: no partial output");
+    }
+    assert!(!out.exists());
+}

@@ -240,8 +240,8 @@ impl RapierFlags {
             ..RapierOptions::default()
         };
         if let Some(dt) = self.dt_s {
-            if !(dt.is_finite() && dt > 0.0 && dt <= 0.01) {
-                return Err(flag_error("--dt-s", "a time step in (0, 0.01] s", dt));
+            if !(dt.is_finite() && (1e-6..=0.01).contains(&dt)) {
+                return Err(flag_error("--dt-s", "a time step from 1e-6 to 0.01 s", dt));
             }
             o.dt_s = dt;
         }

@@ -144,7 +144,7 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
         ..ModelConfig::new(Model::Rigid)
     };
     let with_default = ModelConfig::new(Model::Rigid);
-        let quasi_steady = ModelConfig {
+    let quasi_steady = ModelConfig {
         inflow: Some(InflowModel::PittPeters),
         ..ModelConfig::new(Model::Rigid)
     };
@@ -152,7 +152,7 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
         "rigid (reference, DOPRI5 rtol 1e-9), quasi-steady Pitt–Peters balanced at every evaluation",
         &|| models::fly(c, launch, &quasi_steady),
     )?;
-for (label, base) in [
+    for (label, base) in [
         ("no inflow, load leading", &plain),
         ("default aerodynamics", &with_default),
     ] {
