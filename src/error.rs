@@ -26,6 +26,16 @@ pub enum InputError {
     },
 }
 
+/// A number as a person would write it in an error: exponent form when very small or very
+/// large (1e-30, not 0.000…01).
+pub fn number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e9).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
+    }
+}
+
 impl InputError {
     pub fn field(
         file: &std::path::Path,

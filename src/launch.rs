@@ -42,7 +42,11 @@ pub struct LaunchFile {
     pub phi_deg: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub psi_deg: Option<f64>,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        skip_serializing_if = "Option::is_none",
+        default,
+        deserialize_with = "crate::model::file::exactly_3"
+    )]
     pub position_m: Option<[f64; 3]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub t_max_s: Option<f64>,
@@ -50,7 +54,11 @@ pub struct LaunchFile {
     pub output_interval_s: Option<f64>,
     /// Rigid models only: start from this body angular velocity [ω1, ω2, ω3] (principal
     /// axes, rad/s, taken literally) instead of the spin about the 3-axis.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(
+        skip_serializing_if = "Option::is_none",
+        default,
+        deserialize_with = "crate::model::file::exactly_3"
+    )]
     pub omega_body_rad_s: Option<[f64; 3]>,
     /// Rigid models only: azimuth of the body 1-axis from ξ about ζ at release.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -81,6 +81,14 @@ pub fn find_return(
     if free.is_empty() {
         return Err(flag("at least one launch key".into(), "none".into()));
     }
+    if max_flights == 0 {
+        return Err(Error::Input(InputError::Flag {
+            source_name: "command line".into(),
+            field: "--max-flights".into(),
+            expected: "at least one flight".into(),
+            got: "0".into(),
+        }));
+    }
     if let Some(f) = free.iter().find(|f| !free_keys().contains(&f.as_str())) {
         return Err(flag(
             format!("launch keys among {}", free_keys().join(", ")),

@@ -339,3 +339,69 @@ fn absurd_inputs_end_quickly_with_a_reason() {
     }
     assert!(!out.exists());
 }
+
+/// Strict input: extra coordinates are refused in files as the flags refuse them, values
+/// are printed as written, `return` needs a flight, `--out -` is standard output, and
+/// `inspect` spells the handedness as the file does.
+#[test]
+fn strict_input_and_plain_outputs() {
+    let dir = tempfile::tempdir().unwrap();
+    let launch = dir.path().join("l.toml");
+    for (content, what) in [
+        ("position_m = [0.0, 0.0, 2.0, 9.0]\n", "expected 3 numbers"),
+        (
+            "omega_body_rad_s = [1.0, 2.0, 70.0, 1.0]\n",
+            "expected 3 numbers",
+        ),
+    ] {
+        std::fs::write(&launch, content).unwrap();
+        let o = bin(&[
+            "fly",
+            "boomerangs/hess-6402.toml",
+            "--launch",
+            s(&launch),
+            "--model",
+            "rigid",
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(
+            text(&o).contains(what) && text(&o).contains(s(&launch)),
+            "{}",
+            text(&o)
+        );
+    }
+    let base = std::fs::read_to_string("boomerangs/hess-6402.toml").unwrap();
+    let bad = dir.path().join("b.toml");
+    std::fs::write(
+        &bad,
+        base.replace(
+            "position_m = [-0.0130, 0.0636]",
+            "position_m = [-0.0130, 0.0636, 1.0]",
+        ),
+    )
+    .unwrap();
+    let o = bin(&["inspect", s(&bad)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("expected 2 numbers"), "{}", text(&o));
+    std::fs::write(&bad, base.replace("mass_kg = 0.175", "mass_kg = 1e-30")).unwrap();
+    let o = bin(&["inspect", s(&bad)]);
+    assert!(text(&o).contains("got 1e-30"), "{}", text(&o));
+    let o = bin(&["return", "boomerangs/hess-6402.toml", "--max-flights", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("--max-flights"), "{}", text(&o));
+    let o = bin(&[
+        "tables",
+        "boomerangs/hess-6402.toml",
+        "--alpha-deg",
+        "0,5",
+        "--reduced-spin",
+        "1,2",
+        "--out",
+        "-",
+    ]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).starts_with("alpha_deg,reduced_spin,"));
+    assert!(!Path::new("-").exists());
+    let o = bin(&["inspect", "boomerangs/lefty-110.toml"]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("handedness       left,"));
+}

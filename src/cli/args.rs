@@ -241,7 +241,11 @@ impl RapierFlags {
         };
         if let Some(dt) = self.dt_s {
             if !(dt.is_finite() && (1e-6..=0.01).contains(&dt)) {
-                return Err(flag_error("--dt-s", "a time step from 1e-6 to 0.01 s", dt));
+                return Err(flag_error(
+                    "--dt-s",
+                    "a time step from 1e-6 to 0.01 s",
+                    boomerang::error::number(dt),
+                ));
             }
             o.dt_s = dt;
         }

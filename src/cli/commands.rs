@@ -45,7 +45,11 @@ pub(super) fn inspect(file: &PathBuf, json: bool) -> Result<(), Error> {
     if let Some(s) = &b.source {
         println!("source           {s}");
     }
-    println!("handedness       {:?}, {} arms", b.handedness, b.arm_count);
+    println!(
+        "handedness       {}, {} arms",
+        format!("{:?}", b.handedness).to_lowercase(),
+        b.arm_count
+    );
     println!(
         "mass             {:.6} kg{}   (density {:.1} kg/m³)",
         b.mass_kg,
@@ -151,7 +155,7 @@ pub(super) fn write_output(
     out: Option<&Path>,
     f: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
 ) -> Result<(), Error> {
-    match out {
+    match out.filter(|p| *p != Path::new("-")) {
         None => f(&mut std::io::stdout().lock()).map_err(|e| Error::Io(e.to_string())),
         Some(p) => {
             let mut buf = Vec::new();
@@ -436,6 +440,9 @@ pub(super) fn check_plot_path(p: &Path) -> Result<(), Error> {
 
 /// Checked before anything flies: an output goes into a folder that exists.
 pub(super) fn check_out_path(flag: &str, p: &Path) -> Result<(), Error> {
+    if p == Path::new("-") {
+        return Ok(());
+    }
     let dir = match p.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),

@@ -4,7 +4,7 @@ use super::file::{AeroFile, ArmFile, BoomerangFile, MassOverrideFile, ProfileFil
 use super::geometry::{self, Piece2d};
 use super::profile::{HessProfile, PolarTable, Profile};
 use crate::aero::{AeroSettings, InflowModel, ReversedLoad};
-use crate::error::InputError;
+use crate::error::{number, InputError};
 use nalgebra::{Matrix3, Point2, Vector2, Vector3};
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
@@ -131,21 +131,21 @@ impl Check<'_> {
         if x.is_finite() && x > 0.0 {
             Ok(x)
         } else {
-            Err(self.err(field, "a positive finite number", x))
+            Err(self.err(field, "a positive finite number", number(x)))
         }
     }
     fn finite(&self, field: &str, x: f64) -> Result<f64, InputError> {
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(self.err(field, "a finite number", x))
+            Err(self.err(field, "a finite number", number(x)))
         }
     }
     fn non_negative(&self, field: &str, x: f64) -> Result<f64, InputError> {
         if x.is_finite() && x >= 0.0 {
             Ok(x)
         } else {
-            Err(self.err(field, "a finite number ≥ 0", x))
+            Err(self.err(field, "a finite number ≥ 0", number(x)))
         }
     }
     fn angle(&self, field: &str, deg: f64) -> Result<f64, InputError> {
@@ -718,7 +718,11 @@ fn compile_density(
         (Some(m), None) => {
             let m = c.positive("mass_kg", m)?;
             if m <= ballast_kg {
-                return Err(c.err("mass_kg", "a total mass greater than the ballast", m));
+                return Err(c.err(
+                    "mass_kg",
+                    "a total mass greater than the ballast",
+                    number(m),
+                ));
             }
             (m - ballast_kg) / volume
         }

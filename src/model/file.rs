@@ -1,8 +1,23 @@
 //! The boomerang file format `boomerangs/NAME.toml` as its own serde type.
 //! Nothing here is validated beyond syntax: `compile` checks ranges and builds the model.
 
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
 use std::collections::BTreeMap;
+
+/// A point given as exactly N numbers (serde's arrays would ignore a fourth).
+fn exactly<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    <[f64; N]>::try_from(v.as_slice())
+        .map_err(|_| serde::de::Error::invalid_length(v.len(), &format!("{N} numbers").as_str()))
+}
+
+pub(crate) fn exactly_2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    exactly::<D, 2>(d)
+}
+
+pub(crate) fn exactly_3<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 3]>, D::Error> {
+    exactly::<D, 3>(d).map(Some)
+}
 
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -75,6 +90,7 @@ impl BoomerangFile {
 pub struct BallastFile {
     pub mass_kg: f64,
     /// Position in the drawing plane.
+    #[serde(deserialize_with = "exactly_2")]
     pub position_m: [f64; 2],
     /// Radius of the sphere (default: half the boomerang's thickness).
     #[serde(default)]
