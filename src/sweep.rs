@@ -110,6 +110,8 @@ pub struct SweepArgs {
     pub plot: Option<PathBuf>,
     pub shard: (usize, usize),
     pub progress: bool,
+    /// Start over: remove the sweep file and its manifest first.
+    pub restart: bool,
 }
 
 const SUMMARY: &str = "flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,stop,error";
@@ -167,6 +169,15 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
     let jobs = plan_jobs(a, &parsed, &base)?;
     let names: Vec<String> = a.vary.iter().map(|v| v.name.replace('.', "_")).collect();
     let header = format!("run,{},{SUMMARY}", names.join(","));
+    let manifest = manifest(a, &text);
+    if a.restart {
+        for p in [a.out.clone(), manifest_path(&a.out)] {
+            if p.exists() {
+                std::fs::remove_file(&p).map_err(|e| Error::Io(format!("{}: {e}", p.display())))?;
+            }
+        }
+    }
+    check_manifest(&a.out, &manifest)?;
     let done = resume_rows(&a.out, &header)?;
     let todo: Vec<_> = jobs.iter().filter(|j| !done.contains(&j.0)).collect();
     let pb = if a.progress {
@@ -187,13 +198,22 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
             jobs.len()
         ));
     }
-    let file = Mutex::new(
-        std::fs::OpenOptions::new()
-            .append(true)
-            .open(&a.out)
-            .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?,
-    );
+    let out_file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&a.out)
+        .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?;
+    // One sweep writes a file at a time (the lock goes with the process, so a killed
+    // sweep can be resumed at once).
+    out_file.try_lock().map_err(|_| {
+        flag(
+            "--out",
+            "a sweep file no other sweep is writing",
+            format!("{} (locked by another sweep)", a.out.display()),
+        )
+    })?;
+    let file = Mutex::new(out_file);
     let failures = Mutex::new(0usize);
+    let write_errors = Mutex::new(Vec::<String>::new());
     todo.par_iter().for_each(|(k, values, launch, c)| {
         let f = models::fly(c, launch, &a.config).map_err(|e| e.to_string());
         if f.is_err() {
@@ -203,10 +223,20 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
         let line = format!("{k},{},{}\n", vals.join(","), summary(&f));
         let mut w = file.lock().expect("lock");
         // One write and flush per row: a killed sweep keeps every finished row.
-        let _ = w.write_all(line.as_bytes()).and_then(|_| w.flush());
+        if let Err(e) = w.write_all(line.as_bytes()).and_then(|_| w.flush()) {
+            write_errors.lock().expect("lock").push(e.to_string());
+        }
         pb.inc(1);
     });
     pb.finish_and_clear();
+    let write_errors = write_errors.into_inner().expect("lock");
+    if let Some(e) = write_errors.first() {
+        return Err(Error::Io(format!(
+            "{}: {} rows could not be written ({e}); a re-run cuts off a partial last row and runs what is missing",
+            a.out.display(),
+            write_errors.len()
+        )));
+    }
     let failed = failures.into_inner().expect("lock");
     println!(
         "{}: {} runs in this shard ({} new, {} skipped), {} failed; {} boomerang(s) compiled",
@@ -303,10 +333,20 @@ fn plan_jobs(
 
 /// The rows already in a sweep file (same header): not run again.
 fn resume_rows(out: &Path, header: &str) -> Result<BTreeSet<usize>, Error> {
+    let io = |e: std::io::Error| Error::Io(format!("{}: {e}", out.display()));
     let mut done = BTreeSet::new();
     if out.exists() {
-        let old = std::fs::read_to_string(out)
-            .map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+        let mut old = std::fs::read_to_string(out).map_err(io)?;
+        // A row cut short (a kill or a full disk mid-write) is cut off and run again.
+        if !old.ends_with('\n') {
+            let keep = old.rfind('\n').map(|i| i + 1).unwrap_or(0);
+            old.truncate(keep);
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(out)
+                .map_err(io)?;
+            f.set_len(keep as u64).map_err(io)?;
+        }
         let mut lines = old.lines();
         if lines.next() != Some(header) {
             return Err(flag(
@@ -321,10 +361,98 @@ fn resume_rows(out: &Path, header: &str) -> Result<BTreeSet<usize>, Error> {
             }
         }
     } else {
-        std::fs::write(&out, format!("{header}\n"))
-            .map_err(|e| Error::Io(format!("{}: {e}", out.display())))?;
+        std::fs::write(out, format!("{header}\n")).map_err(io)?;
     }
     Ok(done)
+}
+
+/// The sidecar that says how a sweep file's rows were made.
+fn manifest_path(out: &Path) -> PathBuf {
+    let mut name = out.file_name().unwrap_or_default().to_os_string();
+    name.push(".manifest");
+    out.with_file_name(name)
+}
+
+/// FNV-1a, 64 bits: a fingerprint of the boomerang file's text.
+fn fingerprint(text: &str) -> u64 {
+    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// Everything that determines a row: program version, boomerang file, model and options,
+/// base launch, grid and shard.
+fn manifest(a: &SweepArgs, boomerang_text: &str) -> Vec<(String, String)> {
+    let c = &a.config;
+    let vary: Vec<String> = a
+        .vary
+        .iter()
+        .map(|v| format!("{}={:?}", v.name, v.values))
+        .collect();
+    vec![
+        ("version".into(), env!("CARGO_PKG_VERSION").into()),
+        (
+            "boomerang".into(),
+            format!(
+                "{} {:016x}",
+                a.file.file_name().unwrap_or_default().to_string_lossy(),
+                fingerprint(boomerang_text)
+            ),
+        ),
+        ("model".into(), c.model.to_string()),
+        ("aero".into(), c.aero.to_string()),
+        (
+            "inflow".into(),
+            format!("{:?} / {:?}", c.inflow, c.reversed_load),
+        ),
+        ("rapier".into(), format!("{:?}", c.rapier)),
+        (
+            "launch".into(),
+            toml::to_string(&a.base)
+                .unwrap_or_default()
+                .replace('\n', "; "),
+        ),
+        ("vary".into(), vary.join(" ")),
+        ("shard".into(), format!("{}/{}", a.shard.0, a.shard.1)),
+    ]
+}
+
+/// A sweep file is resumed only by a sweep made the same way: a new file gets its manifest,
+/// an existing one must match it (else the differences are named; `--restart` starts over).
+fn check_manifest(out: &Path, manifest: &[(String, String)]) -> Result<(), Error> {
+    let path = manifest_path(out);
+    let text: String = manifest
+        .iter()
+        .map(|(k, v)| format!("{k}: {v}\n"))
+        .collect();
+    if !out.exists() {
+        return boomerang::output::write_atomic(&path, text)
+            .map_err(|e| Error::Io(format!("{}: {e}", path.display())));
+    }
+    let old = std::fs::read_to_string(&path).map_err(|_| {
+        flag(
+            "--out",
+            "a sweep file with its manifest (or --restart)",
+            format!("{} (no {})", out.display(), path.display()),
+        )
+    })?;
+    let differs: Vec<String> = manifest
+        .iter()
+        .filter(|(k, v)| !old.lines().any(|l| l == format!("{k}: {v}")))
+        .map(|(k, _)| k.clone())
+        .collect();
+    if differs.is_empty() {
+        Ok(())
+    } else {
+        Err(flag(
+            "--out",
+            &format!(
+                "a sweep made the same way as the rows in {} (or --restart to start over)",
+                out.display()
+            ),
+            format!("a different {}", differs.join(", ")),
+        ))
+    }
 }
 
 fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {

@@ -132,7 +132,14 @@ fn sweep_resumes_and_shards_are_disjoint() {
     let partial = dir.path().join("partial.csv");
     let mut kept = vec![header.clone()];
     kept.extend(all.iter().take(2).cloned());
-    std::fs::write(&partial, kept.join("\n") + "\n").unwrap();
+    // A killed sweep leaves its manifest beside the rows; its last row may be cut short.
+    let half = &all[2][..all[2].len() / 2];
+    std::fs::write(&partial, kept.join("\n") + "\n" + half).unwrap();
+    std::fs::copy(
+        dir.path().join("full.csv.manifest"),
+        dir.path().join("partial.csv.manifest"),
+    )
+    .unwrap();
     let o = bin(&args(&partial, &[])
         .iter()
         .map(String::as_str)
@@ -143,6 +150,20 @@ fn sweep_resumes_and_shards_are_disjoint() {
     a.sort();
     b.sort();
     assert_eq!(a, b);
+    // Rows made another way are not reused: another model is refused, naming it, and
+    // --restart starts over.
+    let o = bin(&args(&full, &["--model", "vassberg"])
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>());
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("a different model"), "{}", text(&o));
+    assert_eq!(rows(&full).len(), 6);
+    let o = bin(&args(&full, &["--model", "vassberg", "--restart"])
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>());
+    assert!(text(&o).contains("6 new, 0 skipped"), "{}", text(&o));
     // Three shards: disjoint, and together the whole sweep.
     let mut union = Vec::new();
     for i in 1..=3 {

@@ -308,6 +308,11 @@ pub(super) struct SweepCli {
     /// Run only the i-th of N disjoint parts (i from 1), e.g. for a job array.
     #[arg(long, default_value = "1/1")]
     pub(super) shard: String,
+    /// Start over: remove the sweep file and its manifest first (a resume must match how
+    /// the rows were made: program version, boomerang file, model and options, launch,
+    /// grid, shard).
+    #[arg(long)]
+    pub(super) restart: bool,
     #[arg(long)]
     pub(super) no_progress: bool,
     #[command(flatten)]

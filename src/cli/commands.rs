@@ -382,6 +382,7 @@ pub(super) fn sweep(args: &SweepCli) -> Result<(), Error> {
         plot: args.plot.clone(),
         shard: sweep::parse_shard(&args.shard)?,
         progress: !args.no_progress,
+        restart: args.restart,
     })
 }
 
