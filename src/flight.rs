@@ -262,28 +262,39 @@ impl Flight {
 
     pub fn summary(&self) -> String {
         let l = self.landing();
+        // Say what the last row is: a landing, the body at rest, or where the time ran out.
+        let (time_label, point_label) = match (self.stop, &self.impact) {
+            (StopReason::Landed, None) => ("flight time", "landing point"),
+            (StopReason::Landed, Some(_)) => ("flight time", "first contact (c.m.)"),
+            (StopReason::AtRest, _) => ("time simulated", "rest point (c.m.)"),
+            (StopReason::AfterLandingLimit, _) => ("time simulated", "c.m. at the end, moving"),
+            (StopReason::TimeLimit, _) => ("time limit reached", "c.m. at the time limit"),
+        };
         let mut out = format!(
-            "model                   {}\nflight time             {:.3} s\nlanding point           ({:.3}, {:.3}, {:.3}) m\ndistance from thrower   {:.3} m\nmaximum range           {:.3} m\nmaximum height          {:.3} m\nstopped because         {}\nRHS evaluations         {}\n",
+            "model                   {}\n{time_label:<24}{:.3} s\n{point_label:<24}({:.3}, {:.3}, {:.3}) m\ndistance from thrower   {:.3} m\nmaximum range           {:.3} m\nmaximum height          {:.3} m\nstopped because         {}\nRHS evaluations         {}\n",
             self.model, l.t_s, l.pos_m[0], l.pos_m[1], l.pos_m[2], self.distance_from_thrower_m(), self.max_range_m(), self.max_height_m(), self.stop, self.rhs_evals_total
         );
         if let Some(i) = &self.impact {
-            let fmt3 = |p: Option<[f64; 3]>| match p {
-                Some(p) => format!("({:.3}, {:.3}, {:.3}) m", p[0], p[1], p[2]),
-                None => "none".into(),
+            let contact = match (i.first_contact_t_s, i.first_contact_point_m) {
+                (Some(t), Some(p)) => {
+                    format!("{t:.4} s at ({:.3}, {:.3}, {:.3}) m", p[0], p[1], p[2])
+                }
+                _ => "none (no contact with the ground)".into(),
             };
-            let fmt_t = |t: Option<f64>| match t {
-                Some(t) => format!("{t:.4} s"),
-                None => "none".into(),
+            let rest = match (i.rest_t_s, i.rest_position_m) {
+                (Some(t), Some(p)) => {
+                    format!("{t:.4} s at ({:.3}, {:.3}, {:.3}) m", p[0], p[1], p[2])
+                }
+                _ if i.first_contact_t_s.is_some() => {
+                    "not yet (still moving when the run ended)".into()
+                }
+                _ => "— (never landed)".into(),
             };
             out += &format!(
-                "first contact           {} at {}\nseparate contacts       {}\nmax penetration         {:.3} mm\npush-out energy         {:.3e} J\nat rest                 {} at {}\nphysics steps           {}\n",
-                fmt_t(i.first_contact_t_s),
-                fmt3(i.first_contact_point_m),
+                "first contact           {contact}\nseparate contacts       {}\nmax penetration         {:.3} mm\npush-out energy         {:.3e} J\nat rest                 {rest}\nphysics steps           {}\n",
                 i.contacts,
                 1e3 * i.max_penetration_m,
                 i.position_correction_j,
-                fmt_t(i.rest_t_s),
-                fmt3(i.rest_position_m),
                 i.steps
             );
         }

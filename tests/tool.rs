@@ -426,3 +426,42 @@ fn strict_input_and_plain_outputs() {
     let o = bin(&["inspect", "boomerangs/lefty-110.toml"]);
     assert!(String::from_utf8_lossy(&o.stdout).contains("handedness       left,"));
 }
+
+/// Summaries say what the last row is: a landing, a rest, or where the time ran out.
+#[test]
+fn summaries_name_how_the_flight_ended() {
+    let o = bin(&["fly", "boomerangs/hess-6402.toml", "--t-max-s", "0.5"]);
+    let t = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        t.contains("c.m. at the time limit") && !t.contains("landing point"),
+        "{t}"
+    );
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--model",
+        "rapier",
+        "--no-aero",
+        "--launch",
+        "boomerangs/launches/impact/1-flat-drop.toml",
+    ]);
+    let t = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        t.contains("rest point (c.m.)") && !t.contains("landing point"),
+        "{t}"
+    );
+    assert!(!t.contains("none at none"), "{t}");
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--model",
+        "rapier",
+        "--t-max-s",
+        "0.5",
+    ]);
+    let t = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        t.contains("first contact           none (no contact with the ground)"),
+        "{t}"
+    );
+}
