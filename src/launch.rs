@@ -77,11 +77,35 @@ impl LaunchFile {
         })?;
         toml::from_str(&text).map_err(|e| InputError::Syntax {
             file: path.to_path_buf(),
-            reason: e.to_string().trim().replace('\n', " "),
+            reason: format!("\n{}", e.to_string().trim_end()),
         })
     }
 
-    /// Keys present in `over` replace those here.
+    /// Where a resolved launch lies outside what the models were validated for (the
+    /// validation experiments fly 5–30 rev/s and 10–40 m/s): one sentence each.
+    pub fn warnings(l: &Launch) -> Vec<String> {
+        let spin = l.spin_rad_s / (2.0 * PI);
+        let mut w = Vec::new();
+        if !(1.0..=60.0).contains(&spin) {
+            w.push(format!(
+                "spin {spin:.1} rev/s is far outside what the models were validated for (about 5–30 rev/s)"
+            ));
+        }
+        if !(1.0..=100.0).contains(&l.speed_m_s) {
+            w.push(format!(
+                "speed {:.1} m/s is far outside what the models were validated for (about 10–40 m/s)",
+                l.speed_m_s
+            ));
+        }
+        if !(0.3..=3.0).contains(&l.density_kg_m3) {
+            w.push(format!(
+                "air density {} kg/m³ is far from air (1.2 kg/m³)",
+                l.density_kg_m3
+            ));
+        }
+        w
+    }
+
     /// Set one launch key (a name of `LAUNCH_KEYS`; others are ignored) to `v`, in the
     /// file's units.
     pub fn set(&mut self, name: &str, v: f64) {

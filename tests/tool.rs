@@ -465,3 +465,32 @@ fn summaries_name_how_the_flight_ended() {
         "{t}"
     );
 }
+
+/// A launch file given as the boomerang gets a hint; absurd but finite launches a warning;
+/// every file written is announced.
+#[test]
+fn hints_warnings_and_announcements() {
+    let o = bin(&["inspect", "boomerangs/launches/hess-default.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        text(&o).contains("this looks like a launch file"),
+        "{}",
+        text(&o)
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("f.csv");
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--spin-rev-s",
+        "1000",
+        "--t-max-s",
+        "0.1",
+        "--out",
+        s(&csv),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("warning: spin 1000.0 rev/s"), "{err}");
+    assert!(err.contains(&format!("wrote {}", csv.display())), "{err}");
+}

@@ -161,7 +161,9 @@ pub(super) fn write_output(
             let mut buf = Vec::new();
             f(&mut buf).map_err(|e| Error::Io(e.to_string()))?;
             boomerang::output::write_atomic(p, &buf)
-                .map_err(|e| Error::Io(format!("{}: {e}", p.display())))
+                .map_err(|e| Error::Io(format!("{}: {e}", p.display())))?;
+            eprintln!("wrote {}", p.display());
+            Ok(())
         }
     }
 }
@@ -213,10 +215,11 @@ pub(super) fn resolve_launch(launch: Option<&Path>, flags: &LaunchFlags) -> Resu
             PathBuf::from("(default launch + command line)"),
         ),
     };
-    Ok(Launch::resolve(
-        &base.overridden_by(&flags.as_launch_file()?),
-        &source,
-    )?)
+    let l = Launch::resolve(&base.overridden_by(&flags.as_launch_file()?), &source)?;
+    for w in LaunchFile::warnings(&l) {
+        eprintln!("warning: {w}");
+    }
+    Ok(l)
 }
 
 pub(super) fn fly(args: &FlyArgs) -> Result<(), Error> {
@@ -520,6 +523,7 @@ pub(super) fn flight_plots(
         "t (s)",
         &panels,
     )?;
+    eprintln!("wrote {} and {}", path.display(), series_path.display());
     Ok(())
 }
 

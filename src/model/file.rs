@@ -81,7 +81,20 @@ impl BoomerangFile {
                 "the file is empty; expected a boomerang description in TOML".into(),
             ));
         }
-        toml::from_str(text).map_err(|e| syntax(e.to_string().trim().replace('\n', " ")))
+        toml::from_str(text).map_err(|e| {
+            let mut reason = format!("\n{}", e.to_string().trim_end());
+            // A launch file given where a boomerang file belongs.
+            if let Ok(t) = text.parse::<toml::Table>() {
+                if ["spin_rev_s", "speed_m_s", "theta_deg", "psi_deg"]
+                    .iter()
+                    .any(|k| t.contains_key(*k))
+                    && !t.contains_key("profiles")
+                {
+                    reason += "\n(this looks like a launch file: give it with --launch, after the boomerang file)";
+                }
+            }
+            syntax(reason)
+        })
     }
 }
 
