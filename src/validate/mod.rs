@@ -145,6 +145,9 @@ struct Outcome {
     plots: Vec<(String, String)>,
     csvs: Vec<(String, String)>,
     findings: Vec<String>,
+    /// Wall times (what, s): written to the untracked timings.md only, so that a re-run
+    /// changes no tracked file when nothing else changed.
+    timings: Vec<(String, f64)>,
 }
 
 impl Outcome {
@@ -476,6 +479,27 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     } else {
         args.root.join("validation/REPORT.md")
     };
+    let mut timings = format!(
+        "# Wall times of the last `boomerang validate{}` run\n\n{:.1} s on {} threads.\n\n| experiment | what | s |\n|---|---|---|\n",
+        if args.quick { " --quick" } else { "" },
+        started.elapsed().as_secs_f64(),
+        rayon::current_num_threads()
+    );
+    for r in &results {
+        let _ = writeln!(
+            timings,
+            "| {} | whole experiment | {:.2} |",
+            r.e.id, r.seconds
+        );
+        if let Ok(o) = &r.outcome {
+            for (what, t) in &o.timings {
+                let _ = writeln!(timings, "| {} | {what} | {t:.3} |", r.e.id);
+            }
+        }
+    }
+    let timings_path = out_root.join("timings.md");
+    boomerang::output::write_atomic(&timings_path, timings)
+        .map_err(|e| Error::Io(format!("{}: {e}", timings_path.display())))?;
     boomerang::output::write_atomic(&report_path, report)
         .map_err(|e| Error::Io(format!("{}: {e}", report_path.display())))?;
     print_results(&results);

@@ -283,7 +283,8 @@ pub(super) fn convergence(
     let flights: Vec<Result<Flight, String>> = timed.into_iter().map(|t| t.0).collect();
     let reference = ok(&flights[0])?;
     let ref_land = Vector3::from(reference.landing().pos_m);
-    o.fig("reference_wall_time", times[0], "s");
+    o.timings
+        .push(("reference integrator at rtol 1e-12".into(), times[0]));
     let ref_check = Vector3::from(ok(&flights[1])?.landing().pos_m);
     let mut rows = Vec::new();
     let (mut land_pts, mut check_pts) = (Vec::new(), Vec::new());
@@ -307,8 +308,11 @@ pub(super) fn convergence(
             g(e_check),
             g(e_t),
             steps.to_string(),
-            format!("{:.0}", 1e3 * times[2 + 2 * k]),
         ]);
+        o.timings.push((
+            format!("rapier at dt {dt:e} (2 runs in parallel)"),
+            times[2 + 2 * k],
+        ));
         let _ = writeln!(csv, "{dt:e},{e_land:.6e},{e_check:.6e},{e_t:.6e},{steps}");
     }
     if check_pts.len() >= 2 {
@@ -322,7 +326,7 @@ pub(super) fn convergence(
     }
     o.tables.push((
         format!("Rapier model against the reference (c.m. at first contact; position at t = {t_check} s against a 1e-12 reference)"),
-        cols(&["dt (s)", "landing error (m)", "error at check time (m)", "landing time error (s)", "steps", "wall time (ms, 2 runs in parallel)"]),
+        cols(&["dt (s)", "landing error (m)", "error at check time (m)", "landing time error (s)", "steps"]),
         rows,
     ));
     o.csvs.push(("convergence.csv".into(), csv));
