@@ -11,7 +11,7 @@ use boomerang::vassberg::VassbergBlades;
 use boomerang::{Boomerang, Error};
 use std::path::{Path, PathBuf};
 
-pub(super) fn inspect(file: &PathBuf, json: bool) -> Result<(), Error> {
+pub(super) fn inspect(file: &std::path::Path, json: bool) -> Result<(), Error> {
     let b = Boomerang::load(file)?;
     let i = b.inertia_principal_kg_m2;
     let ax = b.principal_axes_drawing;
@@ -284,7 +284,7 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     let landing_t = |f: &Flight| f.touchdown().0;
     let nut = |f: &Flight| f.max_nutation_deg().unwrap_or(f64::NAN);
     let mut csv = String::from("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s\n");
-    println!("boomerang {}  ({})", b.name, launch_note(&b, &launch));
+    println!("boomerang {}  ({})", b.name, launch_note(b, &launch));
     println!(
         "{:10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<8} {:>9} {:>9}",
         "model",
@@ -340,7 +340,7 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     }
     if let Some(p) = &args.plot {
         let refs: Vec<&Flight> = flights.iter().collect();
-        flight_plots(p, &b, &launch, &refs)?;
+        flight_plots(p, b, &launch, &refs)?;
     }
     Ok(())
 }
@@ -478,7 +478,7 @@ pub(super) fn flight_plots(
     plot::projections(
         path,
         &format!("{}: flight path", b.name),
-        &[note.clone()],
+        std::slice::from_ref(&note),
         &paths,
     )?;
     let series = |name: &str,

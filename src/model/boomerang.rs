@@ -669,7 +669,7 @@ fn planform_pieces(
             thickness_m: t,
         });
     }
-    if geometry::polygon_area(&hub).abs() > 1e-12 {
+    if geometry::polygon_area(hub).abs() > 1e-12 {
         let mut poly: Vec<Point2<f64>> = hub.iter().map(|p| m2(*p)).collect();
         if mirror {
             poly.reverse();

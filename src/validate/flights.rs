@@ -163,7 +163,7 @@ pub(super) fn hess_launch(
     plot::projections(
         &out.join(&file),
         &format!("Hess 1973 launch {name}: paths in each model"),
-        &[launch_note(&b, l)],
+        &[launch_note(b, l)],
         &paths,
     )?;
     o.plots.push((
@@ -175,7 +175,7 @@ pub(super) fn hess_launch(
         plot::lines(
             &out.join(&file),
             &format!("Angle of incidence, launch {name}"),
-            &[launch_note(&b, l)],
+            &[launch_note(b, l)],
             "t (s)",
             "α (deg)",
             &alphas,

@@ -75,7 +75,7 @@ pub(super) fn torque_free_case(
         }),
         ..Default::default()
     })?;
-    let models = gyro_models(&native_dts);
+    let models = gyro_models(native_dts);
     let specs: Vec<RunSpec> = models
         .iter()
         .map(|m| RunSpec {
