@@ -23,6 +23,7 @@ pub(super) struct Cli {
 pub(super) enum Command {
     /// Mass properties, radius, λ and blade elements of a boomerang file.
     Inspect {
+        /// Boomerang description file (TOML, e.g. boomerangs/hess-6402.toml).
         file: PathBuf,
         /// One JSON object instead of text.
         #[arg(long)]
@@ -30,6 +31,7 @@ pub(super) enum Command {
     },
     /// Phase-averaged coefficient tables F0, T0 over (α, Ω), as CSV.
     Tables {
+        /// Boomerang description file (TOML).
         file: PathBuf,
         /// Comma-separated angles of incidence (default Hess's −5,0,5,10,15,20,30,45).
         #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
@@ -37,6 +39,7 @@ pub(super) enum Command {
         /// Comma-separated reduced spins Ω = ωa/v (default 0.5,1,1.5,2,3,4).
         #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         reduced_spin: Option<Vec<f64>>,
+        /// Write the CSV here instead of standard output (`-` is standard output).
         #[arg(long)]
         out: Option<PathBuf>,
         #[command(flatten)]
@@ -52,8 +55,10 @@ pub(super) enum Command {
     Return(ReturnArgs),
     /// Benchmark figures: table build time, time and RHS evaluations per smoothed flight.
     Bench {
+        /// Boomerang description file to time.
         #[arg(default_value = "boomerangs/hess-6402.toml")]
         file: PathBuf,
+        /// Smoothed flights per timing (more: steadier figures, longer run).
         #[arg(long, default_value_t = 200)]
         repeats: usize,
     },
@@ -62,7 +67,8 @@ pub(super) enum Command {
         /// The quick subset (smaller grids; what `cargo test` runs).
         #[arg(long)]
         quick: bool,
-        /// Only the experiment with this id.
+        /// Only the experiment with this id (with or without its number, e.g. wind or
+        /// 09-wind); a wrong id lists the valid ones.
         #[arg(long)]
         only: Option<String>,
         /// Store this run's CSVs as the blessed copies in validation/golden/.
@@ -83,18 +89,24 @@ pub(super) enum Command {
     },
     /// Trim angle of incidence (Hess (5.2)/(5.7)/(5.8)), its stability (5.3), path radius (5.13).
     Trim {
+        /// Boomerang description file (TOML).
         file: PathBuf,
+        /// Reduced spin Ω = ωa/v (tip speed over flight speed) at which to trim.
         #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
         reduced_spin: f64,
+        /// Hess's θ: tilt of the disk axis from the vertical, degrees (90 = disk vertical).
         #[arg(long, default_value_t = 90.0, allow_hyphen_values = true)]
         theta_deg: f64,
+        /// Hess's ψ: direction of flight within the disk plane, degrees.
         #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
         psi_deg: f64,
         /// Needed for the gravity term when θ ≠ 90°.
         #[arg(long, default_value_t = 28.0, allow_hyphen_values = true)]
         speed_m_s: f64,
+        /// smoothed (Hess's tables) or vassberg (closed-form averaged coefficients).
         #[arg(long, value_parser = model_value(), default_value = "smoothed")]
         model: Model,
+        /// Coefficient tables CSV (format of `boomerang tables`) instead of computing them.
         #[arg(long)]
         tables: Option<PathBuf>,
         #[command(flatten)]
@@ -130,7 +142,9 @@ pub(super) enum GyroName {
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
 pub(super) enum ForceName {
+    /// One force and torque at the centre of mass (default; fewer Rapier calls).
     Summed,
+    /// Each blade element's force at its own point (Rapier does the summing).
     PerElement,
 }
 
@@ -144,15 +158,20 @@ pub(super) enum ContactShapesName {
 
 #[derive(Args)]
 pub(super) struct FlyArgs {
+    /// Boomerang description file (TOML, e.g. boomerangs/hess-6402.toml).
     pub(super) file: PathBuf,
     /// Launch file (default: Hess's θ = 90°, ψ = −20° case).
     #[arg(long)]
     pub(super) launch: Option<PathBuf>,
+    /// Which model flies: smoothed (Hess's averaged tables), vassberg (closed-form averaged
+    /// coefficients), rigid (full body, reference integrator), rapier (full body in Rapier,
+    /// with ground contact).
     #[arg(long, value_parser = model_value(), default_value = "smoothed")]
     pub(super) model: Model,
     /// Coefficient tables CSV (format of `boomerang tables`) instead of computing them.
     #[arg(long)]
     pub(super) tables: Option<PathBuf>,
+    /// The flight path as CSV, one row per output interval (`-` is standard output).
     #[arg(long)]
     pub(super) out: Option<PathBuf>,
     /// Draw the flight: Hess's fig. 10.1 layout (three projections, one scale) to FILE
@@ -288,15 +307,20 @@ impl RapierFlags {
 
 #[derive(Args)]
 pub(super) struct SweepCli {
+    /// Boomerang description file (TOML); with elbow_angle_deg, a [v_shape] file.
     pub(super) file: PathBuf,
     /// Base launch file (default: Hess's θ = 90°, ψ = −20° case); launch flags adjust it.
     #[arg(long)]
     pub(super) launch: Option<PathBuf>,
-    /// NAME=START:STOP:N; NAME is a launch key (spin_rev_s, speed_m_s, alpha_deg, theta_deg,
+    /// NAME=START:STOP:N, N evenly spaced values from START to STOP inclusive (N is a count
+    /// of points, not a step: 8:16:5 is 8,10,12,14,16). NAME is a launch key (spin_rev_s, speed_m_s, alpha_deg, theta_deg,
     /// phi_deg, psi_deg, z_m, wind.speed_m_s, wind.gradient_per_s, wind.direction_deg,
     /// air.density_kg_m3, air.gravity_m_s2) or elbow_angle_deg ([v_shape] files). Repeat.
     #[arg(long, required = true)]
     pub(super) vary: Vec<String>,
+    /// Which model flies: smoothed (Hess's averaged tables), vassberg (closed-form averaged
+    /// coefficients), rigid (full body, reference integrator), rapier (full body in Rapier,
+    /// with ground contact).
     #[arg(long, value_parser = model_value(), default_value = "smoothed")]
     pub(super) model: Model,
     /// The sweep CSV; if it exists (same header) the runs in it are skipped.
@@ -313,6 +337,7 @@ pub(super) struct SweepCli {
     /// grid, shard).
     #[arg(long)]
     pub(super) restart: bool,
+    /// No progress bar.
     #[arg(long)]
     pub(super) no_progress: bool,
     #[command(flatten)]
@@ -323,10 +348,14 @@ pub(super) struct SweepCli {
 
 #[derive(Args)]
 pub(super) struct ReturnArgs {
+    /// Boomerang description file (TOML).
     pub(super) file: PathBuf,
     /// Starting launch (default: Hess's θ = 90°, ψ = −20° case); launch flags adjust it.
     #[arg(long)]
     pub(super) launch: Option<PathBuf>,
+    /// Which model flies: smoothed (Hess's averaged tables), vassberg (closed-form averaged
+    /// coefficients), rigid (full body, reference integrator), rapier (full body in Rapier,
+    /// with ground contact).
     #[arg(long, value_parser = model_value(), default_value = "smoothed")]
     pub(super) model: Model,
     /// Launch keys the search may change.
@@ -350,6 +379,7 @@ pub(super) struct ReturnArgs {
 
 #[derive(Args)]
 pub(super) struct CompareArgs {
+    /// Boomerang description file (TOML).
     pub(super) file: PathBuf,
     /// Launch file (default: Hess's θ = 90°, ψ = −20° case).
     #[arg(long)]
@@ -383,38 +413,46 @@ pub(super) struct CompareArgs {
 /// Every launch key as a flag of the same name.
 #[derive(Args, Default)]
 pub(super) struct LaunchFlags {
+    /// Spin at release, rev/s (launch file key spin_rev_s).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) spin_rev_s: Option<f64>,
+    /// Speed of the centre of mass at release, m/s.
     #[arg(long, allow_hyphen_values = true)]
     pub(super) speed_m_s: Option<f64>,
+    /// Angle of incidence at release, degrees (velocity below the disk plane).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) alpha_deg: Option<f64>,
+    /// Hess's θ: tilt of the disk axis from the vertical, degrees (90 = disk vertical).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) theta_deg: Option<f64>,
+    /// Hess's φ: turn of the disk axis about the vertical z, degrees.
     #[arg(long, allow_hyphen_values = true)]
     pub(super) phi_deg: Option<f64>,
+    /// Hess's ψ: direction of the throw within the disk plane, degrees (−20 = 20° up).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) psi_deg: Option<f64>,
-    /// x,y,z in metres.
+    /// Launch point x,y,z in metres (default 0,0,2).
     #[arg(long, value_delimiter = ',', num_args = 1, allow_hyphen_values = true)]
     pub(super) position_m: Option<Vec<f64>>,
+    /// Time limit of the flight, s (default 30, at most 3600).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) t_max_s: Option<f64>,
+    /// Time between output rows, s (default 0.1; at most a million rows).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) output_interval_s: Option<f64>,
-    /// [wind] speed_m_s
+    /// Wind speed at z = 0, m/s (launch file [wind] speed_m_s).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) wind_speed_m_s: Option<f64>,
-    /// [wind] gradient_per_s
+    /// Wind speed gain with height, (m/s)/m (launch file [wind] gradient_per_s).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) wind_gradient_per_s: Option<f64>,
-    /// [wind] direction_deg
+    /// Direction the wind blows toward, degrees from the x axis ([wind] direction_deg).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) wind_direction_deg: Option<f64>,
-    /// [air] density_kg_m3
+    /// Air density, kg/m³ (launch file [air] density_kg_m3).
     #[arg(long, allow_hyphen_values = true)]
     density_kg_m3: Option<f64>,
-    /// [air] gravity_m_s2
+    /// Gravitational acceleration, m/s² (launch file [air] gravity_m_s2).
     #[arg(long, allow_hyphen_values = true)]
     gravity_m_s2: Option<f64>,
     /// Rigid models: body angular velocity at release, w1,w2,w3 in rad/s (principal axes).
@@ -473,4 +511,38 @@ pub(super) fn flag_error(field: &str, expected: &str, got: impl std::fmt::Displa
         expected: expected.into(),
         got: got.to_string(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Cli;
+    use clap::CommandFactory;
+
+    fn missing_help(cmd: &clap::Command, path: &str, missing: &mut Vec<String>) {
+        for arg in cmd.get_arguments() {
+            let id = arg.get_id().as_str();
+            if id == "help" || id == "version" {
+                continue;
+            }
+            if arg.get_help().is_none() && arg.get_long_help().is_none() {
+                missing.push(format!("{path} {id}"));
+            }
+        }
+        for sub in cmd.get_subcommands() {
+            missing_help(sub, &format!("{path} {}", sub.get_name()), missing);
+        }
+    }
+
+    #[test]
+    fn every_flag_and_argument_has_help_text() {
+        let cmd = Cli::command();
+        let mut missing = Vec::new();
+        missing_help(&cmd, "boomerang", &mut missing);
+        assert!(missing.is_empty(), "no help text: {missing:?}");
+    }
+
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
 }
