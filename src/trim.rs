@@ -46,6 +46,16 @@ pub fn alpha_rate_balance(m: &SmoothedModel, c: &TrimCondition, alpha: f64) -> (
     (f1 / (m.mass_kg * speed), t_xi / (m.i3_kg_m2 * omega))
 }
 
+/// T0ξ over the dimensionless normal force that (5.7) balances it against,
+/// F1/(ρv²a²) = F0ζ cos α − F0ξ sin α − gravity terms. At a trim this equals λΩ exactly;
+/// (5.8)'s T0ξ/F0ζ = λΩ is its small-α, gravity-free form, so T0ξ/F0ζ itself differs.
+pub fn balanced_ratio(m: &SmoothedModel, c: &TrimCondition, alpha: f64) -> f64 {
+    let (f1_over_mv, _) = alpha_rate_balance(m, c, alpha);
+    let q = c.density_kg_m3 * c.speed_m_s * c.speed_m_s * m.radius_m * m.radius_m;
+    let f1_over_q = f1_over_mv * m.mass_kg * c.speed_m_s / q;
+    m.spin_sign * m.coeffs(c.reduced_spin, alpha)[3] / f1_over_q
+}
+
 /// All trims in α ∈ [−5°, 45°] (the table range), stable or not.
 pub fn find_trims(m: &SmoothedModel, c: &TrimCondition) -> Vec<TrimPoint> {
     let h = |al: f64| {

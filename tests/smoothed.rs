@@ -739,3 +739,32 @@ fn vassberg_level_flight_inclination_gives_a_flight_that_stays_level() {
     // Below the spin where sin²θ would exceed 1 there is no level flight.
     assert!(level_flight(&vb, b.mass_kg, b.i3(), 1.0, rho, g).is_none());
 }
+
+/// Hess (5.7) at a trim: T0ξ balances the whole normal force F0ζ cos α − F0ξ sin α − gravity,
+/// so that ratio is λΩ (and the trim prints it), while (5.8)'s T0ξ/F0ζ is only near λΩ.
+#[test]
+fn trim_balances_t0xi_against_the_full_normal_force_of_5_7() {
+    use boomerang::trim::{balanced_ratio, find_trims, TrimCondition};
+    let m = model("hess-6402.toml");
+    let b = shipped("hess-6402.toml");
+    for (reduced_spin, theta_deg, psi_deg) in [(1.0, 90.0, 0.0), (1.5, 70.0, -20.0)] {
+        let c = TrimCondition {
+            reduced_spin,
+            speed_m_s: 25.0,
+            theta_rad: f64::to_radians(theta_deg),
+            psi_rad: f64::to_radians(psi_deg),
+            density_kg_m3: boomerang::RHO_AIR_KG_M3,
+            gravity_m_s2: boomerang::G_M_S2,
+        };
+        let trims = find_trims(&m, &c);
+        assert!(!trims.is_empty(), "Ω = {reduced_spin}: no trim");
+        let lam_omega = b.lambda() * reduced_spin;
+        for t in trims {
+            let r = balanced_ratio(&m, &c, t.alpha_rad);
+            assert!(
+                (r - lam_omega).abs() < 1e-9 * lam_omega.max(1.0),
+                "{r} vs {lam_omega}"
+            );
+        }
+    }
+}

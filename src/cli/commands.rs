@@ -636,7 +636,10 @@ pub(super) fn trim(
     println!("boomerang {}  Ω = {reduced_spin}  θ = {theta_deg}°  ψ = {psi_deg}°  v = {speed} m/s  λ = {:.4}", b.name, b.lambda());
     // (5.8): T0ξ/F0ζ = λΩ, gravity-free small-α form, for comparison.
     let lam_omega = b.lambda() * reduced_spin;
-    println!("(5.8) target T0ξ/F0ζ = λΩ = {lam_omega:.5}");
+    println!(
+        "(5.8) small-α, gravity-free estimate: T0ξ/F0ζ = λΩ = {lam_omega:.5}; the trims below \
+         solve the full (5.7), where F0ζ cos α − F0ξ sin α and gravity replace F0ζ"
+    );
     if trims.is_empty() {
         println!("no trim angle of incidence in −5° … 45°");
     }
@@ -659,12 +662,13 @@ pub(super) fn trim(
     for t in &trims {
         let c = m.coeffs(reduced_spin, t.alpha_rad);
         println!(
-            "trim α = {:.4}°  d(F1/mv)/dα = {:.5} /s  d(Tξ/I3ω)/dα = {:.5} /s  {}  T0ξ/F0ζ = {:.5}  radius (5.13) = {:.3} m",
+            "trim α = {:.4}°  d(F1/mv)/dα = {:.5} /s  d(Tξ/I3ω)/dα = {:.5} /s  {}  T0ξ/F0ζ = {:.5}  (5.7) T0ξ/(F1/ρv²a²) = {:.5}  radius (5.13) = {:.3} m",
             t.alpha_rad.to_degrees(),
             t.slope_force,
             t.slope_torque,
             if t.stable { "stable" } else { "unstable" },
             c[3] / c[2],
+            boomerang::trim::balanced_ratio(&m, &condition, t.alpha_rad),
             t.radius_m
         );
         if let Some(v) = vassberg {
