@@ -233,6 +233,8 @@ fn return_search_reduces_the_miss_distance() {
     };
     let (start, found) = (num("start: miss distance"), num("miss distance:"));
     assert!(found < start, "{found} vs {start}");
+    // A miss beyond arm's reach is called what it is.
+    assert_eq!(t.contains("no return found"), found > 1.0, "{t}");
     // The launch written flies to that miss distance.
     let o = bin(&["fly", "boomerangs/hess-6402.toml", "--launch", s(&out)]);
     let d = String::from_utf8_lossy(&o.stdout);
@@ -410,6 +412,20 @@ fn strict_input_and_plain_outputs() {
     let o = bin(&["return", "boomerangs/hess-6402.toml", "--max-flights", "0"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("--max-flights"), "{}", text(&o));
+    // One flight cannot find the return the default launch misses by metres: said plainly,
+    // and the search announces itself before it starts.
+    let o = bin(&["return", "boomerangs/hess-6402.toml", "--max-flights", "1"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("no return found"),
+        "{}",
+        text(&o)
+    );
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("searching for a return"),
+        "{}",
+        text(&o)
+    );
     let o = bin(&[
         "tables",
         "boomerangs/hess-6402.toml",

@@ -405,6 +405,10 @@ pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
     config.inflow = args.aero.inflow;
     config.reversed_load = args.aero.reversed_load;
     config.rapier.after_landing_s = 0.0;
+    eprintln!(
+        "searching for a return: up to {} {} flights (one at a time; can take a minute)…",
+        args.max_flights, args.model
+    );
     let found = boomerang::returning::find_return(
         &c,
         &base,
@@ -425,6 +429,16 @@ pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
     println!("start: miss distance {:.3} m", found.start_miss_m);
     print!("{toml_text}");
     println!("miss distance: {:.4} m", found.miss_m);
+    // Within arm's reach counts as a catch; anything farther is said plainly.
+    const CATCH_M: f64 = 1.0;
+    if found.miss_m > CATCH_M {
+        println!(
+            "no return found: the best launch in the search box still lands {:.2} m from the \
+             thrower (a catch needs about {CATCH_M} m); try other --free keys, another model or a \
+             different starting launch",
+            found.miss_m
+        );
+    }
     if let Some(out) = &args.out {
         write_output(Some(out), |w| w.write_all(toml_text.as_bytes()))?;
     }
