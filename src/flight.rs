@@ -62,6 +62,29 @@ impl Row {
     }
 }
 
+/// Extremes over every integration step (rows alone sample the motion only at the output
+/// interval, which can miss a peak or alias the nutation).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepExtremes {
+    pub max_height_m: f64,
+    pub max_range_m: f64,
+    /// Largest nutation in the air (rigid models).
+    pub max_nutation_deg: Option<f64>,
+}
+
+impl StepExtremes {
+    pub fn see(&mut self, pos_m: &[f64; 3], start_m: &[f64; 3]) {
+        self.max_height_m = self.max_height_m.max(pos_m[2]);
+        self.max_range_m = self.max_range_m.max(horizontal_distance_m(pos_m, start_m));
+    }
+    pub fn see_nutation(&mut self, nutation_deg: f64) {
+        self.max_nutation_deg = Some(
+            self.max_nutation_deg
+                .map_or(nutation_deg, |n| n.max(nutation_deg)),
+        );
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct Flight {
     pub model: String,
@@ -71,6 +94,8 @@ pub struct Flight {
     pub start_m: [f64; 3],
     /// Ground contact record (Rapier model).
     pub impact: Option<Impact>,
+    /// Maxima at every step end; the summary figures combine them with the rows.
+    pub step_extremes: StepExtremes,
 }
 
 /// What happened at and after the first ground contact (Rapier model).
@@ -103,14 +128,19 @@ impl Flight {
     pub fn landing(&self) -> &Row {
         self.rows.last().expect("a flight has rows")
     }
+    /// Over every output row and every step end.
     pub fn max_range_m(&self) -> f64 {
-        self.rows.iter().map(|r| r.range_m).fold(0.0, f64::max)
+        self.rows
+            .iter()
+            .map(|r| r.range_m)
+            .fold(self.step_extremes.max_range_m, f64::max)
     }
+    /// Over every output row and every step end.
     pub fn max_height_m(&self) -> f64 {
         self.rows
             .iter()
             .map(|r| r.pos_m[2])
-            .fold(f64::MIN, f64::max)
+            .fold(self.step_extremes.max_height_m, f64::max)
     }
     /// Horizontal distance of the last point from the launch point.
     pub fn distance_from_thrower_m(&self) -> f64 {
@@ -144,10 +174,12 @@ impl Flight {
     }
 
     /// The largest nutation in the air (rigid models; `None` for the smoothed ones).
+    /// Over the airborne rows and every airborne step end.
     pub fn max_nutation_deg(&self) -> Option<f64> {
         self.airborne()
             .iter()
             .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
+            .chain(self.step_extremes.max_nutation_deg)
             .reduce(f64::max)
     }
 

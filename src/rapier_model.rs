@@ -18,12 +18,13 @@ use crate::aero::inflow::InflowState;
 use crate::aero::InflowModel;
 use crate::aero::{element_wrench_in, Wrench};
 use crate::error::SimError;
-use crate::flight::{Flight, Impact, OutputClock, StopReason};
+use crate::flight::{Flight, Impact, OutputClock, StepExtremes, StopReason};
 use crate::launch::Launch;
 use crate::model::Boomerang;
 use crate::rigid::{
-    aero_eval, air_velocity_body, element_conditions, initial_inflow, initial_state, omega_dot,
-    physical_launch, quaternion_dot, row, AeroEval, BodyState, Environment, RigidBoomerang,
+    aero_eval, air_velocity_body, element_conditions, initial_inflow, initial_state, nutation_rad,
+    omega_dot, physical_launch, quaternion_dot, row, AeroEval, BodyState, Environment,
+    RigidBoomerang,
 };
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DQuat, DVec3};
@@ -354,6 +355,7 @@ pub fn fly_compiled(
 
     let mut rows = vec![row(model, 0.0, &s, env, &start, None, false)];
     let mut clock = OutputClock::new(l.output_interval_s);
+    let mut extremes = StepExtremes::default();
     let mut impact = Impact::default();
     let mut was_in_contact = false;
     let mut rest_since: Option<f64> = None;
@@ -401,6 +403,10 @@ pub fn fly_compiled(
         // distance (2 cm) before touching.
         let contact = (linvel - linvel_expected).norm() > 1e-9 * (1.0 + linvel.norm());
         let touched = touchdown(&mut impact, model, &s, &s_before, &acc, (t, h), contact);
+        extremes.see(&s.pos_m.into(), &start);
+        if impact.first_contact_t_s.is_none() {
+            extremes.see_nutation(nutation_rad(model, &s.omega_body_rad_s).to_degrees());
+        }
         if let Some((t_land, s_land)) = touched {
             let r = row(model, t_land, &s_land, env, &start, rows.last(), true);
             rows.push(r);
@@ -454,6 +460,7 @@ pub fn fly_compiled(
         rhs_evals_total: evals,
         start_m: start,
         impact: Some(impact),
+        step_extremes: extremes,
     })
 }
 

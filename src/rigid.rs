@@ -10,7 +10,8 @@ use crate::aero::inflow::{dynamic_rate, solve_quasi_steady, Disk, InflowState, R
 use crate::aero::{AeroSettings, Conditions, FlowModes, InflowModel, PackedAero, Wrench};
 use crate::error::SimError;
 use crate::flight::{
-    horizontal_distance_m, unwrap_deg, Flight, OutputClock, RigidExtras, Row, StopReason,
+    horizontal_distance_m, unwrap_deg, Flight, OutputClock, RigidExtras, Row, StepExtremes,
+    StopReason,
 };
 use crate::frames::{euler_angles, euler_quaternion};
 use crate::launch::Launch;
@@ -396,6 +397,16 @@ pub fn physical_launch(b: &RigidBoomerang, launch: &Launch) -> Launch {
     }
 }
 
+/// Angle between the angular momentum and the body 3-axis (spin side), rad.
+pub fn nutation_rad(b: &RigidBoomerang, omega_body_rad_s: &Vector3<f64>) -> f64 {
+    let l = b.inertia_kg_m2.component_mul(omega_body_rad_s);
+    if l.norm() > 0.0 {
+        (b.spin_sign * l.z / l.norm()).clamp(-1.0, 1.0).acos()
+    } else {
+        0.0
+    }
+}
+
 /// Hess's variables from an instantaneous state: ζ = body 3-axis, ξ opposite to the
 /// in-plane part of the c.m. velocity (Hess §2), α from the normal part.
 pub fn row(
@@ -426,13 +437,8 @@ pub fn row(
         0.0
     };
     let w = s.omega_body_rad_s;
-    let i = b.inertia_kg_m2;
-    let l = i.component_mul(&w);
-    let nutation = if l.norm() > 0.0 {
-        (b.spin_sign * l.z / l.norm()).clamp(-1.0, 1.0).acos()
-    } else {
-        0.0
-    };
+    let l = b.inertia_kg_m2.component_mul(&w);
+    let nutation = nutation_rad(b, &w);
     let spin = b.spin_sign * w.z;
     Row {
         t_s,
@@ -632,6 +638,7 @@ fn fly_reference_n<const N: usize>(
     let start = l.position_m;
     let mut rows = vec![row(b, 0.0, &s0, env, &start, None, false)];
     let mut clock = OutputClock::new(l.output_interval_s);
+    let mut extremes = StepExtremes::default();
     let stop;
     loop {
         let mut step = ode
@@ -659,6 +666,11 @@ fn fly_reference_n<const N: usize>(
             step.truncate(t_switch);
         }
         let landed = lowest(&step.y1) <= 0.0 && lowest(&step.y0) > 0.0;
+        if !landed {
+            let s = unpack(&step.y1);
+            extremes.see(&s.pos_m.into(), &start);
+            extremes.see_nutation(nutation_rad(b, &s.omega_body_rad_s).to_degrees());
+        }
         let t_land = if landed {
             locate_event(&step, lowest)
         } else {
@@ -694,5 +706,6 @@ fn fly_reference_n<const N: usize>(
         rhs_evals_total: ode.rhs_evals,
         start_m: start,
         impact: None,
+        step_extremes: extremes,
     })
 }

@@ -6,7 +6,9 @@
 //! kept (`euler_rhs`) to check the two against each other away from θ = 0.
 
 use crate::error::SimError;
-use crate::flight::{horizontal_distance_m, unwrap_deg, Flight, OutputClock, Row, StopReason};
+use crate::flight::{
+    horizontal_distance_m, unwrap_deg, Flight, OutputClock, Row, StepExtremes, StopReason,
+};
 use crate::frames::{euler_angles, euler_matrix, euler_quaternion};
 use crate::launch::Launch;
 use crate::ode::{locate_event, Dopri5, Tolerance};
@@ -236,6 +238,7 @@ impl SmoothedModel {
         let mut rows = vec![self.row(0.0, &y0, &l, None)];
         let mut clock = OutputClock::new(l.output_interval_s);
         let mut evals_at_last_row = ode.rhs_evals;
+        let mut extremes = StepExtremes::default();
         let stop;
         loop {
             let step = ode.step(&mut f, l.t_max_s).map_err(|h| {
@@ -255,6 +258,9 @@ impl SmoothedModel {
             })?;
             check_domain(step.t1(), &step.y1)?;
             let landed = step.y1[9] <= 0.0 && step.y0[9] > 0.0;
+            if !landed {
+                extremes.see(&[step.y1[7], step.y1[8], step.y1[9]], &l.position_m);
+            }
             let t_land = if landed {
                 locate_event(&step, |y| y[9])
             } else {
@@ -292,6 +298,7 @@ impl SmoothedModel {
             rhs_evals_total: ode.rhs_evals,
             start_m: l.position_m,
             impact: None,
+            step_extremes: extremes,
         })
     }
 }

@@ -690,3 +690,55 @@ fn cli_rigid_models_write_the_extra_columns_and_refuse_bad_input() {
         assert!(err.contains("field"), "{args:?}: {err}");
     }
 }
+
+/// Summary figures come from every step, not from the output rows: a coarse output interval
+/// (which aliases the nutation) gives the same maxima as a fine one.
+#[test]
+fn summary_maxima_do_not_depend_on_the_output_interval() {
+    use boomerang::models::{self, Compiled, Model, ModelConfig};
+    let c = Compiled::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/hess-6402.toml"),
+    )
+    .unwrap();
+    let base = boomerang::launch::Launch::resolve(
+        &boomerang::launch::hess_default(),
+        std::path::Path::new("test"),
+    )
+    .unwrap();
+    for model in [Model::Rigid, Model::Rapier] {
+        let cfg = ModelConfig::new(model);
+        let fly = |dt_out: f64| {
+            let l = boomerang::launch::Launch {
+                t_max_s: 2.0,
+                output_interval_s: dt_out,
+                ..base.clone()
+            };
+            models::fly(&c, &l, &cfg).unwrap()
+        };
+        let (coarse, fine) = (fly(0.1), fly(0.001));
+        let rows_only = |f: &boomerang::flight::Flight| {
+            f.rows
+                .iter()
+                .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
+                .fold(0.0, f64::max)
+        };
+        eprintln!(
+            "{model}: height {} vs {}, range {} vs {}, nutation {:?} vs {:?} (rows only {} vs {})",
+            coarse.max_height_m(),
+            fine.max_height_m(),
+            coarse.max_range_m(),
+            fine.max_range_m(),
+            coarse.max_nutation_deg(),
+            fine.max_nutation_deg(),
+            rows_only(&coarse),
+            rows_only(&fine)
+        );
+        assert!((coarse.max_height_m() - fine.max_height_m()).abs() < 1e-3);
+        assert!((coarse.max_range_m() - fine.max_range_m()).abs() < 1e-3);
+        let (a, b) = (
+            coarse.max_nutation_deg().unwrap(),
+            fine.max_nutation_deg().unwrap(),
+        );
+        assert!((a - b).abs() < 0.05, "{model}: {a} vs {b}");
+    }
+}
