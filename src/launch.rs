@@ -288,7 +288,9 @@ impl Launch {
     /// Validate and resolve. `source` names the file (or "flags") in errors.
     pub fn resolve(f: &LaunchFile, source: &Path) -> Result<Launch, InputError> {
         let d = hess_default();
-        let err = |k: &str, exp: &str, got: f64| InputError::field(source, k, exp, got);
+        let err = |k: &str, exp: &str, got: f64| {
+            InputError::field(source, k, exp, crate::error::number(got))
+        };
         let get = |k: &str, v: Option<f64>, dv: Option<f64>| -> Result<f64, InputError> {
             let x = v.or(dv).unwrap_or(0.0);
             if x.is_finite() {

@@ -409,6 +409,14 @@ fn strict_input_and_plain_outputs() {
     std::fs::write(&bad, base.replace("mass_kg = 0.175", "mass_kg = 1e-30")).unwrap();
     let o = bin(&["inspect", s(&bad)]);
     assert!(text(&o).contains("got 1e-30"), "{}", text(&o));
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--output-interval-s",
+        "1e-9",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("got 1e-9"), "{}", text(&o));
     let o = bin(&["return", "boomerangs/hess-6402.toml", "--max-flights", "0"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("--max-flights"), "{}", text(&o));
