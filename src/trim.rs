@@ -2,6 +2,7 @@
 //! path radius (5.13), for any coefficient source.
 
 use crate::smoothed::SmoothedModel;
+use crate::tables::Coeffs;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrimPoint {
@@ -25,35 +26,35 @@ pub struct TrimCondition {
     pub gravity_m_s2: f64,
 }
 
+/// ρ v² a², the scale of the dimensionless forces.
+fn force_scale_n(m: &SmoothedModel, c: &TrimCondition) -> f64 {
+    c.density_kg_m3 * c.speed_m_s * c.speed_m_s * m.radius_m * m.radius_m
+}
+
+/// F1 of (5.4), the force normal to the path in the plane of ζ, from the coefficients `k`.
+fn normal_force_n(m: &SmoothedModel, c: &TrimCondition, k: &Coeffs, alpha: f64) -> f64 {
+    let q = force_scale_n(m, c);
+    let weight = m.mass_kg * c.gravity_m_s2;
+    let (ca, sa) = (alpha.cos(), alpha.sin());
+    q * k[2] * ca - q * k[0] * sa - weight * c.theta_rad.cos() * ca
+        + weight * c.theta_rad.sin() * c.psi_rad.sin() * sa
+}
+
 /// (F1/(m v), T_ξ/(I3 ω)) with F1 from (5.4); the two are equal at trim (5.2).
 pub fn alpha_rate_balance(m: &SmoothedModel, c: &TrimCondition, alpha: f64) -> (f64, f64) {
-    let TrimCondition {
-        reduced_spin,
-        speed_m_s: speed,
-        theta_rad: theta,
-        psi_rad: psi,
-        density_kg_m3: rho,
-        gravity_m_s2: g,
-    } = *c;
-    let k = m.coeffs(reduced_spin, alpha);
-    let a = m.radius_m;
-    let q = rho * speed * speed * a * a;
-    let (ca, sa) = (alpha.cos(), alpha.sin());
-    let f1 = q * k[2] * ca - q * k[0] * sa - m.mass_kg * g * theta.cos() * ca
-        + m.mass_kg * g * theta.sin() * psi.sin() * sa;
-    let omega = m.spin_sign * reduced_spin * speed / a;
-    let t_xi = q * a * k[3];
-    (f1 / (m.mass_kg * speed), t_xi / (m.i3_kg_m2 * omega))
+    let k = m.coeffs(c.reduced_spin, alpha);
+    let f1 = normal_force_n(m, c, &k, alpha);
+    let omega = m.spin_sign * c.reduced_spin * c.speed_m_s / m.radius_m;
+    let t_xi = force_scale_n(m, c) * m.radius_m * k[3];
+    (f1 / (m.mass_kg * c.speed_m_s), t_xi / (m.i3_kg_m2 * omega))
 }
 
 /// T0ξ over the dimensionless normal force that (5.7) balances it against,
 /// F1/(ρv²a²) = F0ζ cos α − F0ξ sin α − gravity terms. At a trim this equals λΩ exactly;
 /// (5.8)'s T0ξ/F0ζ = λΩ is its small-α, gravity-free form, so T0ξ/F0ζ itself differs.
 pub fn balanced_ratio(m: &SmoothedModel, c: &TrimCondition, alpha: f64) -> f64 {
-    let (f1_over_mv, _) = alpha_rate_balance(m, c, alpha);
-    let q = c.density_kg_m3 * c.speed_m_s * c.speed_m_s * m.radius_m * m.radius_m;
-    let f1_over_q = f1_over_mv * m.mass_kg * c.speed_m_s / q;
-    m.spin_sign * m.coeffs(c.reduced_spin, alpha)[3] / f1_over_q
+    let k = m.coeffs(c.reduced_spin, alpha);
+    m.spin_sign * k[3] * force_scale_n(m, c) / normal_force_n(m, c, &k, alpha)
 }
 
 /// All trims in α ∈ [−5°, 45°] (the table range), stable or not.

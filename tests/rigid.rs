@@ -696,27 +696,19 @@ fn cli_rigid_models_write_the_extra_columns_and_refuse_bad_input() {
 #[test]
 fn summary_maxima_do_not_depend_on_the_output_interval() {
     use boomerang::models::{self, Compiled, Model, ModelConfig};
-    let c = Compiled::load(
-        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/hess-6402.toml"),
-    )
-    .unwrap();
-    let base = boomerang::launch::Launch::resolve(
-        &boomerang::launch::hess_default(),
-        std::path::Path::new("test"),
-    )
-    .unwrap();
+    let c = Compiled::new(shipped("hess-6402.toml"));
     for model in [Model::Rigid, Model::Rapier] {
         let cfg = ModelConfig::new(model);
         let fly = |dt_out: f64| {
-            let l = boomerang::launch::Launch {
-                t_max_s: 2.0,
-                output_interval_s: dt_out,
-                ..base.clone()
-            };
+            let l = launch(LaunchFile {
+                t_max_s: Some(2.0),
+                output_interval_s: Some(dt_out),
+                ..Default::default()
+            });
             models::fly(&c, &l, &cfg).unwrap()
         };
         let (coarse, fine) = (fly(0.1), fly(0.001));
-        let rows_only = |f: &boomerang::flight::Flight| {
+        let rows_only = |f: &Flight| {
             f.rows
                 .iter()
                 .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
