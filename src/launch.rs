@@ -239,7 +239,9 @@ pub struct Launch {
     pub psi_rad: f64,
     pub position_m: [f64; 3],
     pub t_max_s: f64,
-    pub output_interval_s: f64,
+    /// The interval between output rows as given; `None`: each model's default
+    /// (`Launch::output_interval_for`).
+    pub output_interval_s: Option<f64>,
     /// Rigid models: body angular velocity at release (principal axes), if given.
     pub omega_body_rad_s: Option<[f64; 3]>,
     /// Rigid models: azimuth of the body 1-axis from ξ about ζ at release.
@@ -253,6 +255,29 @@ pub struct Launch {
 pub const MAX_T_MAX_S: f64 = 3600.0;
 /// The most output rows a flight may ask for.
 pub const MAX_ROWS: f64 = 1e6;
+/// Default rows of the smoothed models (s): they have no spin phase, and their slowest
+/// resolved motion, the precession, turns once in a few seconds.
+pub const SMOOTHED_OUTPUT_INTERVAL_S: f64 = 0.1;
+/// Default rows per revolution of the full-body models: enough to draw the wobble
+/// (nutation at about the spin rate) without aliasing it.
+pub const ROWS_PER_REVOLUTION: f64 = 20.0;
+
+impl Launch {
+    /// The output interval a model uses: the given one, or the model's default
+    /// (`resolves_spin`: the full body, whose attitude turns with the spin), never more
+    /// than `MAX_ROWS` rows.
+    pub fn output_interval_for(&self, resolves_spin: bool) -> f64 {
+        self.output_interval_s.unwrap_or_else(|| {
+            let default_s = if resolves_spin && self.spin_rad_s > 0.0 {
+                let revolution_s = 2.0 * PI / self.spin_rad_s;
+                (revolution_s / ROWS_PER_REVOLUTION).min(SMOOTHED_OUTPUT_INTERVAL_S)
+            } else {
+                SMOOTHED_OUTPUT_INTERVAL_S
+            };
+            default_s.max(self.t_max_s / MAX_ROWS)
+        })
+    }
+}
 
 /// The launch keys that `LaunchFile::set` knows (`z_m`: the start height).
 pub const LAUNCH_KEYS: [&str; 12] = [
@@ -342,8 +367,11 @@ impl Launch {
                 t_max,
             ));
         }
-        let dt_out = get("output_interval_s", f.output_interval_s, Some(0.1))?;
-        if !(dt_out > 0.0 && t_max / dt_out <= MAX_ROWS) {
+        let dt_out = match f.output_interval_s {
+            Some(d) => Some(get("output_interval_s", Some(d), None)?),
+            None => None,
+        };
+        if let Some(dt_out) = dt_out.filter(|d| !(*d > 0.0 && t_max / *d <= MAX_ROWS)) {
             return Err(err(
                 "output_interval_s",
                 &format!(

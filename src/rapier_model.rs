@@ -354,7 +354,7 @@ pub fn fly_compiled(
     let (mut rw, mut s, mut inflow, e0) = start_flight(model, b, &l, env, opts)?;
 
     let mut rows = vec![row(model, 0.0, &s, env, &start, None, false)];
-    let mut clock = OutputClock::new(l.output_interval_s);
+    let mut clock = OutputClock::new(l.output_interval_for(true));
     let mut extremes = StepExtremes::default();
     let mut impact = Impact::default();
     let mut was_in_contact = false;

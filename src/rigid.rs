@@ -637,7 +637,7 @@ fn fly_reference_n<const N: usize>(
     let mut ode = Dopri5::new(0.0, y0, tol, &mut |t, y| rhs_at(&modes, t, y));
     let start = l.position_m;
     let mut rows = vec![row(b, 0.0, &s0, env, &start, None, false)];
-    let mut clock = OutputClock::new(l.output_interval_s);
+    let mut clock = OutputClock::new(l.output_interval_for(true));
     let mut extremes = StepExtremes::default();
     let stop;
     loop {

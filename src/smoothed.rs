@@ -236,7 +236,7 @@ impl SmoothedModel {
         // A smoothed flight takes a few hundred evaluations.
         ode.max_rhs_evals = 2_000_000;
         let mut rows = vec![self.row(0.0, &y0, &l, None)];
-        let mut clock = OutputClock::new(l.output_interval_s);
+        let mut clock = OutputClock::new(l.output_interval_for(false));
         let mut evals_at_last_row = ode.rhs_evals;
         let mut extremes = StepExtremes::default();
         let stop;

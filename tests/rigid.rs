@@ -79,7 +79,7 @@ fn torque_free_periods_match_landau_lifshitz() {
 
         let o = RapierOptions::default();
         let l_rapier = Launch {
-            output_interval_s: o.dt_s,
+            output_interval_s: Some(o.dt_s),
             ..l.clone()
         };
         let accurate = rapier(&b, &l_rapier, &env, o);
@@ -733,4 +733,46 @@ fn summary_maxima_do_not_depend_on_the_output_interval() {
         );
         assert!((a - b).abs() < 0.05, "{model}: {a} vs {b}");
     }
+}
+
+/// Without an output interval the full-body models write 20 rows per revolution, so the rows
+/// show the wobble (the largest nutation read off the rows is near the per-step one); the
+/// smoothed model keeps 0.1 s, and an interval that is given is kept by every model.
+#[test]
+fn default_output_interval_resolves_the_spin() {
+    use boomerang::launch::{ROWS_PER_REVOLUTION, SMOOTHED_OUTPUT_INTERVAL_S};
+    use boomerang::models::{self, Compiled, Model, ModelConfig};
+    let c = Compiled::new(shipped("hess-6402.toml"));
+    let l = launch(LaunchFile {
+        t_max_s: Some(2.0),
+        ..Default::default()
+    });
+    let revolution_s = 2.0 * std::f64::consts::PI / l.spin_rad_s;
+    let spacing = |f: &Flight| f.rows[2].t_s - f.rows[1].t_s;
+    for model in [Model::Rigid, Model::Rapier] {
+        let f = models::fly(&c, &l, &ModelConfig::new(model)).unwrap();
+        let dt = spacing(&f);
+        // Rapier's rows fall on its fixed steps, so at most one revolution / 20 apart.
+        let want = revolution_s / ROWS_PER_REVOLUTION;
+        assert!(
+            dt <= want + 1e-9 && dt > 0.5 * want,
+            "{model}: rows {dt} s apart, want {want}"
+        );
+        let rows_max = f
+            .rows
+            .iter()
+            .filter_map(|r| r.rigid.map(|x| x.nutation_deg))
+            .fold(0.0, f64::max);
+        let step_max = f.max_nutation_deg().unwrap();
+        eprintln!("{model}: rows {dt} s, nutation rows {rows_max} vs steps {step_max}");
+        assert!(rows_max > 0.9 * step_max, "{model}: {rows_max} vs {step_max}");
+    }
+    let s = models::fly(&c, &l, &ModelConfig::new(Model::Smoothed)).unwrap();
+    assert!((spacing(&s) - SMOOTHED_OUTPUT_INTERVAL_S).abs() < 1e-9);
+    let given = Launch {
+        output_interval_s: Some(0.05),
+        ..l
+    };
+    let f = models::fly(&c, &given, &ModelConfig::new(Model::Rigid)).unwrap();
+    assert!((spacing(&f) - 0.05).abs() < 1e-9);
 }

@@ -315,7 +315,7 @@ fn hess_scaling_law_two_columns() {
         l.spin_rad_s *= f.powf(0.5 - p);
         l.position_m = [0.0, 0.0, 2.0 * f];
         l.t_max_s *= f.sqrt();
-        l.output_interval_s *= f.sqrt();
+        l.output_interval_s = l.output_interval_s.map(|d| d * f.sqrt());
         let fr = reference.fly(&l0).unwrap();
         let fs = m.fly(&l).unwrap();
         for (a, b) in fr.rows.iter().zip(&fs.rows).take(18) {
@@ -698,7 +698,7 @@ fn vassberg_level_flight_inclination_gives_a_flight_that_stays_level() {
             psi_rad: 0.0,
             position_m: [0.0, 0.0, 10.0],
             t_max_s: 2.0,
-            output_interval_s: 0.05,
+            output_interval_s: Some(0.05),
             density_kg_m3: rho,
             gravity_m_s2: g,
             ..launch(LaunchFile::default())

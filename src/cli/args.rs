@@ -437,7 +437,8 @@ pub(super) struct LaunchFlags {
     /// Time limit of the flight, s (default 30, at most 3600).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) t_max_s: Option<f64>,
-    /// Time between output rows, s (default 0.1; at most a million rows).
+    /// Time between output rows, s (default: 0.1 s for the smoothed models, 20 rows per
+    /// revolution for rigid and rapier; at most a million rows).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) output_interval_s: Option<f64>,
     /// Wind speed at z = 0, m/s (launch file [wind] speed_m_s).

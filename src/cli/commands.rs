@@ -246,9 +246,7 @@ pub(super) fn fly(args: &FlyArgs) -> Result<(), Error> {
 pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     let c = Compiled::load(&args.file)?;
     let b = &c.boomerang;
-    let mut launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
-    // Rows at least every 10 ms, so that the largest nutation is seen.
-    launch.output_interval_s = launch.output_interval_s.min(0.01);
+    let launch = resolve_launch(args.launch.as_deref(), &args.launch_flags)?;
     if let Some(p) = &args.plot {
         check_plot_path(p)?;
     }

@@ -39,7 +39,7 @@ pub(super) fn hess_launches(
             specs.push(RunSpec::new(
                 b.clone(),
                 Launch {
-                    output_interval_s: 0.02,
+                    output_interval_s: Some(0.02),
                     ..l.clone()
                 },
                 m.clone(),

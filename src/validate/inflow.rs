@@ -414,7 +414,7 @@ fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
                 let spec = RunSpec::new(
                     b.clone(),
                     Launch {
-                        output_interval_s: 0.01,
+                        output_interval_s: Some(0.01),
                         ..l.clone()
                     },
                     parse_model(model)?,

@@ -81,11 +81,11 @@ pub(super) fn torque_free_case(
         .map(|m| RunSpec {
             b: b.clone(),
             launch: Launch {
-                output_interval_s: if m.model == Model::Rapier {
+                output_interval_s: Some(if m.model == Model::Rapier {
                     m.rapier.dt_s.max(exact / 400.0)
                 } else {
                     exact / 400.0
-                },
+                }),
                 ..l.clone()
             },
             model: m.clone(),

@@ -30,7 +30,7 @@ pub(super) fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Re
                 spin_rad_s: base.spin_rad_s * sf,
                 position_m: base.position_m.map(|x| x * f),
                 t_max_s: base.t_max_s * sf,
-                output_interval_s: base.output_interval_s * sf,
+                output_interval_s: base.output_interval_s.map(|d| d * sf),
                 ..base.clone()
             };
             specs.push(RunSpec::new(Arc::new(Compiled::new(bs)), l, m.clone()));
@@ -267,7 +267,7 @@ pub(super) fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Resul
             specs.push(RunSpec::new(
                 b.clone(),
                 Launch {
-                    output_interval_s: 0.02,
+                    output_interval_s: Some(0.02),
                     ..l.clone()
                 },
                 m.clone(),
