@@ -63,27 +63,59 @@ fn targets(path: &Path) -> Vec<std::path::PathBuf> {
     v
 }
 
-/// Draw on an SVG or a PNG sheet, by the file's extension.
+/// Draw on an SVG or a PNG sheet, by the file's extension. A PNG is the SVG rendered by
+/// resvg with the shipped font: plotters' bitmap backend spaces glyphs unevenly.
 macro_rules! with_backend {
     ($path:expr, $size:expr, |$root:ident| $body:expr) => {{
         let path: &Path = $path;
         register_font();
         (|| -> DrawResult {
-            match path.extension().and_then(|e| e.to_str()) {
-                Some("png") => {
-                    let $root = BitMapBackend::new(path, $size).into_drawing_area();
-                    $body?;
-                    $root.present().map_err(err)
-                }
-                Some("svg") => {
-                    let $root = SVGBackend::new(path, $size).into_drawing_area();
-                    $body?;
-                    $root.present().map_err(err)
-                }
-                _ => Err("expected a .svg or .png file name".to_string()),
+            let ext = path.extension().and_then(|e| e.to_str());
+            if !matches!(ext, Some("png") | Some("svg")) {
+                return Err("expected a .svg or .png file name".to_string());
             }
+            let mut svg = String::new();
+            {
+                let $root = SVGBackend::with_string(&mut svg, $size).into_drawing_area();
+                $body?;
+                $root.present().map_err(err)?;
+            }
+            let bytes = if ext == Some("png") {
+                rasterise(&svg)?
+            } else {
+                svg.into_bytes()
+            };
+            std::fs::write(path, bytes).map_err(err)
         })()
     }};
+}
+
+/// Render an SVG sheet to PNG bytes with the shipped font as every family.
+fn rasterise(svg: &str) -> Result<Vec<u8>, String> {
+    static FONTS: std::sync::OnceLock<std::sync::Arc<resvg::usvg::fontdb::Database>> =
+        std::sync::OnceLock::new();
+    let fonts = FONTS.get_or_init(|| {
+        let mut db = resvg::usvg::fontdb::Database::new();
+        db.load_font_data(FONT.to_vec());
+        db.set_sans_serif_family("DejaVu Sans");
+        db.set_serif_family("DejaVu Sans");
+        std::sync::Arc::new(db)
+    });
+    let options = resvg::usvg::Options {
+        fontdb: fonts.clone(),
+        font_family: "DejaVu Sans".into(),
+        ..Default::default()
+    };
+    let tree = resvg::usvg::Tree::from_str(svg, &options).map_err(err)?;
+    let size = tree.size().to_int_size();
+    let mut pixmap =
+        resvg::tiny_skia::Pixmap::new(size.width(), size.height()).ok_or("an empty sheet")?;
+    resvg::render(
+        &tree,
+        resvg::tiny_skia::Transform::identity(),
+        &mut pixmap.as_mut(),
+    );
+    pixmap.encode_png().map_err(err)
 }
 
 /// Fixed palette, colour-blind friendly (Okabe–Ito).
@@ -103,22 +135,119 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
 }
 
-fn err<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
+/// How the k-th series is drawn: colour, and a dash pattern (solid, dashed, dotted,
+/// dash-dot…) so that curves lying on each other (rigid and Rapier agree to 1 cm) stay
+/// distinguishable, also in grey print.
+#[derive(Clone, Copy)]
+struct LineLook {
+    colour: RGBColor,
+    /// (dash, gap) in pixels; `None`: solid.
+    dash: Option<(u32, u32)>,
+    width: u32,
 }
 
-/// The legend box, the same on every sheet.
-fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
-    chart: &mut ChartContext<'a, DB, CT>,
-    font_px: u32,
+fn look(k: usize) -> LineLook {
+    const DASHES: [Option<(u32, u32)>; 4] = [None, Some((9, 5)), Some((2, 4)), Some((14, 4))];
+    LineLook {
+        colour: PALETTE[k % PALETTE.len()],
+        dash: DASHES[k % DASHES.len()],
+        width: if k % DASHES.len() == 2 { 3 } else { 2 },
+    }
+}
+
+/// Draw a polyline in the k-th look.
+fn draw_line<'a, DB: DrawingBackend + 'a, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    points: Vec<(X::ValueType, Y::ValueType)>,
+    k: usize,
+) -> DrawResult
+where
+    X: plotters::coord::ranged1d::Ranged + plotters::coord::ranged1d::ValueFormatter<X::ValueType>,
+    Y: plotters::coord::ranged1d::Ranged + plotters::coord::ranged1d::ValueFormatter<Y::ValueType>,
+    X::ValueType: Clone + 'static,
+    Y::ValueType: Clone + 'static,
+{
+    let lk = look(k);
+    let style = ShapeStyle::from(&lk.colour).stroke_width(lk.width);
+    match lk.dash {
+        None => chart
+            .draw_series(LineSeries::new(points, style))
+            .map(|_| ())
+            .map_err(err),
+        Some((dash, gap)) => chart
+            .draw_series(DashedLineSeries::new(points, dash, gap, style))
+            .map(|_| ())
+            .map_err(err),
+    }
+}
+
+/// A legend sample of the k-th look at (x, y), 24 px long.
+fn legend_sample<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    (x, y): (i32, i32),
+    k: usize,
 ) -> DrawResult {
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", font_px))
-        .draw()
-        .map_err(err)
+    let lk = look(k);
+    let style = ShapeStyle::from(&lk.colour).stroke_width(lk.width);
+    match lk.dash {
+        None => area
+            .draw(&PathElement::new(vec![(x, y), (x + 24, y)], style))
+            .map_err(err),
+        Some((dash, gap)) => {
+            let mut s = 0;
+            while s < 24 {
+                let e = (s + dash as i32).min(24);
+                area.draw(&PathElement::new(vec![(x + s, y), (x + e, y)], style))
+                    .map_err(err)?;
+                s = e + gap as i32;
+            }
+            Ok(())
+        }
+    }
+}
+
+/// The legend as a strip of entries outside the data: a band `LEGEND_ROW_PX` high per
+/// row of entries, laid out left to right. Returns the area below it.
+fn legend_strip<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    names: &[(usize, String)],
+    font_px: u32,
+) -> Result<DrawingArea<DB, plotters::coord::Shift>, String> {
+    if names.is_empty() {
+        return Ok(area.clone());
+    }
+    let width = area.dim_in_pixel().0 as i32;
+    let char_px = (font_px as i32 * 6) / 10;
+    let row_px = font_px as i32 + 8;
+    let mut rows = vec![Vec::new()];
+    let mut x = 70;
+    for (k, name) in names {
+        let w = 32 + char_px * name.chars().count() as i32 + 18;
+        if x + w > width && !rows.last().unwrap().is_empty() {
+            rows.push(Vec::new());
+            x = 70;
+        }
+        rows.last_mut().unwrap().push((x, *k, name.clone()));
+        x += w;
+    }
+    let (top, rest) = area.split_vertically((row_px * rows.len() as i32 + 4) as u32);
+    for (r, row) in rows.iter().enumerate() {
+        let y = 4 + row_px * r as i32 + row_px / 2;
+        for (x, k, name) in row {
+            legend_sample(&top, (*x, y), *k)?;
+            top.draw(&Text::new(
+                name.clone(),
+                (*x + 30, y - font_px as i32 / 2 - 1),
+                ("sans-serif", font_px).into_font(),
+            ))
+            .map_err(err)?;
+        }
+    }
+    Ok(rest)
+}
+
+fn err<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
 }
 
 /// A short tick label: up to four significant digits, exponent form outside 1e-3…1e5.
@@ -238,6 +367,8 @@ fn lines_on<DB: DrawingBackend>(
 ) -> DrawResult {
     root.fill(&WHITE).map_err(err)?;
     let area = header(root, title, notes)?;
+    let names: Vec<(usize, String)> = series.iter().map(|s| s.name.clone()).enumerate().collect();
+    let area = legend_strip(&area, &names, 13)?;
     let (mut x0, mut x1, mut y0, mut y1) =
         bounds(series.iter().flat_map(|s| s.points.iter().copied()));
     let positive = |v: f64, lo: f64| if v > 0.0 { v } else { lo };
@@ -295,19 +426,13 @@ fn lines_on<DB: DrawingBackend>(
                             && (!log_y || *y > 0.0)
                     })
                     .collect();
-                let style = ShapeStyle::from(&c).stroke_width(2);
-                chart
-                    .draw_series(LineSeries::new(pts.clone(), style))
-                    .map_err(err)?
-                    .label(s.name.clone())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                draw_line(&mut chart, pts.clone(), k)?;
                 if pts.len() <= 12 {
                     chart
                         .draw_series(pts.iter().map(|p| Circle::new(*p, 3, c.filled())))
                         .map_err(err)?;
                 }
             }
-            legend(&mut chart, 13)?;
         }};
     }
     match (log_x, log_y) {
@@ -319,14 +444,33 @@ fn lines_on<DB: DrawingBackend>(
     Ok(())
 }
 
+/// A path for the projections: positions at times, and where it first touched the ground.
+pub struct Path3 {
+    pub name: String,
+    pub t_s: Vec<f64>,
+    pub pos_m: Vec<[f64; 3]>,
+    /// First contact with the ground (drawn as a cross); `None` if the flight never landed.
+    pub touchdown_m: Option<[f64; 3]>,
+}
+
+impl Path3 {
+    /// A flight's path: every row, and its first contact unless it ran out of time first.
+    pub fn of_flight(name: impl Into<String>, f: &crate::flight::Flight) -> Self {
+        let landed = f.stop != crate::flight::StopReason::TimeLimit || f.impact.is_some();
+        Path3 {
+            name: name.into(),
+            t_s: f.rows.iter().map(|r| r.t_s).collect(),
+            pos_m: f.rows.iter().map(|r| r.pos_m).collect(),
+            touchdown_m: landed.then(|| f.touchdown().1),
+        }
+    }
+}
+
 /// Hess's fig. 10.1 layout: top view (x, y), side view (x, z) below it, and the view along
-/// x (y, z) beside that, all at one scale (metres per pixel equal on every axis).
-pub fn projections(
-    path: &Path,
-    title: &str,
-    notes: &[String],
-    series: &[(String, Vec<[f64; 3]>)],
-) -> PlotResult {
+/// x (y, z) beside that, all at one scale (metres per pixel equal on every axis). Dots mark
+/// every whole second (labelled on the first path's top view), crosses the first contact;
+/// the legend sits in the free quarter.
+pub fn projections(path: &Path, title: &str, notes: &[String], series: &[Path3]) -> PlotResult {
     let size = (2 * PANEL + 40, 2 * PANEL + 60 + 16 * notes.len() as u32);
     for p in targets(path) {
         atomically(&p, |tmp| {
@@ -340,15 +484,28 @@ pub fn projections(
 
 const PANEL: u32 = 380;
 
+/// Indices of the first rows at or after each whole second (from 1 s).
+fn second_marks(t_s: &[f64]) -> Vec<(usize, u32)> {
+    let mut out = Vec::new();
+    let mut next = 1.0;
+    for (i, t) in t_s.iter().enumerate() {
+        if *t >= next - 1e-9 {
+            out.push((i, next as u32));
+            next = t.floor() + 1.0;
+        }
+    }
+    out
+}
+
 fn projections_on<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
     notes: &[String],
-    series: &[(String, Vec<[f64; 3]>)],
+    series: &[Path3],
 ) -> DrawResult {
     root.fill(&WHITE).map_err(err)?;
     let area = header(root, title, notes)?;
-    let all = || series.iter().flat_map(|s| s.1.iter());
+    let all = || series.iter().flat_map(|s| s.pos_m.iter());
     let lo = |k: usize| all().map(|p| p[k]).fold(f64::MAX, f64::min);
     let hi = |k: usize| all().map(|p| p[k]).fold(f64::MIN, f64::max);
     let (lx, ly, lz) = ((lo(0), hi(0)), (lo(1), hi(1)), (lo(2).min(0.0), hi(2)));
@@ -382,18 +539,46 @@ fn projections_on<DB: DrawingBackend>(
             .configure_mesh()
             .x_desc(xl)
             .y_desc(yl)
+            .light_line_style(RGBColor(238, 238, 238))
             .label_style(("sans-serif", 11))
             .draw()
             .map_err(err)?;
-        for (k, (label, pts)) in series.iter().enumerate() {
-            let c = PALETTE[k % PALETTE.len()];
-            let style = ShapeStyle::from(&c).stroke_width(2);
+        for (k, s) in series.iter().enumerate() {
+            let c = look(k).colour;
+            draw_line(
+                &mut chart,
+                s.pos_m.iter().map(|p| (p[a], p[b])).collect(),
+                k,
+            )?;
+            let marks = second_marks(&s.t_s);
             chart
-                .draw_series(LineSeries::new(pts.iter().map(|p| (p[a], p[b])), style))
-                .map_err(err)?
-                .label(label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            if let Some(p) = pts.first() {
+                .draw_series(
+                    marks
+                        .iter()
+                        .map(|(i, _)| Circle::new((s.pos_m[*i][a], s.pos_m[*i][b]), 3, c.filled())),
+                )
+                .map_err(err)?;
+            if k == 0 && slot == 0 {
+                chart
+                    .draw_series(marks.iter().map(|(i, sec)| {
+                        Text::new(
+                            format!("{sec} s"),
+                            (s.pos_m[*i][a], s.pos_m[*i][b]),
+                            ("sans-serif", 11).into_font().color(&c),
+                        )
+                    }))
+                    .map_err(err)?;
+            }
+            if let Some(p) = s.touchdown_m {
+                chart
+                    .draw_series(std::iter::once(Cross::new(
+                        (p[a], p[b]),
+                        6,
+                        c.stroke_width(3),
+                    )))
+                    .map_err(err)?;
+            }
+            if let Some(p) = s.pos_m.first() {
                 chart
                     .draw_series(std::iter::once(Circle::new(
                         (p[a], p[b]),
@@ -403,25 +588,30 @@ fn projections_on<DB: DrawingBackend>(
                     .map_err(err)?;
             }
         }
-        if slot == 0 {
-            legend(&mut chart, 12)?;
-        }
     }
-    // The free quarter states the scale.
-    panels[1]
-        .draw(&Text::new(
-            format!("one scale on all axes: {:.1} m across each panel", span),
-            (20, 40),
+    // The free quarter holds the legend and the key.
+    let key = &panels[1];
+    let mut y = 30;
+    for line in [
+        format!("one scale on all axes: {span:.1} m across each panel"),
+        "black dot: launch point; small dots: every second".to_string(),
+        "cross: first contact with the ground".to_string(),
+    ] {
+        key.draw(&Text::new(line, (20, y), ("sans-serif", 13).into_font()))
+            .map_err(err)?;
+        y += 20;
+    }
+    y += 10;
+    for (k, s) in series.iter().enumerate() {
+        legend_sample(key, (20, y + 7), k)?;
+        key.draw(&Text::new(
+            s.name.clone(),
+            (52, y),
             ("sans-serif", 13).into_font(),
         ))
         .map_err(err)?;
-    panels[1]
-        .draw(&Text::new(
-            "black dot: launch point".to_string(),
-            (20, 60),
-            ("sans-serif", 13).into_font(),
-        ))
-        .map_err(err)?;
+        y += 20;
+    }
     Ok(())
 }
 
@@ -493,30 +683,26 @@ fn heatmap_on<DB: DrawingBackend>(
     contour_rows: usize,
 ) -> DrawResult {
     root.fill(&WHITE).map_err(err)?;
+    // Cells are drawn in index space (cell ix spans ix ± ½), so that ticks fall on the
+    // grid values themselves, whatever their spacing.
+    let ix_of: Vec<f64> = (0..xs.len()).map(|i| i as f64).collect();
+    let iy_of: Vec<f64> = (0..ys.len()).map(|i| i as f64).collect();
+    let segs = contour_segments(&ix_of, &iy_of, values, level, contour_rows);
+    let unit = value_label
+        .rsplit_once('(')
+        .and_then(|(_, u)| u.strip_suffix(')'))
+        .map(|u| format!(" {u}"))
+        .unwrap_or_default();
     let mut notes = notes.to_vec();
     notes.push(format!(
-        "colour: {value_label} (pale low, dark red high); black line: the {level} contour"
+        "colour and number: {value_label} (pale low, dark red high); {}",
+        if segs.is_empty() {
+            format!("no neighbouring cells straddle {level}{unit}, so no contour is drawn")
+        } else {
+            format!("black line: where it equals {level}{unit} (interpolated between cell centres)")
+        }
     ));
     let area = header(root, title, &notes)?;
-    let edges = |v: &[f64]| -> Vec<f64> {
-        let n = v.len();
-        let mut e = Vec::with_capacity(n + 1);
-        e.push(if n > 1 {
-            v[0] - 0.5 * (v[1] - v[0])
-        } else {
-            v[0] - 0.5
-        });
-        for k in 0..n.saturating_sub(1) {
-            e.push(0.5 * (v[k] + v[k + 1]));
-        }
-        e.push(if n > 1 {
-            v[n - 1] + 0.5 * (v[n - 1] - v[n - 2])
-        } else {
-            v[0] + 0.5
-        });
-        e
-    };
-    let (ex, ey) = (edges(xs), edges(ys));
     let finite: Vec<f64> = values
         .iter()
         .flatten()
@@ -529,36 +715,37 @@ fn heatmap_on<DB: DrawingBackend>(
         .margin(12)
         .x_label_area_size(45)
         .y_label_area_size(if y_names.is_empty() { 80 } else { 110 })
-        .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
+        .build_cartesian_2d(-0.5..xs.len() as f64 - 0.5, -0.5..ys.len() as f64 - 0.5)
         .map_err(err)?;
-    let name_of = |y: &f64| -> String {
-        let k = y.round();
-        if !y_names.is_empty() && (y - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < y_names.len() {
-            y_names[k as usize].clone()
-        } else if y_names.is_empty() {
-            let t = format!("{y:.3}");
-            t.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            String::new()
-        }
+    let at_index = |v: &f64, n: usize| -> Option<usize> {
+        let k = v.round();
+        ((v - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < n).then_some(k as usize)
+    };
+    let x_tick = |v: &f64| {
+        at_index(v, xs.len())
+            .map(|i| tick(xs[i]))
+            .unwrap_or_default()
+    };
+    let y_tick = |v: &f64| match at_index(v, ys.len()) {
+        Some(i) if !y_names.is_empty() => y_names.get(i).cloned().unwrap_or_default(),
+        Some(i) => tick(ys[i]),
+        None => String::new(),
     };
     chart
         .configure_mesh()
         .disable_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
-        .x_labels(xs.len().max(2) * 2)
-        .y_labels(if y_names.is_empty() {
-            10
-        } else {
-            4 * y_names.len() + 1
-        })
-        .y_label_formatter(&name_of)
+        .x_labels(xs.len().max(2))
+        .y_labels(ys.len().max(2))
+        .x_label_formatter(&x_tick)
+        .y_label_formatter(&y_tick)
         .label_style(("sans-serif", 13))
         .draw()
         .map_err(err)?;
     for (iy, row) in values.iter().enumerate() {
         for (ix, v) in row.iter().enumerate() {
+            let (cx, cy) = (ix as f64, iy as f64);
             let c = if v.is_finite() {
                 sequential(*v, lo, hi)
             } else {
@@ -566,26 +753,27 @@ fn heatmap_on<DB: DrawingBackend>(
             };
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])],
+                    [(cx - 0.5, cy - 0.5), (cx + 0.5, cy + 0.5)],
                     c.filled(),
                 )))
                 .map_err(err)?;
+            let text = if v.is_finite() {
+                format!("{v:.3}")
+            } else {
+                "failed".to_string()
+            };
+            let dark = (v - lo) / (hi - lo) > 0.6;
             chart
                 .draw_series(std::iter::once(Text::new(
-                    format!("{v:.3}"),
-                    (xs[ix], ys[iy]),
+                    text,
+                    (cx - 0.2, cy),
                     ("sans-serif", 12)
                         .into_font()
-                        .color(if (v - lo) / (hi - lo) > 0.6 {
-                            &WHITE
-                        } else {
-                            &BLACK
-                        }),
+                        .color(if dark { &WHITE } else { &BLACK }),
                 )))
                 .map_err(err)?;
         }
     }
-    let segs = contour_segments(xs, ys, values, level, contour_rows);
     for s in segs {
         chart
             .draw_series(std::iter::once(PathElement::new(s, BLACK.stroke_width(3))))
@@ -660,6 +848,17 @@ fn sheet_on<DB: DrawingBackend>(
 ) -> DrawResult {
     root.fill(&WHITE).map_err(err)?;
     let area = header(root, title, notes)?;
+    // One legend for the sheet, above the panels: its series are the same in every panel.
+    let mut names: Vec<(usize, String)> = Vec::new();
+    for (_, series) in panels {
+        for (k, s) in series.iter().enumerate() {
+            if !s.points.is_empty() && !names.iter().any(|(j, _)| *j == k) {
+                names.push((k, s.name.clone()));
+            }
+        }
+    }
+    names.sort();
+    let area = legend_strip(&area, &names, 13)?;
     let cells = area.split_evenly((panels.len().div_ceil(2), 2));
     for ((y_label, series), cell) in panels.iter().zip(cells.iter()) {
         let (x0, x1, y0, y1) = bounds(series.iter().flat_map(|s| s.points.iter().copied()));
@@ -677,24 +876,197 @@ fn sheet_on<DB: DrawingBackend>(
             .draw()
             .map_err(err)?;
         for (k, s) in series.iter().enumerate() {
-            // An empty series keeps its colour slot, so that a model has one colour.
+            // An empty series keeps its slot, so that a model has one look.
             if s.points.is_empty() {
                 continue;
             }
-            let style = ShapeStyle::from(&PALETTE[k % PALETTE.len()]).stroke_width(2);
-            chart
-                .draw_series(LineSeries::new(
-                    s.points
-                        .iter()
-                        .copied()
-                        .filter(|p| p.0.is_finite() && p.1.is_finite()),
-                    style,
-                ))
-                .map_err(err)?
-                .label(s.name.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            let pts = s
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
+            draw_line(&mut chart, pts, k)?;
         }
-        legend(&mut chart, 11)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp(name: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("boomerang-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d.join(name)
+    }
+
+    fn svg_texts(svg: &str) -> Vec<String> {
+        svg.split("<text")
+            .skip(1)
+            .filter_map(|t| t.split_once('>').and_then(|(_, r)| r.split_once("</text>")))
+            .map(|(t, _)| t.trim().to_string())
+            .collect()
+    }
+
+    /// Ticks on the grid values, not on cell edges; the contour is promised only when drawn.
+    #[test]
+    fn heatmap_ticks_are_grid_values_and_the_contour_note_is_honest() {
+        let p = temp("heat.svg");
+        let (xs, ys) = (
+            vec![8.0, 12.0, 16.0],
+            vec![90.0, 110.0, 130.0, 150.0, 170.0],
+        );
+        let far: Vec<Vec<f64>> = ys
+            .iter()
+            .map(|y| xs.iter().map(|x| x + y).collect())
+            .collect();
+        heatmap(
+            &p,
+            "t",
+            &[],
+            "x",
+            "y",
+            &xs,
+            &ys,
+            &far,
+            2.0,
+            "d (m)",
+            &[],
+            usize::MAX,
+        )
+        .unwrap();
+        let svg = std::fs::read_to_string(&p).unwrap();
+        let texts = svg_texts(&svg);
+        for v in ["8", "12", "16", "90", "110", "130", "150", "170"] {
+            assert!(texts.iter().any(|t| t == v), "tick {v} missing: {texts:?}");
+        }
+        for edge in ["100", "120", "10", "14"] {
+            assert!(
+                !texts.iter().any(|t| t == edge),
+                "edge tick {edge}: {texts:?}"
+            );
+        }
+        assert!(
+            svg.contains("no contour is drawn"),
+            "no crossing, no promise"
+        );
+        let near: Vec<Vec<f64>> = ys
+            .iter()
+            .map(|y| xs.iter().map(|x| (x - 12.0) + (y - 130.0) / 20.0).collect())
+            .collect();
+        heatmap(
+            &p,
+            "t",
+            &[],
+            "x",
+            "y",
+            &xs,
+            &ys,
+            &near,
+            2.0,
+            "d (m)",
+            &[],
+            usize::MAX,
+        )
+        .unwrap();
+        let svg = std::fs::read_to_string(&p).unwrap();
+        assert!(
+            svg.contains("where it equals 2 m"),
+            "the unit goes with the level"
+        );
+    }
+
+    /// Series lying on each other stay distinguishable (the second one is dashed), and the
+    /// legend is outside the data (above the plotting area).
+    #[test]
+    fn coincident_series_are_distinguishable_and_the_legend_is_off_the_data() {
+        let p = temp("lines.svg");
+        let pts: Vec<(f64, f64)> = (0..100)
+            .map(|i| (i as f64, (i as f64 * 0.1).sin()))
+            .collect();
+        let series = [
+            Series {
+                name: "rigid".into(),
+                points: pts.clone(),
+            },
+            Series {
+                name: "rapier".into(),
+                points: pts,
+            },
+        ];
+        lines(&p, "t", &[], "x (s)", "y (m)", &series, false, false).unwrap();
+        let svg = std::fs::read_to_string(&p).unwrap();
+        let c = |k: usize| {
+            let RGBColor(r, g, b) = PALETTE[k];
+            format!("#{r:02X}{g:02X}{b:02X}")
+        };
+        let count = |colour: &str| svg.matches(&format!("stroke=\"{colour}\"")).count();
+        assert!(
+            count(&c(0)) >= 1 && count(&c(0)) <= 3,
+            "solid: one path plus the legend"
+        );
+        assert!(
+            count(&c(1)) > 20,
+            "dashed: many dashes, got {}",
+            count(&c(1))
+        );
+        // Every legend label sits above the top of the plotting area (its highest tick).
+        let y_of = |needle: &str| -> f64 {
+            svg.split("<text")
+                .skip(1)
+                .find(|t| {
+                    t.split_once('>')
+                        .and_then(|(_, r)| r.split_once("</text>"))
+                        .is_some_and(|(c, _)| c.trim() == needle)
+                })
+                .and_then(|t| t.split("y=\"").nth(1))
+                .and_then(|y| y.split('"').next())
+                .and_then(|y| y.parse().ok())
+                .unwrap_or_else(|| panic!("no text {needle}"))
+        };
+        let top_tick = y_of("1");
+        assert!(y_of("rigid") < top_tick && y_of("rapier") < top_tick);
+    }
+
+    /// Whole seconds are marked and labelled, the first contact gets a cross.
+    #[test]
+    fn projections_mark_seconds_and_first_contact() {
+        let p = temp("paths.svg");
+        let t: Vec<f64> = (0..=250).map(|i| i as f64 * 0.01).collect();
+        let path = Path3 {
+            name: "one".into(),
+            pos_m: t
+                .iter()
+                .map(|t| [t.cos(), t.sin(), 2.0 - 0.8 * t])
+                .collect(),
+            t_s: t,
+            touchdown_m: Some([2.5f64.cos(), 2.5f64.sin(), 0.0]),
+        };
+        projections(&p, "t", &[], &[path]).unwrap();
+        let texts = svg_texts(&std::fs::read_to_string(&p).unwrap());
+        assert!(texts.iter().any(|t| t == "1 s") && texts.iter().any(|t| t == "2 s"));
+        assert!(!texts.iter().any(|t| t == "3 s"));
+        assert!(texts.iter().any(|t| t.contains("first contact")));
+    }
+
+    /// PNG is the SVG rendered with the shipped font: text is drawn (dark pixels in the
+    /// title band) at the sheet's size.
+    #[test]
+    fn png_is_rendered_with_text() {
+        let p = temp("lines.png");
+        let series = [Series {
+            name: "a".into(),
+            points: vec![(0.0, 0.0), (1.0, 1.0)],
+        }];
+        lines(&p, "A title", &[], "x (s)", "y (m)", &series, false, false).unwrap();
+        let bytes = std::fs::read(&p).unwrap();
+        let img = resvg::tiny_skia::Pixmap::decode_png(&bytes).unwrap();
+        assert_eq!((img.width(), img.height()), (900, 560));
+        let dark = (0..28 * 900)
+            .filter(|i| img.pixels()[*i].red() < 100)
+            .count();
+        assert!(dark > 100, "title pixels: {dark}");
+    }
 }

@@ -60,8 +60,16 @@ fn bounds(c: f64, name: &str) -> (f64, f64) {
     }
 }
 
+/// Where a search stands, after each flight.
+#[derive(Debug, Clone, Copy)]
+pub struct SearchProgress {
+    pub flights: usize,
+    pub best_miss_m: f64,
+}
+
 /// Search `free` keys of `base` (a complete launch file; `source` names it in errors) for a
 /// launch that lands back at the thrower in the model `config`, within `max_flights`.
+/// `progress` hears of every flight flown (the start is the first; `max_flights` in all).
 pub fn find_return(
     c: &Compiled,
     base: &LaunchFile,
@@ -69,6 +77,7 @@ pub fn find_return(
     free: &[String],
     config: &ModelConfig,
     max_flights: usize,
+    progress: &mut dyn FnMut(SearchProgress),
 ) -> Result<ReturnFound, Error> {
     let flag = |expected: String, got: String| {
         Error::Input(InputError::Flag {
@@ -131,9 +140,25 @@ pub fn find_return(
             Err(_) => 1e6,
         }
     };
-    let start_miss_m = miss(&x0);
-    let mut f = |x: &[f64]| miss(x);
+    let mut best_m = f64::INFINITY;
+    let mut flown = 0;
+    let mut first_m = f64::NAN;
+    let mut f = |x: &[f64]| {
+        let m = miss(x);
+        flown += 1;
+        if flown == 1 {
+            first_m = m;
+        }
+        best_m = best_m.min(m);
+        progress(SearchProgress {
+            flights: flown,
+            best_miss_m: best_m,
+        });
+        m
+    };
+    // The simplex's first vertex is the start.
     let (x, miss_m, flights) = crate::search::nelder_mead(&mut f, &x0, &steps, max_flights, 1e-4);
+    let start_miss_m = first_m;
     let x = clamp(&x).0;
     Ok(ReturnFound {
         launch: launch_at(&x),

@@ -4,16 +4,26 @@
 //! function). Written by hand: a few dozen lines, where a crate (argmin) would bring a
 //! framework for one small minimiser.
 
-/// Minimise `f` from `x0` with initial steps `step`; at most `max_evals` evaluations.
-/// Returns (best point, best value, evaluations).
+/// Minimise `f` from `x0` with initial steps `step`; at most `max_evals` evaluations of
+/// `f` (a move that would pass the budget sees +∞ instead). Returns (best point, best
+/// value, evaluations).
 pub fn nelder_mead(
-    f: &mut dyn FnMut(&[f64]) -> f64,
+    f_budgeted: &mut dyn FnMut(&[f64]) -> f64,
     x0: &[f64],
     step: &[f64],
     max_evals: usize,
     f_tol: f64,
 ) -> (Vec<f64>, f64, usize) {
     let n = x0.len();
+    let mut spent = 0;
+    let mut f = |x: &[f64]| {
+        if spent < max_evals {
+            spent += 1;
+            f_budgeted(x)
+        } else {
+            f64::INFINITY
+        }
+    };
     let mut pts: Vec<Vec<f64>> = vec![x0.to_vec()];
     for i in 0..n {
         let mut p = x0.to_vec();
@@ -84,7 +94,7 @@ pub fn nelder_mead(
     let best = (0..=n)
         .min_by(|&a, &b| vals[a].total_cmp(&vals[b]))
         .unwrap_or(0);
-    (pts[best].clone(), vals[best], evals)
+    (pts[best].clone(), vals[best], evals.min(spent))
 }
 
 #[cfg(test)]
@@ -100,6 +110,21 @@ mod tests {
             (x[0] - 1.0).abs() < 1e-3 && (x[1] - 1.0).abs() < 1e-3,
             "{x:?}"
         );
+    }
+
+    #[test]
+    fn keeps_to_its_budget() {
+        for budget in [1, 2, 3, 7, 40] {
+            let mut calls = 0;
+            let mut f = |x: &[f64]| {
+                calls += 1;
+                (x[0] - 3.0).powi(2) + (x[1] + 1.0).powi(2)
+            };
+            let (_, v, evals) = nelder_mead(&mut f, &[0.0, 0.0], &[1.0, 1.0], budget, 0.0);
+            assert_eq!(calls, budget);
+            assert_eq!(evals, budget);
+            assert!(v.is_finite() && v <= 10.0);
+        }
     }
 
     #[test]

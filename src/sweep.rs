@@ -43,6 +43,27 @@ fn flag(field: &str, expected: &str, got: impl std::fmt::Display) -> Error {
     })
 }
 
+/// A sweep key as an axis name with its unit (the key itself if unknown).
+pub fn axis_label(key: &str) -> String {
+    match key {
+        "spin_rev_s" => "spin at launch (rev/s)",
+        "speed_m_s" => "speed at launch (m/s)",
+        "alpha_deg" => "angle of incidence α (deg)",
+        "theta_deg" => "inclination θ (deg)",
+        "phi_deg" => "angle φ (deg)",
+        "psi_deg" => "throw direction ψ (deg)",
+        "z_m" => "launch height z (m)",
+        "wind.speed_m_s" => "wind speed (m/s)",
+        "wind.gradient_per_s" => "wind gradient (1/s)",
+        "wind.direction_deg" => "wind direction (deg)",
+        "air.density_kg_m3" => "air density (kg/m³)",
+        "air.gravity_m_s2" => "gravity (m/s²)",
+        "elbow_angle_deg" => "elbow angle (deg)",
+        other => other,
+    }
+    .to_string()
+}
+
 /// NAME=START:STOP:N (N ≥ 1 values, evenly spaced, both ends included).
 pub fn parse_vary(s: &str) -> Result<Vary, Error> {
     let bad = || flag("--vary", "NAME=START:STOP:N, e.g. spin_rev_s=8:16:5", s);
@@ -487,28 +508,42 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
                     .map(|r| (r[1].parse().unwrap_or(f64::NAN), col(r, name)))
                     .collect()
             };
-            plot::lines(
+            // Metres and seconds on separate panels; the flight time keeps its own look.
+            let none = || Series {
+                name: String::new(),
+                points: Vec::new(),
+            };
+            plot::sheet(
                 path,
-                &format!("Sweep over {}", a.vary[0].name),
+                &format!("Sweep over {}", axis_label(&a.vary[0].name)),
                 &note,
-                &a.vary[0].name,
-                "m or s",
+                &axis_label(&a.vary[0].name),
                 &[
-                    Series {
-                        name: "distance from thrower (m)".into(),
-                        points: pts("distance_from_thrower_m"),
-                    },
-                    Series {
-                        name: "max range (m)".into(),
-                        points: pts("max_range_m"),
-                    },
-                    Series {
-                        name: "flight time (s)".into(),
-                        points: pts("flight_time_s"),
-                    },
+                    (
+                        "distance (m)".into(),
+                        vec![
+                            Series {
+                                name: "distance from the thrower at landing".into(),
+                                points: pts("distance_from_thrower_m"),
+                            },
+                            Series {
+                                name: "largest range".into(),
+                                points: pts("max_range_m"),
+                            },
+                        ],
+                    ),
+                    (
+                        "flight time (s)".into(),
+                        vec![
+                            none(),
+                            none(),
+                            Series {
+                                name: "flight time".into(),
+                                points: pts("flight_time_s"),
+                            },
+                        ],
+                    ),
                 ],
-                false,
-                false,
             )
             .map_err(Error::from)
         }
@@ -526,11 +561,12 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
                 path,
                 &format!(
                     "Distance from the thrower at landing over {} and {}",
-                    a.vary[0].name, a.vary[1].name
+                    axis_label(&a.vary[0].name),
+                    axis_label(&a.vary[1].name)
                 ),
                 &note,
-                &a.vary[1].name,
-                &a.vary[0].name,
+                &axis_label(&a.vary[1].name),
+                &axis_label(&a.vary[0].name),
                 xs,
                 ys,
                 &grid,
@@ -552,6 +588,19 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every key a sweep can vary gets an axis name with its unit, not the raw key.
+    #[test]
+    fn every_sweep_key_has_an_axis_name_with_a_unit() {
+        for key in LAUNCH_KEYS
+            .iter()
+            .chain(std::iter::once(&"elbow_angle_deg"))
+        {
+            let label = axis_label(key);
+            assert_ne!(label, *key);
+            assert!(label.ends_with(')'), "{key}: {label}");
+        }
+    }
 
     #[test]
     fn vary_and_shard_parse_and_refuse() {

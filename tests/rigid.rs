@@ -765,7 +765,10 @@ fn default_output_interval_resolves_the_spin() {
             .fold(0.0, f64::max);
         let step_max = f.max_nutation_deg().unwrap();
         eprintln!("{model}: rows {dt} s, nutation rows {rows_max} vs steps {step_max}");
-        assert!(rows_max > 0.9 * step_max, "{model}: {rows_max} vs {step_max}");
+        assert!(
+            rows_max > 0.9 * step_max,
+            "{model}: {rows_max} vs {step_max}"
+        );
     }
     let s = models::fly(&c, &l, &ModelConfig::new(Model::Smoothed)).unwrap();
     assert!((spacing(&s) - SMOOTHED_OUTPUT_INTERVAL_S).abs() < 1e-9);

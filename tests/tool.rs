@@ -518,3 +518,33 @@ fn hints_warnings_and_announcements() {
     assert!(err.contains("warning: spin 1000.0 rev/s"), "{err}");
     assert!(err.contains(&format!("wrote {}", csv.display())), "{err}");
 }
+
+/// `return` reports every flight as it goes (its progress bar): one report per flight, in
+/// order, with the best miss so far never rising and ending at the miss it reports.
+#[test]
+fn return_search_reports_each_flight() {
+    use boomerang::launch::hess_default;
+    use boomerang::models::{Compiled, Model, ModelConfig};
+    let c = Compiled::load(std::path::Path::new("boomerangs/hess-6402.toml")).unwrap();
+    let mut seen = Vec::new();
+    let found = boomerang::returning::find_return(
+        &c,
+        &hess_default(),
+        std::path::Path::new("test"),
+        &["theta_deg".to_string(), "psi_deg".to_string()],
+        &ModelConfig::new(Model::Smoothed),
+        12,
+        &mut |p| seen.push(p),
+    )
+    .unwrap();
+    assert_eq!(seen.len(), 12, "one report per flight, the budget kept");
+    assert_eq!(found.flights, 12);
+    for (k, p) in seen.iter().enumerate() {
+        assert_eq!(p.flights, k + 1);
+    }
+    assert!(seen
+        .windows(2)
+        .all(|w| w[1].best_miss_m <= w[0].best_miss_m));
+    assert!((seen.last().unwrap().best_miss_m - found.miss_m).abs() < 1e-9);
+    assert!((seen[0].best_miss_m - found.start_miss_m).abs() < 1e-12);
+}

@@ -371,6 +371,9 @@ pub(super) struct ReturnArgs {
     /// Write the launch found as a launch file.
     #[arg(long)]
     pub(super) out: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub(super) no_progress: bool,
     #[command(flatten)]
     pub(super) aero: AeroFlags,
     #[command(flatten)]

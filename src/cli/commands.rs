@@ -407,6 +407,16 @@ pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
         "searching for a return: up to {} {} flights (one at a time; can take a minute)…",
         args.max_flights, args.model
     );
+    let pb = if args.no_progress {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(args.max_flights as u64)
+    };
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("[{bar:40}] {pos}/{len} flights, {msg}, ETA {eta}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
     let found = boomerang::returning::find_return(
         &c,
         &base,
@@ -414,7 +424,13 @@ pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
         &args.free,
         &config,
         args.max_flights,
-    )?;
+        &mut |p| {
+            pb.set_position(p.flights as u64);
+            pb.set_message(format!("best miss {:.3} m", p.best_miss_m));
+        },
+    );
+    pb.finish_and_clear();
+    let found = found?;
     let mut toml_text = String::from("# found by `boomerang return`\n");
     for (name, from, to) in &found.changes {
         toml_text += &format!("# free: {name} {from:.6} -> {to:.6}\n");
@@ -483,9 +499,9 @@ pub(super) fn flight_plots(
 ) -> Result<(), Error> {
     use boomerang::plot::{self, Series};
     let note = launch_note(b, l);
-    let paths: Vec<(String, Vec<[f64; 3]>)> = flights
+    let paths: Vec<plot::Path3> = flights
         .iter()
-        .map(|f| (f.model.clone(), f.rows.iter().map(|r| r.pos_m).collect()))
+        .map(|f| plot::Path3::of_flight(f.model.clone(), f))
         .collect();
     plot::projections(
         path,

@@ -134,7 +134,7 @@ pub(super) fn hess_launch(
             max_alpha,
             max_nut
         );
-        paths.push((m.name(), path3(f)));
+        paths.push(Path3::of_flight(m.name(), f));
         alphas.push(Series {
             name: m.name(),
             points: f.rows.iter().map(|r| (r.t_s, r.alpha_deg)).collect(),

@@ -3,8 +3,7 @@
 //! Hess's launches with each option in every model, on both readings of hess-6402.
 
 use super::{
-    cols, g, hess_launch_files, launch_note, ok, parse_model, path3, Outcome, Params, RunSpec,
-    Runner,
+    cols, g, hess_launch_files, launch_note, ok, parse_model, Outcome, Params, RunSpec, Runner,
 };
 use boomerang::aero::inflow::{
     dynamic_matrix, dynamic_rate, l_matrix, solve_quasi_steady, Disk, InflowState, RotorLoads,
@@ -12,7 +11,7 @@ use boomerang::aero::inflow::{
 use boomerang::aero::{AeroSettings, Conditions, InflowModel, ReversedLoad};
 use boomerang::flight::Flight;
 use boomerang::launch::Launch;
-use boomerang::plot::{self, Series};
+use boomerang::plot::{self, Path3, Series};
 use boomerang::tables::{phase_average_balanced, Coeffs, Quadrature};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
@@ -561,7 +560,7 @@ fn plot_launch(
     for &i in &picked {
         if let Ok(f) = &flights[i] {
             let label = format!("{}, {}", labels[i].2, labels[i].3);
-            paths.push((label.clone(), path3(f)));
+            paths.push(Path3::of_flight(label.clone(), f));
             thetas.push(Series {
                 name: label,
                 points: f.airborne().iter().map(|r| (r.t_s, r.theta_deg)).collect(),

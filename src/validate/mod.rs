@@ -24,7 +24,7 @@ use boomerang::flight::{horizontal_distance_m, Flight, Impact};
 use boomerang::launch::{hess_default, AirFile, Launch, LaunchFile};
 use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::ode::Tolerance;
-use boomerang::plot::{self, Series};
+use boomerang::plot::{self, Path3, Series};
 use boomerang::rapier_model::{GyroMode, RapierOptions};
 use boomerang::rigid::{self, BodyState, RigidBoomerang, REFERENCE_TOLERANCE};
 use boomerang::smoothed::{CoefficientSource, SmoothedModel};
@@ -327,10 +327,6 @@ fn g(x: f64) -> String {
     } else {
         format!("{x:.3e}")
     }
-}
-
-fn path3(f: &Flight) -> Vec<[f64; 3]> {
-    f.rows.iter().map(|r| r.pos_m).collect()
 }
 
 fn launch_note(b: &Boomerang, l: &Launch) -> String {

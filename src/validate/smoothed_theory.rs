@@ -64,11 +64,15 @@ pub(super) fn scaling(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Re
             );
             rows.push(vec![m.name(), g(f), g(dev), g(t_ratio)]);
             if f == factors[factors.len() - 1] {
-                top.push((format!("{} base", m.name()), path3(f0)));
-                top.push((
-                    format!("{} scaled f = {f}, ÷ f", m.name()),
-                    fs.rows.iter().map(|r| r.pos_m.map(|x| x / f)).collect(),
-                ));
+                top.push(Path3::of_flight(format!("{} base", m.name()), f0));
+                // The scaled flight at base scale: positions ÷ f at times ÷ √f.
+                let scaled = Path3::of_flight(format!("{} scaled f = {f}, ÷ f", m.name()), fs);
+                top.push(Path3 {
+                    t_s: scaled.t_s.iter().map(|t| t / f.sqrt()).collect(),
+                    pos_m: scaled.pos_m.iter().map(|p| p.map(|x| x / f)).collect(),
+                    touchdown_m: scaled.touchdown_m.map(|p| p.map(|x| x / f)),
+                    ..scaled
+                });
             }
         }
     }
@@ -292,8 +296,8 @@ pub(super) fn wind(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Resul
             g(c[1]),
             g(drift),
         ]);
-        paths.push((format!("{} still", m.name()), path3(fs)));
-        paths.push((format!("{} wind", m.name()), path3(fw)));
+        paths.push(Path3::of_flight(format!("{} still", m.name()), fs));
+        paths.push(Path3::of_flight(format!("{} wind", m.name()), fw));
     }
     o.tables.push((
         "Wind (w0 = 1 m/s, w1 = 0.1 /s, β = 45°) against still air".into(),

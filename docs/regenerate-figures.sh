@@ -1,0 +1,16 @@
+#!/bin/sh
+# Regenerates the README's figures in docs/img/ (run from the repository root).
+set -eu
+cargo build --release --quiet
+b=target/release/boomerang
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+$b compare boomerangs/hess-6402.toml --plot docs/img/compare.png > /dev/null
+$b fly boomerangs/hess-6402.toml --model rigid --plot docs/img/fly.png > /dev/null
+$b sweep boomerangs/classic-110.toml --vary elbow_angle_deg=90:170:5 --vary spin_rev_s=8:16:3 \
+  --out "$tmp/sweep.csv" --plot docs/img/sweep.png --no-progress > /dev/null
+for id in smoothing-map torque-free; do
+  $b validate --only $id --png --out-dir "$tmp/validate" --no-progress > /dev/null
+done
+cp "$tmp/validate/smoothing-map/divergence-map.png" docs/img/validate-divergence-map.png
+cp "$tmp/validate/torque-free/nutation-stable.png" docs/img/validate-torque-free.png
