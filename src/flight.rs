@@ -52,6 +52,9 @@ pub struct Row {
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct RigidExtras {
     pub omega_body_rad_s: [f64; 3],
+    /// Attitude: the rotation from body (principal) axes to the world, as a unit
+    /// quaternion [w, x, y, z] (for playback; not a CSV column).
+    pub attitude_wxyz: [f64; 4],
     pub nutation_deg: f64,
     pub contact: bool,
 }

@@ -25,6 +25,7 @@ pub mod spline;
 pub mod tables;
 pub mod trim;
 pub mod vassberg;
+pub mod view;
 
 pub use error::{Error, InputError, Result, SimError};
 pub use model::Boomerang;

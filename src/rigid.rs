@@ -461,6 +461,7 @@ pub fn row(
         rhs_evals: None,
         rigid: Some(RigidExtras {
             omega_body_rad_s: [w.x, w.y, w.z],
+            attitude_wxyz: [s.attitude.w, s.attitude.i, s.attitude.j, s.attitude.k],
             nutation_deg: nutation.to_degrees(),
             contact,
         }),

@@ -178,6 +178,14 @@ pub(super) struct FlyArgs {
     /// (.svg or .png) and a time-series sheet to FILE-series.svg|png.
     #[arg(long)]
     pub(super) plot: Option<PathBuf>,
+    /// Write a 3-D playback page (one self-contained .html file; open it in a browser,
+    /// FILE.html#t=2.5 opens paused at t = 2.5 s).
+    #[arg(long)]
+    pub(super) view: Option<PathBuf>,
+    /// Write the flight as an animated glTF 2.0 binary (.glb: the boomerang's mesh with
+    /// translation and rotation keyframes; full-body models only).
+    #[arg(long)]
+    pub(super) gltf: Option<PathBuf>,
     /// Relative and absolute tolerance of the adaptive integrator (smoothed, vassberg,
     /// rigid; defaults 1e-7 smoothed, 1e-9 rigid).
     #[arg(long)]
@@ -398,6 +406,10 @@ pub(super) struct CompareArgs {
     /// Overlay the paths (Hess's fig. 10.1 layout) in FILE.svg|png, series in FILE-series.
     #[arg(long)]
     pub(super) plot: Option<PathBuf>,
+    /// Write a 3-D playback page of every model at once (one self-contained .html file;
+    /// FILE.html#t=2.5 opens paused at t = 2.5 s).
+    #[arg(long)]
+    pub(super) view: Option<PathBuf>,
     /// The comparison table as CSV.
     #[arg(long)]
     pub(super) out: Option<PathBuf>,

@@ -232,12 +232,45 @@ pub(super) fn fly(args: &FlyArgs) -> Result<(), Error> {
     if let Some(p) = &args.out {
         check_out_path("--out", p)?;
     }
-    let flight = fly_model(&c, &launch, &ModelChoice::of(args))?;
+    if let Some(p) = &args.view {
+        check_extension("--view", p, "html")?;
+    }
+    if let Some(p) = &args.gltf {
+        check_extension("--gltf", p, "glb")?;
+        if !matches!(args.model, Model::Rigid | Model::Rapier) {
+            return Err(flag_error(
+                "--gltf",
+                "a full-body model (--model rigid or rapier): the smoothed models have no spin phase",
+                args.model,
+            ));
+        }
+    }
+    let choice = ModelChoice::of(args);
+    let flight = fly_model(&c, &launch, &choice)?;
     if let Some(out) = &args.out {
         write_output(Some(out), |w| flight.write_csv(w))?;
     }
     if let Some(p) = &args.plot {
         flight_plots(p, b, &launch, &[&flight])?;
+    }
+    if args.view.is_some() || args.gltf.is_some() {
+        let dense = playback_flight(&c, &launch, &choice, &flight)?;
+        let track = boomerang::view::track(dense.as_ref().unwrap_or(&flight));
+        if let Some(p) = &args.view {
+            let title = format!("{}: {} flight", b.name, flight.model);
+            let html = boomerang::view::page_html(
+                b,
+                &title,
+                &launch_note(b, &launch),
+                launch.position_m,
+                std::slice::from_ref(&track),
+            );
+            write_output(Some(p), |w| w.write_all(html.as_bytes()))?;
+        }
+        if let Some(p) = &args.gltf {
+            let bytes = boomerang::view::glb(b, &track).map_err(Error::Io)?;
+            write_output(Some(p), |w| w.write_all(&bytes))?;
+        }
     }
     print!("boomerang               {}\n{}", b.name, flight.summary());
     Ok(())
@@ -252,6 +285,9 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     }
     if let Some(p) = &args.out {
         check_out_path("--out", p)?;
+    }
+    if let Some(p) = &args.view {
+        check_extension("--view", p, "html")?;
     }
     if args.models.is_empty() {
         return Err(flag_error("--models", "at least one model", "none"));
@@ -340,7 +376,81 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
         let refs: Vec<&Flight> = flights.iter().collect();
         flight_plots(p, b, &launch, &refs)?;
     }
+    if let Some(p) = &args.view {
+        let mut tracks = Vec::new();
+        for (f, &m) in flights.iter().zip(&args.models) {
+            let choice = ModelChoice {
+                model: m,
+                tables: None,
+                rtol: if m == Model::Rapier { None } else { args.rtol },
+                no_aero: args.launch_flags.no_aero,
+                rapier: if m == Model::Rapier {
+                    &rapier
+                } else {
+                    &no_rapier
+                },
+                aero: &args.aero,
+            };
+            let dense = playback_flight(&c, &launch, &choice, f)?;
+            tracks.push(boomerang::view::track(dense.as_ref().unwrap_or(f)));
+        }
+        let title = format!(
+            "{}: {}",
+            b.name,
+            args.models
+                .iter()
+                .map(|m| m.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        let html = boomerang::view::page_html(
+            b,
+            &title,
+            &launch_note(b, &launch),
+            launch.position_m,
+            &tracks,
+        );
+        write_output(Some(p), |w| w.write_all(html.as_bytes()))?;
+    }
     Ok(())
+}
+
+/// A full-body flight whose rows are too far apart to show the spin (a given output
+/// interval over 1/20 revolution) is flown again at the default 20 rows per revolution
+/// for playback (the same flight: the models are deterministic); `None`: the rows do.
+fn playback_flight(
+    c: &Compiled,
+    launch: &Launch,
+    choice: &ModelChoice,
+    flight: &Flight,
+) -> Result<Option<Flight>, Error> {
+    let body = matches!(choice.model, Model::Rigid | Model::Rapier);
+    let mut l = launch.clone();
+    l.output_interval_s = None;
+    let dense = l.output_interval_for(true);
+    match launch.output_interval_s {
+        Some(given) if body && given > dense * (1.0 + 1e-9) => {
+            eprintln!(
+                "{}: rows every {given} s are too sparse for the spin; playback flies it again at {dense:.4} s",
+                flight.model
+            );
+            fly_model(c, &l, choice).map(Some)
+        }
+        _ => Ok(None),
+    }
+}
+
+/// Checked before anything flies: an output's file name ends as its format needs.
+pub(super) fn check_extension(flag: &str, p: &Path, ext: &str) -> Result<(), Error> {
+    if p.extension().and_then(|e| e.to_str()) == Some(ext) {
+        check_out_path(flag, p)
+    } else {
+        Err(flag_error(
+            flag,
+            &format!("a file name ending in .{ext}"),
+            p.display(),
+        ))
+    }
 }
 
 pub(super) fn sweep(args: &SweepCli) -> Result<(), Error> {
