@@ -14,3 +14,8 @@ for id in smoothing-map torque-free; do
 done
 cp "$tmp/validate/smoothing-map/divergence-map.png" docs/img/validate-divergence-map.png
 cp "$tmp/validate/torque-free/nutation-stable.png" docs/img/validate-torque-free.png
+# The playback page, photographed by headless Chromium (Debian's chromium package).
+$b fly boomerangs/hess-6402.toml --model rigid --view "$tmp/view.html" > /dev/null
+chromium --headless --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader \
+  --virtual-time-budget=3000 --window-size=1100,700 --screenshot=docs/img/view.png \
+  "file://$tmp/view.html#t=0.6" 2> /dev/null

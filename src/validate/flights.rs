@@ -390,6 +390,31 @@ pub(super) fn instability(
         "deg",
     );
     first_tumbling(r, &names, &spins, &series, t_obs, o);
+    // A page of the wildest case: the largest peak nutation (a tumble when over 90°).
+    let wildest = (0..names.len() * spins.len())
+        .max_by(|a, b| {
+            let peak = |k: usize| series[k % spins.len()].points[k / spins.len()].1;
+            peak(*a).total_cmp(&peak(*b))
+        })
+        .unwrap_or(0);
+    let (ni, si) = (wildest / spins.len(), wildest % spins.len());
+    let pair = [ok(&flights[2 * wildest])?, ok(&flights[2 * wildest + 1])?];
+    let b = r.boomerang(&names[ni])?;
+    o.page(
+        out,
+        "tumble.html",
+        &b.boomerang,
+        &format!(
+            "{} at {} rev/s: the obtuse-angle wobble",
+            names[ni], spins[si]
+        ),
+        &specs[2 * wildest].launch,
+        &pair,
+        format!(
+            "{} at {} rev/s, rigid and Rapier, the first {t_obs} s (peak nutation {:.0}°)",
+            names[ni], spins[si], series[si].points[ni].1
+        ),
+    )?;
     o.tables.push((
         format!("Nutation in the first {t_obs} s of Hess's default launch (growth rate: ln(peak in the last 30 % / peak in the first 10 %) / (0.8 t))"),
         cols(&["boomerang", "(I3 − I2)/I3", "spin (rev/s)", "peak nutation rigid (deg)", "peak nutation rapier (deg)", "growth rigid (1/s)", "growth rapier (1/s)"]),
@@ -506,7 +531,7 @@ pub(super) fn impact_specs(
 pub(super) fn ground_impact(
     r: &Runner,
     p: &Params,
-    _out: &Path,
+    out: &Path,
     o: &mut Outcome,
 ) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
@@ -575,6 +600,19 @@ pub(super) fn ground_impact(
         "m",
     );
     o.fig("contact_order_rest_shift", rest_shift, "m");
+    o.page(
+        out,
+        "impact.html",
+        &b.boomerang,
+        &format!(
+            "{}: Hess's default flight in Rapier, through the landing to rest",
+            b.boomerang.name
+        ),
+        &hess,
+        &[culled],
+        "Hess's default flight in Rapier through first contact, the bounces and the slide to rest"
+            .into(),
+    )?;
     o.tables.push((
         format!("Ground impacts of {} (no aerodynamics, so that only the contact can change the energy); friction 0.5, restitution 0, dt {:e} s", b.name, RapierOptions::default().dt_s),
         cols(&["case", "reference landing (s)", "first contact (s)", "contacts", "max penetration (mm)", "max energy change of an impulse (J)", "push-out energy (J)", "at rest (s)", "stopped", "E start (J)", "E end (J)"]),

@@ -143,6 +143,8 @@ struct Outcome {
     figures: Vec<(String, f64, String)>,
     tables: Vec<(String, Vec<String>, Vec<Vec<String>>)>,
     plots: Vec<(String, String)>,
+    /// 3-D playback pages written (file, caption), linked from the report.
+    pages: Vec<(String, String)>,
     csvs: Vec<(String, String)>,
     findings: Vec<String>,
     /// Wall times (what, s): written to the untracked timings.md only, so that a re-run
@@ -151,6 +153,26 @@ struct Outcome {
 }
 
 impl Outcome {
+    /// Write a playback page of `flights` into `out` and link it from the report.
+    #[allow(clippy::too_many_arguments)]
+    fn page(
+        &mut self,
+        out: &Path,
+        file: &str,
+        b: &Boomerang,
+        title: &str,
+        l: &Launch,
+        flights: &[&Flight],
+        caption: String,
+    ) -> Result<(), String> {
+        let tracks: Vec<_> = flights.iter().map(|f| boomerang::view::track(f)).collect();
+        let html = boomerang::view::page_html(b, title, &launch_note(b, l), l.position_m, &tracks);
+        boomerang::output::write_atomic(out.join(file), html.as_bytes())
+            .map_err(|e| format!("{}: {e}", out.join(file).display()))?;
+        self.pages.push((file.to_string(), caption));
+        Ok(())
+    }
+
     fn fig(&mut self, name: impl Into<String>, value: f64, unit: &str) {
         self.figures.push((name.into(), value, unit.into()));
     }

@@ -72,6 +72,12 @@ pub(super) fn experiment_md(
     for (file, caption) in &o.plots {
         let _ = write!(s, "![{caption}]({plot_prefix}{file})\n\n*{caption}*\n\n");
     }
+    for (file, caption) in &o.pages {
+        let _ = write!(
+            s,
+            "3-D playback (open in a browser; add `#t=1.5` to the address to open at 1.5 s): [{caption}]({plot_prefix}{file})\n\n"
+        );
+    }
     for f in &o.findings {
         let _ = write!(s, "> {f}\n\n");
     }
