@@ -17,6 +17,16 @@ pub enum InputError {
         expected: String,
         got: String,
     },
+    /// A data file a boomerang file refers to (a polar file): the line (0: the whole file).
+    #[error("{}{}: expected {expected}, got {got} (read for {referrer})", file.display(), if *line > 0 { format!(":{line}") } else { String::new() })]
+    Data {
+        file: PathBuf,
+        line: usize,
+        expected: String,
+        got: String,
+        /// Who asked for the file: the boomerang file and its field.
+        referrer: String,
+    },
     #[error("{source_name}: field `{field}`: expected {expected}, got {got}")]
     Flag {
         source_name: String,

@@ -221,6 +221,7 @@ fn conditions_in_modes(
         return Conditions {
             inflow: None,
             reversed_load,
+            reynolds_scale: 1.0,
         };
     }
     let v = air_velocity_body(s, env);
@@ -228,6 +229,7 @@ fn conditions_in_modes(
     let with = |st: &InflowState| Conditions {
         inflow: Some(st.field(&d)),
         reversed_load,
+        reynolds_scale: 1.0,
     };
     if model == InflowModel::PittPetersDynamic {
         return with(inflow);
@@ -254,6 +256,7 @@ pub fn initial_inflow(b: &RigidBoomerang, s: &BodyState, env: &Environment) -> I
     let c = |st: &InflowState| Conditions {
         inflow: Some(st.field(&d)),
         reversed_load: env.settings.reversed_load,
+        reynolds_scale: 1.0,
     };
     let loads = |st: &InflowState| {
         RotorLoads::from_wrench(

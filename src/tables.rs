@@ -71,7 +71,7 @@ pub fn phase_average(
         spin_sign,
         reduced_spin,
         alpha_rad,
-        &Quadrature::DEFAULT,
+        Quadrature::for_profiles(&aero.profiles),
     )
 }
 
@@ -97,6 +97,24 @@ impl Quadrature {
         grade_ratio: 4.0,
         narrow_piece_rad: 0.3,
     };
+    /// For section data, which are C¹ but not analytic (a cubic between grid nodes every
+    /// 0.25°, and a kink in ln Re at each file's Reynolds number): pieces of 0.05 rad.
+    /// Measured against a 400,000-point rectangle rule on naca4410-xfoil: within 2.5e-8
+    /// (1.6 rad pieces: 2.5e-5), about 4 ms per mesh point.
+    pub const SECTION: Quadrature = Quadrature {
+        max_piece_rad: 0.05,
+        ..Quadrature::DEFAULT
+    };
+
+    /// The default for these profiles: `SECTION` if any is section data.
+    pub fn for_profiles(profiles: &[Profile]) -> &'static Quadrature {
+        if profiles.iter().any(|p| matches!(p, Profile::Section(_))) {
+            &Quadrature::SECTION
+        } else {
+            &Quadrature::DEFAULT
+        }
+    }
+
     /// A much finer cut, for convergence checks.
     pub const FINE: Quadrature = Quadrature {
         max_piece_rad: 0.05,
@@ -332,6 +350,7 @@ fn integrate_element(
                         ),
                     }),
                     reversed_load: frame.reversed_load,
+                    reynolds_scale: crate::TABLE_REYNOLDS_SPEED_M_S * crate::RHO_AIR_KG_M3,
                 };
                 let wr =
                     element_wrench_in(el, profiles, &vel_body, &frame.omega_body, 1.0, &conditions);
@@ -411,8 +430,16 @@ pub fn phase_average_brute(
     for k in 0..n {
         let rot =
             Rotation3::from_axis_angle(&Vector3::z_axis(), 2.0 * PI * (k as f64 + 0.5) / n as f64);
-        let w =
-            crate::aero::blade_element_wrench(aero, &(rot.inverse() * v_frame), &omega_body, 1.0);
+        let w = crate::aero::blade_element_wrench_in(
+            aero,
+            &(rot.inverse() * v_frame),
+            &omega_body,
+            1.0,
+            &Conditions {
+                reynolds_scale: crate::TABLE_REYNOLDS_SPEED_M_S * crate::RHO_AIR_KG_M3,
+                ..Conditions::PLAIN
+            },
+        );
         let (f, t) = (rot * w.force_n, rot * w.torque_nm);
         for i in 0..3 {
             total[i] += f[i] / n as f64;
@@ -491,7 +518,7 @@ impl AeroTables {
                     b.handedness.spin_sign(),
                     s,
                     a,
-                    &Quadrature::DEFAULT,
+                    Quadrature::for_profiles(&b.aero.profiles),
                     settings,
                 )
                 .map_err(|e| SimError::Inflow {

@@ -153,12 +153,14 @@ fn inflow_opposes_the_thrust_in_the_tables_and_in_the_instantaneous_loads() {
         loads(&Conditions {
             inflow: Some(s.field(&disk)),
             reversed_load: ReversedLoad::Leading,
+            reynolds_scale: 1.0,
         })
     })
     .unwrap();
     let with = loads(&Conditions {
         inflow: Some(s.field(&disk)),
         reversed_load: ReversedLoad::Leading,
+        reynolds_scale: 1.0,
     })
     .thrust_n;
     assert!(
@@ -184,6 +186,7 @@ fn the_upstream_load_point_moves_the_torque_not_the_force() {
                 &Conditions {
                     inflow: None,
                     reversed_load: l,
+                    reynolds_scale: 1.0,
                 },
             )
         };
@@ -360,6 +363,7 @@ fn tables_and_the_full_body_read_the_same_inflow_field() {
                 let c = Conditions {
                     inflow: Some(state.field(&disk)),
                     reversed_load: ReversedLoad::Upstream,
+                    reynolds_scale: 1.0,
                 };
                 let w = blade_element_wrench_in(&b.aero, &v_body, &omega_body, 1.0, &c);
                 let (f, t) = (rot * w.force_n, rot * w.torque_nm);

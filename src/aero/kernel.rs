@@ -58,9 +58,12 @@ pub fn element_wrench_in(
     let q = q2.sqrt();
     let normal_profile = &profiles[el.profile];
     // (cl, cd, sign of the lift direction relative to the polar convention)
+    let mut cm = 0.0;
     let (cl, cd, lift_sign) = if normal_profile.is_polar() {
         let alpha_flow = (-u_n).atan2(u_c);
-        let (cl, cd) = normal_profile.coefficients(alpha_flow + el.zero_lift_rad);
+        let reynolds = conditions.reynolds_scale * rho_kg_m3 * q * el.chord_m / crate::MU_AIR_PA_S;
+        let (cl, cd, m) = normal_profile.coefficients_at(alpha_flow + el.zero_lift_rad, reynolds);
+        cm = m;
         (cl, cd, 1.0)
     } else {
         let alpha_star = (-u_n).atan2(u_c.abs());
@@ -80,7 +83,13 @@ pub fn element_wrench_in(
     let f_c = dyn_area * (cl * lift_c + cd * drag_c);
     let f_n = dyn_area * (cl * lift_n + cd * drag_n);
     let force = el.chord_dir_body * f_c + Vector3::new(0.0, 0.0, f_n);
-    let arm = if conditions.reversed_load == ReversedLoad::Upstream && u_c < 0.0 {
+    // Pitching moment about the quarter chord, nose up (leading edge toward +normal):
+    // about chord × normal.
+    let pitch = el.chord_dir_body.cross(&Vector3::z()) * (dyn_area * el.chord_m * cm);
+    let arm = if conditions.reversed_load == ReversedLoad::Upstream
+        && u_c < 0.0
+        && !normal_profile.carries_moment()
+    {
         // Quarter chord from the trailing edge: half a chord behind the element point.
         el.pos_body_m - el.chord_dir_body * (0.5 * el.chord_m)
     } else {
@@ -88,7 +97,7 @@ pub fn element_wrench_in(
     };
     Wrench {
         force_n: force,
-        torque_nm: arm.cross(&force),
+        torque_nm: arm.cross(&force) + pitch,
     }
 }
 

@@ -25,12 +25,15 @@ pub struct Wrench {
     pub torque_nm: Vector3<f64>,
 }
 
-/// What the kernel needs beyond the motion: the induced-velocity field and where the load
-/// acts in reversed flow.
+/// What the kernel needs beyond the motion: the induced-velocity field, where the load
+/// acts in reversed flow, and the scale of the Reynolds number.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Conditions {
     pub inflow: Option<InflowField>,
     pub reversed_load: ReversedLoad,
+    /// An element's Reynolds number is `reynolds_scale` × ρ q c / μ: 1 for dimensional
+    /// flights; the tables, computed per unit speed and density, pass speed × density.
+    pub reynolds_scale: f64,
 }
 
 impl Conditions {
@@ -38,6 +41,7 @@ impl Conditions {
     pub const PLAIN: Conditions = Conditions {
         inflow: None,
         reversed_load: ReversedLoad::Leading,
+        reynolds_scale: 1.0,
     };
 }
 

@@ -7,7 +7,7 @@ use super::flow::chord_normal;
 use super::kernel::blade_element_wrench_in;
 use super::{Conditions, ReversedLoad, Wrench};
 use crate::model::boomerang::{AeroModel, BladeElement};
-use crate::model::profile::{HessProfile, PolarTable};
+use crate::model::profile::HessProfile;
 use crate::model::Profile;
 use nalgebra::Vector3;
 use wide::f64x4;
@@ -33,8 +33,10 @@ struct ElementLanes {
     chord_dir: [f64x4; 3],
     /// ½ chord × span; 0 in padding lanes.
     half_area_m2: f64x4,
-    /// ½ chord: how far the reversed-flow load point lies behind the element point.
+    /// ½ chord: how far the reversed-flow load point lies behind the element point (0 for
+    /// section data, which carry their C_m instead).
     half_chord_m: f64x4,
+    chord_m: f64x4,
     /// All bits set in the lanes that hold an element, 0 in padding lanes.
     real_lane: f64x4,
     normal: HessLanes,
@@ -54,7 +56,9 @@ enum Packing {
     /// Every element on a polar table: the geometry packed, the table looked up per lane.
     Polar {
         blocks: Vec<ElementLanes>,
-        tables: Vec<[Option<PolarTable>; 4]>,
+        /// Each lane's profile, an index into `profiles`.
+        tables: Vec<[Option<usize>; 4]>,
+        profiles: Vec<Profile>,
     },
     /// A mix of Hess profiles and polars.
     Scalar(AeroModel),
@@ -85,7 +89,7 @@ impl PackedAero {
     pub fn new(aero: &AeroModel) -> Self {
         let hess = |i: usize| match &aero.profiles[i] {
             Profile::Hess(p) => Some(p.clone()),
-            Profile::Polar(_) => None,
+            Profile::Polar(_) | Profile::Section(_) => None,
         };
         let all_hess = aero
             .elements
@@ -160,7 +164,18 @@ impl PackedAero {
                     lanes(&|e| e.chord_dir_body.z, c, 0.0),
                 ],
                 half_area_m2: lanes(&|e| 0.5 * e.chord_m * e.span_m, c, 0.0),
-                half_chord_m: lanes(&|e| 0.5 * e.chord_m, c, 0.0),
+                half_chord_m: lanes(
+                    &|e| {
+                        if aero.profiles[e.profile].carries_moment() {
+                            0.0
+                        } else {
+                            0.5 * e.chord_m
+                        }
+                    },
+                    c,
+                    0.0,
+                ),
+                chord_m: lanes(&|e| e.chord_m, c, 0.0),
                 real_lane: lanes(&|_| f64::from_bits(u64::MAX), c, 0.0),
                 normal: profile_lanes(c, false),
                 reversed: profile_lanes(c, true),
@@ -173,16 +188,18 @@ impl PackedAero {
             .elements
             .chunks(4)
             .map(|c| {
-                let mut t: [Option<PolarTable>; 4] = Default::default();
+                let mut t: [Option<usize>; 4] = Default::default();
                 for (k, e) in c.iter().enumerate() {
-                    if let Profile::Polar(p) = &aero.profiles[e.profile] {
-                        t[k] = Some(p.clone());
-                    }
+                    t[k] = Some(e.profile);
                 }
                 t
             })
             .collect();
-        PackedAero(Packing::Polar { blocks, tables })
+        PackedAero(Packing::Polar {
+            blocks,
+            tables,
+            profiles: aero.profiles.clone(),
+        })
     }
 
     /// Total force and torque (about the c.m.), body coordinates; as
@@ -332,9 +349,17 @@ impl PackedAero {
                 rho_kg_m3,
                 conditions,
                 side,
-                |_, b, rev, u_c, u_n| hess_coefficients(b, rev, u_c, u_n),
+                |_, b, rev, u_c, u_n, _| {
+                    let (cl, cd) = hess_coefficients(b, rev, u_c, u_n);
+                    (cl, cd, f64x4::ZERO)
+                },
             ),
-            Packing::Polar { blocks, tables } => {
+            Packing::Polar {
+                blocks,
+                tables,
+                profiles,
+            } => {
+                let reynolds_per_speed = conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S;
                 sum_blocks(
                     blocks,
                     v,
@@ -342,17 +367,18 @@ impl PackedAero {
                     rho_kg_m3,
                     conditions,
                     side,
-                    |i, b, _, u_c, u_n| {
+                    |i, b, _, u_c, u_n, q| {
                         // The polar covers the whole circle: α from the signed u_c.
                         let alpha_e = (-u_n).atan2(u_c + f64x4::ZERO) + b.normal.zero_lift_rad;
-                        let a = alpha_e.to_array();
-                        let (mut cl, mut cd) = ([0.0; 4], [0.0; 4]);
+                        let re = q * b.chord_m * f64x4::splat(reynolds_per_speed);
+                        let (a, re) = (alpha_e.to_array(), re.to_array());
+                        let (mut cl, mut cd, mut cm) = ([0.0; 4], [0.0; 4], [0.0; 4]);
                         for (k, t) in tables[i].iter().enumerate() {
                             if let Some(t) = t {
-                                (cl[k], cd[k]) = t.coefficients(a[k]);
+                                (cl[k], cd[k], cm[k]) = profiles[*t].coefficients_at(a[k], re[k]);
                             }
                         }
-                        (f64x4::new(cl), f64x4::new(cd))
+                        (f64x4::new(cl), f64x4::new(cd), f64x4::new(cm))
                     },
                 )
             }
@@ -393,7 +419,7 @@ fn sum_blocks(
     rho_kg_m3: f64,
     conditions: &Conditions,
     side: impl Fn(usize, f64x4) -> f64x4,
-    coefficients: impl Fn(usize, &ElementLanes, f64x4, f64x4, f64x4) -> (f64x4, f64x4),
+    coefficients: impl Fn(usize, &ElementLanes, f64x4, f64x4, f64x4, f64x4) -> (f64x4, f64x4, f64x4),
 ) -> Wrench {
     let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
     let zero = f64x4::ZERO;
@@ -413,7 +439,7 @@ fn sum_blocks(
         let q2 = u_c * u_c + u_n * u_n;
         let q = q2.sqrt();
         let reversed = side(i, u_c);
-        let (signed_cl, cd) = coefficients(i, b, reversed, u_c, u_n);
+        let (signed_cl, cd, cm) = coefficients(i, b, reversed, u_c, u_n, q);
         // Lift ⟂ the flow in the chord-normal plane, drag along it:
         // f = ½ρ c s q (±cl (−u_n, u_c) − cd (u_c, u_n)).
         let k = b.half_area_m2 * f64x4::splat(rho_kg_m3) * q;
@@ -434,8 +460,10 @@ fn sum_blocks(
             ry -= back * cy;
             rz -= back * cz;
         }
-        t_sum[0] += ry * fz - rz * fy;
-        t_sum[1] += rz * fx - rx * fz;
+        // Pitching moment ½ρ q² c² s C_m about chord × normal = (c_y, −c_x, 0).
+        let pitch = k * q * b.chord_m * cm;
+        t_sum[0] += ry * fz - rz * fy + cy * pitch;
+        t_sum[1] += rz * fx - rx * fz - cx * pitch;
         t_sum[2] += rx * fy - ry * fx;
     }
     let sum = |a: [f64x4; 3]| Vector3::new(a[0].reduce_add(), a[1].reduce_add(), a[2].reduce_add());
@@ -509,6 +537,7 @@ mod tests {
                         gradient_per_s: Vector3::new(3.0, -2.0, 0.0),
                     }),
                     reversed_load: ReversedLoad::Upstream,
+                    reynolds_scale: 1.0,
                 },
             ];
             for ((v, w), c) in cases

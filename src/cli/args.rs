@@ -29,6 +29,25 @@ pub(super) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// A section profile exactly as the models use it: CL, CD, CM every degree from −180°
+    /// to 180° (CSV alpha_deg,cl,cd,cm).
+    Polar {
+        /// Boomerang description file (TOML).
+        file: PathBuf,
+        /// The profile's name under [profiles] in the file.
+        #[arg(long)]
+        profile: String,
+        /// Reynolds number for section data given at several (default: the lowest
+        /// file's; the models use each element's own).
+        #[arg(long)]
+        reynolds: Option<f64>,
+        /// Write the CSV here (`-` is standard output, the default).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Plot CL, CD, CM against α (.svg or .png).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
     /// Phase-averaged coefficient tables F0, T0 over (α, Ω), as CSV.
     Tables {
         /// Boomerang description file (TOML).

@@ -820,3 +820,90 @@ pub(super) fn trim(
     }
     Ok(())
 }
+
+/// `boomerang polar`: a profile as the models evaluate it, every degree over ±180°.
+pub(super) fn polar(
+    file: &Path,
+    profile: &str,
+    reynolds: Option<f64>,
+    out: Option<&Path>,
+    plot: Option<&Path>,
+) -> Result<(), Error> {
+    use boomerang::model::Profile;
+    let b = boomerang::Boomerang::load(file)?;
+    let Some(index) = b.profile_names.iter().position(|n| n == profile) else {
+        return Err(flag_error(
+            "--profile",
+            &format!(
+                "a profile of {} ({})",
+                file.display(),
+                b.profile_names.join(", ")
+            ),
+            profile,
+        ));
+    };
+    if let Some(r) = reynolds {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(flag_error("--reynolds", "a Reynolds number > 0", r));
+        }
+    }
+    if let Some(p) = out {
+        check_out_path("--out", p)?;
+    }
+    if let Some(p) = plot {
+        check_plot_path(p)?;
+    }
+    let p = &b.aero.profiles[index];
+    let re = match p {
+        Profile::Section(s) => {
+            let re = reynolds.unwrap_or(s.reynolds[0]);
+            if s.reynolds.len() > 1 {
+                eprintln!(
+                    "profile {profile}: data at Re = {}; shown at Re = {re:e} (--reynolds to choose)",
+                    s.reynolds.iter().map(|r| format!("{r:e}")).collect::<Vec<_>>().join(", ")
+                );
+            }
+            re
+        }
+        _ => reynolds.unwrap_or(1.0),
+    };
+    let rows: Vec<(f64, (f64, f64, f64))> = (-180..=180)
+        .map(|a| (a as f64, p.coefficients_at((a as f64).to_radians(), re)))
+        .collect();
+    let mut csv = String::from("alpha_deg,cl,cd,cm\n");
+    for (a, (cl, cd, cm)) in &rows {
+        csv += &format!("{a},{cl:.9e},{cd:.9e},{cm:.9e}\n");
+    }
+    write_output(out, |w| w.write_all(csv.as_bytes()))?;
+    if let Some(path) = plot {
+        use boomerang::plot::{self, Series};
+        let series = |k: usize, name: &str| Series {
+            name: name.into(),
+            points: rows.iter().map(|(a, c)| (*a, [c.0, c.1, c.2][k])).collect(),
+        };
+        let what = match p {
+            Profile::Hess(_) => "Hess's profile (9.4)/(9.5) on the normal side".to_string(),
+            Profile::Polar(_) => "polar table".to_string(),
+            Profile::Section(s) => format!(
+                "section data, Re = {re:e}{}",
+                if s.has_cm {
+                    ""
+                } else {
+                    " (no C_m in the files)"
+                }
+            ),
+        };
+        plot::lines(
+            path,
+            &format!("{}: profile {profile}", b.name),
+            &[format!("{what}; α is the effective angle (flow angle + the element's zero-lift or chord angle)")],
+            "α (deg)",
+            "coefficient",
+            &[series(0, "C_L"), series(1, "C_D"), series(2, "C_m (quarter chord)")],
+            false,
+            false,
+        )?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}

@@ -22,6 +22,13 @@ pub fn run() -> i32 {
     };
     let result = match cli.command {
         Command::Inspect { file, json } => inspect(&file, json),
+        Command::Polar {
+            file,
+            profile,
+            reynolds,
+            out,
+            plot,
+        } => polar(&file, &profile, reynolds, out.as_deref(), plot.as_deref()),
         Command::Tables {
             file,
             alpha_deg,

@@ -85,6 +85,8 @@ pub struct Boomerang {
     /// Ballast spheres: (centre in body coordinates, radius, mass).
     pub ballast_body: Vec<(Vector3<f64>, f64, f64)>,
     pub aero: AeroModel,
+    /// The name of each of `aero.profiles` in the file.
+    pub profile_names: Vec<String>,
     /// The file's `[aero]` defaults, else the project's (`aero::DEFAULT_SETTINGS`).
     pub aero_defaults: AeroSettings,
     /// The elbow angle of a `[v_shape]` boomerang (degrees, as in the file).
@@ -231,7 +233,141 @@ fn compile_profile(c: &Check, name: &str, p: &ProfileFile) -> Result<Profile, In
                 cd: cd.clone(),
             }))
         }
+        ProfileFile::PolarFile {
+            path,
+            reynolds,
+            aspect_ratio,
+            cd_max,
+        } => compile_polar_files(
+            c,
+            name,
+            &path.paths(),
+            reynolds.as_deref(),
+            *aspect_ratio,
+            *cd_max,
+        ),
     }
+}
+
+/// Section data from polar files: each read, checked, extended to ±180° and put on the
+/// grid; sorted by Reynolds number.
+fn compile_polar_files(
+    c: &Check,
+    name: &str,
+    paths: &[String],
+    reynolds: Option<&[f64]>,
+    aspect_ratio: Option<f64>,
+    cd_max: Option<f64>,
+) -> Result<Profile, InputError> {
+    use super::section::{extend, parse_csv, parse_xfoil, GridPolar, SectionPolar};
+    let f = |k: &str| format!("profiles.{name}.{k}");
+    if paths.is_empty() {
+        return Err(c.err(
+            &f("path"),
+            "a polar file, or a list of them",
+            "an empty list",
+        ));
+    }
+    if let Some(r) = reynolds {
+        if r.len() != paths.len() {
+            return Err(c.err(
+                &f("reynolds"),
+                &format!("one Reynolds number per file ({} files)", paths.len()),
+                format!("{} numbers", r.len()),
+            ));
+        }
+        for (k, re) in r.iter().enumerate() {
+            c.positive(&format!("{}[{k}]", f("reynolds")), *re)?;
+        }
+    }
+    let cd_max = match (aspect_ratio, cd_max) {
+        (Some(_), Some(_)) => {
+            return Err(c.err(
+                &f("cd_max"),
+                "either aspect_ratio or cd_max, not both",
+                "both",
+            ))
+        }
+        // Viterna & Corrigan (1982): C_D,max = 1.11 + 0.018 AR, for AR up to 50.
+        (Some(ar), None) => 1.11 + 0.018 * c.positive(&f("aspect_ratio"), ar)?.min(50.0),
+        (None, Some(cd)) => c.positive(&f("cd_max"), cd)?,
+        (None, None) => f64::NAN,
+    };
+    let dir = c.file.parent().unwrap_or(Path::new("."));
+    let mut polars = Vec::new();
+    let mut with_cm = Vec::new();
+    for (k, p) in paths.iter().enumerate() {
+        let file = dir.join(p);
+        let referrer = format!("{}, field `{}`", c.file.display(), f("path"));
+        let data_err = |line: usize, expected: String, got: String| InputError::Data {
+            file: file.clone(),
+            line,
+            expected,
+            got,
+            referrer: referrer.clone(),
+        };
+        let text = std::fs::read_to_string(&file)
+            .map_err(|e| data_err(0, "a readable polar file".into(), e.to_string()))?;
+        let parsed = if file.extension().is_some_and(|e| e == "csv") {
+            parse_csv(&text)
+        } else {
+            parse_xfoil(&text)
+        };
+        let d = parsed.map_err(|e| data_err(e.line, e.expected, e.got))?;
+        let re = match (reynolds.map(|r| r[k]), d.reynolds) {
+            (Some(given), Some(stated)) if (given - stated).abs() > 0.01 * stated => {
+                return Err(c.err(
+                    &format!("{}[{k}]", f("reynolds")),
+                    &format!("the Reynolds number {} states ({stated:e})", file.display()),
+                    crate::error::number(given),
+                ))
+            }
+            (Some(given), _) => given,
+            (None, Some(stated)) => stated,
+            (None, None) if paths.len() == 1 => 1.0,
+            (None, None) => {
+                return Err(c.err(
+                    &f("reynolds"),
+                    "one Reynolds number per file (a CSV file states none)",
+                    "none",
+                ))
+            }
+        };
+        let full_circle =
+            d.alpha_deg[0] <= -180.0 + 1e-9 && *d.alpha_deg.last().unwrap_or(&0.0) >= 180.0 - 1e-9;
+        if cd_max.is_nan() && !full_circle {
+            return Err(c.err(
+                &f("aspect_ratio"),
+                "aspect_ratio (C_D,max = 1.11 + 0.018 AR) or cd_max for the Viterna–Corrigan extension beyond the data",
+                "neither",
+            ));
+        }
+        with_cm.push(d.has_cm);
+        let points = extend(&d, cd_max).map_err(|e| data_err(e.line, e.expected, e.got))?;
+        polars.push((re, GridPolar::from_points(&points)));
+    }
+    if with_cm.iter().any(|h| *h != with_cm[0]) {
+        return Err(c.err(
+            &f("path"),
+            "files that all give C_m, or none of them",
+            "a mixture",
+        ));
+    }
+    polars.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for w in polars.windows(2) {
+        if w[0].0 == w[1].0 {
+            return Err(c.err(
+                &f("reynolds"),
+                "a different Reynolds number for each file",
+                format!("{:e} twice", w[0].0),
+            ));
+        }
+    }
+    Ok(Profile::Section(SectionPolar {
+        has_cm: with_cm[0],
+        reynolds: polars.iter().map(|p| p.0).collect(),
+        polars: polars.into_iter().map(|p| p.1).collect(),
+    }))
 }
 
 /// One arm in the drawing frame, before mirroring.
@@ -469,8 +605,10 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
     }
     let mut names = BTreeMap::new();
     let mut profiles = Vec::new();
+    let mut profile_names = Vec::new();
     for (name, p) in &bf.profiles {
         names.insert(name.clone(), profiles.len());
+        profile_names.push(name.clone());
         profiles.push(compile_profile(&c, name, p)?);
     }
 
@@ -518,6 +656,7 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
         })
         .collect();
     Ok(Boomerang {
+        profile_names,
         name: bf.name.clone(),
         source: bf.source.clone(),
         file: path.to_path_buf(),

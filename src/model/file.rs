@@ -129,6 +129,38 @@ pub enum ProfileFile {
         cl: Vec<f64>,
         cd: Vec<f64>,
     },
+    /// Section data in polar files (XFOIL's polar save file, or CSV `alpha_deg,cl,cd[,cm]`
+    /// when the name ends in .csv), relative to the boomerang file; several files are
+    /// polars at the Reynolds numbers `reynolds` (XFOIL files state their own).
+    #[serde(rename = "polar-file")]
+    PolarFile {
+        path: PathList,
+        #[serde(default)]
+        reynolds: Option<Vec<f64>>,
+        /// Viterna–Corrigan's C_D,max = 1.11 + 0.018 AR from the blade's aspect ratio …
+        #[serde(default)]
+        aspect_ratio: Option<f64>,
+        /// … or C_D,max itself (the drag at 90°).
+        #[serde(default)]
+        cd_max: Option<f64>,
+    },
+}
+
+/// One path or several.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(untagged)]
+pub enum PathList {
+    One(String),
+    Many(Vec<String>),
+}
+
+impl PathList {
+    pub fn paths(&self) -> Vec<String> {
+        match self {
+            PathList::One(p) => vec![p.clone()],
+            PathList::Many(v) => v.clone(),
+        }
+    }
 }
 
 /// Defines a struct with the section fields of an arm (chords, thickness, twist, profiles)

@@ -5,6 +5,7 @@ pub mod boomerang;
 pub mod file;
 pub mod geometry;
 pub mod profile;
+pub mod section;
 
 pub use boomerang::{BladeElement, Boomerang, Handedness};
 pub use profile::Profile;

@@ -28,6 +28,8 @@ pub struct PolarTable {
 pub enum Profile {
     Hess(HessProfile),
     Polar(PolarTable),
+    /// Section data from polar files, over ±180° and the Reynolds number, with C_m.
+    Section(super::section::SectionPolar),
 }
 
 impl HessProfile {
@@ -76,7 +78,31 @@ impl Profile {
         match self {
             Profile::Hess(p) => p.coefficients(alpha_e_rad),
             Profile::Polar(p) => p.coefficients(alpha_e_rad),
+            Profile::Section(p) => {
+                let (cl, cd, _) = p.at(alpha_e_rad, p.reynolds[0]);
+                (cl, cd)
+            }
         }
+    }
+
+    /// (CL, CD, CM about the quarter chord) at the element's Reynolds number (only section
+    /// data depend on it, and only they carry a C_m).
+    #[inline]
+    pub fn coefficients_at(&self, alpha_e_rad: f64, reynolds: f64) -> (f64, f64, f64) {
+        match self {
+            Profile::Section(p) => p.at(alpha_e_rad, reynolds),
+            other => {
+                let (cl, cd) = other.coefficients(alpha_e_rad);
+                (cl, cd, 0.0)
+            }
+        }
+    }
+
+    /// Whether the profile carries its own pitching moment over ±180° (section data): its
+    /// load stays at the leading-edge quarter chord, since the C_m already holds the
+    /// centre of pressure's move in reversed flow.
+    pub fn carries_moment(&self) -> bool {
+        matches!(self, Profile::Section(p) if p.has_cm)
     }
 
     /// Effective angles at which CL or CD has a kink (for exact phase averaging).
@@ -84,11 +110,14 @@ impl Profile {
         match self {
             Profile::Hess(p) => out.extend_from_slice(&p.kinks()),
             Profile::Polar(p) => out.extend_from_slice(&p.alpha_rad),
+            // C¹ by construction: nothing to cut at.
+            Profile::Section(_) => {}
         }
     }
 
+    /// A table over the whole circle (no separate reversed-flow profile).
     pub fn is_polar(&self) -> bool {
-        matches!(self, Profile::Polar(_))
+        matches!(self, Profile::Polar(_) | Profile::Section(_))
     }
 }
 

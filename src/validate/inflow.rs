@@ -98,6 +98,7 @@ fn hover_limit(r: &Runner, p: &Params, o: &mut Outcome) -> Result<f64, String> {
                 &Conditions {
                     inflow: Some(s.field(&disk)),
                     reversed_load: ReversedLoad::Upstream,
+                    reynolds_scale: 1.0,
                 },
             ),
             &disk,

@@ -1,0 +1,669 @@
+//! Real section data: polar files (XFOIL's polar save file, or CSV), extended to ±180° by
+//! Viterna–Corrigan as AirfoilPrep does, interpolated C¹ in α and log-linearly in the
+//! Reynolds number. Parsing and building are pure (text in, tables out); `compile` reads
+//! the files.
+
+use std::f64::consts::PI;
+
+/// Data must span at least this many degrees of α (a narrower file cannot anchor the
+/// extension: Viterna's model takes the slope and level at the data's last point).
+pub const MIN_SPAN_DEG: f64 = 10.0;
+/// Grid of the interpolated polar (degrees between nodes).
+pub const GRID_STEP_DEG: f64 = 0.25;
+const GRID_NODES: usize = (360.0 / GRID_STEP_DEG) as usize + 1;
+
+/// One polar as read: angles in degrees, strictly increasing after sorting.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolarData {
+    pub alpha_deg: Vec<f64>,
+    pub cl: Vec<f64>,
+    pub cd: Vec<f64>,
+    /// Pitching moment about the quarter chord (zero when the file has none).
+    pub cm: Vec<f64>,
+    /// Whether the file gives C_m.
+    pub has_cm: bool,
+    /// Reynolds number the file states (XFOIL's header), if any.
+    pub reynolds: Option<f64>,
+}
+
+/// A problem in a polar file: the line (1-based; 0 for the file as a whole) and what was
+/// expected there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PolarFileError {
+    pub line: usize,
+    pub expected: String,
+    pub got: String,
+}
+
+fn bad(line: usize, expected: &str, got: impl Into<String>) -> PolarFileError {
+    PolarFileError {
+        line,
+        expected: expected.into(),
+        got: got.into(),
+    }
+}
+
+/// XFOIL's polar accumulation file (PACC): a header, a column line naming `alpha CL CD
+/// CDp CM …`, a line of dashes, then one row per converged point in the order XFOIL ran
+/// them. The Reynolds number is read from the header (`Re = 0.100 e 6`).
+pub fn parse_xfoil(text: &str) -> Result<PolarData, PolarFileError> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut reynolds = None;
+    let mut columns: Option<(usize, Vec<String>)> = None;
+    for (k, l) in lines.iter().enumerate() {
+        if let Some(i) = l.find("Re =") {
+            // "Re =     0.100 e 6": mantissa, then an optional "e N".
+            let rest: Vec<&str> = l[i + 4..].split_whitespace().collect();
+            let mantissa = rest.first().and_then(|s| s.parse::<f64>().ok());
+            let exponent = match (rest.get(1), rest.get(2)) {
+                (Some(&"e"), Some(n)) => n.parse::<i32>().ok(),
+                _ => Some(0),
+            };
+            match (mantissa, exponent) {
+                (Some(m), Some(e)) => reynolds = Some(m * 10f64.powi(e)),
+                _ => {
+                    return Err(bad(
+                        k + 1,
+                        "a Reynolds number such as \"Re = 0.100 e 6\"",
+                        l.trim(),
+                    ))
+                }
+            }
+        }
+        let words: Vec<String> = l.split_whitespace().map(|w| w.to_lowercase()).collect();
+        if words.first().map(String::as_str) == Some("alpha") && words.iter().any(|w| w == "cl") {
+            columns = Some((k, words));
+            break;
+        }
+    }
+    let Some((header_line, names)) = columns else {
+        return Err(bad(
+            0,
+            "XFOIL's column line \"alpha CL CD CDp CM …\"",
+            "none",
+        ));
+    };
+    let col = |name: &str| names.iter().position(|w| w == name);
+    let (Some(ia), Some(il), Some(id)) = (col("alpha"), col("cl"), col("cd")) else {
+        return Err(bad(
+            header_line + 1,
+            "columns alpha, CL and CD",
+            lines[header_line].trim(),
+        ));
+    };
+    let im = col("cm");
+    let mut rows = Vec::new();
+    for (k, l) in lines.iter().enumerate().skip(header_line + 1) {
+        let t = l.trim();
+        if t.is_empty() || t.chars().all(|c| c == '-' || c == ' ') {
+            continue;
+        }
+        let cells: Vec<&str> = t.split_whitespace().collect();
+        let get = |i: usize, what: &str| -> Result<f64, PolarFileError> {
+            let s = cells
+                .get(i)
+                .ok_or_else(|| bad(k + 1, &format!("a number in column {what}"), t))?;
+            s.parse::<f64>()
+                .map_err(|_| bad(k + 1, &format!("a number in column {what}"), *s))
+        };
+        rows.push((
+            k + 1,
+            get(ia, "alpha")?,
+            get(il, "CL")?,
+            get(id, "CD")?,
+            match im {
+                Some(i) => get(i, "CM")?,
+                None => 0.0,
+            },
+        ));
+    }
+    finish(rows, reynolds, im.is_some())
+}
+
+/// CSV with a header `alpha_deg,cl,cd` and optionally `cm` (any order, other columns
+/// ignored).
+pub fn parse_csv(text: &str) -> Result<PolarData, PolarFileError> {
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let Some((h, header)) = lines.next() else {
+        return Err(bad(0, "a header alpha_deg,cl,cd[,cm]", "an empty file"));
+    };
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let col = |n: &str| names.iter().position(|w| *w == n);
+    let (Some(ia), Some(il), Some(id)) = (col("alpha_deg"), col("cl"), col("cd")) else {
+        return Err(bad(
+            h + 1,
+            "a header naming alpha_deg, cl and cd (cm optional)",
+            header,
+        ));
+    };
+    let im = col("cm");
+    let mut rows = Vec::new();
+    for (k, l) in lines {
+        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+        let get = |i: usize, what: &str| -> Result<f64, PolarFileError> {
+            let s = cells
+                .get(i)
+                .ok_or_else(|| bad(k + 1, &format!("a number in column {what}"), l))?;
+            s.parse::<f64>()
+                .map_err(|_| bad(k + 1, &format!("a number in column {what}"), *s))
+        };
+        rows.push((
+            k + 1,
+            get(ia, "alpha_deg")?,
+            get(il, "cl")?,
+            get(id, "cd")?,
+            match im {
+                Some(i) => get(i, "cm")?,
+                None => 0.0,
+            },
+        ));
+    }
+    finish(rows, None, im.is_some())
+}
+
+/// Checks and sorts the rows (line, α, CL, CD, CM).
+fn finish(
+    mut rows: Vec<(usize, f64, f64, f64, f64)>,
+    reynolds: Option<f64>,
+    has_cm: bool,
+) -> Result<PolarData, PolarFileError> {
+    for r in &rows {
+        for (v, what) in [(r.1, "alpha"), (r.2, "CL"), (r.3, "CD"), (r.4, "CM")] {
+            if !v.is_finite() {
+                return Err(bad(r.0, &format!("a finite {what}"), v.to_string()));
+            }
+        }
+        if r.3 < 0.0 {
+            return Err(bad(r.0, "a drag coefficient ≥ 0", r.3.to_string()));
+        }
+        if !(-180.0..=180.0).contains(&r.1) {
+            return Err(bad(r.0, "an angle from −180 to 180°", r.1.to_string()));
+        }
+    }
+    rows.sort_by(|a, b| a.1.total_cmp(&b.1));
+    for w in rows.windows(2) {
+        if w[1].1 == w[0].1 {
+            return Err(bad(
+                w[1].0.max(w[0].0),
+                &format!(
+                    "each angle once (α = {}° also on line {})",
+                    w[0].1,
+                    w[0].0.min(w[1].0)
+                ),
+                "a duplicate",
+            ));
+        }
+    }
+    let span = rows.last().map(|r| r.1).unwrap_or(0.0) - rows.first().map(|r| r.1).unwrap_or(0.0);
+    if rows.len() < 3 || span < MIN_SPAN_DEG {
+        return Err(bad(
+            0,
+            &format!("data spanning at least {MIN_SPAN_DEG}° of α in 3 or more points"),
+            format!("{} points over {span}°", rows.len()),
+        ));
+    }
+    if let Some(re) = reynolds {
+        if !(re > 0.0 && re.is_finite()) {
+            return Err(bad(0, "a Reynolds number > 0", re.to_string()));
+        }
+    }
+    Ok(PolarData {
+        alpha_deg: rows.iter().map(|r| r.1).collect(),
+        cl: rows.iter().map(|r| r.2).collect(),
+        cd: rows.iter().map(|r| r.3).collect(),
+        cm: rows.iter().map(|r| r.4).collect(),
+        has_cm,
+        reynolds,
+    })
+}
+
+/// Viterna–Corrigan's post-stall model anchored at (α_s, CL_s, CD_s) with CD,max:
+/// CL = CDmax/2 sin 2α + A cos²α / sin α, CD = CDmax sin²α + B cos α.
+struct Viterna {
+    cd_max: f64,
+    a: f64,
+    b: f64,
+}
+
+impl Viterna {
+    fn anchored(alpha_s: f64, cl_s: f64, cd_s: f64, cd_max: f64) -> Self {
+        let (s, c) = alpha_s.sin_cos();
+        Viterna {
+            cd_max,
+            a: (cl_s - cd_max * s * c) * s / (c * c),
+            b: (cd_s - cd_max * s * s) / c,
+        }
+    }
+    fn at(&self, alpha: f64) -> (f64, f64) {
+        let alpha = alpha.max(1e-4);
+        let (s, c) = alpha.sin_cos();
+        (
+            self.cd_max / 2.0 * (2.0 * alpha).sin() + self.a * c * c / s,
+            self.cd_max * s * s + self.b * c,
+        )
+    }
+}
+
+/// AirfoilPrep's lift scaling on the far side (90°…180° − α_high and mirrored).
+const CL_ADJ: f64 = 0.7;
+/// The floor on drag after the extension (AirfoilPrep's `cdmin`).
+const CD_FLOOR: f64 = 0.001;
+/// Width beyond the data over which the extension's C_m is blended into the data's.
+pub const BLEND_DEG: f64 = 5.0;
+
+/// The polar over −180…180° (degrees, CL, CD, CM at the nodes): the data, and outside it
+/// AirfoilPrep's extension (Viterna–Corrigan to ±90°, the far side at 0.7 × the mirrored
+/// lift, linear to zero lift at ±180°; C_m from its centre-of-pressure model). Data that
+/// reach past ±90° must cover the whole circle and are taken as they are.
+pub fn extend(d: &PolarData, cd_max_given: f64) -> Result<Vec<[f64; 4]>, PolarFileError> {
+    let n = d.alpha_deg.len();
+    let (lo, hi) = (d.alpha_deg[0], d.alpha_deg[n - 1]);
+    let row = |k: usize| [d.alpha_deg[k], d.cl[k], d.cd[k], d.cm[k]];
+    if lo <= -180.0 + 1e-9 && hi >= 180.0 - 1e-9 {
+        return Ok((0..n).map(row).collect());
+    }
+    if hi >= 90.0 || lo <= -90.0 {
+        return Err(bad(
+            0,
+            "data inside (−90°, 90°) to be extended, or data over the whole circle −180…180°",
+            format!("{lo}° … {hi}°"),
+        ));
+    }
+    let cd_max = cd_max_given.max(d.cd.iter().copied().fold(0.0, f64::max));
+    let (a_hi, cl_hi, cd_hi, cm_hi) = (hi.to_radians(), d.cl[n - 1], d.cd[n - 1], d.cm[n - 1]);
+    let (a_lo, cl_lo, cd_lo) = (lo.to_radians(), d.cl[0], d.cd[0]);
+    let v = Viterna::anchored(a_hi, cl_hi, cd_hi, cd_max);
+    let mut pts: Vec<(f64, f64, f64)> = Vec::new(); // (α rad, CL, CD), outside the data
+                                                    // Samples about every degree (AirfoilPrep takes 15 per region; the formulas are smooth,
+                                                    // so more samples only follow them better).
+    let span = |a: f64, b: f64, _: usize| {
+        let n = ((b - a).abs().to_degrees().ceil() as usize + 1).max(15);
+        (1..n).map(move |k| a + (b - a) * k as f64 / (n - 1) as f64)
+    };
+    const N: usize = 15;
+    // α_high … 90°
+    for a in span(a_hi, PI / 2.0, N) {
+        let (cl, cd) = v.at(a);
+        pts.push((a, cl, cd));
+    }
+    // 90° … 180° − α_high: the mirrored lift, scaled
+    for a in span(PI / 2.0, PI - a_hi, N) {
+        let (cl, cd) = v.at(PI - a);
+        pts.push((a, -CL_ADJ * cl, cd));
+    }
+    // 180° − α_high … 180°: lift linear to zero
+    for a in span(PI - a_hi, PI, N) {
+        let (_, cd) = v.at(PI - a);
+        pts.push((a, (a - PI) / a_hi * cl_hi * CL_ADJ, cd));
+    }
+    let mut neg: Vec<(f64, f64, f64)> = Vec::new();
+    // −180° … −180° + α_high: linear lift from zero
+    for k in 0..N {
+        let a = -PI + a_hi * k as f64 / (N - 1) as f64;
+        let (_, cd) = v.at(a + PI);
+        neg.push((a, (a + PI) / a_hi * cl_hi * CL_ADJ, cd));
+    }
+    // −180° + α_high … −90°
+    for a in span(-PI + a_hi, -PI / 2.0, N) {
+        let (cl, cd) = v.at(a + PI);
+        neg.push((a, CL_ADJ * cl, cd));
+    }
+    // −90° … −α_high (or α_low when the data reach further down)
+    let a5_max = if a_lo <= -a_hi { a_lo } else { -a_hi };
+    for a in span(-PI / 2.0, a5_max, N) {
+        let (cl, cd) = v.at(-a);
+        neg.push((a, -CL_ADJ * cl, cd));
+    }
+    // −α_high … α_low: linear between the mirrored stall and the data's first point
+    if a_lo > -a_hi {
+        for a in span(-a_hi, a_lo, N) {
+            if a >= a_lo - 1e-12 {
+                break;
+            }
+            let cl = -cl_hi * CL_ADJ + (a + a_hi) / (a_lo + a_hi) * (cl_lo + cl_hi * CL_ADJ);
+            let cd = cd_lo + (a - a_lo) / (-a_hi - a_lo) * (cd_hi - cd_lo);
+            neg.push((a, cl, cd));
+        }
+    }
+    neg.retain(|p| p.0 < a_lo - 1e-9);
+    // C_m outside the data: AirfoilPrep's centre-of-pressure model.
+    let cm0 = zero_lift_cm(d);
+    let cm_coef = {
+        let xm = (-cm_hi + cm0) / (cl_hi * a_hi.cos() + cd_hi * a_hi.sin());
+        (xm - 0.25) / (a_hi - PI / 2.0).tan()
+    };
+    let cm_at = |a: f64, cl: f64, cd: f64| -> f64 {
+        // No C_m in the data: none outside it either (the load point carries reversal).
+        if !d.has_cm {
+            return 0.0;
+        }
+        let deg = a.to_degrees();
+        if deg.abs() >= 165.0 {
+            // AirfoilPrep's table near ±180°, interpolated.
+            let table = [(165.0, -0.4), (170.0, -0.5), (175.0, -0.25), (180.0, 0.0)];
+            let x = deg.abs();
+            let mut v = 0.0;
+            for w in table.windows(2) {
+                if x >= w[0].0 && x <= w[1].0 {
+                    v = w[0].1 + (x - w[0].0) / (w[1].0 - w[0].0) * (w[1].1 - w[0].1);
+                }
+            }
+            // The negative side: −165 → 0.35, −170 → 0.4, −175 → 0.2 (AirfoilPrep).
+            if deg < 0.0 {
+                let table = [(165.0, 0.35), (170.0, 0.4), (175.0, 0.2), (180.0, 0.0)];
+                for w in table.windows(2) {
+                    if x >= w[0].0 && x <= w[1].0 {
+                        v = w[0].1 + (x - w[0].0) / (w[1].0 - w[0].0) * (w[1].1 - w[0].1);
+                    }
+                }
+            }
+            v
+        } else if a > 0.0 {
+            let x = cm_coef * (a - PI / 2.0).tan() + 0.25;
+            cm0 - x * (cl * a.cos() + cd * a.sin())
+        } else {
+            let x = cm_coef * (-a - PI / 2.0).tan() + 0.25;
+            -(cm0 - x * (-cl * (-a).cos() + cd * (-a).sin()))
+        }
+    };
+    // The blend: AirfoilPrep's C_m model does not meet the data at their edges (C_L and
+    // C_D do, by construction); its offset there fades out over BLEND_DEG.
+    let (off_lo, off_hi) = (
+        d.cm[0] - cm_at(a_lo, cl_lo, cd_lo),
+        cm_hi - cm_at(a_hi, cl_hi, cd_hi),
+    );
+    let fade = |from_edge_deg: f64| {
+        let t = (from_edge_deg / BLEND_DEG).clamp(0.0, 1.0);
+        1.0 - t * t * (3.0 - 2.0 * t)
+    };
+    let sample = |&(a, cl, cd): &(f64, f64, f64), offset: f64, edge: f64| {
+        let deg = a.to_degrees();
+        let cm = cm_at(a, cl, cd) + offset * fade((deg - edge).abs());
+        [deg, cl, cd.max(CD_FLOOR), cm]
+    };
+    let mut out: Vec<[f64; 4]> = neg.iter().map(|p| sample(p, off_lo, lo)).collect();
+    out.extend((0..n).map(row));
+    out.extend(pts.iter().map(|p| sample(p, off_hi, hi)));
+    Ok(out)
+}
+
+/// C_m at zero lift, from the data (AirfoilPrep's cm0).
+fn zero_lift_cm(d: &PolarData) -> f64 {
+    for k in 0..d.cl.len() - 1 {
+        if d.alpha_deg[k].abs() < 20.0 && d.cl[k] <= 0.0 && d.cl[k + 1] >= 0.0 {
+            let p = -d.cl[k] / (d.cl[k + 1] - d.cl[k]);
+            return d.cm[k] + p * (d.cm[k + 1] - d.cm[k]);
+        }
+    }
+    let p = -d.cl[0] / (d.cl[1] - d.cl[0]);
+    d.cm[0] + p * (d.cm[1] - d.cm[0])
+}
+
+/// Fritsch–Carlson slopes of a monotone cubic through (x, y): C¹, no overshoot between
+/// nodes (so a stall peak is not exaggerated).
+fn monotone_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
+    let n = x.len();
+    let delta: Vec<f64> = (0..n - 1)
+        .map(|k| (y[k + 1] - y[k]) / (x[k + 1] - x[k]))
+        .collect();
+    let mut m = vec![0.0; n];
+    m[0] = delta[0];
+    m[n - 1] = delta[n - 2];
+    for k in 1..n - 1 {
+        if delta[k - 1] * delta[k] <= 0.0 {
+            m[k] = 0.0;
+        } else {
+            // Weighted harmonic mean (Fritsch & Butland), keeps monotonicity.
+            let (h0, h1) = (x[k] - x[k - 1], x[k + 1] - x[k]);
+            let (w1, w2) = (2.0 * h1 + h0, h1 + 2.0 * h0);
+            m[k] = (w1 + w2) / (w1 / delta[k - 1] + w2 / delta[k]);
+        }
+    }
+    m
+}
+
+fn hermite(x: &[f64], y: &[f64], m: &[f64], at: f64) -> (f64, f64) {
+    let n = x.len();
+    let k = match x.binary_search_by(|v| v.total_cmp(&at)) {
+        Ok(k) => k.min(n - 2),
+        Err(k) => k.clamp(1, n - 1) - 1,
+    };
+    let h = x[k + 1] - x[k];
+    let t = (at - x[k]) / h;
+    let (t2, t3) = (t * t, t * t * t);
+    let value = (2.0 * t3 - 3.0 * t2 + 1.0) * y[k]
+        + (t3 - 2.0 * t2 + t) * h * m[k]
+        + (-2.0 * t3 + 3.0 * t2) * y[k + 1]
+        + (t3 - t2) * h * m[k + 1];
+    let slope = ((6.0 * t2 - 6.0 * t) * y[k]
+        + (3.0 * t2 - 4.0 * t + 1.0) * h * m[k]
+        + (-6.0 * t2 + 6.0 * t) * y[k + 1]
+        + (3.0 * t2 - 2.0 * t) * h * m[k + 1])
+        / h;
+    (value, slope)
+}
+
+/// One Reynolds number's polar on the uniform grid: values and slopes (per radian) of
+/// CL, CD, CM at every `GRID_STEP_DEG` from −180°, for cubic Hermite lookup.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridPolar {
+    /// [cl, dcl, cd, dcd, cm, dcm] per node.
+    pub nodes: Vec<[f64; 6]>,
+}
+
+impl GridPolar {
+    /// Interpolate the extended polar C¹ (monotone cubic through its points) onto the grid.
+    pub fn from_points(points: &[[f64; 4]]) -> Self {
+        let x: Vec<f64> = points.iter().map(|p| p[0].to_radians()).collect();
+        let cols: Vec<Vec<f64>> = (1..4)
+            .map(|c| points.iter().map(|p| p[c]).collect())
+            .collect();
+        let slopes: Vec<Vec<f64>> = cols.iter().map(|y| monotone_slopes(&x, y)).collect();
+        let nodes = (0..GRID_NODES)
+            .map(|k| {
+                let a = (-180.0 + GRID_STEP_DEG * k as f64).to_radians();
+                let mut node = [0.0; 6];
+                for c in 0..3 {
+                    let (v, s) = hermite(&x, &cols[c], &slopes[c], a);
+                    node[2 * c] = v;
+                    node[2 * c + 1] = s;
+                }
+                node
+            })
+            .collect();
+        GridPolar { nodes }
+    }
+
+    /// (CL, CD, CM) at α (radians, any value: wrapped to ±π).
+    #[inline]
+    pub fn at(&self, alpha_rad: f64) -> (f64, f64, f64) {
+        let a = crate::model::profile::wrap_pi(alpha_rad);
+        let h = GRID_STEP_DEG.to_radians();
+        let pos = (a + PI) / h;
+        let k = (pos.floor() as usize).min(GRID_NODES - 2);
+        let t = pos - k as f64;
+        let (n0, n1) = (&self.nodes[k], &self.nodes[k + 1]);
+        let (t2, t3) = (t * t, t * t * t);
+        let (h00, h10, h01, h11) = (
+            2.0 * t3 - 3.0 * t2 + 1.0,
+            t3 - 2.0 * t2 + t,
+            -2.0 * t3 + 3.0 * t2,
+            t3 - t2,
+        );
+        let f = |c: usize| {
+            h00 * n0[2 * c] + h10 * h * n0[2 * c + 1] + h01 * n1[2 * c] + h11 * h * n1[2 * c + 1]
+        };
+        (f(0), f(1), f(2))
+    }
+}
+
+/// A section from polar files: one grid polar per Reynolds number (increasing),
+/// interpolated linearly in ln Re between them and held beyond the first and last.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionPolar {
+    pub reynolds: Vec<f64>,
+    pub polars: Vec<GridPolar>,
+    /// The files give C_m (then the load stays at the quarter chord in reversed flow).
+    pub has_cm: bool,
+}
+
+impl SectionPolar {
+    /// (CL, CD, CM) at α and the element's Reynolds number.
+    #[inline]
+    pub fn at(&self, alpha_rad: f64, reynolds: f64) -> (f64, f64, f64) {
+        let n = self.reynolds.len();
+        if n == 1 || !(reynolds > self.reynolds[0]) {
+            return self.polars[0].at(alpha_rad);
+        }
+        if reynolds >= self.reynolds[n - 1] {
+            return self.polars[n - 1].at(alpha_rad);
+        }
+        let k = self
+            .reynolds
+            .partition_point(|r| *r <= reynolds)
+            .clamp(1, n - 1)
+            - 1;
+        let w = (reynolds.ln() - self.reynolds[k].ln())
+            / (self.reynolds[k + 1].ln() - self.reynolds[k].ln());
+        let (a, b) = (
+            self.polars[k].at(alpha_rad),
+            self.polars[k + 1].at(alpha_rad),
+        );
+        (
+            a.0 + w * (b.0 - a.0),
+            a.1 + w * (b.1 - a.1),
+            a.2 + w * (b.2 - a.2),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const XFOIL: &str = "
+ 
+       XFOIL         Version 6.99
+ 
+ Calculated polar for: NACA 2410
+ 
+ 1 1 Reynolds number fixed          Mach number fixed         
+ 
+ xtrf =   1.000 (top)        1.000 (bottom)  
+ Mach =   0.000     Re =     0.100 e 6     Ncrit =   9.000
+ 
+  alpha    CL        CD       CDp       CM     Top_Xtr  Bot_Xtr
+ ------ -------- --------- --------- -------- -------- --------
+   0.000   0.2500   0.01000   0.00400  -0.0500   0.6000   1.0000
+   4.000   0.7000   0.01300   0.00500  -0.0520   0.4000   1.0000
+   2.000   0.4700   0.01100   0.00450  -0.0510   0.5000   1.0000
+  -4.000  -0.2000   0.01400   0.00600  -0.0480   0.9000   0.3000
+   8.000   1.0500   0.02200   0.01000  -0.0500   0.1000   1.0000
+";
+
+    #[test]
+    fn reads_xfoil_unsorted_with_its_reynolds_number() {
+        let d = parse_xfoil(XFOIL).unwrap();
+        assert_eq!(d.alpha_deg, vec![-4.0, 0.0, 2.0, 4.0, 8.0]);
+        assert_eq!(d.cl[2], 0.47);
+        assert_eq!(d.cm[0], -0.048);
+        assert_eq!(d.reynolds, Some(1e5));
+    }
+
+    #[test]
+    fn refuses_duplicates_nonfinite_and_narrow_data() {
+        let dup = XFOIL.replace("   2.000   0.4700", "   4.000   0.4700");
+        let e = parse_xfoil(&dup).unwrap_err();
+        assert!(e.expected.contains("each angle once"), "{e:?}");
+        let dup_line = dup
+            .lines()
+            .position(|l| l.contains("4.000   0.4700"))
+            .unwrap()
+            + 1;
+        assert_eq!(e.line, dup_line);
+        let nan = XFOIL.replace("0.4700", "NaN");
+        assert!(parse_xfoil(&nan).unwrap_err().expected.contains("finite"));
+        let e = parse_csv("alpha_deg,cl,cd\n0,0.1,0.01\n2,0.3,0.01\n4,0.5,0.02\n").unwrap_err();
+        assert!(e.expected.contains("10°"), "{e:?}");
+        let e = parse_csv("alpha,cl,cd\n").unwrap_err();
+        assert_eq!(e.line, 1);
+        let e = parse_csv("alpha_deg,cl,cd\n0,0.1,x\n").unwrap_err();
+        assert_eq!((e.line, e.got.as_str()), (2, "x"));
+    }
+
+    /// The extension meets the data (C⁰ at its edges, C¹ after interpolation), lifts
+    /// nothing at ±90° beyond Viterna's flat-plate value, and comes to zero lift at ±180°.
+    #[test]
+    fn viterna_extension_is_continuous_and_plate_like() {
+        let d = parse_xfoil(XFOIL).unwrap();
+        let pts = extend(&d, 2.0).unwrap();
+        assert!((pts[0][0] + 180.0).abs() < 1e-9 && (pts[pts.len() - 1][0] - 180.0).abs() < 1e-9);
+        assert!(
+            pts.windows(2).all(|w| w[1][0] > w[0][0]),
+            "strictly increasing"
+        );
+        let g = GridPolar::from_points(&pts);
+        // At the data points, the grid reproduces the data.
+        for k in 0..d.alpha_deg.len() {
+            let (cl, cd, cm) = g.at(d.alpha_deg[k].to_radians());
+            assert!(
+                (cl - d.cl[k]).abs() < 1e-9
+                    && (cd - d.cd[k]).abs() < 1e-9
+                    && (cm - d.cm[k]).abs() < 1e-9
+            );
+        }
+        // Continuous at the data's edges, C_m included (the blend).
+        for edge in [d.alpha_deg[0], d.alpha_deg[d.alpha_deg.len() - 1]] {
+            let (a, b) = (
+                g.at(edge.to_radians()),
+                g.at((edge + edge.signum() * 0.05).to_radians()),
+            );
+            assert!(
+                (a.0 - b.0).abs() < 0.02 && (a.1 - b.1).abs() < 0.01 && (a.2 - b.2).abs() < 0.005,
+                "{edge}: {a:?} {b:?}"
+            );
+        }
+        // ±180°: no lift; 90°: drag CDmax, lift A/… → CDmax/2 sin 180° + 0 = 0.
+        let (cl180, _, _) = g.at(PI);
+        assert!(cl180.abs() < 1e-9);
+        let (cl90, cd90, _) = g.at(PI / 2.0);
+        assert!(cl90.abs() < 1e-6, "{cl90}");
+        assert!((cd90 - 2.0).abs() < 1e-6, "{cd90}");
+        // C¹: no jump in slope anywhere on the grid (finite differences agree).
+        let h = 1e-6;
+        for k in 0..3600 {
+            let a = -PI + 1e-3 + k as f64 * (2.0 * PI - 2e-3) / 3600.0;
+            let s1 = (g.at(a + h).0 - g.at(a).0) / h;
+            let s0 = (g.at(a).0 - g.at(a - h).0) / h;
+            assert!(
+                (s1 - s0).abs() < 1e-2 * (1.0 + s0.abs()),
+                "kink at {}°",
+                a.to_degrees()
+            );
+        }
+    }
+
+    #[test]
+    fn reynolds_interpolation_is_log_linear_and_held_outside() {
+        let d = parse_xfoil(XFOIL).unwrap();
+        let g1 = GridPolar::from_points(&extend(&d, 2.0).unwrap());
+        let mut d2 = d.clone();
+        d2.cl.iter_mut().for_each(|c| *c += 0.1);
+        let g2 = GridPolar::from_points(&extend(&d2, 2.0).unwrap());
+        let s = SectionPolar {
+            reynolds: vec![1e5, 4e5],
+            polars: vec![g1, g2],
+            has_cm: true,
+        };
+        let a = 2f64.to_radians();
+        assert!(
+            (s.at(a, 2e5).0 - (0.47 + 0.05)).abs() < 1e-9,
+            "half way in ln Re"
+        );
+        assert_eq!(s.at(a, 1e3), s.at(a, 1e5));
+        assert_eq!(s.at(a, 1e7), s.at(a, 4e5));
+    }
+}
