@@ -58,8 +58,9 @@ fn published_polar_comes_through_at_its_angles() {
     );
 }
 
-/// XFOIL's files: the data at their angles and Reynolds numbers, log-linear in between
-/// (at √(5e4 · 1e5) the mean of the two), and the extension to ±180° with zero lift there.
+/// XFOIL's files: the data at their angles and Reynolds numbers; in between a monotone
+/// cubic in ln Re (within the two files' values, continuous across a file's Re), and the
+/// extension to ±180° with zero lift there.
 #[test]
 fn xfoil_polars_interpolate_in_reynolds_number() {
     let file = "boomerangs/naca4410-xfoil.toml";
@@ -69,6 +70,7 @@ fn xfoil_polars_interpolate_in_reynolds_number() {
         at("1e5"),
         at(&format!("{}", (5e4f64 * 1e5).sqrt())),
     );
+    let (below, above) = (at("99990"), at("100010"));
     // Re 1e5, α = 4°: the row XFOIL wrote (CL 0.8937, CD 0.01818, CM −0.1046).
     let r = hi.iter().find(|r| r[0] == 4.0).unwrap();
     assert!(
@@ -78,9 +80,15 @@ fn xfoil_polars_interpolate_in_reynolds_number() {
     );
     for k in 0..361 {
         for c in 1..4 {
+            let (a, b) = (lo[k][c].min(hi[k][c]), lo[k][c].max(hi[k][c]));
             assert!(
-                (mid[k][c] - 0.5 * (lo[k][c] + hi[k][c])).abs() < 1e-9,
+                mid[k][c] >= a - 1e-12 && mid[k][c] <= b + 1e-12,
                 "α {} col {c}",
+                mid[k][0]
+            );
+            assert!(
+                (below[k][c] - above[k][c]).abs() < 1e-3,
+                "α {} col {c}: a jump at 1e5",
                 mid[k][0]
             );
         }
@@ -300,4 +308,47 @@ fn phase_average_of_section_data_agrees_with_brute_force() {
             }
         }
     }
+}
+
+/// Gauss–Legendre stations: exact for spanwise loads polynomial to degree 2n − 1, and a
+/// file asking for them gets elements whose spans add up to the arm's length.
+#[test]
+fn gauss_legendre_stations_integrate_polynomials_exactly() {
+    use boomerang::model::boomerang::{equal_stations, gauss_legendre_stations};
+    for n in [1, 2, 4, 6, 8, 12, 24] {
+        let st = gauss_legendre_stations(n);
+        assert_eq!(st.len(), n);
+        for k in 0..2 * n {
+            let sum: f64 = st.iter().map(|(t, w)| w * t.powi(k as i32)).sum();
+            assert!(
+                (sum - 1.0 / (k as f64 + 1.0)).abs() < 1e-13,
+                "n {n} degree {k}: {sum}"
+            );
+        }
+        assert!(st.iter().all(|(t, _)| *t > 0.0 && *t < 1.0));
+        // The midpoint rule is not: degree 2 already misses by 1/(12 n²).
+        let mid: f64 = equal_stations(n).iter().map(|(t, w)| w * t * t).sum();
+        assert!((mid - 1.0 / 3.0 + 1.0 / (12.0 * (n * n) as f64)).abs() < 1e-13);
+    }
+    let text = std::fs::read_to_string("boomerangs/naca4410-xfoil.toml").unwrap();
+    let gl = text.replace(
+        "[profiles.naca4410]",
+        "element_stations = \"gauss-legendre\"\nelements_per_arm = 6\n\n[profiles.naca4410]",
+    );
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs");
+    let b = boomerang::Boomerang::from_toml_str(&gl, &dir.join("gl.toml")).unwrap();
+    assert_eq!(b.aero.elements.len(), 12);
+    let span: f64 = b.aero.elements.iter().map(|e| e.span_m).sum();
+    assert!((span - 0.6).abs() < 1e-12, "{span}");
+    let bad = text.replace(
+        "[profiles.naca4410]",
+        "element_stations = \"gauss\"\n\n[profiles.naca4410]",
+    );
+    let e = boomerang::Boomerang::from_toml_str(&bad, &dir.join("bad.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("element_stations") && e.contains("gauss-legendre"),
+        "{e}"
+    );
 }

@@ -255,7 +255,15 @@ impl PackedAero {
     ) -> Option<FlowModes> {
         let blocks = match &self.0 {
             Packing::Hess(blocks) => blocks,
-            Packing::Polar { blocks, .. } if reversed_load == ReversedLoad::Upstream => blocks,
+            // Section data with C_m keep their load where it is (half_chord 0): no jump.
+            Packing::Polar { blocks, .. }
+                if reversed_load == ReversedLoad::Upstream
+                    && blocks
+                        .iter()
+                        .any(|b| b.half_chord_m.to_array().iter().any(|x| *x != 0.0)) =>
+            {
+                blocks
+            }
             _ => return None,
         };
         let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);

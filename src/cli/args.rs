@@ -80,6 +80,11 @@ pub(super) enum Command {
         /// Smoothed flights per timing (more: steadier figures, longer run).
         #[arg(long, default_value_t = 200)]
         repeats: usize,
+        /// Instead: the full body's speed goals where the force is continuous (section
+        /// data): landing error against cost for rigid tolerances, Rapier steps and blade
+        /// element layouts, on one core.
+        #[arg(long)]
+        speed_goals: bool,
     },
     /// Run the validation experiments (validation/experiments/*.toml) and write REPORT.md.
     Validate {

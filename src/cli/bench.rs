@@ -232,3 +232,111 @@ fn time_rapier_step(c: &Compiled, launch: &Launch, o: &RapierOptions) {
         1e-3 * without * 10.0 / o.dt_s
     );
 }
+
+/// The full body's speed goals on continuous-force boomerangs (issue: `rapier` within 1 cm
+/// of the reference at dt ≥ 1e-3 s for ≤ 40 ms per 10 s of flight; `rigid` within 1 mm of
+/// its own rtol 1e-12 landing for ≤ 30 ms per 10 s), on one core, with the levers: the
+/// rigid tolerance, Rapier's dt, and the blade-element layout (equal strips or
+/// Gauss–Legendre stations, and how many). Landing errors are horizontal distances (m).
+pub(super) fn speed_goals(file: &Path) -> Result<(), Error> {
+    use boomerang::model::file::BoomerangFile;
+    use std::time::Instant;
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| Error::Io(e.to_string()))?;
+    let text =
+        std::fs::read_to_string(file).map_err(|e| Error::Io(format!("{}: {e}", file.display())))?;
+    let bf = BoomerangFile::parse(&text, file)?;
+    let layout = |stations: &str, n: usize| -> Result<Compiled, Error> {
+        let mut f = bf.clone();
+        f.elements_per_arm = Some(n);
+        f.element_stations = Some(stations.to_string());
+        Ok(Compiled::new(boomerang::model::boomerang::compile(
+            &f, file,
+        )?))
+    };
+    let launch = resolve_launch(None, &LaunchFlags::default())?;
+    let rigid_at = |rtol: f64| ModelConfig {
+        rtol: Some(rtol),
+        ..ModelConfig::new(Model::Rigid)
+    };
+    let rapier_at = |dt: f64| ModelConfig {
+        rapier: RapierOptions {
+            dt_s: dt,
+            after_landing_s: 0.0,
+            ..RapierOptions::default()
+        },
+        ..ModelConfig::new(Model::Rapier)
+    };
+    // Median of 3 timings, one core; the flight and its per-10-s cost.
+    let timed = |c: &Compiled, cfg: &ModelConfig| -> Result<(Flight, f64), Error> {
+        let mut times = Vec::new();
+        let mut last = None;
+        for _ in 0..3 {
+            let t0 = Instant::now();
+            let f = one.install(|| models::fly(c, &launch, cfg))?;
+            times.push(t0.elapsed().as_secs_f64());
+            last = Some(f);
+        }
+        let f = last.expect("three runs");
+        let per10 = median(times) * 10.0 / f.touchdown().0;
+        Ok((f, per10))
+    };
+    let land = |f: &Flight| f.touchdown().1;
+    let apart = |a: [f64; 3], b: [f64; 3]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    println!(
+        "speed goals on {} (default aerodynamics, Hess's default launch, one core); landing errors horizontal",
+        file.display()
+    );
+    let base = Compiled::load(file)?;
+    let (reference, _) = timed(&base, &rigid_at(1e-12))?;
+    println!(
+        "  layout of the file ({} elements): reference landing (rigid, rtol 1e-12) at {:.3} s",
+        base.boomerang.aero.elements.len(),
+        reference.touchdown().0
+    );
+    for rtol in [1e-6, 1e-7, 1e-8, 1e-9] {
+        let (f, per10) = timed(&base, &rigid_at(rtol))?;
+        println!(
+            "  rigid rtol {rtol:e}: {:.4} m from its rtol-1e-12 landing, {:.1} ms per 10 s of flight (goal ≤ 1 mm, ≤ 30 ms)",
+            apart(land(&f), land(&reference)),
+            1e3 * per10
+        );
+    }
+    for dt in [1e-3, 2e-3] {
+        let (f, per10) = timed(&base, &rapier_at(dt))?;
+        println!(
+            "  rapier dt {dt:e}: {:.4} m from the reference, {:.1} ms per 10 s of flight (goal ≤ 1 cm, ≤ 40 ms)",
+            apart(land(&f), land(&reference)),
+            1e3 * per10
+        );
+    }
+    // The landing's convergence in the element layout, against 96 equal strips per arm.
+    let fine = layout("equal", 96)?;
+    let (fine_ref, _) = timed(&fine, &rigid_at(1e-10))?;
+    println!("  element layouts (rigid rtol 1e-10 against 96 equal strips per arm; rapier dt 1e-3 against the same layout's rigid):");
+    for (stations, n) in [
+        ("equal", 24),
+        ("equal", 12),
+        ("equal", 8),
+        ("gauss-legendre", 4),
+        ("gauss-legendre", 6),
+        ("gauss-legendre", 8),
+        ("gauss-legendre", 12),
+    ] {
+        let c = layout(stations, n)?;
+        let (r, _) = timed(&c, &rigid_at(1e-10))?;
+        let (fast, rigid_per10) = timed(&c, &rigid_at(1e-7))?;
+        let (rp, rapier_per10) = timed(&c, &rapier_at(1e-3))?;
+        println!(
+            "    {stations:>14} × {n:>2} per arm: landing {:.4} m from the converged one; rigid rtol 1e-7 {:.4} m off, {:.1} ms / 10 s; rapier dt 1e-3 {:.4} m off, {:.1} ms / 10 s",
+            apart(land(&r), land(&fine_ref)),
+            apart(land(&fast), land(&r)),
+            1e3 * rigid_per10,
+            apart(land(&rp), land(&r)),
+            1e3 * rapier_per10
+        );
+    }
+    Ok(())
+}

@@ -40,7 +40,17 @@ pub fn run() -> i32 {
         Command::Compare(args) => compare(&args),
         Command::Sweep(args) => sweep(&args),
         Command::Return(args) => return_search(&args),
-        Command::Bench { file, repeats } => bench::bench(&file, repeats),
+        Command::Bench {
+            file,
+            repeats,
+            speed_goals,
+        } => {
+            if speed_goals {
+                bench::speed_goals(&file)
+            } else {
+                bench::bench(&file, repeats)
+            }
+        }
         Command::Validate {
             quick,
             only,

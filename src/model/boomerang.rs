@@ -648,7 +648,25 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
     }
 
     // Blade elements: equal spans along each arm's quarter-chord line.
-    let elements = blade_elements(&arms, n_elem, mirror, &to_body, &dir_body);
+    let stations = match bf.element_stations.as_deref() {
+        None | Some("equal") => None,
+        Some("gauss-legendre") => Some(gauss_legendre_stations(n_elem)),
+        Some(other) => {
+            return Err(c.err(
+                "element_stations",
+                "\"equal\" or \"gauss-legendre\"",
+                format!("\"{other}\""),
+            ))
+        }
+    };
+    let elements = blade_elements(
+        &arms,
+        n_elem,
+        stations.as_deref(),
+        mirror,
+        &to_body,
+        &dir_body,
+    );
     let pieces = pieces2d
         .iter()
         .map(|p| BodyPiece {
@@ -878,19 +896,64 @@ fn compile_density(
 }
 
 /// Equal spans along each arm's quarter-chord line, in body coordinates.
+/// Stations along an arm as (t ∈ (0, 1), span fraction): equal strips at their midpoints.
+pub fn equal_stations(n: usize) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|k| ((k as f64 + 0.5) / n as f64, 1.0 / n as f64))
+        .collect()
+}
+
+/// Gauss–Legendre stations on (0, 1): nodes and weights of the n-point rule (Newton on
+/// the Legendre polynomial from Tricomi's first guess; by hand, as a crate would bring
+/// far more than these twenty lines). Exact for spanwise loads polynomial to degree 2n − 1.
+pub fn gauss_legendre_stations(n: usize) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(n);
+    for i in 1..=n {
+        let mut x = (PI * (i as f64 - 0.25) / (n as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            // P_n(x) and P_n'(x) by the three-term recurrence.
+            let (mut p0, mut p1) = (1.0, x);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            let p = if n == 1 { x } else { p1 };
+            let pm1 = if n == 1 { 1.0 } else { p0 };
+            dp = n as f64 * (x * p - pm1) / (x * x - 1.0);
+            let dx = p / dp;
+            x -= dx;
+            if dx.abs() < 1e-15 {
+                break;
+            }
+        }
+        let w = 2.0 / ((1.0 - x * x) * dp * dp);
+        out.push((0.5 * (1.0 - x), 0.5 * w));
+    }
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out
+}
+
+/// Elements along each arm: `n` equal strips, or at `stations` (t, span fraction).
 fn blade_elements(
     arms: &[ArmGeom],
-    n_elem: usize,
+    n: usize,
+    stations: Option<&[(f64, f64)]>,
     mirror: bool,
     to_body: &dyn Fn(Vector3<f64>) -> Vector3<f64>,
     dir_body: &dyn Fn(Vector3<f64>) -> Vector3<f64>,
 ) -> Vec<BladeElement> {
     let m2 = |p: Point2<f64>| if mirror { Point2::new(p.x, -p.y) } else { p };
-    let mut elements = Vec::with_capacity(arms.len() * n_elem);
+    let mut elements = Vec::with_capacity(arms.len() * n);
     for (ia, a) in arms.iter().enumerate() {
         let lead = a.lead_normal();
-        for k in 0..n_elem {
-            let t = (k as f64 + 0.5) / n_elem as f64;
+        for k in 0..n {
+            // Equal strips as before stations existed (the same bits).
+            let (t, span_m) = match stations {
+                Some(st) => (st[k].0, a.length_m * st[k].1),
+                None => ((k as f64 + 0.5) / n as f64, a.length_m / n as f64),
+            };
             let p = m2(a.root + a.dir * (t * a.length_m));
             let (dir, lead) = if mirror {
                 (
@@ -905,7 +968,7 @@ fn blade_elements(
                 span_dir_body: dir_body(Vector3::new(dir.x, dir.y, 0.0)),
                 chord_dir_body: dir_body(Vector3::new(lead.x, lead.y, 0.0)),
                 chord_m: a.chord_root_m + (a.chord_tip_m - a.chord_root_m) * t,
-                span_m: a.length_m / n_elem as f64,
+                span_m,
                 zero_lift_rad: lerp(a.zero_lift, t),
                 reversed_zero_lift_rad: lerp(a.reversed_zero_lift, t),
                 profile: a.profile,

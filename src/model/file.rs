@@ -40,6 +40,10 @@ pub struct BoomerangFile {
     /// Blade elements per arm (default 24).
     #[serde(default)]
     pub elements_per_arm: Option<usize>,
+    /// Where the elements sit along an arm: "equal" strips (the default, midpoint rule)
+    /// or "gauss-legendre" stations (each element's span its Gauss–Legendre weight).
+    #[serde(default)]
+    pub element_stations: Option<String>,
     /// Named section profiles, referred to by the arms.
     pub profiles: BTreeMap<String, ProfileFile>,
     /// Arms described one by one ...

@@ -425,6 +425,29 @@ fn monotone_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
     m
 }
 
+/// Slopes of the periodic cubic spline through equally spaced y (period n h):
+/// m[k−1] + 4 m[k] + m[k+1] = 3 (y[k+1] − y[k−1]) / h, by Gauss–Seidel (the system is
+/// strictly diagonally dominant: each sweep at least halves the error).
+fn periodic_spline_slopes(y: &[f64], h: f64) -> Vec<f64> {
+    let n = y.len();
+    let rhs: Vec<f64> = (0..n)
+        .map(|k| 3.0 * (y[(k + 1) % n] - y[(k + n - 1) % n]) / h)
+        .collect();
+    let mut m: Vec<f64> = rhs.iter().map(|r| r / 6.0).collect();
+    for _ in 0..200 {
+        let mut change = 0.0f64;
+        for k in 0..n {
+            let new = (rhs[k] - m[(k + n - 1) % n] - m[(k + 1) % n]) / 4.0;
+            change = change.max((new - m[k]).abs());
+            m[k] = new;
+        }
+        if change < 1e-14 * (1.0 + m.iter().fold(0.0f64, |a, v| a.max(v.abs()))) {
+            break;
+        }
+    }
+    m
+}
+
 fn hermite(x: &[f64], y: &[f64], m: &[f64], at: f64) -> (f64, f64) {
     let n = x.len();
     let k = match x.binary_search_by(|v| v.total_cmp(&at)) {
@@ -455,25 +478,30 @@ pub struct GridPolar {
 }
 
 impl GridPolar {
-    /// Interpolate the extended polar C¹ (monotone cubic through its points) onto the grid.
+    /// Sample the extended polar's monotone cubic (Fritsch–Carlson: no overshoot between
+    /// the data points) on the grid, then take the periodic cubic spline through the
+    /// samples: C² round the whole circle, so that an adaptive integrator meets no kink.
     pub fn from_points(points: &[[f64; 4]]) -> Self {
         let x: Vec<f64> = points.iter().map(|p| p[0].to_radians()).collect();
         let cols: Vec<Vec<f64>> = (1..4)
             .map(|c| points.iter().map(|p| p[c]).collect())
             .collect();
         let slopes: Vec<Vec<f64>> = cols.iter().map(|y| monotone_slopes(&x, y)).collect();
-        let nodes = (0..GRID_NODES)
-            .map(|k| {
-                let a = (-180.0 + GRID_STEP_DEG * k as f64).to_radians();
-                let mut node = [0.0; 6];
-                for c in 0..3 {
-                    let (v, s) = hermite(&x, &cols[c], &slopes[c], a);
-                    node[2 * c] = v;
-                    node[2 * c + 1] = s;
-                }
-                node
-            })
-            .collect();
+        let h = GRID_STEP_DEG.to_radians();
+        let mut nodes = vec![[0.0; 6]; GRID_NODES];
+        for c in 0..3 {
+            let y: Vec<f64> = (0..GRID_NODES)
+                .map(|k| {
+                    let a = (-180.0 + GRID_STEP_DEG * k as f64).to_radians();
+                    hermite(&x, &cols[c], &slopes[c], a).0
+                })
+                .collect();
+            let m = periodic_spline_slopes(&y[..GRID_NODES - 1], h);
+            for k in 0..GRID_NODES {
+                nodes[k][2 * c] = y[k];
+                nodes[k][2 * c + 1] = m[k % (GRID_NODES - 1)];
+            }
+        }
         GridPolar { nodes }
     }
 
@@ -511,7 +539,9 @@ pub struct SectionPolar {
 }
 
 impl SectionPolar {
-    /// (CL, CD, CM) at α and the element's Reynolds number.
+    /// (CL, CD, CM) at α and the element's Reynolds number: a monotone cubic in ln Re
+    /// through the files' polars (C¹, flat at the first and last file and held beyond
+    /// them), so that an element's coefficients have no kink where its Re crosses a file's.
     #[inline]
     pub fn at(&self, alpha_rad: f64, reynolds: f64) -> (f64, f64, f64) {
         let n = self.reynolds.len();
@@ -526,17 +556,46 @@ impl SectionPolar {
             .partition_point(|r| *r <= reynolds)
             .clamp(1, n - 1)
             - 1;
-        let w = (reynolds.ln() - self.reynolds[k].ln())
-            / (self.reynolds[k + 1].ln() - self.reynolds[k].ln());
-        let (a, b) = (
-            self.polars[k].at(alpha_rad),
-            self.polars[k + 1].at(alpha_rad),
+        let ln = |i: usize| self.reynolds[i].ln();
+        let value = |i: usize| {
+            let v = self.polars[i].at(alpha_rad);
+            [v.0, v.1, v.2]
+        };
+        let (y0, y1) = (value(k), value(k + 1));
+        let before = (k > 0).then(|| value(k - 1));
+        let after = (k + 2 < n).then(|| value(k + 2));
+        let h = ln(k + 1) - ln(k);
+        let t = (reynolds.ln() - ln(k)) / h;
+        let (t2, t3) = (t * t, t * t * t);
+        let (h00, h10, h01, h11) = (
+            2.0 * t3 - 3.0 * t2 + 1.0,
+            t3 - 2.0 * t2 + t,
+            -2.0 * t3 + 3.0 * t2,
+            t3 - t2,
         );
-        (
-            a.0 + w * (b.0 - a.0),
-            a.1 + w * (b.1 - a.1),
-            a.2 + w * (b.2 - a.2),
-        )
+        // Fritsch–Butland slope at an inner node from its two secants; 0 at the ends.
+        let slope = |d0: f64, d1: f64, h0: f64, h1: f64| {
+            if d0 * d1 <= 0.0 {
+                0.0
+            } else {
+                let (w1, w2) = (2.0 * h1 + h0, h1 + 2.0 * h0);
+                (w1 + w2) / (w1 / d0 + w2 / d1)
+            }
+        };
+        let mut out = [0.0; 3];
+        for c in 0..3 {
+            let d = (y1[c] - y0[c]) / h;
+            let m0 = before.map_or(0.0, |b| {
+                let h0 = ln(k) - ln(k - 1);
+                slope((y0[c] - b[c]) / h0, d, h0, h)
+            });
+            let m1 = after.map_or(0.0, |a| {
+                let h1 = ln(k + 2) - ln(k + 1);
+                slope(d, (a[c] - y1[c]) / h1, h, h1)
+            });
+            out[c] = h00 * y0[c] + h10 * h * m0 + h01 * y1[c] + h11 * h * m1;
+        }
+        (out[0], out[1], out[2])
     }
 }
 
@@ -647,7 +706,7 @@ mod tests {
     }
 
     #[test]
-    fn reynolds_interpolation_is_log_linear_and_held_outside() {
+    fn reynolds_interpolation_is_c1_in_ln_re_and_held_outside() {
         let d = parse_xfoil(XFOIL).unwrap();
         let g1 = GridPolar::from_points(&extend(&d, 2.0).unwrap());
         let mut d2 = d.clone();
@@ -663,6 +722,10 @@ mod tests {
             (s.at(a, 2e5).0 - (0.47 + 0.05)).abs() < 1e-9,
             "half way in ln Re"
         );
+        // A smoothstep in ln Re between two files.
+        let quarter = (1e5f64.ln() + 0.25 * (4e5f64.ln() - 1e5f64.ln())).exp();
+        let smooth = 0.25f64 * 0.25 * (3.0 - 2.0 * 0.25);
+        assert!((s.at(a, quarter).0 - (0.47 + 0.1 * smooth)).abs() < 1e-9);
         assert_eq!(s.at(a, 1e3), s.at(a, 1e5));
         assert_eq!(s.at(a, 1e7), s.at(a, 4e5));
     }
