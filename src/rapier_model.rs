@@ -66,6 +66,10 @@ pub struct RapierOptions {
     /// contact pairs in another order, which moves the slide (see the ground-impact
     /// experiment).
     pub cull_contact_shapes: bool,
+    /// Far from the ground (contact shapes out of the world, before the first contact),
+    /// step the full equations by RK4 here instead of in Rapier (fourth order instead of
+    /// the leapfrog's second; Rapier takes the body over near the ground).
+    pub free_flight_rk4: bool,
 }
 
 /// Chosen by measurement on Hess's θ = 90°, ψ = −20° launch of hess-6402 (c.m. at first
@@ -87,6 +91,7 @@ impl Default for RapierOptions {
             restitution: 0.0,
             ccd: CCD_DEFAULT,
             cull_contact_shapes: true,
+            free_flight_rk4: false,
         }
     }
 }
@@ -244,6 +249,20 @@ impl RapierWorld {
         }
     }
 
+    /// Put the body at a state (its origin is the c.m.: the mass properties are local).
+    fn place(&mut self, s: &BodyState) {
+        let rb = &mut self.world.bodies[self.body];
+        rb.set_position(
+            Pose::from_parts(to_glam(&s.pos_m), to_glam_q(&s.attitude)),
+            true,
+        );
+        rb.set_linvel(to_glam(&s.vel_m_s), true);
+        rb.set_angvel(
+            to_glam(&s.attitude.transform_vector(&s.omega_body_rad_s)),
+            true,
+        );
+    }
+
     fn pose(&self) -> (Vector3<f64>, UnitQuaternion<f64>) {
         let rb = &self.world.bodies[self.body];
         (from_glam(&rb.center_of_mass()), from_glam_q(rb.rotation()))
@@ -361,6 +380,8 @@ pub fn fly_compiled(
     let mut rest_since: Option<f64> = None;
     let mut step: u64 = 0;
     let mut step_end_t: Option<f64> = None;
+    let mut in_free_flight = false;
+    let mut handed_over = false;
     let stop;
     loop {
         let t = step as f64 * h;
@@ -375,6 +396,45 @@ pub fn fly_compiled(
         check_finite(t, "the aerodynamic force", &e1.wrench.force_n)?;
         check_finite(t, "the aerodynamic torque", &e1.wrench.torque_nm)?;
         let acc = s.attitude.transform_vector(&e1.wrench.force_n) / model.mass_kg + gravity;
+        // Free flight by RK4 until a step would end within CONTACT_SHAPES_MARGIN_M of the
+        // ground; from that step on (a step or two before the first contact) Rapier's
+        // leapfrog steps the body, so its second-order error acts over those steps only.
+        let candidate = (opts.free_flight_rk4 && !handed_over)
+            .then(|| free_flight_rk4(model, env, &s, &inflow, &e1, h, &mut evals))
+            .filter(|(s1, _)| {
+                model.lowest_point(&s1.pos_m, &s1.attitude).z > CONTACT_SHAPES_MARGIN_M
+            });
+        if opts.free_flight_rk4 && candidate.is_none() {
+            handed_over = true;
+        }
+        if let Some((s1, inflow1)) = candidate {
+            // Nothing can touch within this step: Rapier's body takes the RK4 result (its
+            // own step would only move it).
+            (s, inflow) = (s1, inflow1);
+            check_finite(t + h, "the position", &s.pos_m)?;
+            check_finite(t + h, "the body angular velocity", &s.omega_body_rad_s)?;
+            rw.place(&s);
+            in_free_flight = true;
+            step += 1;
+            let t1 = step as f64 * h;
+            extremes.see(&s.pos_m.into(), &start);
+            extremes.see_nutation(nutation_rad(model, &s.omega_body_rad_s).to_degrees());
+            if clock.step_due(t1, h) {
+                let r = row(model, t1, &s, env, &start, rows.last(), false);
+                rows.push(r);
+            }
+            if t1 >= l.t_max_s - 0.5 * h {
+                stop = StopReason::TimeLimit;
+                break;
+            }
+            continue;
+        }
+        if in_free_flight {
+            // Back to Rapier's leapfrog: it holds the velocity half a step behind.
+            in_free_flight = false;
+            let rb = &mut rw.world.bodies[rw.body];
+            rb.set_linvel(to_glam(&(s.vel_m_s - 0.5 * h * acc)), true);
+        }
         let angvel_set = rw.apply_wrench(model, env, opts, &s, &e1.wrench, &inflow);
         rw.set_contact_shapes(
             !opts.cull_contact_shapes
@@ -789,6 +849,50 @@ impl RapierWorld {
         check_finite(t1, "the body angular velocity", &st.s.omega_body_rad_s)?;
         Ok((linvel, omega_after_impulse))
     }
+}
+
+/// One RK4 step of the full equations (13 states, or 16 with the dynamic inflow) from `s`
+/// with its aerodynamics `e1`: the adapter's free flight far from the ground.
+fn free_flight_rk4(
+    model: &RigidBoomerang,
+    env: &Environment,
+    s: &BodyState,
+    inflow: &InflowState,
+    e1: &AeroEval,
+    h: f64,
+    evals: &mut u64,
+) -> (BodyState, InflowState) {
+    let y0: [f64; 16] = crate::rigid::pack_n(s, inflow);
+    let dynamic = env.settings.inflow == InflowModel::PittPetersDynamic;
+    let f = |y: &[f64; 16], evals: &mut u64| -> [f64; 16] {
+        *evals += 1;
+        let st = crate::rigid::unpack(y);
+        let inf = InflowState::from_array([y[13], y[14], y[15]]);
+        let e = aero_eval(model, &st, env, None, Some(&inf));
+        crate::rigid::rhs_from_eval(model, y, env, &e)
+    };
+    let add = |y: &[f64; 16], k: &[f64; 16], c: f64| -> [f64; 16] {
+        let mut out = *y;
+        for i in 0..16 {
+            out[i] += c * k[i];
+        }
+        out
+    };
+    let k1 = crate::rigid::rhs_from_eval(model, &y0, env, e1);
+    let k2 = f(&add(&y0, &k1, 0.5 * h), evals);
+    let k3 = f(&add(&y0, &k2, 0.5 * h), evals);
+    let k4 = f(&add(&y0, &k3, h), evals);
+    let mut y1 = y0;
+    for i in 0..16 {
+        y1[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+    let s1 = crate::rigid::unpack(&y1);
+    let inflow1 = if dynamic {
+        InflowState::from_array([y1[13], y1[14], y1[15]])
+    } else {
+        *inflow
+    };
+    (s1, inflow1)
 }
 
 /// The state `dt` after `s` in free flight: constant acceleration, rotation at the current

@@ -345,6 +345,17 @@ pub fn rhs_in_modes<const N: usize>(
     let s = unpack(y);
     let inflow = unpack_inflow(y);
     let e = aero_eval(b, &s, env, modes, inflow.as_ref());
+    rhs_from_eval(b, y, env, &e)
+}
+
+/// The equations of motion at `y` given its aerodynamics `e` (evaluated at `y`). Pure.
+pub fn rhs_from_eval<const N: usize>(
+    b: &RigidBoomerang,
+    y: &[f64; N],
+    env: &Environment,
+    e: &AeroEval,
+) -> [f64; N] {
+    let s = unpack(y);
     let w = e.wrench;
     let acc = s.attitude.transform_vector(&w.force_n) / b.mass_kg
         - Vector3::new(0.0, 0.0, env.gravity_m_s2);

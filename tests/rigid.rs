@@ -779,3 +779,61 @@ fn default_output_interval_resolves_the_spin() {
     let f = models::fly(&c, &given, &ModelConfig::new(Model::Rigid)).unwrap();
     assert!((spacing(&f) - 0.05).abs() < 1e-9);
 }
+
+/// `--free-flight rk4`: far from the ground the adapter steps the full equations by RK4,
+/// and Rapier takes over a step before the ground. On a continuous force (hess-6402-
+/// continuous) at dt 2e-3 s this lands far closer to the reference than Rapier's leapfrog,
+/// and the hand-over still finds the first contact and the rest after it.
+#[test]
+fn rapier_free_flight_rk4_lands_closer_than_the_leapfrog() {
+    use boomerang::models::{self, Compiled, Model, ModelConfig};
+    let c = Compiled::new(shipped("hess-6402-continuous.toml"));
+    let l = launch(LaunchFile::default());
+    let reference = models::fly(
+        &c,
+        &l,
+        &ModelConfig {
+            rtol: Some(1e-11),
+            ..ModelConfig::new(Model::Rigid)
+        },
+    )
+    .unwrap();
+    let fly = |rk4: bool, after_landing_s: f64| {
+        let cfg = ModelConfig {
+            rapier: RapierOptions {
+                dt_s: 2e-3,
+                after_landing_s,
+                free_flight_rk4: rk4,
+                ..RapierOptions::default()
+            },
+            ..ModelConfig::new(Model::Rapier)
+        };
+        models::fly(&c, &l, &cfg).unwrap()
+    };
+    let miss = |f: &Flight| {
+        let (a, b) = (f.touchdown().1, reference.touchdown().1);
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+    };
+    let (leapfrog, rk4) = (fly(false, 0.0), fly(true, 0.0));
+    eprintln!(
+        "landing miss: leapfrog {} m, rk4 {} m",
+        miss(&leapfrog),
+        miss(&rk4)
+    );
+    assert!(miss(&rk4) < 0.003, "{}", miss(&rk4));
+    assert!(miss(&rk4) < 0.25 * miss(&leapfrog));
+    assert!((rk4.touchdown().0 - reference.touchdown().0).abs() < 1e-3);
+    // Through the landing to rest: Rapier's contact after the hand-over.
+    let rest = fly(true, 3.0);
+    let i = rest.impact.as_ref().unwrap();
+    let first = i.first_contact_t_s.unwrap();
+    assert!(i.contacts > 0);
+    assert!(matches!(
+        rest.stop,
+        StopReason::AtRest | StopReason::AfterLandingLimit
+    ));
+    assert!(
+        rest.rows.last().unwrap().t_s > first + 0.5,
+        "Rapier went on after the contact"
+    );
+}

@@ -548,3 +548,20 @@ fn return_search_reports_each_flight() {
     assert!((seen.last().unwrap().best_miss_m - found.miss_m).abs() < 1e-9);
     assert!((seen[0].best_miss_m - found.start_miss_m).abs() < 1e-12);
 }
+
+/// `--free-flight rk4` needs the accurate rotation (native leaves everything to Rapier).
+#[test]
+fn free_flight_rk4_is_refused_with_native_gyro() {
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--model",
+        "rapier",
+        "--free-flight",
+        "rk4",
+        "--rapier-gyro",
+        "native",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(text(&o).contains("--free-flight"), "{}", text(&o));
+}

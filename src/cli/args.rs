@@ -173,6 +173,15 @@ pub(super) enum ForceName {
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
+pub(super) enum FreeFlightName {
+    /// Rapier steps the body in flight too (the default: Rapier is checked in flight).
+    Rapier,
+    /// Far from the ground the adapter steps the full equations by RK4 itself (fourth
+    /// order; Rapier takes over near the ground).
+    Rk4,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum, Debug)]
 pub(super) enum ContactShapesName {
     /// Only while the body is near the ground (faster; the same flight to first contact).
     NearGround,
@@ -271,6 +280,9 @@ pub(super) struct RapierFlags {
     /// Rapier: when the body's contact shapes are in the world (default near-ground).
     #[arg(long, value_enum)]
     pub(super) contact_shapes: Option<ContactShapesName>,
+    /// Rapier: who steps the body far from the ground (default rapier).
+    #[arg(long, value_enum)]
+    pub(super) free_flight: Option<FreeFlightName>,
 }
 
 impl RapierFlags {
@@ -283,6 +295,7 @@ impl RapierFlags {
             || self.force_application.is_some()
             || self.ccd
             || self.contact_shapes.is_some()
+            || self.free_flight.is_some()
     }
 
     pub(super) fn options(&self) -> Result<RapierOptions, Error> {
@@ -326,6 +339,16 @@ impl RapierFlags {
         }
         if let Some(c) = self.contact_shapes {
             o.cull_contact_shapes = c == ContactShapesName::NearGround;
+        }
+        if self.free_flight == Some(FreeFlightName::Rk4) {
+            if o.gyro == GyroMode::Native {
+                return Err(flag_error(
+                    "--free-flight",
+                    "rk4 only with --rapier-gyro accurate (native leaves everything to Rapier)",
+                    "rk4 with native",
+                ));
+            }
+            o.free_flight_rk4 = true;
         }
         if let Some(f) = self.force_application {
             o.force_application = match f {

@@ -261,14 +261,16 @@ pub(super) fn speed_goals(file: &Path) -> Result<(), Error> {
         rtol: Some(rtol),
         ..ModelConfig::new(Model::Rigid)
     };
-    let rapier_at = |dt: f64| ModelConfig {
+    let rapier_with = |dt: f64, free_flight_rk4: bool| ModelConfig {
         rapier: RapierOptions {
             dt_s: dt,
             after_landing_s: 0.0,
+            free_flight_rk4,
             ..RapierOptions::default()
         },
         ..ModelConfig::new(Model::Rapier)
     };
+    let rapier_at = |dt: f64| rapier_with(dt, false);
     // Median of 3 timings, one core; the flight and its per-10-s cost.
     let timed = |c: &Compiled, cfg: &ModelConfig| -> Result<(Flight, f64), Error> {
         let mut times = Vec::new();
@@ -304,10 +306,17 @@ pub(super) fn speed_goals(file: &Path) -> Result<(), Error> {
             1e3 * per10
         );
     }
-    for dt in [1e-3, 2e-3] {
-        let (f, per10) = timed(&base, &rapier_at(dt))?;
+    for (dt, rk4) in [
+        (1e-3, false),
+        (2e-3, false),
+        (1e-3, true),
+        (2e-3, true),
+        (4e-3, true),
+    ] {
+        let (f, per10) = timed(&base, &rapier_with(dt, rk4))?;
         println!(
-            "  rapier dt {dt:e}: {:.4} m from the reference, {:.1} ms per 10 s of flight (goal ≤ 1 cm, ≤ 40 ms)",
+            "  rapier dt {dt:e}{}: {:.4} m from the reference, {:.1} ms per 10 s of flight (goal ≤ 1 cm, ≤ 40 ms)",
+            if rk4 { ", --free-flight rk4" } else { "" },
             apart(land(&f), land(&reference)),
             1e3 * per10
         );
@@ -329,13 +338,16 @@ pub(super) fn speed_goals(file: &Path) -> Result<(), Error> {
         let (r, _) = timed(&c, &rigid_at(1e-10))?;
         let (fast, rigid_per10) = timed(&c, &rigid_at(1e-7))?;
         let (rp, rapier_per10) = timed(&c, &rapier_at(1e-3))?;
+        let (rk, rk4_per10) = timed(&c, &rapier_with(2e-3, true))?;
         println!(
-            "    {stations:>14} × {n:>2} per arm: landing {:.4} m from the converged one; rigid rtol 1e-7 {:.4} m off, {:.1} ms / 10 s; rapier dt 1e-3 {:.4} m off, {:.1} ms / 10 s",
+            "    {stations:>14} × {n:>2} per arm: landing {:.4} m from the converged one; rigid rtol 1e-7 {:.4} m off, {:.1} ms / 10 s; rapier dt 1e-3 {:.4} m off, {:.1} ms / 10 s; rapier dt 2e-3 rk4 {:.4} m off, {:.1} ms / 10 s",
             apart(land(&r), land(&fine_ref)),
             apart(land(&fast), land(&r)),
             1e3 * rigid_per10,
             apart(land(&rp), land(&r)),
-            1e3 * rapier_per10
+            1e3 * rapier_per10,
+            apart(land(&rk), land(&r)),
+            1e3 * rk4_per10
         );
     }
     Ok(())
