@@ -157,6 +157,12 @@ impl Flight {
 
     /// Where and when the flight met the ground: Rapier's first contact if it has one, else
     /// the last row (the landing of the models that stop there).
+    /// Where the flight first met the ground (time, c.m.), `None` when it ran out of time
+    /// in the air.
+    pub fn first_contact(&self) -> Option<(f64, [f64; 3])> {
+        (self.stop != StopReason::TimeLimit || self.impact.is_some()).then(|| self.touchdown())
+    }
+
     pub fn touchdown(&self) -> (f64, [f64; 3]) {
         match self
             .impact

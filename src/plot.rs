@@ -456,12 +456,11 @@ pub struct Path3 {
 impl Path3 {
     /// A flight's path: every row, and its first contact unless it ran out of time first.
     pub fn of_flight(name: impl Into<String>, f: &crate::flight::Flight) -> Self {
-        let landed = f.stop != crate::flight::StopReason::TimeLimit || f.impact.is_some();
         Path3 {
             name: name.into(),
             t_s: f.rows.iter().map(|r| r.t_s).collect(),
             pos_m: f.rows.iter().map(|r| r.pos_m).collect(),
-            touchdown_m: landed.then(|| f.touchdown().1),
+            touchdown_m: f.first_contact().map(|c| c.1),
         }
     }
 }

@@ -169,8 +169,7 @@ pub fn track(f: &Flight) -> Track {
             n.push(x.nutation_deg);
         }
     }
-    let landed = f.stop != crate::flight::StopReason::TimeLimit || f.impact.is_some();
-    tr.touchdown = landed.then(|| f.touchdown());
+    tr.touchdown = f.first_contact();
     tr
 }
 

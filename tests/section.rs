@@ -314,7 +314,7 @@ fn phase_average_of_section_data_agrees_with_brute_force() {
 /// file asking for them gets elements whose spans add up to the arm's length.
 #[test]
 fn gauss_legendre_stations_integrate_polynomials_exactly() {
-    use boomerang::model::boomerang::{equal_stations, gauss_legendre_stations};
+    use boomerang::model::boomerang::gauss_legendre_stations;
     for n in [1, 2, 4, 6, 8, 12, 24] {
         let st = gauss_legendre_stations(n);
         assert_eq!(st.len(), n);
@@ -327,7 +327,9 @@ fn gauss_legendre_stations_integrate_polynomials_exactly() {
         }
         assert!(st.iter().all(|(t, _)| *t > 0.0 && *t < 1.0));
         // The midpoint rule is not: degree 2 already misses by 1/(12 n²).
-        let mid: f64 = equal_stations(n).iter().map(|(t, w)| w * t * t).sum();
+        let mid: f64 = (0..n)
+            .map(|k| ((k as f64 + 0.5) / n as f64).powi(2) / n as f64)
+            .sum();
         assert!((mid - 1.0 / 3.0 + 1.0 / (12.0 * (n * n) as f64)).abs() < 1e-13);
     }
     let text = std::fs::read_to_string("boomerangs/naca4410-xfoil.toml").unwrap();

@@ -59,6 +59,9 @@ enum Packing {
         /// Each lane's profile, an index into `profiles`.
         tables: Vec<[Option<usize>; 4]>,
         profiles: Vec<Profile>,
+        /// Some element moves its load in reversed flow (a polar without C_m): with the
+        /// upstream load point its torque jumps at u_c = 0.
+        moves_load: bool,
     },
     /// A mix of Hess profiles and polars.
     Scalar(AeroModel),
@@ -195,10 +198,15 @@ impl PackedAero {
                 t
             })
             .collect();
+        let moves_load = aero
+            .elements
+            .iter()
+            .any(|e| !aero.profiles[e.profile].carries_moment());
         PackedAero(Packing::Polar {
             blocks,
             tables,
             profiles: aero.profiles.clone(),
+            moves_load,
         })
     }
 
@@ -246,7 +254,8 @@ impl PackedAero {
 
     /// Each element's side of flow reversal at this motion; `None` where nothing jumps at
     /// u_c = 0: polar tables (their α runs round the whole circle) with the load kept at
-    /// the leading-edge quarter chord, and mixed models (the scalar loop).
+    /// the leading-edge quarter chord or carrying their own C_m, and mixed models (the
+    /// scalar loop).
     pub fn flow_modes(
         &self,
         vel_air_body_m_s: &Vector3<f64>,
@@ -255,15 +264,11 @@ impl PackedAero {
     ) -> Option<FlowModes> {
         let blocks = match &self.0 {
             Packing::Hess(blocks) => blocks,
-            // Section data with C_m keep their load where it is (half_chord 0): no jump.
-            Packing::Polar { blocks, .. }
-                if reversed_load == ReversedLoad::Upstream
-                    && blocks
-                        .iter()
-                        .any(|b| b.half_chord_m.to_array().iter().any(|x| *x != 0.0)) =>
-            {
-                blocks
-            }
+            Packing::Polar {
+                blocks,
+                moves_load: true,
+                ..
+            } if reversed_load == ReversedLoad::Upstream => blocks,
             _ => return None,
         };
         let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
@@ -366,6 +371,7 @@ impl PackedAero {
                 blocks,
                 tables,
                 profiles,
+                ..
             } => {
                 let reynolds_per_speed = conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S;
                 sum_blocks(

@@ -298,21 +298,21 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
         ..args.rapier.clone()
     };
     let no_rapier = RapierFlags::default();
+    let choice_for = |m: Model| ModelChoice {
+        model: m,
+        tables: None,
+        rtol: if m == Model::Rapier { None } else { args.rtol },
+        no_aero: args.launch_flags.no_aero,
+        rapier: if m == Model::Rapier {
+            &rapier
+        } else {
+            &no_rapier
+        },
+        aero: &args.aero,
+    };
     let mut flights = Vec::new();
     for &m in &args.models {
-        let choice = ModelChoice {
-            model: m,
-            tables: None,
-            rtol: if m == Model::Rapier { None } else { args.rtol },
-            no_aero: args.launch_flags.no_aero,
-            rapier: if m == Model::Rapier {
-                &rapier
-            } else {
-                &no_rapier
-            },
-            aero: &args.aero,
-        };
-        flights.push(fly_model(&c, &launch, &choice)?);
+        flights.push(fly_model(&c, &launch, &choice_for(m))?);
     }
     let landing_xy = |f: &Flight| -> [f64; 3] { f.touchdown().1 };
     let landing_t = |f: &Flight| f.touchdown().0;
@@ -379,19 +379,7 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     if let Some(p) = &args.view {
         let mut tracks = Vec::new();
         for (f, &m) in flights.iter().zip(&args.models) {
-            let choice = ModelChoice {
-                model: m,
-                tables: None,
-                rtol: if m == Model::Rapier { None } else { args.rtol },
-                no_aero: args.launch_flags.no_aero,
-                rapier: if m == Model::Rapier {
-                    &rapier
-                } else {
-                    &no_rapier
-                },
-                aero: &args.aero,
-            };
-            let dense = playback_flight(&c, &launch, &choice, f)?;
+            let dense = playback_flight(&c, &launch, &choice_for(m), f)?;
             tracks.push(boomerang::view::track(dense.as_ref().unwrap_or(f)));
         }
         let title = format!(

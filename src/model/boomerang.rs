@@ -896,13 +896,6 @@ fn compile_density(
 }
 
 /// Equal spans along each arm's quarter-chord line, in body coordinates.
-/// Stations along an arm as (t ∈ (0, 1), span fraction): equal strips at their midpoints.
-pub fn equal_stations(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|k| ((k as f64 + 0.5) / n as f64, 1.0 / n as f64))
-        .collect()
-}
-
 /// Gauss–Legendre stations on (0, 1): nodes and weights of the n-point rule (Newton on
 /// the Legendre polynomial from Tricomi's first guess; by hand, as a crate would bring
 /// far more than these twenty lines). Exact for spanwise loads polynomial to degree 2n − 1.

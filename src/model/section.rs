@@ -448,25 +448,28 @@ fn periodic_spline_slopes(y: &[f64], h: f64) -> Vec<f64> {
     m
 }
 
-fn hermite(x: &[f64], y: &[f64], m: &[f64], at: f64) -> (f64, f64) {
+/// The cubic Hermite basis at t ∈ [0, 1]: weights of y0, h m0, y1, h m1.
+#[inline]
+fn hermite_basis(t: f64) -> [f64; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    [
+        2.0 * t3 - 3.0 * t2 + 1.0,
+        t3 - 2.0 * t2 + t,
+        -2.0 * t3 + 3.0 * t2,
+        t3 - t2,
+    ]
+}
+
+/// The cubic Hermite interpolant through (x, y) with slopes m, at `at`.
+fn hermite(x: &[f64], y: &[f64], m: &[f64], at: f64) -> f64 {
     let n = x.len();
     let k = match x.binary_search_by(|v| v.total_cmp(&at)) {
         Ok(k) => k.min(n - 2),
         Err(k) => k.clamp(1, n - 1) - 1,
     };
     let h = x[k + 1] - x[k];
-    let t = (at - x[k]) / h;
-    let (t2, t3) = (t * t, t * t * t);
-    let value = (2.0 * t3 - 3.0 * t2 + 1.0) * y[k]
-        + (t3 - 2.0 * t2 + t) * h * m[k]
-        + (-2.0 * t3 + 3.0 * t2) * y[k + 1]
-        + (t3 - t2) * h * m[k + 1];
-    let slope = ((6.0 * t2 - 6.0 * t) * y[k]
-        + (3.0 * t2 - 4.0 * t + 1.0) * h * m[k]
-        + (-6.0 * t2 + 6.0 * t) * y[k + 1]
-        + (3.0 * t2 - 2.0 * t) * h * m[k + 1])
-        / h;
-    (value, slope)
+    let [h00, h10, h01, h11] = hermite_basis((at - x[k]) / h);
+    h00 * y[k] + h10 * h * m[k] + h01 * y[k + 1] + h11 * h * m[k + 1]
 }
 
 /// One Reynolds number's polar on the uniform grid: values and slopes (per radian) of
@@ -493,7 +496,7 @@ impl GridPolar {
             let y: Vec<f64> = (0..GRID_NODES)
                 .map(|k| {
                     let a = (-180.0 + GRID_STEP_DEG * k as f64).to_radians();
-                    hermite(&x, &cols[c], &slopes[c], a).0
+                    hermite(&x, &cols[c], &slopes[c], a)
                 })
                 .collect();
             let m = periodic_spline_slopes(&y[..GRID_NODES - 1], h);
@@ -514,13 +517,7 @@ impl GridPolar {
         let k = (pos.floor() as usize).min(GRID_NODES - 2);
         let t = pos - k as f64;
         let (n0, n1) = (&self.nodes[k], &self.nodes[k + 1]);
-        let (t2, t3) = (t * t, t * t * t);
-        let (h00, h10, h01, h11) = (
-            2.0 * t3 - 3.0 * t2 + 1.0,
-            t3 - 2.0 * t2 + t,
-            -2.0 * t3 + 3.0 * t2,
-            t3 - t2,
-        );
+        let [h00, h10, h01, h11] = hermite_basis(t);
         let f = |c: usize| {
             h00 * n0[2 * c] + h10 * h * n0[2 * c + 1] + h01 * n1[2 * c] + h11 * h * n1[2 * c + 1]
         };
@@ -565,14 +562,7 @@ impl SectionPolar {
         let before = (k > 0).then(|| value(k - 1));
         let after = (k + 2 < n).then(|| value(k + 2));
         let h = ln(k + 1) - ln(k);
-        let t = (reynolds.ln() - ln(k)) / h;
-        let (t2, t3) = (t * t, t * t * t);
-        let (h00, h10, h01, h11) = (
-            2.0 * t3 - 3.0 * t2 + 1.0,
-            t3 - 2.0 * t2 + t,
-            -2.0 * t3 + 3.0 * t2,
-            t3 - t2,
-        );
+        let [h00, h10, h01, h11] = hermite_basis((reynolds.ln() - ln(k)) / h);
         // Fritsch–Butland slope at an inner node from its two secants; 0 at the ends.
         let slope = |d0: f64, d1: f64, h0: f64, h1: f64| {
             if d0 * d1 <= 0.0 {
