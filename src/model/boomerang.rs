@@ -363,11 +363,11 @@ fn compile_polar_files(
             ));
         }
     }
-    Ok(Profile::Section(SectionPolar {
-        has_cm: with_cm[0],
-        reynolds: polars.iter().map(|p| p.0).collect(),
-        polars: polars.into_iter().map(|p| p.1).collect(),
-    }))
+    Ok(Profile::Section(SectionPolar::new(
+        polars.iter().map(|p| p.0).collect(),
+        polars.into_iter().map(|p| p.1).collect(),
+        with_cm[0],
+    )))
 }
 
 /// One arm in the drawing frame, before mirroring.

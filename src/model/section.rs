@@ -511,58 +511,94 @@ impl GridPolar {
     /// (CL, CD, CM) at α (radians, any value: wrapped to ±π).
     #[inline]
     pub fn at(&self, alpha_rad: f64) -> (f64, f64, f64) {
+        let v = self.at_cell(&GridCell::of(alpha_rad));
+        (v[0], v[1], v[2])
+    }
+
+    /// [CL, CD, CM] in a cell found once for all the Reynolds numbers' polars.
+    #[inline]
+    fn at_cell(&self, cell: &GridCell) -> [f64; 3] {
+        let (n0, n1) = (&self.nodes[cell.k], &self.nodes[cell.k + 1]);
+        let [w0, w0s, w1, w1s] = cell.weights;
+        let f = |c: usize| w0 * n0[2 * c] + w0s * n0[2 * c + 1] + w1 * n1[2 * c] + w1s * n1[2 * c + 1];
+        [f(0), f(1), f(2)]
+    }
+}
+
+/// Where α falls on the grid: the node below and the Hermite weights of the two nodes'
+/// values and slopes (the slopes' weights carry the grid step).
+struct GridCell {
+    k: usize,
+    weights: [f64; 4],
+}
+
+impl GridCell {
+    #[inline]
+    fn of(alpha_rad: f64) -> Self {
         let a = crate::model::profile::wrap_pi(alpha_rad);
         let h = GRID_STEP_DEG.to_radians();
         let pos = (a + PI) / h;
         let k = (pos.floor() as usize).min(GRID_NODES - 2);
-        let t = pos - k as f64;
-        let (n0, n1) = (&self.nodes[k], &self.nodes[k + 1]);
-        let [h00, h10, h01, h11] = hermite_basis(t);
-        let f = |c: usize| {
-            h00 * n0[2 * c] + h10 * h * n0[2 * c + 1] + h01 * n1[2 * c] + h11 * h * n1[2 * c + 1]
-        };
-        (f(0), f(1), f(2))
+        let [h00, h10, h01, h11] = hermite_basis(pos - k as f64);
+        GridCell {
+            k,
+            weights: [h00, h10 * h, h01, h11 * h],
+        }
     }
 }
 
 /// A section from polar files: one grid polar per Reynolds number (increasing),
-/// interpolated linearly in ln Re between them and held beyond the first and last.
+/// interpolated in ln Re between them and held beyond the first and last.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SectionPolar {
     pub reynolds: Vec<f64>,
     pub polars: Vec<GridPolar>,
     /// The files give C_m (then the load stays at the quarter chord in reversed flow).
     pub has_cm: bool,
+    /// ln of `reynolds`, kept so that a lookup takes one logarithm, not seven.
+    ln_reynolds: Vec<f64>,
 }
 
 impl SectionPolar {
+    /// `reynolds` increasing, one polar each.
+    pub fn new(reynolds: Vec<f64>, polars: Vec<GridPolar>, has_cm: bool) -> Self {
+        SectionPolar {
+            ln_reynolds: reynolds.iter().map(|r| r.ln()).collect(),
+            reynolds,
+            polars,
+            has_cm,
+        }
+    }
+
     /// (CL, CD, CM) at α and the element's Reynolds number: a monotone cubic in ln Re
     /// through the files' polars (C¹, flat at the first and last file and held beyond
     /// them), so that an element's coefficients have no kink where its Re crosses a file's.
     #[inline]
     pub fn at(&self, alpha_rad: f64, reynolds: f64) -> (f64, f64, f64) {
         let n = self.reynolds.len();
+        let cell = GridCell::of(alpha_rad);
+        let held = |i: usize| {
+            let v = self.polars[i].at_cell(&cell);
+            (v[0], v[1], v[2])
+        };
         if n == 1 || !(reynolds > self.reynolds[0]) {
-            return self.polars[0].at(alpha_rad);
+            return held(0);
         }
         if reynolds >= self.reynolds[n - 1] {
-            return self.polars[n - 1].at(alpha_rad);
+            return held(n - 1);
         }
         let k = self
             .reynolds
             .partition_point(|r| *r <= reynolds)
             .clamp(1, n - 1)
             - 1;
-        let ln = |i: usize| self.reynolds[i].ln();
-        let value = |i: usize| {
-            let v = self.polars[i].at(alpha_rad);
-            [v.0, v.1, v.2]
-        };
+        let ln = &self.ln_reynolds;
+        let value = |i: usize| self.polars[i].at_cell(&cell);
         let (y0, y1) = (value(k), value(k + 1));
         let before = (k > 0).then(|| value(k - 1));
         let after = (k + 2 < n).then(|| value(k + 2));
-        let h = ln(k + 1) - ln(k);
-        let [h00, h10, h01, h11] = hermite_basis((reynolds.ln() - ln(k)) / h);
+        let h = ln[k + 1] - ln[k];
+        let [h00, h10, h01, h11] = hermite_basis((reynolds.ln() - ln[k]) / h);
         // Fritsch–Butland slope at an inner node from its two secants; 0 at the ends.
         let slope = |d0: f64, d1: f64, h0: f64, h1: f64| {
             if d0 * d1 <= 0.0 {
@@ -576,11 +612,11 @@ impl SectionPolar {
         for c in 0..3 {
             let d = (y1[c] - y0[c]) / h;
             let m0 = before.map_or(0.0, |b| {
-                let h0 = ln(k) - ln(k - 1);
+                let h0 = ln[k] - ln[k - 1];
                 slope((y0[c] - b[c]) / h0, d, h0, h)
             });
             let m1 = after.map_or(0.0, |a| {
-                let h1 = ln(k + 2) - ln(k + 1);
+                let h1 = ln[k + 2] - ln[k + 1];
                 slope(d, (a[c] - y1[c]) / h1, h, h1)
             });
             out[c] = h00 * y0[c] + h10 * h * m0 + h01 * y1[c] + h11 * h * m1;
@@ -702,11 +738,7 @@ mod tests {
         let mut d2 = d.clone();
         d2.cl.iter_mut().for_each(|c| *c += 0.1);
         let g2 = GridPolar::from_points(&extend(&d2, 2.0).unwrap());
-        let s = SectionPolar {
-            reynolds: vec![1e5, 4e5],
-            polars: vec![g1, g2],
-            has_cm: true,
-        };
+        let s = SectionPolar::new(vec![1e5, 4e5], vec![g1, g2], true);
         let a = 2f64.to_radians();
         assert!(
             (s.at(a, 2e5).0 - (0.47 + 0.05)).abs() < 1e-9,
