@@ -333,18 +333,15 @@ fn gauss_legendre_stations_integrate_polynomials_exactly() {
         assert!((mid - 1.0 / 3.0 + 1.0 / (12.0 * (n * n) as f64)).abs() < 1e-13);
     }
     let text = std::fs::read_to_string("boomerangs/naca4410-xfoil.toml").unwrap();
-    let gl = text.replace(
-        "[profiles.naca4410]",
-        "element_stations = \"gauss-legendre\"\nelements_per_arm = 6\n\n[profiles.naca4410]",
-    );
+    let gl = text.replace("elements_per_arm = 16", "elements_per_arm = 6");
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs");
     let b = boomerang::Boomerang::from_toml_str(&gl, &dir.join("gl.toml")).unwrap();
     assert_eq!(b.aero.elements.len(), 12);
     let span: f64 = b.aero.elements.iter().map(|e| e.span_m).sum();
     assert!((span - 0.6).abs() < 1e-12, "{span}");
     let bad = text.replace(
-        "[profiles.naca4410]",
-        "element_stations = \"gauss\"\n\n[profiles.naca4410]",
+        "element_stations = \"gauss-legendre\"",
+        "element_stations = \"gauss\"",
     );
     let e = boomerang::Boomerang::from_toml_str(&bad, &dir.join("bad.toml"))
         .unwrap_err()
@@ -353,4 +350,39 @@ fn gauss_legendre_stations_integrate_polynomials_exactly() {
         e.contains("element_stations") && e.contains("gauss-legendre"),
         "{e}"
     );
+}
+
+/// The shipped section boomerangs' element layout is converged where 24 equal strips per
+/// arm are not: on naca0015-sheldahl's flight (rigid, rtol 1e-10) its 16 Gauss–Legendre
+/// stations per arm land within 2 mm of 32 stations (measured 0.4 mm), 24 equal strips
+/// more than 1 cm away (measured 26 mm).
+#[test]
+fn shipped_section_layout_is_converged_in_element_count() {
+    use boomerang::models::{self, Compiled, Model, ModelConfig};
+    let text = std::fs::read_to_string("boomerangs/naca0015-sheldahl.toml").unwrap();
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs");
+    let landing = |text: &str| {
+        let b = boomerang::Boomerang::from_toml_str(text, &dir.join("layout.toml")).unwrap();
+        let cfg = ModelConfig {
+            rtol: Some(1e-10),
+            ..ModelConfig::new(Model::Rigid)
+        };
+        let f = models::fly(&Compiled::new(b), &common::launch(Default::default()), &cfg).unwrap();
+        let p = f.touchdown().1;
+        Vector3::new(p[0], p[1], 0.0)
+    };
+    let shipped = landing(&text);
+    let finer = landing(&text.replace("elements_per_arm = 16", "elements_per_arm = 32"));
+    let equal = landing(
+        &text
+            .replace(
+                "element_stations = \"gauss-legendre\"",
+                "element_stations = \"equal\"",
+            )
+            .replace("elements_per_arm = 16", "elements_per_arm = 24"),
+    );
+    let (off, equal_off) = ((shipped - finer).norm(), (equal - finer).norm());
+    eprintln!("16 Gauss–Legendre stations {off:.5} m from 32; 24 equal strips {equal_off:.5} m");
+    assert!(off < 2e-3, "{off}");
+    assert!(equal_off > 1e-2, "{equal_off}");
 }

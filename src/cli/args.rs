@@ -85,6 +85,9 @@ pub(super) enum Command {
         /// element layouts, on one core.
         #[arg(long)]
         speed_goals: bool,
+        /// With --speed-goals: the launch flown (default: Hess's θ = 90°, ψ = −20° case).
+        #[arg(long, requires = "speed_goals")]
+        launch: Option<PathBuf>,
     },
     /// Run the validation experiments (validation/experiments/*.toml) and write REPORT.md.
     Validate {

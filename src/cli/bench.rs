@@ -238,7 +238,7 @@ fn time_rapier_step(c: &Compiled, launch: &Launch, o: &RapierOptions) {
 /// its own rtol 1e-12 landing for ≤ 30 ms per 10 s), on one core, with the levers: the
 /// rigid tolerance, Rapier's dt, and the blade-element layout (equal strips or
 /// Gauss–Legendre stations, and how many). Landing errors are horizontal distances (m).
-pub(super) fn speed_goals(file: &Path) -> Result<(), Error> {
+pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(), Error> {
     use boomerang::model::file::BoomerangFile;
     use std::time::Instant;
     let one = rayon::ThreadPoolBuilder::new()
@@ -256,7 +256,7 @@ pub(super) fn speed_goals(file: &Path) -> Result<(), Error> {
             &f, file,
         )?))
     };
-    let launch = resolve_launch(None, &LaunchFlags::default())?;
+    let launch = resolve_launch(launch_file, &LaunchFlags::default())?;
     let rigid_at = |rtol: f64| ModelConfig {
         rtol: Some(rtol),
         ..ModelConfig::new(Model::Rigid)
@@ -288,8 +288,12 @@ pub(super) fn speed_goals(file: &Path) -> Result<(), Error> {
     let land = |f: &Flight| f.touchdown().1;
     let apart = |a: [f64; 3], b: [f64; 3]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
     println!(
-        "speed goals on {} (default aerodynamics, Hess's default launch, one core); landing errors horizontal",
-        file.display()
+        "speed goals on {} (default aerodynamics, {}, one core); landing errors horizontal",
+        file.display(),
+        launch_file.map_or("Hess's default launch".to_string(), |p| format!(
+            "launch {}",
+            p.display()
+        ))
     );
     let base = Compiled::load(file)?;
     let (reference, _) = timed(&base, &rigid_at(1e-12))?;
@@ -298,7 +302,7 @@ pub(super) fn speed_goals(file: &Path) -> Result<(), Error> {
         base.boomerang.aero.elements.len(),
         reference.touchdown().0
     );
-    for rtol in [1e-6, 1e-7, 1e-8, 1e-9] {
+    for rtol in [1e-5, 1e-6, 3e-7, 1e-7, 1e-8] {
         let (f, per10) = timed(&base, &rigid_at(rtol))?;
         println!(
             "  rigid rtol {rtol:e}: {:.4} m from its rtol-1e-12 landing, {:.1} ms per 10 s of flight (goal ≤ 1 mm, ≤ 30 ms)",
@@ -321,18 +325,19 @@ pub(super) fn speed_goals(file: &Path) -> Result<(), Error> {
             1e3 * per10
         );
     }
-    // The landing's convergence in the element layout, against 96 equal strips per arm.
-    let fine = layout("equal", 96)?;
+    // The landing's convergence in the element layout, against 32 Gauss–Legendre
+    // stations per arm (which land within 2 mm of 24 on both shipped section files).
+    let fine = layout("gauss-legendre", 32)?;
     let (fine_ref, _) = timed(&fine, &rigid_at(1e-10))?;
-    println!("  element layouts (rigid rtol 1e-10 against 96 equal strips per arm; rapier dt 1e-3 against the same layout's rigid):");
+    println!("  element layouts (rigid rtol 1e-10 against 32 Gauss–Legendre stations per arm; rigid rtol 1e-7 and rapier against the same layout's rtol-1e-10 rigid):");
     for (stations, n) in [
         ("equal", 24),
         ("equal", 12),
-        ("equal", 8),
         ("gauss-legendre", 4),
-        ("gauss-legendre", 6),
         ("gauss-legendre", 8),
         ("gauss-legendre", 12),
+        ("gauss-legendre", 16),
+        ("gauss-legendre", 24),
     ] {
         let c = layout(stations, n)?;
         let (r, _) = timed(&c, &rigid_at(1e-10))?;

@@ -44,9 +44,10 @@ pub fn run() -> i32 {
             file,
             repeats,
             speed_goals,
+            launch,
         } => {
             if speed_goals {
-                bench::speed_goals(&file)
+                bench::speed_goals(&file, launch.as_deref())
             } else {
                 bench::bench(&file, repeats)
             }

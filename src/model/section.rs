@@ -520,7 +520,8 @@ impl GridPolar {
     fn at_cell(&self, cell: &GridCell) -> [f64; 3] {
         let (n0, n1) = (&self.nodes[cell.k], &self.nodes[cell.k + 1]);
         let [w0, w0s, w1, w1s] = cell.weights;
-        let f = |c: usize| w0 * n0[2 * c] + w0s * n0[2 * c + 1] + w1 * n1[2 * c] + w1s * n1[2 * c + 1];
+        let f =
+            |c: usize| w0 * n0[2 * c] + w0s * n0[2 * c + 1] + w1 * n1[2 * c] + w1s * n1[2 * c + 1];
         [f(0), f(1), f(2)]
     }
 }
