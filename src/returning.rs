@@ -22,8 +22,16 @@ pub struct ReturnFound {
     pub changes: Vec<(String, f64, f64)>,
     pub start_miss_m: f64,
     pub miss_m: f64,
+    /// The found flight's largest horizontal distance from the thrower.
+    pub max_range_m: f64,
     pub flights: usize,
 }
+
+/// The 20 m every throw must reach in competition (USBA Boomerang Competition
+/// Regulations, rev. 2007; the same in the other national associations' rules). `return`
+/// requires it with `--min-range-m 20`; by default it requires nothing, and says when the
+/// flight found stays inside it (Hess's 6402 on his default launch goes 19.4 m out).
+pub const COMPETITION_RANGE_M: f64 = 20.0;
 
 /// The value of a free key in a resolved launch (degrees, rev/s and metres, as in files).
 fn current(start: &Launch, name: &str) -> f64 {
@@ -64,12 +72,16 @@ fn bounds(c: f64, name: &str) -> (f64, f64) {
 #[derive(Debug, Clone, Copy)]
 pub struct SearchProgress {
     pub flights: usize,
+    /// The best objective so far: miss distance plus any range short of the minimum.
     pub best_miss_m: f64,
 }
 
 /// Search `free` keys of `base` (a complete launch file; `source` names it in errors) for a
-/// launch that lands back at the thrower in the model `config`, within `max_flights`.
-/// `progress` hears of every flight flown (the start is the first; `max_flights` in all).
+/// launch that goes out at least `min_range_m` and lands back at the thrower in the model
+/// `config`, within `max_flights`. The objective is the miss distance plus the range short
+/// of `min_range_m` (both in metres). `progress` hears of every flight flown (the start is
+/// the first; `max_flights` in all).
+#[allow(clippy::too_many_arguments)]
 pub fn find_return(
     c: &Compiled,
     base: &LaunchFile,
@@ -77,6 +89,7 @@ pub fn find_return(
     free: &[String],
     config: &ModelConfig,
     max_flights: usize,
+    min_range_m: f64,
     progress: &mut dyn FnMut(SearchProgress),
 ) -> Result<ReturnFound, Error> {
     let flag = |expected: String, got: String| {
@@ -96,6 +109,14 @@ pub fn find_return(
             field: "--max-flights".into(),
             expected: "at least one flight".into(),
             got: "0".into(),
+        }));
+    }
+    if !(min_range_m >= 0.0 && min_range_m.is_finite()) {
+        return Err(Error::Input(InputError::Flag {
+            source_name: "command line".into(),
+            field: "--min-range-m".into(),
+            expected: "a distance of 0 m or more".into(),
+            got: format!("{min_range_m}"),
         }));
     }
     if let Some(f) = free.iter().find(|f| !free_keys().contains(&f.as_str())) {
@@ -129,27 +150,36 @@ pub fn find_return(
         lf.drop_empty_tables();
         lf
     };
-    let miss = |x: &[f64]| -> f64 {
+    // (objective, miss, range) of one flight.
+    let miss = |x: &[f64]| -> (f64, f64, f64) {
         // Outside the box: the miss at its edge plus a penalty that leads back in.
         let penalty = 100.0 * clamp(x).1;
         let Ok(l) = Launch::resolve(&launch_at(x), source) else {
-            return 1e6;
+            return (1e6, f64::NAN, f64::NAN);
         };
         match models::fly(c, &l, config) {
-            Ok(f) => horizontal_distance_m(&f.touchdown().1, &l.position_m) + penalty,
-            Err(_) => 1e6,
+            Ok(f) => {
+                let miss_m = horizontal_distance_m(&f.touchdown().1, &l.position_m);
+                let range_m = f.max_range_m();
+                let short_m = (min_range_m - range_m).max(0.0);
+                (miss_m + short_m + penalty, miss_m, range_m)
+            }
+            Err(_) => (1e6, f64::NAN, f64::NAN),
         }
     };
-    let mut best_m = f64::INFINITY;
+    let mut best = (f64::INFINITY, f64::NAN, f64::NAN);
     let mut flown = 0;
     let mut first_m = f64::NAN;
     let mut f = |x: &[f64]| {
-        let m = miss(x);
+        let (m, miss_m, range_m) = miss(x);
         flown += 1;
         if flown == 1 {
-            first_m = m;
+            first_m = miss_m;
         }
-        best_m = best_m.min(m);
+        if m < best.0 {
+            best = (m, miss_m, range_m);
+        }
+        let best_m = best.0;
         progress(SearchProgress {
             flights: flown,
             best_miss_m: best_m,
@@ -157,7 +187,11 @@ pub fn find_return(
         m
     };
     // The simplex's first vertex is the start.
-    let (x, miss_m, flights) = crate::search::nelder_mead(&mut f, &x0, &steps, max_flights, 1e-4);
+    let (x, objective, flights) =
+        crate::search::nelder_mead(&mut f, &x0, &steps, max_flights, 1e-4);
+    // The simplex keeps its best vertex: the best flight seen.
+    debug_assert!(objective == best.0 || !objective.is_finite());
+    let (_, miss_m, max_range_m) = best;
     let start_miss_m = first_m;
     let x = clamp(&x).0;
     Ok(ReturnFound {
@@ -169,6 +203,7 @@ pub fn find_return(
             .collect(),
         start_miss_m,
         miss_m,
+        max_range_m,
         flights,
     })
 }

@@ -534,6 +534,7 @@ fn return_search_reports_each_flight() {
         &["theta_deg".to_string(), "psi_deg".to_string()],
         &ModelConfig::new(Model::Smoothed),
         12,
+        0.0,
         &mut |p| seen.push(p),
     )
     .unwrap();
@@ -564,4 +565,48 @@ fn free_flight_rk4_is_refused_with_native_gyro() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(text(&o).contains("--free-flight"), "{}", text(&o));
+}
+
+/// `--min-range-m`: from a throw into the ground near the feet, a search that requires
+/// nothing (the default) settles for a drop at the feet and says how far it went; one that
+/// requires the competition's 20 m never reports such a drop as a return (measured: 0.70 m
+/// out and back without; the start, 8.4 m out and flagged, with 20).
+#[test]
+fn return_search_needs_the_boomerang_to_go_out() {
+    let run = |min: &str| {
+        let o = bin(&[
+            "return",
+            "boomerangs/hess-6402.toml",
+            "--no-progress",
+            "--speed-m-s",
+            "12",
+            "--alpha-deg",
+            "-40",
+            "--free",
+            "spin_rev_s,speed_m_s,theta_deg,psi_deg,alpha_deg",
+            "--max-flights",
+            "150",
+            "--min-range-m",
+            min,
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        let value = |key: &str| -> f64 {
+            let line = out.lines().find(|l| l.starts_with(key)).unwrap();
+            line[key.len()..]
+                .trim()
+                .trim_end_matches(" m")
+                .parse()
+                .unwrap()
+        };
+        (value("miss distance:"), value("maximum range:"), out)
+    };
+    let (miss, range, _) = run("0");
+    assert!(
+        miss < 1.0 && range < 5.0,
+        "a drop at the feet: {miss} m, {range} m out"
+    );
+    let (_, range, out) = run("20");
+    assert!(range >= 20.0 || out.contains("no return found"), "{out}");
+    assert!(!(range < 5.0 && !out.contains("no return found")), "{out}");
 }

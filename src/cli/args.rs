@@ -429,6 +429,11 @@ pub(super) struct ReturnArgs {
     /// Write the launch found as a launch file.
     #[arg(long)]
     pub(super) out: Option<PathBuf>,
+    /// A return counts only after the boomerang went at least this far out, m (20: the
+    /// competition rule). The default 0 accepts any flight, a throw into the ground at the
+    /// feet too; the maximum range found is always printed.
+    #[arg(long, default_value_t = 0.0)]
+    pub(super) min_range_m: f64,
     /// No progress bar.
     #[arg(long)]
     pub(super) no_progress: bool,

@@ -522,6 +522,7 @@ pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
         &args.free,
         &config,
         args.max_flights,
+        args.min_range_m,
         &mut |p| {
             pb.set_position(p.flights as u64);
             pb.set_message(format!("best miss {:.3} m", p.best_miss_m));
@@ -541,14 +542,33 @@ pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
     println!("start: miss distance {:.3} m", found.start_miss_m);
     print!("{toml_text}");
     println!("miss distance: {:.4} m", found.miss_m);
+    println!("maximum range: {:.3} m", found.max_range_m);
     // Within arm's reach counts as a catch; anything farther is said plainly.
     const CATCH_M: f64 = 1.0;
-    if found.miss_m > CATCH_M {
+    if !(found.max_range_m >= args.min_range_m) {
+        println!(
+            "no return found: the best launch in the search box goes only {:.2} m out (a return \
+             must first reach --min-range-m {} m); try other --free keys or a different starting \
+             launch",
+            found.max_range_m, args.min_range_m
+        );
+    } else if found.miss_m > CATCH_M {
         println!(
             "no return found: the best launch in the search box still lands {:.2} m from the \
              thrower (a catch needs about {CATCH_M} m); try other --free keys, another model or a \
              different starting launch",
             found.miss_m
+        );
+    }
+    if found.max_range_m < boomerang::returning::COMPETITION_RANGE_M
+        && args.min_range_m < boomerang::returning::COMPETITION_RANGE_M
+    {
+        println!(
+            "note: this flight goes {:.2} m out; a competition throw must reach {} m \
+             (--min-range-m {} makes the search require it)",
+            found.max_range_m,
+            boomerang::returning::COMPETITION_RANGE_M,
+            boomerang::returning::COMPETITION_RANGE_M
         );
     }
     if let Some(out) = &args.out {
