@@ -11,6 +11,7 @@ mod inflow;
 mod report;
 mod rigid_body;
 mod smoothed_theory;
+mod wobble;
 
 use flights::*;
 use golden::*;
@@ -396,6 +397,7 @@ fn kind(name: &str) -> Option<Kind> {
         "wind" => wind,
         "trim" => trim,
         "inflow" => inflow::inflow,
+        "wobble_torque" => wobble::wobble_torque,
         _ => return None,
     })
 }
