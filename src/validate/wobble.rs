@@ -21,14 +21,16 @@ const PHASES: usize = 3600;
 
 /// The ideal top's torque (world frame) at a mean state: air velocity `vel_m_s` of the
 /// body, spin `omega3_rad_s` exactly about the disk axis `axis`, averaged over one
-/// revolution with the frame rates neglected (Hess (4.3)), i.e. what his tables hold; the
-/// kernel without inflow, the load at the leading-edge quarter chord.
+/// revolution; with `frame_rate_world` zero the frame rates are neglected (Hess (4.3)),
+/// which is what his tables hold. The kernel without inflow, the load at the leading-edge
+/// quarter chord.
 fn ideal_top_torque(
     b: &Boomerang,
     rho: f64,
     vel_m_s: &Vector3<f64>,
     axis: &Vector3<f64>,
     omega3_rad_s: f64,
+    frame_rate_world: &Vector3<f64>,
 ) -> Vector3<f64> {
     let e3 = axis.normalize();
     let in_plane = vel_m_s - e3 * vel_m_s.dot(&e3);
@@ -36,15 +38,17 @@ fn ideal_top_torque(
     let e2 = e3.cross(&e1);
     let disk = Matrix3::from_columns(&[e1, e2, e3]); // disk frame -> world
     let v_disk = disk.transpose() * vel_m_s;
+    let rate_disk = disk.transpose() * frame_rate_world;
     let mut torque_disk = Vector3::zeros();
     for k in 0..PHASES {
         let phase = 2.0 * PI * (k as f64 + 0.5) / PHASES as f64;
         let body_to_disk = Rotation3::from_axis_angle(&Vector3::z_axis(), phase);
         let v_body = body_to_disk.inverse() * v_disk;
+        let omega_body = body_to_disk.inverse() * rate_disk + Vector3::new(0.0, 0.0, omega3_rad_s);
         let w = blade_element_wrench_in(
             &b.aero,
             &v_body,
-            &Vector3::new(0.0, 0.0, omega3_rad_s),
+            &omega_body,
             rho,
             &Conditions::PLAIN,
         );
@@ -71,6 +75,8 @@ struct Window {
     rigid_nm: f64,
     ideal_nm: f64,
     angle_deg: f64,
+    /// The ideal top's, with the revolution's mean precession rate of L in its blade speeds.
+    ideal_with_rate_nm: f64,
 }
 
 /// Consecutive one-revolution windows of a rigid flight from t = 0 to `until_s`.
@@ -97,7 +103,11 @@ fn windows(b: &Boomerang, f: &Flight, rho: f64, until_s: f64) -> Result<Vec<Wind
         let pos = |r: &Row| Vector3::from(r.pos_m);
         let vel = (pos(&rows[j + 1]) - pos(&rows[j - 1])) / (rows[j + 1].t_s - rows[j - 1].t_s);
         let e3 = lm.normalize();
-        let ideal = ideal_top_torque(b, rho, &vel, &e3, lm.norm() / b.inertia_principal_kg_m2.z);
+        let spin = lm.norm() / b.inertia_principal_kg_m2.z;
+        let ideal = ideal_top_torque(b, rho, &vel, &e3, spin, &Vector3::zeros());
+        // L turns at L × L̇ / |L|² (its precession rate).
+        let rate = lm.cross(&mean_torque) / lm.norm_squared();
+        let with_rate = ideal_top_torque(b, rho, &vel, &e3, spin, &rate);
         let across = |t: Vector3<f64>| t - e3 * t.dot(&e3);
         let (a, c) = (across(mean_torque), across(ideal));
         out.push(Window {
@@ -109,6 +119,7 @@ fn windows(b: &Boomerang, f: &Flight, rho: f64, until_s: f64) -> Result<Vec<Wind
                 .clamp(-1.0, 1.0)
                 .acos()
                 .to_degrees(),
+            ideal_with_rate_nm: across(with_rate).norm(),
         });
         k += n;
     }
@@ -172,6 +183,11 @@ pub(super) fn wobble_torque(
             .iter()
             .fold((f64::INFINITY, 0.0f64), |(a, c), &x| (a.min(x), c.max(x)));
         let angle = w.iter().map(|x| x.angle_deg).sum::<f64>() / w.len() as f64;
+        let rate_effect = w
+            .iter()
+            .map(|x| (x.ideal_with_rate_nm / x.ideal_nm - 1.0).abs())
+            .fold(0.0, f64::max);
+        o.fig(format!("precession_rate_effect_{n}"), rate_effect, "");
         let i = b.inertia_principal_kg_m2;
         o.fig(format!("torque_ratio_{n}"), mean, "");
         rows.push(vec![
@@ -180,6 +196,7 @@ pub(super) fn wobble_torque(
             format!("{} revolutions", w.len()),
             format!("{} ({}…{})", g(mean), g(lo), g(hi)),
             g(angle),
+            format!("{:.1} %", 100.0 * rate_effect),
             format!("{} / {}", g(fs.touchdown().0), g(fr.touchdown().0)),
             format!("{} / {}", g(fs.max_range_m()), g(fr.max_range_m())),
         ]);
@@ -190,7 +207,7 @@ pub(super) fn wobble_torque(
     }
     o.tables.push((
         format!("Mean torque across L over each revolution of the full body (ΔL/Δt, exact: gravity exerts none), against the ideal top's at the revolution's mean state; Hess's default launch, no inflow, revolutions starting in the first {:.2} s", until_s),
-        cols(&["boomerang", "(I2 − I1)/I3", "windows", "ratio: mean (range)", "angle between (deg)", "flight time smoothed / rigid (s)", "max range smoothed / rigid (m)"]),
+        cols(&["boomerang", "(I2 − I1)/I3", "windows", "ratio: mean (range)", "angle between (deg)", "largest change by the precession rate", "flight time smoothed / rigid (s)", "max range smoothed / rigid (m)"]),
         rows,
     ));
     let file = "wobble-torque.svg";
