@@ -314,6 +314,7 @@ pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(),
         (1e-3, false),
         (2e-3, false),
         (1e-3, true),
+        (1.5e-3, true),
         (2e-3, true),
         (4e-3, true),
     ] {
