@@ -171,21 +171,15 @@ pub(super) fn hess_launch(
         format!("{name}: three orthogonal projections, one scale (Hess's fig. 10.1 layout)."),
     ));
     if li == 0 {
-        let file = format!("alpha-{}.svg", name.replace('/', "-"));
-        plot::lines(
-            &out.join(&file),
+        o.line_chart(
+            out,
+            &format!("alpha-{}.svg", name.replace('/', "-")),
             &format!("Angle of incidence, launch {name}"),
-            &[launch_note(b, l)],
-            "t (s)",
-            "α (deg)",
+            launch_note(b, l),
+            ("t (s)", "α (deg)"),
             &alphas,
-            false,
-            false,
+            "α history in each model (the rigid models' α oscillates with the wobble).",
         )?;
-        o.plots.push((
-            file,
-            "α history in each model (the rigid models' α oscillates with the wobble).".into(),
-        ));
     }
     Ok(())
 }
@@ -428,11 +422,15 @@ pub(super) fn instability(
             "nutation growth rate (1/s)",
         ),
     ] {
-        plot::lines(&out.join(file), &format!("Obtuse-angle family: {yl} against (I3 − I2)/I3"), &[format!("classic-090 … classic-170 (elbow angle rising to the left); Hess's default launch, first {t_obs} s; reference integrator")], "(I3 − I2)/I3", yl, &s, false, false)?;
-        o.plots.push((
-            file.into(),
+        o.line_chart(
+            out,
+            file,
+            &format!("Obtuse-angle family: {yl} against (I3 − I2)/I3"),
+            format!("classic-090 … classic-170 (elbow angle rising to the left); Hess's default launch, first {t_obs} s; reference integrator"),
+            ("(I3 − I2)/I3", yl),
+            &s,
             format!("{yl} against the inertia gap (obtuse elbows on the left)."),
-        ));
+        )?;
     }
     o.csvs.push(("nutation.csv".into(), csv));
     Ok(())

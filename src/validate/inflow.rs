@@ -306,21 +306,15 @@ fn torque_split(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(
         cols(&["boomerang", "inflow", "reversed load", "α (deg)", "F0ζ", "T0ξ", "T0η", "T0η from load point", "T0η from inflow"]),
         rows,
     ));
-    let file = "t-eta.svg";
-    plot::lines(
-        &out.join(file),
+    o.line_chart(
+        out,
+        "t-eta.svg",
         "T0η at Ω = 1 against α, load at the upstream quarter chord",
-        &["hess-6402: the default reading; hess-6402-other-reading: e read the other way".into()],
-        "α (deg)",
-        "T0η",
+        "hess-6402: the default reading; hess-6402-other-reading: e read the other way".into(),
+        ("α (deg)", "T0η"),
         &series,
-        false,
-        false,
+        "The laying-down torque T0η against α at Ω = 1, each inflow option, both readings of Hess's eccentricities.",
     )?;
-    o.plots.push((
-        file.into(),
-        "The laying-down torque T0η against α at Ω = 1, each inflow option, both readings of Hess's eccentricities.".into(),
-    ));
     o.csvs.push(("torques.csv".into(), csv));
     Ok(())
 }
@@ -578,21 +572,15 @@ fn plot_launch(
             &paths,
         )?;
         o.plots.push((file.into(), "Paths without inflow and with the default (Pitt–Peters; dynamic in the full body), three projections at one scale.".into()));
-        let file = "theta.svg";
-        plot::lines(
-            &out.join(file),
+        o.line_chart(
+            out,
+            "theta.svg",
             &format!("{main}, launch {show}: disk inclination θ"),
-            &[launch_note(&b, l)],
-            "t (s)",
-            "θ (deg)",
+            launch_note(&b, l),
+            ("t (s)", "θ (deg)"),
             &thetas,
-            false,
-            false,
+            "θ against time (90° = disk vertical; lying over = θ falling).",
         )?;
-        o.plots.push((
-            file.into(),
-            "θ against time (90° = disk vertical; lying over = θ falling).".into(),
-        ));
     }
     Ok(())
 }

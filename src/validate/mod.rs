@@ -174,6 +174,32 @@ impl Outcome {
         Ok(())
     }
 
+    /// A line chart on linear axes written into `out` as `file`, listed with its caption.
+    #[allow(clippy::too_many_arguments)]
+    fn line_chart(
+        &mut self,
+        out: &Path,
+        file: &str,
+        title: &str,
+        note: String,
+        (x_label, y_label): (&str, &str),
+        series: &[Series],
+        caption: impl Into<String>,
+    ) -> Result<(), String> {
+        plot::lines(
+            &out.join(file),
+            title,
+            &[note],
+            x_label,
+            y_label,
+            series,
+            false,
+            false,
+        )?;
+        self.plots.push((file.to_string(), caption.into()));
+        Ok(())
+    }
+
     fn fig(&mut self, name: impl Into<String>, value: f64, unit: &str) {
         self.figures.push((name.into(), value, unit.into()));
     }

@@ -138,18 +138,15 @@ pub(super) fn torque_free_case(
                 .collect(),
         });
     }
-    let file = format!("nutation-{case}.svg");
-    plot::lines(
-        &out.join(&file),
+    o.line_chart(
+        out,
+        &format!("nutation-{case}.svg"),
         &format!("Torque-free {case} spin: nutation (the closed form is periodic and bounded)"),
-        &[format!("boomerang {}, I = ({:.3e}, {:.3e}, {:.3e}) kg m², ω0 = {:?} rad/s, no gravity, no air; Rapier dt {default_dt:e} s unless named", b.name, i.x, i.y, i.z, w0)],
-        "t (s)",
-        "nutation (deg)",
+        format!("boomerang {}, I = ({:.3e}, {:.3e}, {:.3e}) kg m², ω0 = {:?} rad/s, no gravity, no air; Rapier dt {default_dt:e} s unless named", b.name, i.x, i.y, i.z, w0),
+        ("t (s)", "nutation (deg)"),
         &nut,
-        false,
-        false,
+        format!("Nutation of the torque-free {case} case; the closed form keeps the angle between L and the 3-axis periodic."),
     )?;
-    o.plots.push((file, format!("Nutation of the torque-free {case} case; the closed form keeps the angle between L and the 3-axis periodic.")));
     Ok(rows)
 }
 

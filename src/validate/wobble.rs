@@ -9,7 +9,7 @@ use boomerang::aero::{
 use boomerang::flight::{Flight, Row};
 use boomerang::launch::LaunchFile;
 use boomerang::model::Boomerang;
-use boomerang::plot::{self, Series};
+use boomerang::plot::Series;
 use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -45,13 +45,7 @@ fn ideal_top_torque(
         let body_to_disk = Rotation3::from_axis_angle(&Vector3::z_axis(), phase);
         let v_body = body_to_disk.inverse() * v_disk;
         let omega_body = body_to_disk.inverse() * rate_disk + Vector3::new(0.0, 0.0, omega3_rad_s);
-        let w = blade_element_wrench_in(
-            &b.aero,
-            &v_body,
-            &omega_body,
-            rho,
-            &Conditions::PLAIN,
-        );
+        let w = blade_element_wrench_in(&b.aero, &v_body, &omega_body, rho, &Conditions::PLAIN);
         torque_disk += body_to_disk * w.torque_nm;
     }
     disk * torque_disk / PHASES as f64
@@ -210,21 +204,15 @@ pub(super) fn wobble_torque(
         cols(&["boomerang", "(I2 − I1)/I3", "windows", "ratio: mean (range)", "angle between (deg)", "largest change by the precession rate", "flight time smoothed / rigid (s)", "max range smoothed / rigid (m)"]),
         rows,
     ));
-    let file = "wobble-torque.svg";
-    plot::lines(
-        &out.join(file),
+    o.line_chart(
+        out,
+        "wobble-torque.svg",
         "Mean torque of the wobbling body over the ideal top's, each revolution",
-        &["Hess's default launch, no inflow; 1 = the smoothed theory's torque".into()],
-        "t at the revolution's start (s)",
-        "torque ratio (rigid / ideal top)",
+        "Hess's default launch, no inflow; 1 = the smoothed theory's torque".into(),
+        ("t at the revolution's start (s)", "torque ratio (rigid / ideal top)"),
         &series,
-        false,
-        false,
+        "Ratio of the torque across the angular momentum that the full body receives over each revolution to the ideal top's at the same mean state (speed, α, spin).",
     )?;
-    o.plots.push((
-        file.into(),
-        "Ratio of the torque across the angular momentum that the full body receives over each revolution to the ideal top's at the same mean state (speed, α, spin).".into(),
-    ));
     o.csvs.push(("wobble-torque.csv".into(), csv));
     o.findings.push("The ideal top is what Hess's tables hold: the same blade elements averaged over one revolution of a body spinning exactly about its 3-axis (frame rates neglected), here at the full body's mean speed, α and spin of each revolution. Bodies with I1 = I2 (tri-blade, quad-blade) receive it to a few per cent. A two-armed body's 2/rev blade loads make it wobble, and the mean torque it receives can then differ from the ideal top's in size and direction (the table): where it does, the smoothed model precesses at the wrong rate, its α runs away from the full body's, and the flights part (the last two columns).".into());
     Ok(())
