@@ -610,3 +610,22 @@ fn return_search_needs_the_boomerang_to_go_out() {
     assert!(range >= 20.0 || out.contains("no return found"), "{out}");
     assert!(!(range < 5.0 && !out.contains("no return found")), "{out}");
 }
+
+/// `bench --launch` belongs to `--speed-goals`, and a launch file that cannot be read stops
+/// the benchmark before any flight, naming the file.
+#[test]
+fn bench_launch_needs_speed_goals_and_a_readable_file() {
+    let o = bin(&["bench", "--launch", "boomerangs/launches/hess-default.toml"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("--speed-goals"), "{}", text(&o));
+    let o = bin(&[
+        "bench",
+        "boomerangs/naca4410-xfoil.toml",
+        "--speed-goals",
+        "--launch",
+        "no-such-launch.toml",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("no-such-launch.toml"), "{}", text(&o));
+    assert!(o.stdout.is_empty(), "no figures before the launch is read");
+}
