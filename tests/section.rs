@@ -386,3 +386,35 @@ fn shipped_section_layout_is_converged_in_element_count() {
     assert!(off < 2e-3, "{off}");
     assert!(equal_off > 1e-2, "{equal_off}");
 }
+
+/// The shipped return launches of the section boomerangs come back in the full body, as
+/// their files say: out beyond the competition's 20 m and down within arm's reach (1 m)
+/// of the thrower (measured 3 mm and 1 mm).
+#[test]
+fn shipped_return_launches_come_back() {
+    use boomerang::launch::{Launch, LaunchFile};
+    use boomerang::models::{self, Compiled, Model, ModelConfig};
+    for (b, l) in [
+        ("naca0015-sheldahl.toml", "naca0015-sheldahl-return.toml"),
+        ("naca4410-xfoil.toml", "naca4410-xfoil-return.toml"),
+    ] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("boomerangs/launches")
+            .join(l);
+        let launch = Launch::resolve(&LaunchFile::load(&path).unwrap(), &path).unwrap();
+        let f = models::fly(
+            &Compiled::new(shipped(b)),
+            &launch,
+            &ModelConfig::new(Model::Rigid),
+        )
+        .unwrap();
+        let p = f.touchdown().1;
+        let miss = (p[0] - launch.position_m[0]).hypot(p[1] - launch.position_m[1]);
+        eprintln!(
+            "{b} on {l}: out {:.2} m, lands {miss:.4} m from the thrower",
+            f.max_range_m()
+        );
+        assert!(f.max_range_m() > 20.0, "{b}: {}", f.max_range_m());
+        assert!(miss < 1.0, "{b}: {miss}");
+    }
+}
