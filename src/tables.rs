@@ -424,37 +424,58 @@ pub fn phase_average_brute(
     alpha_rad: f64,
     n: usize,
 ) -> Coeffs {
-    let omega_body = Vector3::new(0.0, 0.0, spin_sign * reduced_spin / radius_m);
-    let v_frame = Vector3::new(-alpha_rad.cos(), 0.0, -alpha_rad.sin());
-    let mut total = [0.0; 6];
+    let (f, t) = rectangle_phase_average(
+        aero,
+        &Vector3::new(-alpha_rad.cos(), 0.0, -alpha_rad.sin()),
+        &Vector3::zeros(),
+        spin_sign * reduced_spin / radius_m,
+        1.0,
+        &Conditions {
+            reynolds_scale: crate::TABLE_REYNOLDS_SPEED_M_S * crate::RHO_AIR_KG_M3,
+            ..Conditions::PLAIN
+        },
+        n,
+    );
+    let a2 = radius_m * radius_m;
+    [
+        f[0] / a2,
+        f[1] / a2,
+        f[2] / a2,
+        t[0] / (a2 * radius_m),
+        t[1] / (a2 * radius_m),
+        t[2] / (a2 * radius_m),
+    ]
+}
+
+/// The blade-element wrench (force, torque) averaged by the rectangle rule over `n` equal
+/// spin phases, in a frame whose z axis is the spin axis: the body moves through the air
+/// at `v_frame`, spins at `spin_rad_s` about z, and turns with the frame at `rate_frame`
+/// (zero: the frame rates neglected, as in Hess (4.3)). Pure.
+pub fn rectangle_phase_average(
+    aero: &AeroModel,
+    v_frame: &Vector3<f64>,
+    rate_frame: &Vector3<f64>,
+    spin_rad_s: f64,
+    rho_kg_m3: f64,
+    conditions: &Conditions,
+    n: usize,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
     for k in 0..n {
         let rot =
             Rotation3::from_axis_angle(&Vector3::z_axis(), 2.0 * PI * (k as f64 + 0.5) / n as f64);
+        let omega_body = rot.inverse() * rate_frame + Vector3::new(0.0, 0.0, spin_rad_s);
         let w = crate::aero::blade_element_wrench_in(
             aero,
             &(rot.inverse() * v_frame),
             &omega_body,
-            1.0,
-            &Conditions {
-                reynolds_scale: crate::TABLE_REYNOLDS_SPEED_M_S * crate::RHO_AIR_KG_M3,
-                ..Conditions::PLAIN
-            },
+            rho_kg_m3,
+            conditions,
         );
-        let (f, t) = (rot * w.force_n, rot * w.torque_nm);
-        for i in 0..3 {
-            total[i] += f[i] / n as f64;
-            total[i + 3] += t[i] / n as f64;
-        }
+        force += rot * w.force_n / n as f64;
+        torque += rot * w.torque_nm / n as f64;
     }
-    let a2 = radius_m * radius_m;
-    [
-        total[0] / a2,
-        total[1] / a2,
-        total[2] / a2,
-        total[3] / (a2 * radius_m),
-        total[4] / (a2 * radius_m),
-        total[5] / (a2 * radius_m),
-    ]
+    (force, torque)
 }
 
 /// A rectangular table of the six coefficients over (α, Ω), with its splines.

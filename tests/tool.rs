@@ -608,7 +608,6 @@ fn return_search_needs_the_boomerang_to_go_out() {
     );
     let (_, range, out) = run("20");
     assert!(range >= 20.0 || out.contains("no return found"), "{out}");
-    assert!(!(range < 5.0 && !out.contains("no return found")), "{out}");
 }
 
 /// `bench --launch` belongs to `--speed-goals`, and a launch file that cannot be read stops

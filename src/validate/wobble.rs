@@ -3,14 +3,13 @@
 //! place (spinning exactly about the 3-axis at the same mean state).
 
 use super::{cols, g, ok, parse_model, Outcome, Params, RunSpec, Runner};
-use boomerang::aero::{
-    blade_element_wrench_in, AeroSettings, Conditions, InflowModel, ReversedLoad,
-};
+use boomerang::aero::{AeroSettings, Conditions, InflowModel, ReversedLoad};
 use boomerang::flight::{Flight, Row};
 use boomerang::launch::LaunchFile;
 use boomerang::model::Boomerang;
 use boomerang::plot::Series;
-use nalgebra::{Matrix3, Quaternion, Rotation3, UnitQuaternion, Vector3};
+use boomerang::tables::rectangle_phase_average;
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -21,9 +20,9 @@ const PHASES: usize = 3600;
 
 /// The ideal top's torque (world frame) at a mean state: air velocity `vel_m_s` of the
 /// body, spin `omega3_rad_s` exactly about the disk axis `axis`, averaged over one
-/// revolution; with `frame_rate_world` zero the frame rates are neglected (Hess (4.3)),
-/// which is what his tables hold. The kernel without inflow, the load at the leading-edge
-/// quarter chord.
+/// revolution; with `frame_rate_world` zero the frame rates are neglected (Hess (4.3)), as
+/// in his tables. The kernel without inflow, the load at the leading-edge quarter chord,
+/// each element at its own Reynolds number (the tables take it at 28 m/s).
 fn ideal_top_torque(
     b: &Boomerang,
     rho: f64,
@@ -37,18 +36,16 @@ fn ideal_top_torque(
     let e1 = in_plane.normalize();
     let e2 = e3.cross(&e1);
     let disk = Matrix3::from_columns(&[e1, e2, e3]); // disk frame -> world
-    let v_disk = disk.transpose() * vel_m_s;
-    let rate_disk = disk.transpose() * frame_rate_world;
-    let mut torque_disk = Vector3::zeros();
-    for k in 0..PHASES {
-        let phase = 2.0 * PI * (k as f64 + 0.5) / PHASES as f64;
-        let body_to_disk = Rotation3::from_axis_angle(&Vector3::z_axis(), phase);
-        let v_body = body_to_disk.inverse() * v_disk;
-        let omega_body = body_to_disk.inverse() * rate_disk + Vector3::new(0.0, 0.0, omega3_rad_s);
-        let w = blade_element_wrench_in(&b.aero, &v_body, &omega_body, rho, &Conditions::PLAIN);
-        torque_disk += body_to_disk * w.torque_nm;
-    }
-    disk * torque_disk / PHASES as f64
+    let (_, torque_disk) = rectangle_phase_average(
+        &b.aero,
+        &(disk.transpose() * vel_m_s),
+        &(disk.transpose() * frame_rate_world),
+        omega3_rad_s,
+        rho,
+        &Conditions::PLAIN,
+        PHASES,
+    );
+    disk * torque_disk
 }
 
 /// Angular momentum (world frame) in a rigid-body row.
