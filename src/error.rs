@@ -46,6 +46,16 @@ pub fn number(x: f64) -> String {
     }
 }
 
+/// A number for a warning: four significant digits, exponent form when very small or very
+/// large (1e300 as 1.000e300, not 300 digits).
+pub fn number_short(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-3..1e6).contains(&x.abs()) {
+        format!("{x:.3e}")
+    } else {
+        format!("{}", (x * 1e3).round() / 1e3)
+    }
+}
+
 impl InputError {
     pub fn field(
         file: &std::path::Path,

@@ -71,9 +71,9 @@ pub struct LaunchFile {
 
 impl LaunchFile {
     pub fn load(path: &Path) -> Result<Self, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| InputError::Unreadable {
+        let text = crate::input::read_text(path).map_err(|reason| InputError::Unreadable {
             file: path.to_path_buf(),
-            reason: e.to_string(),
+            reason,
         })?;
         toml::from_str(&text).map_err(|e| InputError::Syntax {
             file: path.to_path_buf(),
@@ -88,19 +88,20 @@ impl LaunchFile {
         let mut w = Vec::new();
         if !(1.0..=60.0).contains(&spin) {
             w.push(format!(
-                "spin {spin:.1} rev/s is far outside what the models were validated for (about 5–30 rev/s)"
+                "spin {} rev/s is far outside what the models were validated for (about 5–30 rev/s)",
+                crate::error::number_short(spin)
             ));
         }
         if !(1.0..=100.0).contains(&l.speed_m_s) {
             w.push(format!(
-                "speed {:.1} m/s is far outside what the models were validated for (about 10–40 m/s)",
-                l.speed_m_s
+                "speed {} m/s is far outside what the models were validated for (about 10–40 m/s)",
+                crate::error::number_short(l.speed_m_s)
             ));
         }
         if !(0.3..=3.0).contains(&l.density_kg_m3) {
             w.push(format!(
                 "air density {} kg/m³ is far from air (1.2 kg/m³)",
-                l.density_kg_m3
+                crate::error::number_short(l.density_kg_m3)
             ));
         }
         w

@@ -10,6 +10,7 @@ pub mod closed_form;
 pub mod error;
 pub mod flight;
 pub mod frames;
+pub mod input;
 pub mod launch;
 pub mod model;
 pub mod models;

@@ -29,18 +29,83 @@ pub fn write_atomic(path: impl AsRef<Path>, bytes: impl AsRef<[u8]>) -> std::io:
 
 /// Let `make` write the temporary file, then rename it to `path` (a failed rename becomes
 /// `io_error(e)`); on any failure the temporary file is removed and `path` is left as it
-/// was.
+/// was. A symlink is written through (the file it names is replaced, the link kept); a
+/// target that exists and is not a regular file (a device such as /dev/null, a FIFO) is
+/// written directly, never replaced by a file.
 pub fn produce_atomic<E>(
     path: &Path,
     make: impl FnOnce(&Path) -> Result<(), E>,
     io_error: impl FnOnce(std::io::Error) -> E,
 ) -> Result<(), E> {
-    let tmp = partial_path(path);
-    let done = make(&tmp).and_then(|()| std::fs::rename(&tmp, path).map_err(io_error));
+    let target = follow_symlinks(path);
+    if let Ok(m) = std::fs::metadata(&target) {
+        if m.is_dir() {
+            return Err(io_error(std::io::Error::other(format!(
+                "{} is a directory",
+                target.display()
+            ))));
+        }
+        if !m.is_file() {
+            return make(&target);
+        }
+    }
+    remove_stale_partials(&target);
+    let tmp = partial_path(&target);
+    let done = make(&tmp).and_then(|()| std::fs::rename(&tmp, &target).map_err(io_error));
     if done.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
     done
+}
+
+/// The path a chain of symlinks ends at (the path itself if it is none; at most 40 links,
+/// as Linux allows).
+fn follow_symlinks(path: &Path) -> PathBuf {
+    let mut p = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::read_link(&p) {
+            Ok(next) => {
+                p = match p.parent() {
+                    Some(dir) if next.is_relative() => dir.join(next),
+                    _ => next,
+                }
+            }
+            Err(_) => break,
+        }
+    }
+    p
+}
+
+/// Temporary files of earlier writes of `path` whose process is gone (killed before its
+/// rename): removed, so that kills do not pile up partial files. Only where /proc tells
+/// which processes live.
+fn remove_stale_partials(path: &Path) {
+    let proc = Path::new("/proc/self");
+    if !proc.exists() {
+        return;
+    }
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("output");
+    let prefix = format!(".{stem}.partial-");
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let Ok(entries) = std::fs::read_dir(&dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(rest) = name.to_str().and_then(|n| n.strip_prefix(&prefix)) else {
+            continue;
+        };
+        let pid = rest.split('.').next().unwrap_or("");
+        let ours = partial_path(path).file_name() == Some(name.as_os_str());
+        if let Ok(pid) = pid.parse::<u32>() {
+            if !ours && !Path::new(&format!("/proc/{pid}")).exists() {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -70,5 +135,38 @@ mod tests {
             .collect();
         assert_eq!(names.len(), 1, "{names:?}");
         assert!(partial_path(&p).to_string_lossy().ends_with(".csv"));
+    }
+
+    /// Regression (hostile battery): `--out` through a symlink replaced the link, and a
+    /// device node would have been replaced by a regular file.
+    #[cfg(unix)]
+    #[test]
+    fn symlinks_are_written_through_and_devices_never_replaced() {
+        let dir = tempfile::tempdir().unwrap();
+        let real = dir.path().join("real.csv");
+        std::fs::write(&real, "old").unwrap();
+        let link = dir.path().join("link.csv");
+        std::os::unix::fs::symlink("real.csv", &link).unwrap();
+        write_atomic(&link, "new").unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(&real).unwrap(), "new");
+        write_atomic("/dev/null", "discarded").unwrap();
+        assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
+    }
+
+    /// A partial file of a killed process is cleaned up by the next write of its target;
+    /// one of a live process is left alone.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn partial_files_of_dead_processes_are_removed() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.csv");
+        let dead = dir.path().join(".a.partial-4194999.csv");
+        let live = dir.path().join(format!(".a.partial-{}.csv", 1));
+        std::fs::write(&dead, "x").unwrap();
+        std::fs::write(&live, "x").unwrap();
+        write_atomic(&p, "y").unwrap();
+        assert!(!dead.exists());
+        assert!(live.exists(), "pid 1 is alive");
     }
 }

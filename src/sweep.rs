@@ -13,6 +13,7 @@ use rayon::prelude::*;
 use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::sync::Mutex;
 
@@ -179,10 +180,10 @@ fn summary(f: &Result<Flight, String>) -> String {
 }
 
 pub fn run(a: &SweepArgs) -> Result<(), Error> {
-    let text = std::fs::read_to_string(&a.file).map_err(|e| {
+    let text = boomerang::input::read_text(&a.file).map_err(|reason| {
         Error::Input(InputError::Unreadable {
             file: a.file.clone(),
-            reason: e.to_string(),
+            reason,
         })
     })?;
     let parsed = BoomerangFile::parse(&text, &a.file)?;
@@ -190,27 +191,24 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
     let jobs = plan_jobs(a, &parsed, &base)?;
     let names: Vec<String> = a.vary.iter().map(|v| v.name.replace('.', "_")).collect();
     let header = format!("run,{},{SUMMARY}", names.join(","));
-    let manifest = manifest(a, &text);
+    let manifest = manifest(a, &text, &base.boomerang);
+    // The lock is taken before anything is read, removed or written, so that no second
+    // sweep (not even one with --restart) touches a file another is writing.
+    let mut out = SweepFile::open_locked(&a.out)?;
     if a.restart {
-        for p in [a.out.clone(), manifest_path(&a.out)] {
-            if p.exists() {
-                std::fs::remove_file(&p).map_err(|e| Error::Io(format!("{}: {e}", p.display())))?;
-            }
-        }
+        out.clear()?;
     }
-    check_manifest(&a.out, &manifest)?;
-    let done = resume_rows(&a.out, &header)?;
-    let todo: Vec<_> = jobs.iter().filter(|j| !done.contains(&j.0)).collect();
-    let pb = if a.progress {
-        ProgressBar::new(todo.len() as u64)
+    let done = if out.is_empty() {
+        write_manifest(&a.out, &manifest)?;
+        out.append(format!("{header}\n").as_bytes())
+            .map_err(|e| out.io(e))?;
+        BTreeSet::new()
     } else {
-        ProgressBar::hidden()
+        check_manifest(&a.out, &manifest)?;
+        out.resume(&header, &jobs)?
     };
-    pb.set_style(
-        ProgressStyle::with_template("[{bar:40}] {pos}/{len} runs, {per_sec}, ETA {eta}")
-            .expect("template")
-            .progress_chars("=> "),
-    );
+    let todo: Vec<_> = jobs.iter().filter(|j| !done.contains(&j.0)).collect();
+    let pb = progress_bar(a.progress, todo.len());
     if !done.is_empty() {
         pb.println(format!(
             "{}: {} of {} runs already done, skipped",
@@ -219,46 +217,14 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
             jobs.len()
         ));
     }
-    let out_file = std::fs::OpenOptions::new()
-        .append(true)
-        .open(&a.out)
-        .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?;
-    // One sweep writes a file at a time (the lock goes with the process, so a killed
-    // sweep can be resumed at once).
-    out_file.try_lock().map_err(|_| {
-        flag(
-            "--out",
-            "a sweep file no other sweep is writing",
-            format!("{} (locked by another sweep)", a.out.display()),
-        )
-    })?;
-    let file = Mutex::new(out_file);
-    let failures = Mutex::new(0usize);
-    let write_errors = Mutex::new(Vec::<String>::new());
-    todo.par_iter().for_each(|(k, values, launch, c)| {
-        let f = models::fly(c, launch, &a.config).map_err(|e| e.to_string());
-        if f.is_err() {
-            *failures.lock().expect("lock") += 1;
-        }
-        let vals: Vec<String> = values.iter().map(|x| format!("{x}")).collect();
-        let line = format!("{k},{},{}\n", vals.join(","), summary(&f));
-        let mut w = file.lock().expect("lock");
-        // One write and flush per row: a killed sweep keeps every finished row.
-        if let Err(e) = w.write_all(line.as_bytes()).and_then(|_| w.flush()) {
-            write_errors.lock().expect("lock").push(e.to_string());
-        }
-        pb.inc(1);
-    });
+    let (failed, write_error) = fly_and_append(a, &todo, out, &pb);
     pb.finish_and_clear();
-    let write_errors = write_errors.into_inner().expect("lock");
-    if let Some(e) = write_errors.first() {
+    if let Some(e) = write_error {
         return Err(Error::Io(format!(
-            "{}: {} rows could not be written ({e}); a re-run cuts off a partial last row and runs what is missing",
-            a.out.display(),
-            write_errors.len()
+            "{}: a row could not be written ({e}); the sweep stopped with every finished row kept, and a re-run does what is missing",
+            a.out.display()
         )));
     }
-    let failed = failures.into_inner().expect("lock");
     println!(
         "{}: {} runs in this shard ({} new, {} skipped), {} failed; {} boomerang(s) compiled",
         a.out.display(),
@@ -272,6 +238,59 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
         plot_sweep(p, a, &base.boomerang)?;
     }
     Ok(())
+}
+
+fn progress_bar(show: bool, len: usize) -> ProgressBar {
+    let pb = if show {
+        ProgressBar::new(len as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    pb.set_style(
+        ProgressStyle::with_template("[{bar:40}] {pos}/{len} runs, {per_sec}, ETA {eta}")
+            .expect("template")
+            .progress_chars("=> "),
+    );
+    pb
+}
+
+/// Flies `todo` in parallel, appending one row per finished run. The first row that cannot
+/// be written (a full disk) is cut back off and stops the sweep: no row is ever appended
+/// after a damaged one. Returns the failed flights and the write error, if any.
+fn fly_and_append(
+    a: &SweepArgs,
+    todo: &[&Job],
+    out: SweepFile,
+    pb: &ProgressBar,
+) -> (usize, Option<String>) {
+    let out = Mutex::new(out);
+    let failures = AtomicUsize::new(0);
+    let write_error = Mutex::new(None::<String>);
+    let stop = AtomicBool::new(false);
+    todo.par_iter().for_each(|(k, values, launch, c)| {
+        if stop.load(Ordering::Relaxed) {
+            return;
+        }
+        let f = models::fly(c, launch, &a.config).map_err(|e| e.to_string());
+        if f.is_err() {
+            failures.fetch_add(1, Ordering::Relaxed);
+        }
+        let vals: Vec<String> = values.iter().map(|x| format!("{x}")).collect();
+        let line = format!("{k},{},{}\n", vals.join(","), summary(&f));
+        let mut w = out.lock().expect("lock");
+        if stop.load(Ordering::Relaxed) {
+            return;
+        }
+        if let Err(e) = w.append(line.as_bytes()) {
+            stop.store(true, Ordering::Relaxed);
+            *write_error.lock().expect("lock") = Some(e.to_string());
+        }
+        pb.inc(1);
+    });
+    (
+        failures.into_inner(),
+        write_error.into_inner().expect("lock"),
+    )
 }
 
 /// One run of the grid: its row number, the varied values, the launch and the boomerang.
@@ -352,39 +371,154 @@ fn plan_jobs(
     Ok(jobs)
 }
 
-/// The rows already in a sweep file (same header): not run again.
-fn resume_rows(out: &Path, header: &str) -> Result<BTreeSet<usize>, Error> {
-    let io = |e: std::io::Error| Error::Io(format!("{}: {e}", out.display()));
-    let mut done = BTreeSet::new();
-    if out.exists() {
-        let mut old = std::fs::read_to_string(out).map_err(io)?;
-        // A row cut short (a kill or a full disk mid-write) is cut off and run again.
-        if !old.ends_with('\n') {
-            let keep = old.rfind('\n').map(|i| i + 1).unwrap_or(0);
-            old.truncate(keep);
-            let f = std::fs::OpenOptions::new()
-                .write(true)
-                .open(out)
-                .map_err(io)?;
-            f.set_len(keep as u64).map_err(io)?;
+/// The sweep CSV, locked for this process (the lock goes with the process, so a killed
+/// sweep can be resumed at once), with the length of its complete rows.
+struct SweepFile {
+    path: PathBuf,
+    file: std::fs::File,
+    len: u64,
+}
+
+impl SweepFile {
+    fn open_locked(path: &Path) -> Result<Self, Error> {
+        let io = |e: std::io::Error| Error::Io(format!("{}: {e}", path.display()));
+        if let Ok(m) = std::fs::metadata(path) {
+            if !m.is_file() {
+                return Err(flag(
+                    "--out",
+                    "a regular file for the sweep's rows",
+                    format!("{} (not a regular file)", path.display()),
+                ));
+            }
         }
-        let mut lines = old.lines();
-        if lines.next() != Some(header) {
+        let file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)
+            .map_err(io)?;
+        file.try_lock().map_err(|_| {
+            flag(
+                "--out",
+                "a sweep file no other sweep is writing",
+                format!("{} (locked by another sweep)", path.display()),
+            )
+        })?;
+        let len = file.metadata().map_err(io)?.len();
+        Ok(SweepFile {
+            path: path.to_path_buf(),
+            file,
+            len,
+        })
+    }
+
+    fn io(&self, e: std::io::Error) -> Error {
+        Error::Io(format!("{}: {e}", self.path.display()))
+    }
+
+    fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Empty the file in place (`--restart`): it stays locked.
+    fn clear(&mut self) -> Result<(), Error> {
+        self.file.set_len(0).map_err(|e| self.io(e))?;
+        self.len = 0;
+        Ok(())
+    }
+
+    /// Appends whole bytes and flushes them; on failure the file is cut back to its last
+    /// complete row.
+    fn append(&mut self, bytes: &[u8]) -> std::io::Result<()> {
+        use std::io::{Seek, SeekFrom};
+        let done = self
+            .file
+            .seek(SeekFrom::Start(self.len))
+            .and_then(|_| self.file.write_all(bytes))
+            .and_then(|_| self.file.flush());
+        match done {
+            Ok(()) => {
+                self.len += bytes.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                let _ = self.file.set_len(self.len);
+                Err(e)
+            }
+        }
+    }
+
+    /// The runs already in the file, each row checked against the plan (field count, run
+    /// number, the varied values); rows a fresh sweep would not write (cut short, damaged,
+    /// repeated) are removed from the file and run again.
+    fn resume(&mut self, header: &str, jobs: &[Job]) -> Result<BTreeSet<usize>, Error> {
+        use std::io::{Read, Seek, SeekFrom};
+        let mut old = String::new();
+        self.file
+            .seek(SeekFrom::Start(0))
+            .and_then(|_| self.file.read_to_string(&mut old))
+            .map_err(|e| self.io(e))?;
+        let mut lines = old.split_inclusive('\n');
+        if lines.next().map(|l| l.trim_end_matches('\n')) != Some(header) {
             return Err(flag(
                 "--out",
                 &format!("a new file, or a sweep file with the header {header}"),
-                out.display(),
+                self.path.display(),
             ));
         }
-        for l in lines {
-            if let Some(k) = l.split(',').next().and_then(|x| x.parse::<usize>().ok()) {
-                done.insert(k);
+        let plan: std::collections::BTreeMap<usize, &Vec<f64>> =
+            jobs.iter().map(|j| (j.0, &j.1)).collect();
+        let n_fields = header.split(',').count();
+        let mut kept = format!("{header}\n");
+        let mut done = BTreeSet::new();
+        let mut dropped = 0;
+        for line in lines {
+            match row_run(line, n_fields, &plan) {
+                Some(k) if done.insert(k) => kept.push_str(line),
+                _ => dropped += 1,
             }
         }
-    } else {
-        std::fs::write(out, format!("{header}\n")).map_err(io)?;
+        if dropped > 0 {
+            eprintln!(
+                "{}: {dropped} row(s) cut short, damaged or repeated were removed and will be run again",
+                self.path.display()
+            );
+            self.file.set_len(0).map_err(|e| self.io(e))?;
+            self.len = 0;
+            self.append(kept.as_bytes()).map_err(|e| self.io(e))?;
+            self.file.sync_all().map_err(|e| self.io(e))?;
+        }
+        Ok(done)
     }
-    Ok(done)
+}
+
+/// The run number of a complete, well-formed row of the plan, else `None`.
+fn row_run(
+    line: &str,
+    n_fields: usize,
+    plan: &std::collections::BTreeMap<usize, &Vec<f64>>,
+) -> Option<usize> {
+    let body = line.strip_suffix('\n')?;
+    let rec = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(body.as_bytes())
+        .records()
+        .next()?
+        .ok()?;
+    if rec.len() != n_fields {
+        return None;
+    }
+    let k: usize = rec.get(0)?.parse().ok()?;
+    let values = plan.get(&k)?;
+    let same = values
+        .iter()
+        .enumerate()
+        .all(|(i, v)| rec.get(1 + i).and_then(|x| x.parse::<f64>().ok()) == Some(*v));
+    // The numeric summary fields (flight time … nutation) parse, or are empty on a failure.
+    let numbers_ok = (1 + values.len()..1 + values.len() + 7)
+        .all(|i| rec.get(i).is_some_and(|x| x.is_empty() || x.parse::<f64>().is_ok()));
+    (same && numbers_ok).then_some(k)
 }
 
 /// The sidecar that says how a sweep file's rows were made.
@@ -394,39 +528,54 @@ fn manifest_path(out: &Path) -> PathBuf {
     out.with_file_name(name)
 }
 
-/// FNV-1a, 64 bits: a fingerprint of the boomerang file's text.
-fn fingerprint(text: &str) -> u64 {
-    text.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
-}
-
-/// Everything that determines a row: program version, boomerang file, model and options,
-/// base launch, grid and shard.
-fn manifest(a: &SweepArgs, boomerang_text: &str) -> Vec<(String, String)> {
+/// Everything that determines a row: program version, the boomerang file and every file
+/// it reads (by content), model and options, base launch, grid and shard.
+fn manifest(a: &SweepArgs, boomerang_text: &str, b: &Boomerang) -> Vec<(String, String)> {
+    use boomerang::input::fingerprint;
     let c = &a.config;
     let vary: Vec<String> = a
         .vary
         .iter()
         .map(|v| format!("{}={:?}", v.name, v.values))
         .collect();
-    vec![
+    let dir = a.file.parent().unwrap_or(Path::new(""));
+    let inputs: Vec<String> = b
+        .inputs
+        .iter()
+        .map(|i| {
+            let p = i.path.strip_prefix(dir).unwrap_or(&i.path);
+            format!("{} {:016x}", p.display(), i.fingerprint)
+        })
+        .collect();
+    let settings = c.settings(b);
+    let mut m = vec![
+        ("manifest".into(), "2".into()),
         ("version".into(), env!("CARGO_PKG_VERSION").into()),
         (
             "boomerang".into(),
             format!(
                 "{} {:016x}",
                 a.file.file_name().unwrap_or_default().to_string_lossy(),
-                fingerprint(boomerang_text)
+                fingerprint(boomerang_text.as_bytes())
             ),
+        ),
+        (
+            "files read".into(),
+            if inputs.is_empty() {
+                "none".into()
+            } else {
+                inputs.join("; ")
+            },
         ),
         ("model".into(), c.model.to_string()),
         ("aero".into(), c.aero.to_string()),
-        (
-            "inflow".into(),
-            format!("{:?} / {:?}", c.inflow, c.reversed_load),
-        ),
-        ("rapier".into(), format!("{:?}", c.rapier)),
+        ("inflow".into(), settings.inflow.to_string()),
+        ("reversed load".into(), settings.reversed_load.to_string()),
+    ];
+    if c.model == boomerang::models::Model::Rapier {
+        m.push(("rapier".into(), rapier_options_text(&c.rapier)));
+    }
+    m.extend([
         (
             "launch".into(),
             toml::to_string(&a.base)
@@ -435,25 +584,48 @@ fn manifest(a: &SweepArgs, boomerang_text: &str) -> Vec<(String, String)> {
         ),
         ("vary".into(), vary.join(" ")),
         ("shard".into(), format!("{}/{}", a.shard.0, a.shard.1)),
-    ]
+    ]);
+    m
 }
 
-/// A sweep file is resumed only by a sweep made the same way: a new file gets its manifest,
-/// an existing one must match it (else the differences are named; `--restart` starts over).
-fn check_manifest(out: &Path, manifest: &[(String, String)]) -> Result<(), Error> {
-    let path = manifest_path(out);
-    let text: String = manifest
+/// The Rapier options as `key = value` pairs, in the flags' units.
+fn rapier_options_text(r: &boomerang::rapier_model::RapierOptions) -> String {
+    format!(
+        "dt_s = {:e}; gyro = {:?}; force_application = {:?}; after_landing_s = {}; friction = {}; restitution = {}; ccd = {}; cull_contact_shapes = {}; free_flight_rk4 = {}",
+        r.dt_s,
+        r.gyro,
+        r.force_application,
+        r.after_landing_s,
+        r.friction,
+        r.restitution,
+        r.ccd,
+        r.cull_contact_shapes,
+        r.free_flight_rk4
+    )
+    .to_lowercase()
+}
+
+fn manifest_text(manifest: &[(String, String)]) -> String {
+    manifest
         .iter()
         .map(|(k, v)| format!("{k}: {v}\n"))
-        .collect();
-    if !out.exists() {
-        return boomerang::output::write_atomic(&path, text)
-            .map_err(|e| Error::Io(format!("{}: {e}", path.display())));
-    }
+        .collect()
+}
+
+fn write_manifest(out: &Path, manifest: &[(String, String)]) -> Result<(), Error> {
+    let path = manifest_path(out);
+    boomerang::output::write_atomic(&path, manifest_text(manifest))
+        .map_err(|e| Error::Io(format!("{}: {e}", path.display())))
+}
+
+/// A sweep file with rows is resumed only by a sweep made the same way: its manifest must
+/// match (else the differences are named; `--restart` starts over).
+fn check_manifest(out: &Path, manifest: &[(String, String)]) -> Result<(), Error> {
+    let path = manifest_path(out);
     let old = std::fs::read_to_string(&path).map_err(|_| {
         flag(
             "--out",
-            "a sweep file with its manifest (or --restart)",
+            "a sweep file with its manifest (or --restart to start over)",
             format!("{} (no {})", out.display(), path.display()),
         )
     })?;

@@ -515,7 +515,7 @@ fn hints_warnings_and_announcements() {
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("warning: spin 1000.0 rev/s"), "{err}");
+    assert!(err.contains("warning: spin 1000 rev/s"), "{err}");
     assert!(err.contains(&format!("wrote {}", csv.display())), "{err}");
 }
 

@@ -39,7 +39,7 @@ pub(super) enum Command {
         profile: String,
         /// Reynolds number for section data given at several (default: the lowest
         /// file's; the models use each element's own).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         reynolds: Option<f64>,
         /// Write the CSV here (`-` is standard output, the default).
         #[arg(long)]

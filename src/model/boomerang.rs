@@ -91,6 +91,8 @@ pub struct Boomerang {
     pub aero_defaults: AeroSettings,
     /// The elbow angle of a `[v_shape]` boomerang (degrees, as in the file).
     pub elbow_angle_deg: Option<f64>,
+    /// The files read besides the boomerang file itself (polar files), by content.
+    pub inputs: Vec<InputFile>,
 }
 
 impl Boomerang {
@@ -109,9 +111,9 @@ impl Boomerang {
 
     /// Read, validate and compile a boomerang file.
     pub fn load(path: &Path) -> Result<Boomerang, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| InputError::Unreadable {
+        let text = crate::input::read_text(path).map_err(|reason| InputError::Unreadable {
             file: path.to_path_buf(),
-            reason: e.to_string(),
+            reason,
         })?;
         Self::from_toml_str(&text, path)
     }
@@ -123,6 +125,16 @@ impl Boomerang {
 
 struct Check<'a> {
     file: &'a Path,
+    /// Every other file read while compiling (polar files), with its content fingerprint.
+    inputs: std::cell::RefCell<Vec<InputFile>>,
+}
+
+/// A file a boomerang was compiled from besides its own (a polar file): where, and a
+/// fingerprint of its content (`input::fingerprint`), so that results can record it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct InputFile {
+    pub path: PathBuf,
+    pub fingerprint: u64,
 }
 
 impl Check<'_> {
@@ -306,9 +318,16 @@ fn compile_polar_files(
             got,
             referrer: referrer.clone(),
         };
-        let text = std::fs::read_to_string(&file)
-            .map_err(|e| data_err(0, "a readable polar file".into(), e.to_string()))?;
-        let parsed = if file.extension().is_some_and(|e| e == "csv") {
+        let text = crate::input::read_text(&file)
+            .map_err(|e| data_err(0, "a readable polar file".into(), e))?;
+        c.inputs.borrow_mut().push(InputFile {
+            path: file.clone(),
+            fingerprint: crate::input::fingerprint(text.as_bytes()),
+        });
+        let parsed = if file
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+        {
             parse_csv(&text)
         } else {
             parse_xfoil(&text)
@@ -580,7 +599,10 @@ pub fn compilations() -> usize {
 /// that a sweep can vary a geometry parameter through the file type, not through text.
 pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {
     COMPILATIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let c = Check { file: path };
+    let c = Check {
+        file: path,
+        inputs: Default::default(),
+    };
     if bf.name.trim().is_empty() {
         return Err(c.err("name", "a non-empty name", "\"\""));
     }
@@ -702,6 +724,7 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
         aero: AeroModel { elements, profiles },
         aero_defaults: compile_aero(&c, bf.aero.as_ref())?,
         elbow_angle_deg: bf.v_shape.as_ref().map(|v| v.elbow_angle_deg),
+        inputs: c.inputs.take(),
     })
 }
 

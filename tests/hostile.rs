@@ -1,0 +1,271 @@
+//! Regressions found by a hostile battery (the second pass): each test fails on the code
+//! before its fix. Through the binary, from the repository root.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn bin(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_boomerang"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+fn rows(p: &PathBuf) -> Vec<String> {
+    let mut r: Vec<String> = std::fs::read_to_string(p)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(str::to_string)
+        .collect();
+    r.sort();
+    r
+}
+
+/// A copy of naca4410-xfoil and its polar files in `dir`.
+fn copy_section_boomerang(dir: &Path) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs");
+    std::fs::create_dir_all(dir.join("polars")).unwrap();
+    for e in std::fs::read_dir(root.join("polars")).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), dir.join("polars").join(e.file_name())).unwrap();
+    }
+    let file = dir.join("naca4410-xfoil.toml");
+    std::fs::copy(root.join("naca4410-xfoil.toml"), &file).unwrap();
+    file
+}
+
+/// Resume used to fingerprint the boomerang file only: after a polar file changed, a
+/// resumed sweep kept the old rows with exit 0.
+#[test]
+fn a_changed_polar_file_is_not_resumed() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = copy_section_boomerang(dir.path());
+    let out = dir.path().join("s.csv");
+    let args = [
+        "sweep",
+        s(&file),
+        "--model",
+        "vassberg",
+        "--inflow",
+        "none",
+        "--vary",
+        "spin_rev_s=10:14:3",
+        "--no-progress",
+        "--out",
+        s(&out),
+    ];
+    let o = bin(&args);
+    assert!(o.status.success(), "{}", text(&o));
+    let manifest = std::fs::read_to_string(dir.path().join("s.csv.manifest")).unwrap();
+    assert!(
+        manifest.contains("polars/naca4410-re50000.pol"),
+        "{manifest}"
+    );
+    // Drop the last row, change one number in a polar file, resume.
+    let t = std::fs::read_to_string(&out).unwrap();
+    let keep: Vec<&str> = t.lines().take(3).collect();
+    std::fs::write(&out, keep.join("\n") + "\n").unwrap();
+    let pol = dir.path().join("polars/naca4410-re100000.pol");
+    let p = std::fs::read_to_string(&pol).unwrap();
+    let i = p.find("0.0").unwrap();
+    std::fs::write(&pol, format!("{}0.1{}", &p[..i], &p[i + 3..])).unwrap();
+    let o = bin(&args);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("a different files read"), "{}", text(&o));
+}
+
+/// Rows a fresh sweep would not write (two rows run together, as a disk that filled and
+/// then freed left them; a row of another grid; a repeated row) are removed and run again.
+#[test]
+fn damaged_rows_are_run_again_not_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    let args = [
+        "sweep",
+        "boomerangs/classic-110.toml",
+        "--model",
+        "vassberg",
+        "--vary",
+        "spin_rev_s=8:16:4",
+        "--no-progress",
+        "--out",
+        s(&out),
+    ];
+    let o = bin(&args);
+    assert!(o.status.success(), "{}", text(&o));
+    let fresh = rows(&out);
+    let t = std::fs::read_to_string(&out).unwrap();
+    let lines: Vec<&str> = t.lines().collect();
+    let header = lines[0];
+    // Rows by run number (a sweep writes them as they finish).
+    let mut r: Vec<&str> = lines[1..].to_vec();
+    r.sort_by_key(|l| l.split(',').next().unwrap().parse::<usize>().unwrap());
+    let cut = &r[1][..r[1].len() / 2];
+    let other_grid = r[1].replacen(",10.666666666666666,", ",10.5,", 1);
+    assert_ne!(other_grid, r[1]);
+    let damaged = [
+        header.to_string(),
+        r[0].to_string(),
+        format!("{cut}{}", r[2]),
+        other_grid,
+        r[2].to_string(),
+        r[0].to_string(),
+        r[3].to_string(),
+    ]
+    .join("\n")
+        + "\n";
+    std::fs::write(&out, damaged).unwrap();
+    let o = bin(&args);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("1 new, 3 skipped"), "{}", text(&o));
+    assert!(text(&o).contains("removed and will be run again"), "{}", text(&o));
+    assert_eq!(rows(&out), fresh);
+}
+
+/// `--restart` used to delete the file a running sweep was writing; both exited 0 and the
+/// result held only the second sweep's rows. The lock is now taken first.
+#[test]
+fn restart_cannot_take_a_file_another_sweep_is_writing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    let mut first = Command::new(env!("CARGO_BIN_EXE_boomerang"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args([
+            "sweep",
+            "boomerangs/hess-6402.toml",
+            "--model",
+            "rigid",
+            "--vary",
+            "spin_rev_s=8:16:400",
+            "--no-progress",
+            "--out",
+            s(&out),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait for the first sweep's header.
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&out).map_or(true, |t| t.is_empty()) {
+        assert!(t0.elapsed().as_secs() < 60, "the first sweep never started");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let o = bin(&[
+        "sweep",
+        "boomerangs/hess-6402.toml",
+        "--model",
+        "vassberg",
+        "--vary",
+        "spin_rev_s=8:16:2",
+        "--no-progress",
+        "--restart",
+        "--out",
+        s(&out),
+    ]);
+    let still_running = first.try_wait().unwrap().is_none();
+    first.kill().unwrap();
+    first.wait().unwrap();
+    assert!(still_running, "the first sweep ended too soon for the test");
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("locked by another sweep"), "{}", text(&o));
+    let header = std::fs::read_to_string(&out).unwrap();
+    assert!(header.starts_with("run,spin_rev_s,"), "{header}");
+    let manifest = std::fs::read_to_string(dir.path().join("s.csv.manifest")).unwrap();
+    assert!(manifest.contains("model: rigid"), "{manifest}");
+}
+
+/// A kill between creating the sweep file and writing its header leaves it empty: that is
+/// a new sweep, not a refusal.
+#[test]
+fn an_empty_sweep_file_starts_afresh() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.csv");
+    std::fs::write(&out, "").unwrap();
+    std::fs::write(dir.path().join("s.csv.manifest"), "stale\n").unwrap();
+    let o = bin(&[
+        "sweep",
+        "boomerangs/classic-110.toml",
+        "--model",
+        "vassberg",
+        "--vary",
+        "spin_rev_s=8:16:2",
+        "--no-progress",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert_eq!(rows(&out).len(), 2);
+}
+
+/// `--out` through a symlink keeps the link (and writes the file it names); `--out` on a
+/// sweep refuses what is not a regular file.
+#[cfg(unix)]
+#[test]
+fn outputs_write_through_links_and_refuse_devices_for_sweeps() {
+    let dir = tempfile::tempdir().unwrap();
+    let real = dir.path().join("real.csv");
+    let link = dir.path().join("link.csv");
+    std::os::unix::fs::symlink(&real, &link).unwrap();
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--out",
+        s(&link),
+        "--t-max-s",
+        "0.5",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert!(std::fs::read_to_string(&real).unwrap().starts_with("t_s,"));
+    let o = bin(&[
+        "sweep",
+        "boomerangs/classic-110.toml",
+        "--vary",
+        "spin_rev_s=8:16:2",
+        "--no-progress",
+        "--out",
+        "/dev/null",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("not a regular file"), "{}", text(&o));
+}
+
+/// Small things: a negative `--reynolds` is a bad value (not clap's "unexpected
+/// argument"), and a warning prints 1e300 in exponent form, not as 300 digits.
+#[test]
+fn negative_flags_and_huge_numbers_read_plainly() {
+    let o = bin(&[
+        "polar",
+        "boomerangs/naca4410-xfoil.toml",
+        "--profile",
+        "naca4410",
+        "--reynolds",
+        "-1",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("field `--reynolds`"), "{}", text(&o));
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--density-kg-m3",
+        "1e300",
+        "--t-max-s",
+        "0.01",
+    ]);
+    assert!(text(&o).contains("air density 1.000e300 kg/m³"), "{}", text(&o));
+}
