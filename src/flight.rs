@@ -27,6 +27,37 @@ impl std::fmt::Display for StopReason {
     }
 }
 
+/// Which point of the body ends a flight when it reaches z = 0: the same rule in every
+/// model, the lowest point of the body; the smoothed models have no spin phase, so the
+/// lowest point of their disk of radius a stands for it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LandingRule {
+    /// The lowest point of the body (rigid models).
+    #[default]
+    BodyLowestPoint,
+    /// The lowest point of the disk of radius a about the spin axis (smoothed models).
+    DiskRim,
+}
+
+impl LandingRule {
+    /// For CSV columns.
+    pub fn key(self) -> &'static str {
+        match self {
+            LandingRule::BodyLowestPoint => "body",
+            LandingRule::DiskRim => "disk-rim",
+        }
+    }
+}
+
+impl std::fmt::Display for LandingRule {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str(match self {
+            LandingRule::BodyLowestPoint => "the lowest point of the body reaches z = 0",
+            LandingRule::DiskRim => "the lowest point of the disk (radius a) reaches z = 0",
+        })
+    }
+}
+
 /// One output row. Angles in degrees, spin in rev/s at this edge only.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Row {
@@ -47,6 +78,9 @@ pub struct Row {
     pub rhs_evals: Option<u64>,
     /// Rigid-body extras: body angular velocity, nutation, contact.
     pub rigid: Option<RigidExtras>,
+    /// Height of the point the landing rule watches (the body's lowest point; the disk's
+    /// for the smoothed models): 0 at the landing row.
+    pub lowest_z_m: f64,
 }
 
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -99,6 +133,8 @@ pub struct Flight {
     pub impact: Option<Impact>,
     /// Maxima at every step end; the summary figures combine them with the rows.
     pub step_extremes: StepExtremes,
+    /// Which point ended the flight.
+    pub landing_rule: LandingRule,
 }
 
 /// What happened at and after the first ground contact (Rapier model).
@@ -259,7 +295,7 @@ impl Flight {
                 ",omega1_rad_s,omega2_rad_s,omega3_rad_s,nutation_deg,contact"
             )?;
         }
-        writeln!(w)?;
+        writeln!(w, ",lowest_point_z_m")?;
         for r in &self.rows {
             let v = [
                 r.t_s,
@@ -296,7 +332,7 @@ impl Flight {
                     x.contact as u8
                 )?;
             }
-            writeln!(w)?;
+            writeln!(w, ",{:.12e}", r.lowest_z_m)?;
         }
         w.flush()
     }
@@ -312,8 +348,8 @@ impl Flight {
             (StopReason::TimeLimit, _) => ("time limit reached", "c.m. at the time limit"),
         };
         let mut out = format!(
-            "model                   {}\n{time_label:<24}{:.3} s\n{point_label:<24}({:.3}, {:.3}, {:.3}) m\ndistance from thrower   {:.3} m\nmaximum range           {:.3} m\nmaximum height          {:.3} m\nstopped because         {}\nRHS evaluations         {}\n",
-            self.model, l.t_s, l.pos_m[0], l.pos_m[1], l.pos_m[2], self.distance_from_thrower_m(), self.max_range_m(), self.max_height_m(), self.stop, self.rhs_evals_total
+            "model                   {}\n{time_label:<24}{:.3} s\n{point_label:<24}({:.3}, {:.3}, {:.3}) m\ndistance from thrower   {:.3} m\nmaximum range           {:.3} m\nmaximum height          {:.3} m\nstopped because         {}\nlanding rule            {}\nRHS evaluations         {}\n",
+            self.model, l.t_s, l.pos_m[0], l.pos_m[1], l.pos_m[2], self.distance_from_thrower_m(), self.max_range_m(), self.max_height_m(), self.stop, self.landing_rule, self.rhs_evals_total
         );
         if let Some(i) = &self.impact {
             let contact = match (i.first_contact_t_s, i.first_contact_point_m) {

@@ -172,6 +172,21 @@ impl ModelConfig {
                 self.model.to_string(),
             ));
         }
+        if !rigid_model {
+            // The disk must clear the ground at release, as the full body must.
+            let clearance = launch.position_m[2] - c.radius_m * launch.theta_rad.sin().abs();
+            if clearance <= 0.0 {
+                return Err(InputError::Flag {
+                    source_name: "command line".into(),
+                    field: "position_m[2]".into(),
+                    expected: format!(
+                        "a height at which the disk (radius a = {:.4} m) clears the ground (its lowest point is {:.4} m below z = 0 at this inclination)",
+                        c.radius_m, -clearance
+                    ),
+                    got: launch.position_m[2].to_string(),
+                });
+            }
+        }
         if rigid_model {
             let clearance = rigid::clearance_m(&c.rigid, launch);
             if clearance <= 0.0 {

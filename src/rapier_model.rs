@@ -521,6 +521,7 @@ pub fn fly_compiled(
         start_m: start,
         impact: Some(impact),
         step_extremes: extremes,
+        landing_rule: Default::default(),
     })
 }
 

@@ -479,6 +479,7 @@ pub fn row(
             nutation_deg: nutation.to_degrees(),
             contact,
         }),
+        lowest_z_m: b.lowest_point(&s.pos_m, &s.attitude).z,
     }
 }
 
@@ -722,5 +723,6 @@ fn fly_reference_n<const N: usize>(
         start_m: start,
         impact: None,
         step_extremes: extremes,
+        landing_rule: Default::default(),
     })
 }

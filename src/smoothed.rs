@@ -7,7 +7,8 @@
 
 use crate::error::SimError;
 use crate::flight::{
-    horizontal_distance_m, unwrap_deg, Flight, OutputClock, Row, StepExtremes, StopReason,
+    horizontal_distance_m, unwrap_deg, Flight, LandingRule, OutputClock, Row, StepExtremes,
+    StopReason,
 };
 use crate::frames::{euler_angles, euler_matrix, euler_quaternion};
 use crate::launch::Launch;
@@ -181,6 +182,15 @@ impl SmoothedModel {
         ]
     }
 
+    /// Height of the lowest point of the disk of radius a about the axis ζ (the smoothed
+    /// body has no spin phase, so its rim stands for the body): z − a sin θ.
+    pub fn lowest_z_m(&self, y: &[f64; 10]) -> f64 {
+        let (w, i, j, k) = (y[3], y[4], y[5], y[6]);
+        let n2 = w * w + i * i + j * j + k * k;
+        let zeta_z = 1.0 - 2.0 * (i * i + j * j) / n2;
+        y[9] - self.radius_m * (1.0 - zeta_z * zeta_z).max(0.0).sqrt()
+    }
+
     pub fn initial_state(&self, l: &Launch) -> [f64; 10] {
         let q = euler_quaternion(l.phi_rad, l.theta_rad, l.psi_rad);
         let p = l.position_m;
@@ -219,11 +229,14 @@ impl SmoothedModel {
             e_pot_j: self.mass_kg * l.gravity_m_s2 * y[9],
             rhs_evals: Some(0),
             rigid: None,
+            lowest_z_m: self.lowest_z_m(y),
         }
     }
 
-    /// Fly a launch until the c.m. reaches z = 0 (found by root finding on the dense
-    /// output) or t_max. A left-handed boomerang flies the mirror image of the launch.
+    /// Fly a launch until the lowest point of the disk (radius a) reaches z = 0 (found by
+    /// root finding on the dense output) or t_max: the rule of every model, the full body's
+    /// lowest point standing where the disk has none. A left-handed boomerang flies the
+    /// mirror image of the launch.
     pub fn fly(&self, launch: &Launch) -> Result<Flight, SimError> {
         let l = if self.spin_sign < 0.0 {
             launch.mirrored()
@@ -257,12 +270,12 @@ impl SmoothedModel {
                 }
             })?;
             check_domain(step.t1(), &step.y1)?;
-            let landed = step.y1[9] <= 0.0 && step.y0[9] > 0.0;
+            let landed = self.lowest_z_m(&step.y1) <= 0.0 && self.lowest_z_m(&step.y0) > 0.0;
             if !landed {
                 extremes.see(&[step.y1[7], step.y1[8], step.y1[9]], &l.position_m);
             }
             let t_land = if landed {
-                locate_event(&step, |y| y[9])
+                locate_event(&step, |y| self.lowest_z_m(y))
             } else {
                 f64::INFINITY
             };
@@ -273,9 +286,9 @@ impl SmoothedModel {
                 r
             });
             if landed {
-                let mut y = step.dense(t_land);
-                y[9] = 0.0;
+                let y = step.dense(t_land);
                 let mut r = self.row(t_land, &y, &l, rows.last());
+                r.lowest_z_m = 0.0;
                 r.rhs_evals = Some(ode.rhs_evals - evals_at_last_row);
                 rows.push(r);
                 stop = StopReason::Landed;
@@ -299,6 +312,7 @@ impl SmoothedModel {
             start_m: l.position_m,
             impact: None,
             step_extremes: extremes,
+            landing_rule: LandingRule::DiskRim,
         })
     }
 }

@@ -658,7 +658,8 @@ fn cli_rigid_models_write_the_extra_columns_and_refuse_bad_input() {
         let text = std::fs::read_to_string(&out).unwrap();
         let header = text.lines().next().unwrap();
         assert!(header.starts_with(boomerang::flight::CSV_COLUMNS));
-        assert!(header.ends_with(",omega1_rad_s,omega2_rad_s,omega3_rad_s,nutation_deg,contact"));
+        assert!(header
+            .ends_with(",omega1_rad_s,omega2_rad_s,omega3_rad_s,nutation_deg,contact,lowest_point_z_m"));
         let first: Vec<f64> = text
             .lines()
             .nth(1)
@@ -667,7 +668,7 @@ fn cli_rigid_models_write_the_extra_columns_and_refuse_bad_input() {
             .map(|x| x.parse().unwrap())
             .collect();
         let n = first.len();
-        assert_eq!(&first[n - 5..n - 2], &[1.0, 2.0, 75.0]);
+        assert_eq!(&first[n - 6..n - 3], &[1.0, 2.0, 75.0]);
     }
     let bad: [&[&str]; 4] = [
         &["--model", "rigid", "--position-m", "0,0,0.05"],

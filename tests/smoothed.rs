@@ -234,8 +234,10 @@ fn gravity_only_is_an_exact_parabola_with_constant_energy() {
         }
         assert!((row.e_total_j() - e0).abs() < 1e-8 * e0);
     }
-    // Landing found by root finding: the exact parabola's root.
-    let t_land = (v0.z + (v0.z * v0.z + 2.0 * 9.8 * 2.0).sqrt()) / 9.8;
+    // Landing found by root finding: the exact parabola's root where the disk's lowest
+    // point (a sin θ below the c.m.; θ stays as launched without torque) meets z = 0.
+    let h = 2.0 - m.radius_m * l.theta_rad.sin();
+    let t_land = (v0.z + (v0.z * v0.z + 2.0 * 9.8 * h).sqrt()) / 9.8;
     assert!((f.landing().t_s - t_land).abs() < 1e-9);
 }
 
@@ -551,11 +553,21 @@ fn fly_writes_the_contract_columns() {
     let text = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(
         text.lines().next().unwrap(),
-        "t_s,x_m,y_m,z_m,speed_m_s,spin_rev_s,reduced_spin,alpha_deg,theta_deg,phi_deg,psi_deg,range_m,e_rot_j,e_trans_j,e_pot_j,e_total_j,rhs_evals"
+        "t_s,x_m,y_m,z_m,speed_m_s,spin_rev_s,reduced_spin,alpha_deg,theta_deg,phi_deg,psi_deg,range_m,e_rot_j,e_trans_j,e_pot_j,e_total_j,rhs_evals,lowest_point_z_m"
     );
-    let last = text.lines().last().unwrap();
-    let z: f64 = last.split(',').nth(3).unwrap().parse().unwrap();
-    assert_eq!(z, 0.0, "landing row at z = 0");
+    // The landing row: the disk's lowest point at z = 0, the c.m. a sin θ above it.
+    let last: Vec<f64> = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(*last.last().unwrap(), 0.0, "landing row: lowest point at z = 0");
+    let a = common::shipped("hess-6402.toml").radius_m;
+    let expected_z = a * last[8].to_radians().sin();
+    assert!((last[3] - expected_z).abs() < 1e-9, "{} vs {expected_z}", last[3]);
+    assert!(stdout.contains("landing rule            the lowest point of the disk"));
 }
 
 #[test]

@@ -317,7 +317,7 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     let landing_xy = |f: &Flight| -> [f64; 3] { f.touchdown().1 };
     let landing_t = |f: &Flight| f.touchdown().0;
     let nut = |f: &Flight| f.max_nutation_deg().unwrap_or(f64::NAN);
-    let mut csv = String::from("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s\n");
+    let mut csv = String::from("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s,landing_rule\n");
     println!("boomerang {}  ({})", b.name, launch_note(b, &launch));
     println!(
         "{:10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<8} {:>9} {:>9}",
@@ -358,17 +358,18 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
             t - t0
         );
         csv += &format!(
-            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e}\n",
+            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e},{}\n",
             f.model,
             l[0],
             l[1],
             f.max_range_m(),
             f.max_height_m(),
             nut(f),
-            t - t0
+            t - t0,
+            f.landing_rule.key()
         );
     }
-    println!("landing: smoothed = c.m. reaches z = 0; rigid and rapier = the lowest point of the body reaches z = 0 (c.m. position given)");
+    println!("landing: the lowest point of the body reaches z = 0 (of the disk of radius a in the smoothed models, which have no spin phase); the c.m. is given");
     if let Some(out) = &args.out {
         write_output(Some(out), |w| w.write_all(csv.as_bytes()))?;
     }
