@@ -7,6 +7,8 @@
 
 pub mod aero;
 pub mod closed_form;
+pub mod divergence;
+pub mod ensemble;
 pub mod error;
 pub mod flight;
 pub mod frames;

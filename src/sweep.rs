@@ -134,7 +134,14 @@ pub struct SweepArgs {
     pub progress: bool,
     /// Start over: remove the sweep file and its manifest first.
     pub restart: bool,
+    /// Fly each run at this many release phases (full-body models) and add the cloud's
+    /// columns.
+    pub release_phases: Option<usize>,
 }
+
+/// The columns a sweep with `--release-phases` adds.
+const ENSEMBLE_COLUMNS: &str =
+    "ensemble_size,landing_spread_m,centroid_x_m,centroid_y_m,flight_time_min_s,flight_time_max_s,path_spread_m";
 
 const SUMMARY: &str = "flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,stop,error";
 
@@ -190,7 +197,10 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
     let base = Arc::new(Compiled::new(compile(&parsed, &a.file)?));
     let jobs = plan_jobs(a, &parsed, &base)?;
     let names: Vec<String> = a.vary.iter().map(|v| v.name.replace('.', "_")).collect();
-    let header = format!("run,{},{SUMMARY}", names.join(","));
+    let header = match a.release_phases {
+        None => format!("run,{},{SUMMARY}", names.join(",")),
+        Some(_) => format!("run,{},{SUMMARY},{ENSEMBLE_COLUMNS}", names.join(",")),
+    };
     let manifest = manifest(a, &text, &base.boomerang);
     // The lock is taken before anything is read, removed or written, so that no second
     // sweep (not even one with --restart) touches a file another is writing.
@@ -271,12 +281,12 @@ fn fly_and_append(
         if stop.load(Ordering::Relaxed) {
             return;
         }
-        let f = models::fly(c, launch, &a.config).map_err(|e| e.to_string());
+        let (f, cloud) = fly_run(a, c, launch);
         if f.is_err() {
             failures.fetch_add(1, Ordering::Relaxed);
         }
         let vals: Vec<String> = values.iter().map(|x| format!("{x}")).collect();
-        let line = format!("{k},{},{}\n", vals.join(","), summary(&f));
+        let line = format!("{k},{},{}{cloud}\n", vals.join(","), summary(&f));
         let mut w = out.lock().expect("lock");
         if stop.load(Ordering::Relaxed) {
             return;
@@ -293,6 +303,39 @@ fn fly_and_append(
     )
 }
 
+/// One run: its flight, and with release phases the ensemble's fields (",…" to append;
+/// empty without; failed runs leave them empty).
+fn fly_run(a: &SweepArgs, c: &Compiled, launch: &Launch) -> (Result<Flight, String>, String) {
+    let Some(n) = a.release_phases else {
+        return (
+            models::fly(c, launch, &a.config).map_err(|e| e.to_string()),
+            String::new(),
+        );
+    };
+    let mut dense = launch.clone();
+    dense.output_interval_s = Some(
+        dense
+            .output_interval_s
+            .unwrap_or(boomerang::divergence::SAMPLE_S)
+            .min(boomerang::divergence::SAMPLE_S),
+    );
+    match boomerang::ensemble::fly_ensemble(c, &dense, &a.config, n) {
+        Ok(e) => {
+            let ((cx, _), (t0, t1)) = (e.centroid(), e.flight_time_range_s());
+            let fields = format!(
+                ",{},{:.9e},{:.9e},{:.9e},{t0:.9e},{t1:.9e},{:.9e}",
+                e.flights.len(),
+                e.landing_spread_m(),
+                cx[0],
+                cx[1],
+                e.path_spread_m()
+            );
+            (Ok(e.flights.into_iter().next().expect("n ≥ 2")), fields)
+        }
+        Err(err) => (Err(err.to_string()), ",,,,,,,".into()),
+    }
+}
+
 /// One run of the grid: its row number, the varied values, the launch and the boomerang.
 type Job = (usize, Vec<f64>, Launch, Arc<Compiled>);
 
@@ -303,6 +346,16 @@ fn plan_jobs(
     parsed: &BoomerangFile,
     base: &Arc<Compiled>,
 ) -> Result<Vec<Job>, Error> {
+    if let Some(n) = a.release_phases {
+        boomerang::ensemble::check_phases(n)?;
+        if !a.config.model.is_rigid() {
+            return Err(flag(
+                "--release-phases",
+                "a full-body model (--model rigid or rapier): the smoothed models have no spin phase",
+                a.config.model,
+            ));
+        }
+    }
     let mut seen = BTreeSet::new();
     for v in &a.vary {
         if !seen.insert(v.name.clone()) {
@@ -584,6 +637,10 @@ fn manifest(a: &SweepArgs, boomerang_text: &str, b: &Boomerang) -> Vec<(String, 
         ),
         ("vary".into(), vary.join(" ")),
         ("shard".into(), format!("{}/{}", a.shard.0, a.shard.1)),
+        (
+            "release phases".into(),
+            a.release_phases.map_or("none".into(), |n| n.to_string()),
+        ),
     ]);
     m
 }

@@ -226,6 +226,11 @@ pub(super) struct FlyArgs {
     /// rigid; defaults 1e-7 smoothed, 1e-9 rigid).
     #[arg(long)]
     pub(super) rtol: Option<f64>,
+    /// Also fly the full body at N spin phases evenly over its symmetry period (a V: the
+    /// whole revolution; n identical arms: 360°/n) and report the landing cloud (centroid,
+    /// diameter, flight times): the scatter the smoothed theory cannot have.
+    #[arg(long)]
+    pub(super) release_phases: Option<usize>,
     #[command(flatten)]
     pub(super) launch_flags: LaunchFlags,
     #[command(flatten)]
@@ -395,6 +400,12 @@ pub(super) struct SweepCli {
     /// grid, shard).
     #[arg(long)]
     pub(super) restart: bool,
+    /// Fly every run of a full-body model at N spin phases evenly over the body's symmetry
+    /// period; rows gain the landing cloud's columns (ensemble_size, landing_spread_m,
+    /// centroid_x_m, centroid_y_m, flight_time_min_s, flight_time_max_s, path_spread_m).
+    /// The other columns stay those of the launch's own phase.
+    #[arg(long)]
+    pub(super) release_phases: Option<usize>,
     /// No progress bar.
     #[arg(long)]
     pub(super) no_progress: bool,
@@ -472,6 +483,11 @@ pub(super) struct CompareArgs {
     /// smoothed, 1e-9 rigid).
     #[arg(long)]
     pub(super) rtol: Option<f64>,
+    /// Fly each full-body model at N spin phases evenly over the body's symmetry period
+    /// and measure every model against the first one's landing cloud and path scatter
+    /// (README: "divergence over spread").
+    #[arg(long)]
+    pub(super) release_phases: Option<usize>,
     #[command(flatten)]
     pub(super) launch_flags: LaunchFlags,
     #[command(flatten)]

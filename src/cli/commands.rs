@@ -246,7 +246,21 @@ pub(super) fn fly(args: &FlyArgs) -> Result<(), Error> {
         }
     }
     let choice = ModelChoice::of(args);
+    if let Some(n) = args.release_phases {
+        boomerang::ensemble::check_phases(n)?;
+        if !args.model.is_rigid() {
+            return Err(flag_error(
+                "--release-phases",
+                "a full-body model (--model rigid or rapier): the smoothed models have no spin phase",
+                args.model,
+            ));
+        }
+    }
     let flight = fly_model(&c, &launch, &choice)?;
+    let ensemble = args
+        .release_phases
+        .map(|n| super::ensembles::ensemble(&c, &launch, &choice.config()?, n))
+        .transpose()?;
     if let Some(out) = &args.out {
         write_output(Some(out), |w| flight.write_csv(w))?;
     }
@@ -273,6 +287,9 @@ pub(super) fn fly(args: &FlyArgs) -> Result<(), Error> {
         }
     }
     print!("boomerang               {}\n{}", b.name, flight.summary());
+    if let Some(e) = &ensemble {
+        print!("{}", super::ensembles::summary(e));
+    }
     Ok(())
 }
 
@@ -314,10 +331,11 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     for &m in &args.models {
         flights.push(fly_model(&c, &launch, &choice_for(m))?);
     }
+    let ensemble_fields = compare_ensembles(&c, &launch, args, &choice_for)?;
     let landing_xy = |f: &Flight| -> [f64; 3] { f.touchdown().1 };
     let landing_t = |f: &Flight| f.touchdown().0;
     let nut = |f: &Flight| f.max_nutation_deg().unwrap_or(f64::NAN);
-    let mut csv = String::from("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s,landing_rule\n");
+    let mut csv = format!("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s,landing_rule,{}\n", super::ensembles::COMPARE_COLUMNS);
     println!("boomerang {}  ({})", b.name, launch_note(b, &launch));
     println!(
         "{:10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<8} {:>9} {:>9}",
@@ -334,7 +352,7 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
         "Δtime s"
     );
     let (l0, t0) = (landing_xy(&flights[0]), landing_t(&flights[0]));
-    for f in &flights {
+    for (f, extra) in flights.iter().zip(&ensemble_fields) {
         let (l, t) = (landing_xy(f), landing_t(f));
         let dist = horizontal_distance_m(&l, &launch.position_m);
         let dl = horizontal_distance_m(&l, &l0);
@@ -358,7 +376,7 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
             t - t0
         );
         csv += &format!(
-            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e},{}\n",
+            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e},{},{extra}\n",
             f.model,
             l[0],
             l[1],
@@ -370,6 +388,9 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
         );
     }
     println!("landing: the lowest point of the body reaches z = 0 (of the disk of radius a in the smoothed models, which have no spin phase); the c.m. is given");
+    if let Some(e) = &ensemble_fields.printed {
+        print!("{e}");
+    }
     if let Some(out) = &args.out {
         write_output(Some(out), |w| w.write_all(csv.as_bytes()))?;
     }
@@ -402,6 +423,37 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
         write_output(Some(p), |w| w.write_all(html.as_bytes()))?;
     }
     Ok(())
+}
+
+/// With `--release-phases`: each full-body model's ensemble and the ensemble report
+/// (printed after the table), and each model's extra CSV fields.
+fn compare_ensembles<'a>(
+    c: &Compiled,
+    launch: &Launch,
+    args: &'a CompareArgs,
+    choice_for: &impl Fn(Model) -> ModelChoice<'a>,
+) -> Result<super::ensembles::Fields, Error> {
+    use super::ensembles;
+    let Some(n) = args.release_phases else {
+        return Ok(ensembles::Fields::empty(args.models.len()));
+    };
+    boomerang::ensemble::check_phases(n)?;
+    let dense = ensembles::dense(launch);
+    let mut members = Vec::new();
+    let mut fs = Vec::new();
+    for &m in &args.models {
+        let cfg = choice_for(m).config()?;
+        if m.is_rigid() {
+            let e = ensembles::ensemble(c, launch, &cfg, n)?;
+            fs.push(e.flights[0].clone());
+            members.push(Some(e));
+        } else {
+            fs.push(models::fly(c, &dense, &cfg)?);
+            members.push(None);
+        }
+    }
+    let period = 360.0 / boomerang::ensemble::symmetry_order(c) as f64;
+    Ok(ensembles::report(&fs, &members, period))
 }
 
 /// A full-body flight whose rows are too far apart to show the spin (a given output
@@ -483,6 +535,7 @@ pub(super) fn sweep(args: &SweepCli) -> Result<(), Error> {
         shard: sweep::parse_shard(&args.shard)?,
         progress: !args.no_progress,
         restart: args.restart,
+        release_phases: args.release_phases,
     })
 }
 

@@ -5,6 +5,7 @@
 mod args;
 mod bench;
 mod commands;
+mod ensembles;
 
 use args::{Cli, Command};
 use boomerang::Error;

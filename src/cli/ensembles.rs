@@ -1,0 +1,176 @@
+//! `--release-phases N` on `fly` and `compare`: the full-body models flown at N spin phases
+//! and the other models measured against that scatter (printing only; the work is in
+//! `boomerang::ensemble` and `boomerang::divergence`).
+
+use boomerang::divergence::{against_ensemble, AgainstEnsemble, SAMPLE_S};
+use boomerang::ensemble::{fly_ensemble, Ensemble};
+use boomerang::flight::Flight;
+use boomerang::launch::Launch;
+use boomerang::models::{Compiled, ModelConfig};
+use boomerang::Error;
+
+/// The columns `compare --out` adds for ensembles (empty where they do not apply).
+pub(super) const COMPARE_COLUMNS: &str = "ensemble_size,landing_spread_m,centroid_x_m,centroid_y_m,flight_time_min_s,flight_time_max_s,path_spread_m,reference_ensemble,landing_from_centroid_m,path_rms_from_ensemble_m,divergence_over_spread";
+
+/// The launch with rows dense enough for the divergence (its rows are not written).
+pub(super) fn dense(launch: &Launch) -> Launch {
+    let mut l = launch.clone();
+    l.output_interval_s = Some(l.output_interval_s.unwrap_or(SAMPLE_S).min(SAMPLE_S));
+    l
+}
+
+/// The ensemble of `cfg` at `n` phases (its rows every ≤ 0.01 s).
+pub(super) fn ensemble(
+    c: &Compiled,
+    launch: &Launch,
+    cfg: &ModelConfig,
+    n: usize,
+) -> Result<Ensemble, Error> {
+    fly_ensemble(c, &dense(launch), cfg, n)
+}
+
+fn fmt_e(e: &Ensemble) -> String {
+    let ((c, _), (t0, t1)) = (e.centroid(), e.flight_time_range_s());
+    format!(
+        "{:10} {:>6} {:>10.3} {:>10.3} {:>10.3} {:>8.3}–{:<8.3} {:>10.3}",
+        e.model,
+        e.flights.len(),
+        c[0],
+        c[1],
+        e.landing_spread_m(),
+        t0,
+        t1,
+        e.path_spread_m()
+    )
+}
+
+/// Each model's extra CSV fields and the report to print after the table.
+pub(super) struct Fields {
+    pub(super) rows: Vec<String>,
+    pub(super) printed: Option<String>,
+}
+
+impl Fields {
+    pub(super) fn empty(n: usize) -> Self {
+        Fields {
+            rows: vec![",,,,,,,,,,".into(); n],
+            printed: None,
+        }
+    }
+}
+
+impl<'a> IntoIterator for &'a Fields {
+    type Item = &'a String;
+    type IntoIter = std::slice::Iter<'a, String>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.rows.iter()
+    }
+}
+
+/// The ensembles and, against the first (the reference), every other model: the report
+/// and each model's extra CSV fields (in the order of `flights`).
+pub(super) fn report(flights: &[Flight], ensembles: &[Option<Ensemble>], period_deg: f64) -> Fields {
+    use std::fmt::Write;
+    let Some(reference) = ensembles.iter().flatten().next() else {
+        let mut f = Fields::empty(flights.len());
+        f.printed = Some("release phases: no full-body model to fly them\n".into());
+        return f;
+    };
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "\nrelease phases: {} evenly over {period_deg:.0}° (the body's symmetry period)",
+        reference.flights.len()
+    );
+    let _ = writeln!(
+        out,
+        "{:10} {:>6} {:>10} {:>10} {:>10} {:>17} {:>10}",
+        "model", "phases", "centre x m", "centre y m", "spread m", "time s (min–max)", "path spr m"
+    );
+    for e in ensembles.iter().flatten() {
+        let _ = writeln!(out, "{}", fmt_e(e));
+    }
+    let spread = reference.path_spread_m();
+    let _ = writeln!(
+        out,
+        "against the {} ensemble (landing: from its centroid, inside if within its cloud radius; path: RMS divergence in units of its path spread, inside if ≤ 1):",
+        reference.model
+    );
+    let mut rows = Vec::new();
+    for (f, e) in flights.iter().zip(ensembles) {
+        let is_reference = e.as_ref().is_some_and(|x| std::ptr::eq(x, reference));
+        let vs = (!is_reference).then(|| against_ensemble(f, &reference.flights, spread));
+        if let Some(a) = &vs {
+            out += &against_line(&f.model, a);
+        }
+        rows.push(csv_fields(f, e.as_ref(), reference, vs.as_ref()));
+    }
+    Fields {
+        rows,
+        printed: Some(out),
+    }
+}
+
+pub(super) fn against_line(model: &str, a: &AgainstEnsemble) -> String {
+    let inside = |b: bool| if b { "inside" } else { "outside" };
+    format!(
+        "{model:10} landing {:.3} m from the centroid (cloud radius {:.3} m): {}; path {:.3} m RMS = {:.2} × the path spread ({:.3} m): {}",
+        a.landing_from_centroid_m,
+        a.cloud_radius_m,
+        inside(a.landing_inside()),
+        a.path_m,
+        a.divergence_over_spread,
+        a.spread_m,
+        inside(a.path_inside())
+    ) + "\n"
+}
+
+fn csv_fields(
+    f: &Flight,
+    e: Option<&Ensemble>,
+    reference: &Ensemble,
+    vs: Option<&AgainstEnsemble>,
+) -> String {
+    let own = match e {
+        Some(e) => {
+            let ((c, _), (t0, t1)) = (e.centroid(), e.flight_time_range_s());
+            format!(
+                "{},{:.9e},{:.9e},{:.9e},{t0:.9e},{t1:.9e},{:.9e}",
+                e.flights.len(),
+                e.landing_spread_m(),
+                c[0],
+                c[1],
+                e.path_spread_m()
+            )
+        }
+        None => {
+            let (t, p) = f.touchdown();
+            format!("1,0,{:.9e},{:.9e},{t:.9e},{t:.9e},0", p[0], p[1])
+        }
+    };
+    let against = match vs {
+        Some(a) => format!(
+            "{},{:.9e},{:.9e},{:.9e}",
+            reference.model, a.landing_from_centroid_m, a.path_m, a.divergence_over_spread
+        ),
+        None => format!("{},,,", reference.model),
+    };
+    format!("{own},{against}")
+}
+
+/// `fly --release-phases`: the ensemble's lines under the flight's summary.
+pub(super) fn summary(e: &Ensemble) -> String {
+    let ((c, r), (t0, t1)) = (e.centroid(), e.flight_time_range_s());
+    format!(
+        "release phases          {} evenly over {:.0}°\nlanding cloud centroid  ({:.3}, {:.3}) m (radius {:.3} m)\nlanding_spread_m        {:.3} m (largest distance between two landings)\nflight time range       {:.3}–{:.3} s\npath spread             {:.3} m (median pairwise RMS path distance)\n",
+        e.flights.len(),
+        e.period_rad.to_degrees(),
+        c[0],
+        c[1],
+        r,
+        e.landing_spread_m(),
+        t0,
+        t1,
+        e.path_spread_m()
+    )
+}
