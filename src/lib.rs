@@ -6,6 +6,7 @@
 //! aerodynamic kernel (`aero`). See ARCHITECTURE.md.
 
 pub mod aero;
+pub mod averaged_top;
 pub mod closed_form;
 pub mod divergence;
 pub mod ensemble;
@@ -13,6 +14,7 @@ pub mod error;
 pub mod flight;
 pub mod frames;
 pub mod input;
+pub mod ladder;
 pub mod launch;
 pub mod model;
 pub mod models;

@@ -7,6 +7,7 @@
 //! and the launch before anything flies.
 
 use crate::aero::{AeroSettings, InflowModel, ReversedLoad};
+use crate::averaged_top::AveragedTop;
 use crate::error::{Error, InputError, SimError};
 use crate::flight::Flight;
 use crate::launch::Launch;
@@ -33,14 +34,34 @@ pub enum Model {
     Rigid,
     /// Full rigid body in Rapier, with ground contact after landing.
     Rapier,
+    /// The ladder from Hess to the full body (README, "The ladder"), one approximation
+    /// removed per rung: (b) Hess's smoothed model with the frame rates kept (the averaged
+    /// loads depend on the axis's own turning rate, the tables' rate derivatives).
+    SmoothedRates,
+    /// (c) A symmetric top (I1 = I2) under those averaged loads with the full Euler
+    /// equations: transverse angular momentum, nutation and the release transient kept.
+    AveragedTop,
+    /// (d) The full body with I1 = I2 forced (their mean), blade elements at every step.
+    RigidSymmetric,
 }
 
 impl Model {
-    pub const ALL: [Model; 4] = [
+    pub const ALL: [Model; 7] = [
         Model::Smoothed,
         Model::Vassberg,
         Model::Rigid,
         Model::Rapier,
+        Model::SmoothedRates,
+        Model::AveragedTop,
+        Model::RigidSymmetric,
+    ];
+    /// The ladder, Hess's smoothed model (a) to the full body (e).
+    pub const LADDER: [Model; 5] = [
+        Model::Smoothed,
+        Model::SmoothedRates,
+        Model::AveragedTop,
+        Model::RigidSymmetric,
+        Model::Rigid,
     ];
     pub fn name(self) -> &'static str {
         match self {
@@ -48,11 +69,22 @@ impl Model {
             Model::Vassberg => "vassberg",
             Model::Rigid => "rigid",
             Model::Rapier => "rapier",
+            Model::SmoothedRates => "smoothed-rates",
+            Model::AveragedTop => "averaged-top",
+            Model::RigidSymmetric => "rigid-symmetric",
         }
     }
-    /// A full rigid body (the blade elements at every step) rather than the smoothed theory.
+    /// A full rigid body (the blade elements at every step, a spin phase) rather than
+    /// averaged loads.
     pub fn is_rigid(self) -> bool {
-        matches!(self, Model::Rigid | Model::Rapier)
+        matches!(self, Model::Rigid | Model::Rapier | Model::RigidSymmetric)
+    }
+    /// Averaged loads from the tables (the smoothed theory and the averaged top).
+    pub fn uses_tables(self) -> bool {
+        matches!(
+            self,
+            Model::Smoothed | Model::SmoothedRates | Model::AveragedTop
+        )
     }
 }
 
@@ -88,6 +120,9 @@ pub struct ModelConfig {
     pub rapier: RapierOptions,
     /// An extra torque (world frame) for experiments (rigid models only).
     pub extra_torque_world: Option<fn(&BodyState) -> Vector3<f64>>,
+    /// `averaged-top`: start in Hess's steady precession instead of ω⊥ = 0 (no release
+    /// transient).
+    pub steady_start: bool,
 }
 
 impl ModelConfig {
@@ -102,6 +137,7 @@ impl ModelConfig {
             tables: None,
             rapier: RapierOptions::default(),
             extra_torque_world: None,
+            steady_start: false,
         }
     }
 
@@ -124,6 +160,13 @@ impl ModelConfig {
                 "omega_body_rad_s",
                 "no body angular velocity for the smoothed models (they carry the spin only); use --model rigid or rapier",
                 "a vector".into(),
+            ));
+        }
+        if self.steady_start && self.model != Model::AveragedTop {
+            return Err(err(
+                "steady_start",
+                "the averaged-top model (the only one that can start off steady precession)",
+                self.model.to_string(),
             ));
         }
         if self.tables.is_some() && self.model != Model::Smoothed {
@@ -227,6 +270,8 @@ pub struct Compiled {
     pub boomerang: Boomerang,
     pub rigid: RigidBoomerang,
     tables: Mutex<HashMap<AeroSettings, TableSlot>>,
+    /// The same tables with their frame-rate derivatives (built from them on first use).
+    rate_tables: Mutex<HashMap<AeroSettings, TableSlot>>,
     tables_built: std::sync::atomic::AtomicUsize,
 }
 
@@ -237,6 +282,7 @@ impl Compiled {
             boomerang,
             rigid,
             tables: Mutex::new(HashMap::new()),
+            rate_tables: Mutex::new(HashMap::new()),
             tables_built: Default::default(),
         }
     }
@@ -269,6 +315,31 @@ impl Compiled {
         })
     }
 
+    /// The default-mesh tables for `settings` with their frame-rate derivatives, built on
+    /// first use from [`Compiled::tables`].
+    pub fn rate_tables(&self, settings: &AeroSettings) -> Result<Arc<AeroTables>, SimError> {
+        let slot = self
+            .rate_tables
+            .lock()
+            .expect("tables lock")
+            .entry(*settings)
+            .or_default()
+            .clone();
+        slot.get_or_init(|| {
+            let base = self.tables(settings).map_err(|e| e.to_string())?;
+            (*base)
+                .clone()
+                .with_rate_derivatives(&self.boomerang)
+                .map(Arc::new)
+                .map_err(|e| e.to_string())
+        })
+        .clone()
+        .map_err(|what| SimError::Inflow {
+            at: "building the rate derivatives".into(),
+            what,
+        })
+    }
+
     /// How many tables this compiled boomerang has built (for tests of reuse).
     pub fn tables_built(&self) -> usize {
         self.tables_built.load(std::sync::atomic::Ordering::Relaxed)
@@ -293,20 +364,45 @@ pub fn fly(c: &Compiled, launch: &Launch, cfg: &ModelConfig) -> Result<Flight, E
         ..Environment::from_launch(launch, cfg.aero)
     };
     Ok(match cfg.model {
-        Model::Smoothed | Model::Vassberg => {
+        Model::Smoothed | Model::Vassberg | Model::SmoothedRates => {
             let source = match (cfg.model, &cfg.tables) {
                 (Model::Vassberg, _) => {
                     CoefficientSource::Vassberg(VassbergBlades::from_boomerang(b, None))
+                }
+                (Model::SmoothedRates, _) => {
+                    CoefficientSource::Tables((*c.rate_tables(&settings)?).clone())
                 }
                 (_, Some(t)) => CoefficientSource::Tables((**t).clone()),
                 (_, None) => CoefficientSource::Tables((*c.tables(&settings)?).clone()),
             };
             let mut model = SmoothedModel::new(b, source);
             model.aero = cfg.aero;
+            model.frame_rates = cfg.model == Model::SmoothedRates;
             model.tolerance = cfg.tolerance(model.tolerance);
             let mut flight = model.fly(launch)?;
             flight.model = cfg.model.name().into();
             flight
+        }
+        Model::AveragedTop => {
+            let mut top = AveragedTop::new(b, c.rate_tables(&settings)?);
+            top.aero = cfg.aero;
+            top.steady_start = cfg.steady_start;
+            top.tolerance = cfg.tolerance(top.tolerance);
+            top.fly(launch)?
+        }
+        Model::RigidSymmetric => {
+            let mut r = c.rigid.clone();
+            let mean = 0.5 * (r.inertia_kg_m2.x + r.inertia_kg_m2.y);
+            r.inertia_kg_m2.x = mean;
+            r.inertia_kg_m2.y = mean;
+            let mut f = rigid::fly_reference(
+                &r,
+                launch,
+                &env,
+                cfg.tolerance(rigid::REFERENCE_TOLERANCE),
+            )?;
+            f.model = cfg.model.name().into();
+            f
         }
         Model::Rigid => rigid::fly_reference(
             &c.rigid,

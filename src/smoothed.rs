@@ -36,6 +36,10 @@ pub struct SmoothedModel {
     pub aero: bool,
     pub tolerance: Tolerance,
     pub name: String,
+    /// Keep the frame rates Hess neglects ((4.3)): the averaged loads also depend on the
+    /// disk axis's own turning rate (the tables' rate derivatives), solved together with
+    /// the precession it causes (`smoothed-rates`).
+    pub frame_rates: bool,
 }
 
 /// Default tolerance: positions within 1 cm of a 1e-12 reference on Hess's cases
@@ -58,6 +62,7 @@ impl SmoothedModel {
             aero: true,
             tolerance: DEFAULT_TOLERANCE,
             name: b.name.clone(),
+            frame_rates: false,
         }
     }
 
@@ -70,6 +75,29 @@ impl SmoothedModel {
                 v.coefficients(reduced_spin, alpha, self.radius_m, self.spin_sign)
             }
         }
+    }
+
+    /// F0, T0 at air speed `v` (m/s), angle `alpha` and signed spin `omega` (rad/s), with
+    /// the frame rates solved in when `frame_rates` is set: the rates (p̂, q̂) = (ω_ξ, ω_η)
+    /// a/v that the torque causes, ω⊥ = J T⊥/(I3 ω) (J: +90° about ζ), enter the torque
+    /// linearly through the rate derivatives D, so (1 − g J D) x = g J c⊥ with
+    /// g = ρ v a⁴/(I3 ω). Also returns x.
+    #[inline]
+    pub fn coeffs_at(&self, omega: f64, v: f64, alpha: f64, rho: f64) -> (Coeffs, [f64; 2]) {
+        let a = self.radius_m;
+        let reduced = omega.abs() * a / v;
+        let c = self.coeffs(reduced, alpha);
+        let tables = match (&self.coefficients, self.frame_rates) {
+            (CoefficientSource::Tables(t), true) => t,
+            _ => return (c, [0.0; 2]),
+        };
+        let [dp, dq] = tables.eval_rate_derivatives(reduced, alpha);
+        let g = rho * v * a.powi(4) / (self.i3_kg_m2 * omega);
+        let x = precession_rates(&c, &dp, &dq, g);
+        (
+            [0, 1, 2, 3, 4, 5].map(|k| c[k] + dp[k] * x[0] + dq[k] * x[1]),
+            x,
+        )
     }
 
     /// Total force and the aerodynamic torque in (ξ, η, ζ); `r` maps frame → inertial.
@@ -90,7 +118,7 @@ impl SmoothedModel {
         }
         let (ca, sa) = (alpha.cos(), alpha.sin());
         let (fa, ta) = if l.wind.is_calm() {
-            let c = self.coeffs(omega.abs() * a / v, alpha); // (4.6)
+            let c = self.coeffs_at(omega, v, alpha, rho).0; // (4.6)
             let (kf, kt) = (rho * v * v * a * a, rho * v * v * a * a * a);
             (
                 Vector3::new(c[0], c[1], c[2]) * kf,
@@ -102,7 +130,7 @@ impl SmoothedModel {
             let gam = w.y.atan2(hx); // (6.4)
             let vp = (hx * hx + w.y * w.y + (v * sa + w.z).powi(2)).sqrt(); // (6.7)
             let alp = (v * sa + w.z).atan2(hx.hypot(w.y));
-            let c = self.coeffs(omega.abs() * a / vp, alp);
+            let c = self.coeffs_at(omega, vp, alp, rho).0;
             let (kf, kt) = (rho * vp * vp * a * a, rho * vp * vp * a * a * a);
             let (cg, sg) = (gam.cos(), gam.sin());
             let rot = |x: f64, y: f64, zc: f64| Vector3::new(x * cg - y * sg, x * sg + y * cg, zc); // (6.8)
@@ -315,6 +343,17 @@ impl SmoothedModel {
             landing_rule: LandingRule::DiskRim,
         })
     }
+}
+
+/// The dimensionless precession rates x = (p̂, q̂) of a fast top whose torque coefficients
+/// c (T0ξ = c[3], T0η = c[4]) depend on its own rates through the derivatives `dp`, `dq`:
+/// x = g J (c⊥ + D x), J the +90° turn about ζ, g = ρ v a⁴ / (I3 ω). Pure.
+pub fn precession_rates(c: &Coeffs, dp: &Coeffs, dq: &Coeffs, g: f64) -> [f64; 2] {
+    // M x = rhs, M = [[1 + g D4p, g D4q], [−g D3p, 1 − g D3q]], rhs = g (−c4, c3).
+    let (m11, m12, m21, m22) = (1.0 + g * dp[4], g * dq[4], -g * dp[3], 1.0 - g * dq[3]);
+    let (r1, r2) = (-g * c[4], g * c[3]);
+    let det = m11 * m22 - m12 * m21;
+    [(r1 * m22 - m12 * r2) / det, (m11 * r2 - m21 * r1) / det]
 }
 
 fn check_domain(t: f64, y: &[f64; 10]) -> Result<(), SimError> {

@@ -158,6 +158,37 @@ pub fn phase_average_in(
     reversed_load: ReversedLoad,
     inflow: Option<&InflowState>,
 ) -> Coeffs {
+    phase_average_rated(
+        aero,
+        radius_m,
+        spin_sign,
+        reduced_spin,
+        alpha_rad,
+        quadrature,
+        reversed_load,
+        inflow,
+        [0.0; 2],
+    )
+}
+
+/// As [`phase_average_in`] with the frame rates that Hess neglects ((4.3)) kept: the disk
+/// axis turns at (ω_ξ, ω_η) = `rate_hat` · v/a (the dimensionless rates p̂ = ω_ξ a/v,
+/// q̂ = ω_η a/v). For elements in the disk plane the rate adds (Ω⊥ × r)_ζ = ω_ξ r_η −
+/// ω_η r_ξ to the normal flow only: a linear field held in the frame, integrated exactly
+/// like the inflow's gradient (tests/ladder.rs checks it against the rectangle rule with
+/// the full cross product).
+#[allow(clippy::too_many_arguments)]
+pub fn phase_average_rated(
+    aero: &AeroModel,
+    radius_m: f64,
+    spin_sign: f64,
+    reduced_spin: f64,
+    alpha_rad: f64,
+    quadrature: &Quadrature,
+    reversed_load: ReversedLoad,
+    inflow: Option<&InflowState>,
+    rate_hat: [f64; 2],
+) -> Coeffs {
     let v = 1.0;
     let omega = spin_sign * reduced_spin * v / radius_m;
     let (v_xi, v_zeta) = (-v * alpha_rad.cos(), -v * alpha_rad.sin());
@@ -167,7 +198,19 @@ pub fn phase_average_in(
     let mut cuts = Vec::new();
     // The disk in the frame: downstream is +ξ; the inflow field turns with the body.
     let disk_frame = Disk::new(&Vector3::new(v_xi, 0.0, v_zeta), spin_sign, radius_m);
-    let field_frame = inflow.map(|s| s.field(&disk_frame));
+    let (p, q) = (rate_hat[0] * v / radius_m, rate_hat[1] * v / radius_m);
+    let rated = p != 0.0 || q != 0.0;
+    let field_frame = match inflow.map(|s| s.field(&disk_frame)) {
+        Some(f) if rated => Some(InflowField {
+            v0_m_s: f.v0_m_s,
+            gradient_per_s: f.gradient_per_s + Vector3::new(-q, p, 0.0),
+        }),
+        None if rated => Some(InflowField {
+            v0_m_s: 0.0,
+            gradient_per_s: Vector3::new(-q, p, 0.0),
+        }),
+        f => f,
+    };
     for el in &aero.elements {
         let flow = PhaseFlow::of_element(
             &el.pos_body_m,
@@ -367,6 +410,43 @@ fn integrate_element(
     }
 }
 
+/// Step of the central differences in p̂, q̂ for the rate derivatives (the rates of a
+/// flight are a few hundredths; the average is smooth in them).
+pub const RATE_STEP: f64 = 0.005;
+
+/// ∂C/∂p̂ and ∂C/∂q̂ at a mesh point by central differences of the balanced average (the
+/// quasi-steady inflow re-balanced at each rate, so the derivative includes the inflow's
+/// answer to the tilting disk).
+pub fn rate_derivatives(
+    aero: &AeroModel,
+    radius_m: f64,
+    spin_sign: f64,
+    reduced_spin: f64,
+    alpha_rad: f64,
+    quadrature: &Quadrature,
+    settings: &AeroSettings,
+) -> Result<[Coeffs; 2], InflowNotConverged> {
+    let at = |rate: [f64; 2]| {
+        phase_average_balanced_rated(
+            aero,
+            radius_m,
+            spin_sign,
+            reduced_spin,
+            alpha_rad,
+            quadrature,
+            settings,
+            rate,
+        )
+        .map(|r| r.0)
+    };
+    let h = RATE_STEP;
+    let diff = |a: Coeffs, b: Coeffs| [0, 1, 2, 3, 4, 5].map(|k| (a[k] - b[k]) / (2.0 * h));
+    Ok([
+        diff(at([h, 0.0])?, at([-h, 0.0])?),
+        diff(at([0.0, h])?, at([0.0, -h])?),
+    ])
+}
+
 /// A mesh point with the quasi-steady inflow of `settings` solved against the averaged
 /// loads it produces (Glauert / Pitt–Peters momentum balance, see `aero::inflow`). Returns
 /// the coefficients and the inflow as ratios to v.
@@ -379,8 +459,32 @@ pub fn phase_average_balanced(
     quadrature: &Quadrature,
     settings: &AeroSettings,
 ) -> Result<(Coeffs, InflowState), InflowNotConverged> {
+    phase_average_balanced_rated(
+        aero,
+        radius_m,
+        spin_sign,
+        reduced_spin,
+        alpha_rad,
+        quadrature,
+        settings,
+        [0.0; 2],
+    )
+}
+
+/// [`phase_average_balanced`] with the disk turning at the dimensionless rates `rate_hat`.
+#[allow(clippy::too_many_arguments)]
+pub fn phase_average_balanced_rated(
+    aero: &AeroModel,
+    radius_m: f64,
+    spin_sign: f64,
+    reduced_spin: f64,
+    alpha_rad: f64,
+    quadrature: &Quadrature,
+    settings: &AeroSettings,
+    rate_hat: [f64; 2],
+) -> Result<(Coeffs, InflowState), InflowNotConverged> {
     let average = |inflow: Option<&InflowState>| {
-        phase_average_in(
+        phase_average_rated(
             aero,
             radius_m,
             spin_sign,
@@ -389,6 +493,7 @@ pub fn phase_average_balanced(
             quadrature,
             settings.reversed_load,
             inflow,
+            rate_hat,
         )
     };
     let model = settings.inflow.averaged();
@@ -490,6 +595,18 @@ pub struct AeroTables {
     /// The quasi-steady inflow at each mesh point, as ratios to v (zero without inflow).
     pub inflow: Vec<InflowState>,
     splines: Vec<DoublyCubicSpline>,
+    /// ∂C/∂p̂, ∂C/∂q̂ at each mesh point, when the frame rates are kept (`smoothed-rates`,
+    /// `averaged-top`).
+    pub rate_derivatives: Option<RateDerivatives>,
+}
+
+/// The derivatives of the six coefficients with respect to the dimensionless frame rates
+/// p̂ = ω_ξ a/v and q̂ = ω_η a/v, on the tables' mesh, with their splines.
+#[derive(Debug, Clone)]
+pub struct RateDerivatives {
+    /// values[i * n_spin + j] = [∂C/∂p̂, ∂C/∂q̂] at (alpha[i], spin[j]).
+    pub values: Vec<[Coeffs; 2]>,
+    splines: Vec<DoublyCubicSpline>,
 }
 
 impl AeroTables {
@@ -508,7 +625,57 @@ impl AeroTables {
             settings: AeroSettings::PLAIN,
             inflow,
             splines,
+            rate_derivatives: None,
         }
+    }
+
+    /// These tables with the rate derivatives of `b` under the same settings added.
+    pub fn with_rate_derivatives(mut self, b: &Boomerang) -> Result<Self, SimError> {
+        use rayon::prelude::*;
+        let points: Vec<(f64, f64)> = self
+            .alpha_rad
+            .iter()
+            .flat_map(|&a| self.reduced_spin.iter().map(move |&s| (a, s)))
+            .collect();
+        let settings = self.settings;
+        let values = points
+            .par_iter()
+            .map(|&(a, s)| {
+                rate_derivatives(
+                    &b.aero,
+                    b.radius_m,
+                    b.handedness.spin_sign(),
+                    s,
+                    a,
+                    Quadrature::for_profiles(&b.aero.profiles),
+                    &settings,
+                )
+                .map_err(|e| SimError::Inflow {
+                    at: format!("in the rate derivatives at α = {:.3}°, Ω = {s}", a.to_degrees()),
+                    what: format!("{} after {} iterations", settings.inflow, e.iterations),
+                })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let splines = (0..12)
+            .map(|c| {
+                let f: Vec<f64> = values.iter().map(|v| v[c / 6][c % 6]).collect();
+                DoublyCubicSpline::new(&self.alpha_rad, &self.reduced_spin, &f)
+            })
+            .collect();
+        self.rate_derivatives = Some(RateDerivatives { values, splines });
+        Ok(self)
+    }
+
+    /// [∂C/∂p̂, ∂C/∂q̂] at (Ω, α); zeros without rate derivatives. Allocation-free.
+    #[inline]
+    pub fn eval_rate_derivatives(&self, reduced_spin: f64, alpha_rad: f64) -> [Coeffs; 2] {
+        let mut out = [[0.0; 6]; 2];
+        if let Some(r) = &self.rate_derivatives {
+            for (c, s) in r.splines.iter().enumerate() {
+                out[c / 6][c % 6] = s.eval(alpha_rad, reduced_spin);
+            }
+        }
+        out
     }
 
     /// Phase-averaged tables of a boomerang on the given mesh, without inflow.

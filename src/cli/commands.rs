@@ -197,11 +197,11 @@ pub(super) fn coefficient_source(
         (Model::Smoothed, None) => {
             CoefficientSource::Tables((*c.tables(&aero.settings(b))?).clone())
         }
-        (Model::Rigid | Model::Rapier, _) => {
+        (other, _) => {
             return Err(flag_error(
                 "--model",
                 "smoothed or vassberg (trim and coefficient tables belong to the smoothed theory)",
-                "a rigid model",
+                other,
             ))
         }
     })

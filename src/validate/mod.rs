@@ -8,6 +8,7 @@
 mod flights;
 mod golden;
 mod inflow;
+mod ladder;
 mod report;
 mod rigid_body;
 mod smoothed_theory;
@@ -424,6 +425,7 @@ fn kind(name: &str) -> Option<Kind> {
         "trim" => trim,
         "inflow" => inflow::inflow,
         "wobble_torque" => wobble::wobble_torque,
+        "ladder" => ladder::ladder,
         _ => return None,
     })
 }
@@ -587,7 +589,7 @@ fn load_experiments(args: &ValidateArgs) -> Result<Vec<ExperimentFile>, Error> {
             return Err(Error::Input(InputError::field(
                 f,
                 "kind",
-                "one of torque_free, convergence, scaling, vassberg, hess_launches, smoothing_map, instability, ground_impact, wind, trim, inflow",
+                "one of torque_free, convergence, scaling, vassberg, hess_launches, smoothing_map, instability, ground_impact, wind, trim, inflow, wobble_torque, ladder",
                 &e.kind,
             )));
         }
