@@ -120,15 +120,21 @@ pub(super) fn ladder(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Res
         cols(&["case", "(a) Hess → (b) frame rates", "(b) → (c) transverse momentum", "(c) → (d) blade elements, I1 = I2", "(d) → (e) I1 ≠ I2", "(a) → (e) whole", "full body's scatter"]),
         cost_rows,
     ));
-    o.line_chart(
-        out,
-        "ladder.svg",
+    series.push(Series {
+        name: "1: the full body's own release-phase scatter".into(),
+        points: vec![(0.0, 1.0), (4.0, 1.0)],
+    });
+    boomerang::plot::lines(
+        &out.join("ladder.svg"),
         "Each rung of the ladder against the full body's release-phase scatter",
-        format!("Hess's default launch; the rigid rungs at {phases} release phases; 1 = as far from the full body as its own phases are from each other"),
-        ("rung: 0 smoothed, 1 smoothed-rates, 2 averaged-top, 3 rigid-symmetric, 4 rigid", "RMS path distance from the full body / its path spread"),
+        &[format!("Hess's default launch; the rigid rungs at {phases} release phases; 1 = as far from the full body as its own phases are from each other")],
+        "rung: 0 smoothed, 1 smoothed-rates, 2 averaged-top, 3 rigid-symmetric, 4 rigid",
+        "RMS path distance from the full body / its path spread",
         &series,
-        "Divergence over spread of each rung of the ladder from the full body (rung 4, whose own members sit below 1).",
+        false,
+        true,
     )?;
+    o.plots.push(("ladder.svg".into(), "Divergence over spread (log scale) of each rung of the ladder from the full body (rung 4, whose own phases sit near 1).".into()));
     o.csvs.push(("ladder.csv".into(), csv));
     Ok(())
 }
