@@ -140,3 +140,43 @@ pub fn against_full_body(rungs: &[Rung]) -> Vec<Option<crate::divergence::Agains
         })
         .collect()
 }
+
+/// One cell of the smoothing map: the smoothed flight against the full body's ensemble,
+/// both with `settings`.
+#[derive(Debug, Clone)]
+pub struct MapCell {
+    pub smoothed: Flight,
+    pub full_body: Ensemble,
+    pub against: crate::divergence::AgainstEnsemble,
+}
+
+/// Flies `launch` in `smoothed` and in `rigid` at `phases` release phases with `settings`
+/// (rows every 0.01 s or denser; `rigid_rtol` replaces the reference tolerance) and
+/// measures the first against the second.
+pub fn map_cell(
+    c: &Compiled,
+    launch: &Launch,
+    settings: AeroSettings,
+    phases: usize,
+    rigid_rtol: Option<f64>,
+) -> Result<MapCell, Error> {
+    let mut l = launch.clone();
+    l.output_interval_s = Some(crate::divergence::SAMPLE_S);
+    let cfg = |m: Model| ModelConfig {
+        inflow: Some(settings.inflow),
+        reversed_load: Some(settings.reversed_load),
+        ..ModelConfig::new(m)
+    };
+    let smoothed = models::fly(c, &l, &cfg(Model::Smoothed))?;
+    let rigid = ModelConfig {
+        rtol: rigid_rtol,
+        ..cfg(Model::Rigid)
+    };
+    let full_body = fly_ensemble(c, &l, &rigid, phases)?;
+    let against = against_ensemble(&smoothed, &full_body.flights, full_body.path_spread_m());
+    Ok(MapCell {
+        smoothed,
+        full_body,
+        against,
+    })
+}

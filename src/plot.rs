@@ -627,150 +627,143 @@ fn sequential(v: f64, lo: f64, hi: f64) -> RGBColor {
     }
 }
 
-/// A heat map of `values[iy][ix]` at cell centres (xs, ys), with the `level` contour
-/// drawn (marching squares between cell centres, over the first `contour_rows` rows only:
-/// rows above may be controls, not neighbours) and each cell's value written in it.
-#[allow(clippy::too_many_arguments)]
-pub fn heatmap(
-    path: &Path,
-    title: &str,
-    notes: &[String],
-    x_label: &str,
-    y_label: &str,
-    xs: &[f64],
-    ys: &[f64],
-    values: &[Vec<f64>],
-    level: f64,
-    value_label: &str,
-    y_names: &[String],
-    contour_rows: usize,
-) -> PlotResult {
+/// A heat map: `values[iy][ix]` at cells centred on (xs[ix], row iy), drawn at the true
+/// spacing of xs (cell edges halfway between neighbours), with a colour bar, each cell's
+/// value (3 significant digits) and an optional second line, and the `level` contour
+/// (marching squares between cell centres over the first `contour_rows` rows: rows above
+/// may be controls, not neighbours).
+pub struct Heatmap<'a> {
+    pub title: &'a str,
+    pub notes: &'a [String],
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub xs: &'a [f64],
+    /// Row values (ticks) when `y_names` is empty.
+    pub ys: &'a [f64],
+    pub values: &'a [Vec<f64>],
+    pub level: f64,
+    /// What the colour shows, with its unit in parentheses.
+    pub value_label: &'a str,
+    pub y_names: &'a [String],
+    pub contour_rows: usize,
+    /// Colours on a logarithmic scale (values > 0).
+    pub log_colour: bool,
+    /// A second line under each cell's value (e.g. the flight times), `[iy][ix]`.
+    pub cell_notes: Option<&'a [Vec<String>]>,
+}
+
+pub fn heatmap(path: &Path, h: &Heatmap) -> PlotResult {
+    let height = 620.max(200 + 34 * h.values.len() as u32);
     for p in targets(path) {
         atomically(&p, |tmp| {
-            with_backend!(tmp, (900, 620), |root| heatmap_on(
-                &root,
-                title,
-                notes,
-                x_label,
-                y_label,
-                xs,
-                ys,
-                values,
-                level,
-                value_label,
-                y_names,
-                contour_rows
-            ))
+            with_backend!(tmp, (1000, height), |root| heatmap_on(&root, h))
         })?;
     }
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
+/// Cell edges at the true spacing: halfway between neighbours, half a step beyond the ends.
+fn cell_edges(xs: &[f64]) -> Vec<f64> {
+    let n = xs.len();
+    if n == 1 {
+        return vec![xs[0] - 0.5, xs[0] + 0.5];
+    }
+    let mut e = vec![xs[0] - 0.5 * (xs[1] - xs[0])];
+    e.extend(xs.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(xs[n - 1] + 0.5 * (xs[n - 1] - xs[n - 2]));
+    e
+}
+
 fn heatmap_on<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
-    title: &str,
-    notes: &[String],
-    x_label: &str,
-    y_label: &str,
-    xs: &[f64],
-    ys: &[f64],
-    values: &[Vec<f64>],
-    level: f64,
-    value_label: &str,
-    y_names: &[String],
-    contour_rows: usize,
+    h: &Heatmap,
 ) -> DrawResult {
     root.fill(&WHITE).map_err(err)?;
-    // Cells are drawn in index space (cell ix spans ix ± ½), so that ticks fall on the
-    // grid values themselves, whatever their spacing.
-    let ix_of: Vec<f64> = (0..xs.len()).map(|i| i as f64).collect();
-    let iy_of: Vec<f64> = (0..ys.len()).map(|i| i as f64).collect();
-    let segs = contour_segments(&ix_of, &iy_of, values, level, contour_rows);
-    let unit = value_label
+    let (xs, values) = (h.xs, h.values);
+    let iy_of: Vec<f64> = (0..values.len()).map(|i| i as f64).collect();
+    let segs = contour_segments(xs, &iy_of, values, h.level, h.contour_rows);
+    let unit = h
+        .value_label
         .rsplit_once('(')
         .and_then(|(_, u)| u.strip_suffix(')'))
         .map(|u| format!(" {u}"))
         .unwrap_or_default();
-    let mut notes = notes.to_vec();
-    notes.push(format!(
-        "colour and number: {value_label} (pale low, dark red high); {}",
-        if segs.is_empty() {
-            format!("no neighbouring cells straddle {level}{unit}, so no contour is drawn")
-        } else {
-            format!("black line: where it equals {level}{unit} (interpolated between cell centres)")
-        }
-    ));
-    let area = header(root, title, &notes)?;
+    let mut notes = h.notes.to_vec();
+    notes.push(if segs.is_empty() {
+        format!("no neighbouring cells straddle {}{unit}, so no contour is drawn", tick(h.level))
+    } else {
+        format!("black line: where the value equals {}{unit} (interpolated between cell centres)", tick(h.level))
+    });
+    let area = header(root, h.title, &notes)?;
     let finite: Vec<f64> = values
         .iter()
         .flatten()
         .copied()
-        .filter(|v| v.is_finite())
+        .filter(|v| v.is_finite() && (!h.log_colour || *v > 0.0))
         .collect();
-    let lo = finite.iter().copied().fold(f64::MAX, f64::min).min(level);
-    let hi = finite.iter().copied().fold(f64::MIN, f64::max).max(level);
-    let mut chart = ChartBuilder::on(&area)
+    let lo = finite.iter().copied().fold(f64::MAX, f64::min).min(h.level);
+    let hi = finite.iter().copied().fold(f64::MIN, f64::max).max(h.level);
+    let scale = |v: f64| if h.log_colour { v.max(1e-300).ln() } else { v };
+    let colour = |v: f64| sequential(scale(v), scale(lo), scale(hi));
+    let (main, bar) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(110));
+    let edges = cell_edges(xs);
+    let mut chart = ChartBuilder::on(&main)
         .margin(12)
         .x_label_area_size(45)
-        .y_label_area_size(if y_names.is_empty() { 80 } else { 110 })
-        .build_cartesian_2d(-0.5..xs.len() as f64 - 0.5, -0.5..ys.len() as f64 - 0.5)
+        .y_label_area_size(if h.y_names.is_empty() {
+            80
+        } else {
+            20 + 7 * h.y_names.iter().map(|n| n.chars().count()).max().unwrap_or(10) as u32
+        })
+        .build_cartesian_2d(edges[0]..*edges.last().unwrap(), -0.5..values.len() as f64 - 0.5)
         .map_err(err)?;
-    let at_index = |v: &f64, n: usize| -> Option<usize> {
+    let y_tick = |v: &f64| {
         let k = v.round();
-        ((v - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < n).then_some(k as usize)
-    };
-    let x_tick = |v: &f64| {
-        at_index(v, xs.len())
-            .map(|i| tick(xs[i]))
-            .unwrap_or_default()
-    };
-    let y_tick = |v: &f64| match at_index(v, ys.len()) {
-        Some(i) if !y_names.is_empty() => y_names.get(i).cloned().unwrap_or_default(),
-        Some(i) => tick(ys[i]),
-        None => String::new(),
+        if (v - k).abs() > 1e-6 || k < 0.0 || k as usize >= values.len() {
+            return String::new();
+        }
+        match h.y_names.get(k as usize) {
+            Some(n) => n.clone(),
+            None => h.ys.get(k as usize).map(|y| tick(*y)).unwrap_or_default(),
+        }
     };
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .x_labels(xs.len().max(2))
-        .y_labels(ys.len().max(2))
-        .x_label_formatter(&x_tick)
+        .x_desc(h.x_label)
+        .y_desc(h.y_label)
+        .x_labels(10)
+        .y_labels(values.len().max(2))
+        .x_label_formatter(&|v| tick(*v))
         .y_label_formatter(&y_tick)
-        .label_style(("sans-serif", 13))
+        .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
     for (iy, row) in values.iter().enumerate() {
         for (ix, v) in row.iter().enumerate() {
-            let (cx, cy) = (ix as f64, iy as f64);
-            let c = if v.is_finite() {
-                sequential(*v, lo, hi)
-            } else {
-                RGBColor(200, 200, 200)
-            };
+            let (x0, x1, cy) = (edges[ix], edges[ix + 1], iy as f64);
+            let c = if v.is_finite() { colour(*v) } else { RGBColor(200, 200, 200) };
             chart
                 .draw_series(std::iter::once(Rectangle::new(
-                    [(cx - 0.5, cy - 0.5), (cx + 0.5, cy + 0.5)],
+                    [(x0, cy - 0.5), (x1, cy + 0.5)],
                     c.filled(),
                 )))
                 .map_err(err)?;
-            let text = if v.is_finite() {
-                format!("{v:.3}")
-            } else {
-                "failed".to_string()
-            };
-            let dark = (v - lo) / (hi - lo) > 0.6;
+            let dark = v.is_finite() && (scale(*v) - scale(lo)) / (scale(hi) - scale(lo)) > 0.6;
+            let style = ("sans-serif", 12).into_font().color(if dark { &WHITE } else { &BLACK });
+            let text = if v.is_finite() { significant(*v, 3) } else { "failed".into() };
+            let note = h.cell_notes.and_then(|n| n.get(iy)).and_then(|r| r.get(ix));
+            let dy = if note.is_some() { 0.12 } else { 0.0 };
+            let left = x0 + 0.08 * (x1 - x0);
             chart
-                .draw_series(std::iter::once(Text::new(
-                    text,
-                    (cx - 0.2, cy),
-                    ("sans-serif", 12)
-                        .into_font()
-                        .color(if dark { &WHITE } else { &BLACK }),
-                )))
+                .draw_series(std::iter::once(Text::new(text, (left, cy + dy + 0.1), style.clone())))
                 .map_err(err)?;
+            if let Some(n) = note {
+                let small = ("sans-serif", 10).into_font().color(if dark { &WHITE } else { &BLACK });
+                chart
+                    .draw_series(std::iter::once(Text::new(n.clone(), (left, cy - 0.12 + 0.1), small)))
+                    .map_err(err)?;
+            }
         }
     }
     for s in segs {
@@ -778,7 +771,59 @@ fn heatmap_on<DB: DrawingBackend>(
             .draw_series(std::iter::once(PathElement::new(s, BLACK.stroke_width(3))))
             .map_err(err)?;
     }
-    Ok(())
+    colour_bar(&bar, lo, hi, h.log_colour, h.value_label, &colour)
+}
+
+/// A vertical colour bar from `lo` to `hi` with a few labelled values.
+fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    lo: f64,
+    hi: f64,
+    log: bool,
+    label: &str,
+    colour: &dyn Fn(f64) -> RGBColor,
+) -> DrawResult {
+    let at = |t: f64| if log { (lo.ln() + t * (hi.ln() - lo.ln())).exp() } else { lo + t * (hi - lo) };
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(20)
+        .margin_bottom(57)
+        .margin_right(8)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0.0..1.0, 0.0..1.0)
+        .map_err(err)?;
+    let n = 100;
+    for k in 0..n {
+        let (t0, t1) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(0.0, t0), (1.0, t1)],
+                colour(at(0.5 * (t0 + t1))).filled(),
+            )))
+            .map_err(err)?;
+    }
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(6)
+        .y_label_formatter(&|t| significant(at(*t), 2))
+        .y_desc(label)
+        .label_style(("sans-serif", 12))
+        .draw()
+        .map_err(err)
+}
+
+/// `v` to `n` significant digits, plainly (no exponent between 1e-3 and 1e5).
+pub fn significant(v: f64, n: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if !(-3..5).contains(&mag) {
+        return format!("{:.*e}", (n - 1).max(0) as usize, v);
+    }
+    let digits = (n - 1 - mag).max(0) as usize;
+    format!("{v:.digits$}")
 }
 
 /// The `level` contour of `values[iy][ix]` at cell centres (xs, ys) by marching squares,

@@ -207,3 +207,27 @@ pub fn find_return(
         flights,
     })
 }
+
+/// Among `candidates`, the launch whose flight in `cfg` comes back best: the smallest
+/// closest pass to the thrower after the farthest point plus the range short of
+/// `min_range_m` (the return search's objective, on a grid instead of a simplex). Flown in
+/// parallel; returns the index and the flight.
+pub fn best_of_grid(
+    c: &Compiled,
+    candidates: &[Launch],
+    cfg: &ModelConfig,
+    min_range_m: f64,
+) -> Result<(usize, crate::flight::Flight), Error> {
+    use rayon::prelude::*;
+    let flights = candidates
+        .par_iter()
+        .map(|l| models::fly(c, l, cfg))
+        .collect::<Result<Vec<_>, _>>()?;
+    let score = |f: &crate::flight::Flight| {
+        f.closest_return().1 + (min_range_m - f.max_range_m()).max(0.0)
+    };
+    let best = (0..flights.len())
+        .min_by(|&i, &j| score(&flights[i]).total_cmp(&score(&flights[j])))
+        .ok_or_else(|| Error::Io("no candidate launches".into()))?;
+    Ok((best, flights[best].clone()))
+}

@@ -786,23 +786,29 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
                     grid[iy][ix] = col(r, "distance_from_thrower_m");
                 }
             }
+            let title = format!(
+                "Distance from the thrower at landing over {} and {}",
+                axis_label(&a.vary[0].name),
+                axis_label(&a.vary[1].name)
+            );
+            let (xl, yl) = (axis_label(&a.vary[1].name), axis_label(&a.vary[0].name));
             plot::heatmap(
                 path,
-                &format!(
-                    "Distance from the thrower at landing over {} and {}",
-                    axis_label(&a.vary[0].name),
-                    axis_label(&a.vary[1].name)
-                ),
-                &note,
-                &axis_label(&a.vary[1].name),
-                &axis_label(&a.vary[0].name),
-                xs,
-                ys,
-                &grid,
-                2.0,
-                "distance from the thrower (m)",
-                &[],
-                usize::MAX,
+                &plot::Heatmap {
+                    title: &title,
+                    notes: &note,
+                    x_label: &xl,
+                    y_label: &yl,
+                    xs,
+                    ys,
+                    values: &grid,
+                    level: 2.0,
+                    value_label: "distance from the thrower (m)",
+                    y_names: &[],
+                    contour_rows: usize::MAX,
+                    log_colour: false,
+                    cell_notes: None,
+                },
             )
             .map_err(Error::from)
         }

@@ -12,6 +12,7 @@ mod ladder;
 mod report;
 mod rigid_body;
 mod smoothed_theory;
+mod smoothing_map;
 mod wobble;
 
 use flights::*;
@@ -229,10 +230,6 @@ impl SpecName for ModelConfig {
     }
 }
 
-fn smoothed() -> ModelConfig {
-    ModelConfig::new(Model::Smoothed)
-}
-
 fn rigid(tolerance: Tolerance) -> ModelConfig {
     ModelConfig {
         tolerance: Some(tolerance),
@@ -418,7 +415,7 @@ fn kind(name: &str) -> Option<Kind> {
         "scaling" => scaling,
         "vassberg" => vassberg,
         "hess_launches" => hess_launches,
-        "smoothing_map" => smoothing_map,
+        "smoothing_map" => smoothing_map::smoothing_map,
         "instability" => instability,
         "ground_impact" => ground_impact,
         "wind" => wind,

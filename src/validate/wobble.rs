@@ -3,6 +3,8 @@
 //! place (spinning exactly about the 3-axis at the same mean state).
 
 use super::{cols, g, ok, parse_model, Outcome, Params, RunSpec, Runner};
+use boomerang::models::Compiled;
+use std::sync::Arc;
 use boomerang::aero::{AeroSettings, Conditions, InflowModel, ReversedLoad};
 use boomerang::flight::{Flight, Row};
 use boomerang::launch::LaunchFile;
@@ -15,8 +17,12 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// Spin phases per revolution of the ideal-top average (midpoint rule: the flow-reversal
-/// jumps make its error O(1/n), about 1e-4 of the torque here).
-const PHASES: usize = 3600;
+/// jumps make its error O(1/n), about 5e-4 of the torque here).
+const PHASES: usize = 720;
+/// Instants per window at which the ideal top is evaluated and averaged: one sample at the
+/// same body phase each revolution would carry the 1/rev–2/rev oscillation of L and the
+/// velocity into the mean state.
+const INSTANTS: usize = 16;
 
 /// The ideal top's torque (world frame) at a mean state: air velocity `vel_m_s` of the
 /// body, spin `omega3_rad_s` exactly about the disk axis `axis`, averaged over one
@@ -68,6 +74,8 @@ struct Window {
     angle_deg: f64,
     /// The ideal top's, with the revolution's mean precession rate of L in its blade speeds.
     ideal_with_rate_nm: f64,
+    /// The angle by which that rate turns the ideal top's torque across L (deg).
+    rate_turn_deg: f64,
 }
 
 /// Consecutive one-revolution windows of a rigid flight from t = 0 to `until_s`.
@@ -88,33 +96,94 @@ fn windows(b: &Boomerang, f: &Flight, rho: f64, until_s: f64) -> Result<Vec<Wind
         }
         let l1 = angular_momentum(b, &rows[k + n]).ok_or("not a rigid flight")?;
         let mean_torque = (l1 - l0) / (rows[k + n].t_s - rows[k].t_s);
-        // The mean state: the mid-window angular momentum and c.m. velocity.
+        // The ideal top at INSTANTS states spread over the window, averaged.
+        let pos = |r: &Row| Vector3::from(r.pos_m);
+        let mut ideal = Vector3::zeros();
+        let mut alpha = 0.0;
+        for m in 0..INSTANTS {
+            let j = (k + (2 * m + 1) * n / (2 * INSTANTS)).max(1);
+            let lm = angular_momentum(b, &rows[j]).ok_or("not a rigid flight")?;
+            let vel = (pos(&rows[j + 1]) - pos(&rows[j - 1])) / (rows[j + 1].t_s - rows[j - 1].t_s);
+            let spin = lm.norm() / b.inertia_principal_kg_m2.z;
+            ideal += ideal_top_torque(b, rho, &vel, &lm.normalize(), spin, &Vector3::zeros())
+                / INSTANTS as f64;
+            alpha += (-vel.dot(&lm.normalize()) / vel.norm()).asin() / INSTANTS as f64;
+        }
+        // The precession-rate effect, at the mid-window state.
         let j = k + n / 2;
         let lm = angular_momentum(b, &rows[j]).ok_or("not a rigid flight")?;
-        let pos = |r: &Row| Vector3::from(r.pos_m);
         let vel = (pos(&rows[j + 1]) - pos(&rows[j - 1])) / (rows[j + 1].t_s - rows[j - 1].t_s);
-        let e3 = lm.normalize();
+        let e3 = ((l0 + l1) * 0.5).normalize();
         let spin = lm.norm() / b.inertia_principal_kg_m2.z;
-        let ideal = ideal_top_torque(b, rho, &vel, &e3, spin, &Vector3::zeros());
+        let at_mid = ideal_top_torque(b, rho, &vel, &lm.normalize(), spin, &Vector3::zeros());
         // L turns at L × L̇ / |L|² (its precession rate).
         let rate = lm.cross(&mean_torque) / lm.norm_squared();
-        let with_rate = ideal_top_torque(b, rho, &vel, &e3, spin, &rate);
+        let with_rate = ideal_top_torque(b, rho, &vel, &lm.normalize(), spin, &rate);
         let across = |t: Vector3<f64>| t - e3 * t.dot(&e3);
         let (a, c) = (across(mean_torque), across(ideal));
         out.push(Window {
             t_s: rows[k].t_s,
-            alpha_deg: (-vel.dot(&e3) / vel.norm()).asin().to_degrees(),
+            alpha_deg: alpha.to_degrees(),
             rigid_nm: a.norm(),
             ideal_nm: c.norm(),
             angle_deg: (a.dot(&c) / (a.norm() * c.norm()))
                 .clamp(-1.0, 1.0)
                 .acos()
                 .to_degrees(),
-            ideal_with_rate_nm: across(with_rate).norm(),
+            ideal_with_rate_nm: across(with_rate).norm() / across(at_mid).norm() * c.norm(),
+            rate_turn_deg: {
+                let (x, y) = (across(with_rate), across(at_mid));
+                (x.dot(&y) / (x.norm() * y.norm())).clamp(-1.0, 1.0).acos().to_degrees()
+            },
         });
         k += n;
     }
     Ok(out)
+}
+
+/// A body the experiment flies: a shipped boomerang, or one with its inertia changed (I1 = I2
+/// forced, their mean; or every moment scaled), as a mass override would.
+fn variants(r: &Runner, p: &Params) -> Result<Vec<(String, Arc<Compiled>)>, String> {
+    let mut out = Vec::new();
+    for n in p.ss("boomerangs")? {
+        out.push((n.clone(), r.boomerang(&n)?));
+    }
+    for n in p.ss("symmetric")? {
+        let mut b = r.boomerang(&n)?.boomerang.clone();
+        let i = b.inertia_principal_kg_m2;
+        let mean = 0.5 * (i.x + i.y);
+        b.inertia_principal_kg_m2 = Vector3::new(mean, mean, i.z);
+        out.push((format!("{n} I1=I2"), Arc::new(Compiled::new(b))));
+    }
+    for n in p.ss("stiff")? {
+        let mut b = r.boomerang(&n)?.boomerang.clone();
+        b.inertia_principal_kg_m2 *= 100.0;
+        out.push((format!("{n} I×100"), Arc::new(Compiled::new(b))));
+    }
+    Ok(out)
+}
+
+/// Amplitudes of the world-frame torque ΔL/Δt at the harmonics k ω0 (k = 1, 2, 3) of the
+/// launch spin over `revolutions` whole revolutions, each over the mean torque's size.
+fn harmonics(b: &Boomerang, f: &Flight, spin_rad_s: f64, revolutions: f64) -> Result<[f64; 3], String> {
+    let rows = &f.rows;
+    let t_end = revolutions.floor() * 2.0 * PI / spin_rad_s;
+    let mut sum = [[Vector3::<f64>::zeros(); 2]; 4];
+    let mut n = 0usize;
+    for w in rows.windows(3).filter(|w| w[2].t_s <= t_end) {
+        let l0 = angular_momentum(b, &w[0]).ok_or("not a rigid flight")?;
+        let l2 = angular_momentum(b, &w[2]).ok_or("not a rigid flight")?;
+        let torque = (l2 - l0) / (w[2].t_s - w[0].t_s);
+        for (k, s) in sum.iter_mut().enumerate() {
+            let (sn, cs) = (k as f64 * spin_rad_s * w[1].t_s).sin_cos();
+            s[0] += torque * cs;
+            s[1] += torque * sn;
+        }
+        n += 1;
+    }
+    let mean = sum[0][0].norm() / n as f64;
+    let amp = |k: usize| 2.0 * (sum[k][0].norm_squared() + sum[k][1].norm_squared()).sqrt() / n as f64 / mean;
+    Ok([amp(1), amp(2), amp(3)])
 }
 
 pub(super) fn wobble_torque(
@@ -123,8 +192,9 @@ pub(super) fn wobble_torque(
     out: &Path,
     o: &mut Outcome,
 ) -> Result<(), String> {
-    let names = p.ss("boomerangs")?;
+    let bodies = variants(r, p)?;
     let revolutions = p.f("revolutions")?;
+    let phases = p.fs("release_phases_deg")?;
     let until_s = revolutions / 12.0;
     let plain = AeroSettings {
         inflow: InflowModel::None,
@@ -132,85 +202,96 @@ pub(super) fn wobble_torque(
     };
     let rigid = parse_model("rigid")?;
     let smoothed = parse_model("smoothed")?;
-    let fine = r.launch(LaunchFile {
-        output_interval_s: Some(2e-4),
-        ..Default::default()
-    })?;
     let whole = r.launch(LaunchFile::default())?;
     let mut specs = Vec::new();
-    for n in &names {
-        let b = r.boomerang(n)?;
-        specs.push(RunSpec::new(b.clone(), fine.clone(), rigid.clone()).with_settings(plain));
+    for (_, b) in &bodies {
+        for ph in &phases {
+            let fine = r.launch(LaunchFile {
+                output_interval_s: Some(2e-4),
+                spin_phase_deg: Some(*ph),
+                ..Default::default()
+            })?;
+            specs.push(RunSpec::new(b.clone(), fine, rigid.clone()).with_settings(plain));
+        }
         specs.push(RunSpec::new(b.clone(), whole.clone(), smoothed.clone()).with_settings(plain));
     }
     let flights = r.run(&specs);
     let mut rows = Vec::new();
     let mut series = Vec::new();
     let mut csv = String::from(
-        "boomerang,t_s,alpha_deg,torque_rigid_n_m,torque_ideal_top_n_m,ratio,angle_deg\n",
+        "boomerang,release_phase_deg,t_s,alpha_deg,torque_rigid_n_m,torque_ideal_top_n_m,ratio,angle_deg\n",
     );
-    for (k, n) in names.iter().enumerate() {
-        let b = &r.boomerang(n)?.boomerang;
-        let (fr, fs) = (ok(&flights[2 * k])?, ok(&flights[2 * k + 1])?);
-        let w = windows(b, fr, fine.density_kg_m3, until_s)?;
-        if w.is_empty() {
-            return Err(format!("{n}: no whole revolution before {until_s} s"));
+    let per = phases.len() + 1;
+    for (k, (n, c)) in bodies.iter().enumerate() {
+        let b = &c.boomerang;
+        let fs = ok(&flights[k * per + phases.len()])?;
+        let mut means = Vec::new();
+        let (mut angles, mut rate_effect, mut turns) = (Vec::new(), 0.0f64, Vec::new());
+        for (q, ph) in phases.iter().enumerate() {
+            let fr = ok(&flights[k * per + q])?;
+            let w = windows(b, fr, whole.density_kg_m3, until_s)?;
+            if w.is_empty() {
+                return Err(format!("{n}: no whole revolution before {until_s} s"));
+            }
+            for x in &w {
+                let _ = writeln!(
+                    csv,
+                    "{n},{ph},{:.6},{:.4},{:.6e},{:.6e},{:.5},{:.3}",
+                    x.t_s, x.alpha_deg, x.rigid_nm, x.ideal_nm, x.rigid_nm / x.ideal_nm, x.angle_deg
+                );
+            }
+            let ratios: Vec<f64> = w.iter().map(|x| x.rigid_nm / x.ideal_nm).collect();
+            means.push(ratios.iter().sum::<f64>() / ratios.len() as f64);
+            angles.extend(w.iter().map(|x| x.angle_deg));
+            turns.extend(w.iter().map(|x| x.rate_turn_deg));
+            rate_effect = w
+                .iter()
+                .map(|x| (x.ideal_with_rate_nm / x.ideal_nm - 1.0).abs())
+                .fold(rate_effect, f64::max);
+            if q == 0 {
+                series.push(Series {
+                    name: n.clone(),
+                    points: w.iter().map(|x| (x.t_s, x.rigid_nm / x.ideal_nm)).collect(),
+                });
+            }
         }
-        for x in &w {
-            let _ = writeln!(
-                csv,
-                "{n},{:.6},{:.4},{:.6e},{:.6e},{:.5},{:.3}",
-                x.t_s,
-                x.alpha_deg,
-                x.rigid_nm,
-                x.ideal_nm,
-                x.rigid_nm / x.ideal_nm,
-                x.angle_deg
-            );
-        }
-        let ratios: Vec<f64> = w.iter().map(|x| x.rigid_nm / x.ideal_nm).collect();
-        let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
-        let (lo, hi) = ratios
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(a, c), &x| (a.min(x), c.max(x)));
-        let angle = w.iter().map(|x| x.angle_deg).sum::<f64>() / w.len() as f64;
-        let rate_effect = w
-            .iter()
-            .map(|x| (x.ideal_with_rate_nm / x.ideal_nm - 1.0).abs())
-            .fold(0.0, f64::max);
-        o.fig(format!("precession_rate_effect_{n}"), rate_effect, "");
+        let fr = ok(&flights[k * per])?;
+        let harm = harmonics(b, fr, whole.spin_rad_s, revolutions)?;
+        let mean = means.iter().sum::<f64>() / means.len() as f64;
+        let (lo, hi) = means.iter().fold((f64::INFINITY, 0.0f64), |(a, c), &x| (a.min(x), c.max(x)));
+        let angle = angles.iter().sum::<f64>() / angles.len() as f64;
+        o.fig(format!("precession_rate_effect_{}", n.replace(' ', "_")), rate_effect, "");
+        o.fig(format!("torque_ratio_{}", n.replace(' ', "_")), mean, "");
+        o.fig(format!("torque_ratio_phase_spread_{}", n.replace(' ', "_")), hi - lo, "");
         let i = b.inertia_principal_kg_m2;
-        o.fig(format!("torque_ratio_{n}"), mean, "");
+        let nu = ((i.z - i.x) * (i.z - i.y) / (i.x * i.y)).sqrt();
         rows.push(vec![
             n.clone(),
             g((i.y - i.x) / i.z),
-            format!("{} revolutions", w.len()),
             format!("{} ({}…{})", g(mean), g(lo), g(hi)),
             g(angle),
-            format!("{:.1} %", 100.0 * rate_effect),
+            format!("{:.1} % / {}°", 100.0 * rate_effect, g(turns.iter().sum::<f64>() / turns.len() as f64)),
+            format!("{} / {} / {}", g(harm[0]), g(harm[1]), g(harm[2])),
+            format!("{} / {}", g(nu), g(1.0 + nu)),
+            g(fr.max_nutation_deg().unwrap_or(0.0)),
             format!("{} / {}", g(fs.touchdown().0), g(fr.touchdown().0)),
-            format!("{} / {}", g(fs.max_range_m()), g(fr.max_range_m())),
         ]);
-        series.push(Series {
-            name: n.clone(),
-            points: w.iter().map(|x| (x.t_s, x.rigid_nm / x.ideal_nm)).collect(),
-        });
     }
     o.tables.push((
-        format!("Mean torque across L over each revolution of the full body (ΔL/Δt, exact: gravity exerts none), against the ideal top's at the revolution's mean state; Hess's default launch, no inflow, revolutions starting in the first {:.2} s", until_s),
-        cols(&["boomerang", "(I2 − I1)/I3", "windows", "ratio: mean (range)", "angle between (deg)", "largest change by the precession rate", "flight time smoothed / rigid (s)", "max range smoothed / rigid (m)"]),
+        format!("Mean torque across L over each revolution of the full body (ΔL/Δt, exact: gravity exerts none) against the ideal top's averaged over {INSTANTS} instants of the same revolution; Hess's default launch, no inflow, revolutions in the first {until_s:.2} s, at release phases {phases:?}°"),
+        cols(&["body", "(I2 − I1)/I3", "ratio: mean over phases (range of the phases' means)", "angle between (deg)", "the precession rate in the blade speeds: largest change in size / mean turn", "torque harmonics 1/2/3 per rev over the mean", "free nutation ν/ω body / space", "max nutation (deg)", "flight time smoothed / rigid (s)"]),
         rows,
     ));
     o.line_chart(
         out,
         "wobble-torque.svg",
         "Mean torque of the wobbling body over the ideal top's, each revolution",
-        "Hess's default launch, no inflow; 1 = the smoothed theory's torque".into(),
+        "Hess's default launch, no inflow, release phase 0; 1 = the smoothed theory's torque".into(),
         ("t at the revolution's start (s)", "torque ratio (rigid / ideal top)"),
         &series,
-        "Ratio of the torque across the angular momentum that the full body receives over each revolution to the ideal top's at the same mean state (speed, α, spin).",
+        "Ratio of the torque across the angular momentum that the full body receives over each revolution to the ideal top's at the same states (speed, α, spin), release phase 0.",
     )?;
     o.csvs.push(("wobble-torque.csv".into(), csv));
-    o.findings.push("The ideal top is what Hess's tables hold: the same blade elements averaged over one revolution of a body spinning exactly about its 3-axis (frame rates neglected), here at the full body's mean speed, α and spin of each revolution. Bodies with I1 = I2 (tri-blade, quad-blade) receive it to a few per cent. A two-armed body's 2/rev blade loads make it wobble, and the mean torque it receives can then differ from the ideal top's in size and direction (the table): where it does, the smoothed model precesses at the wrong rate, its α runs away from the full body's, and the flights part (the last two columns).".into());
+    o.findings.push("The ideal top is what Hess's tables hold: the same blade elements averaged over one revolution of a body spinning exactly about its 3-axis (frame rates neglected), here averaged over sixteen states of each revolution of the full body. The torque harmonics say how strongly the loads vary within a revolution in space; a flat body's free nutation ν ≈ ω in the body frame sits at ω + ν ≈ 2ω in space, where a two-armed body's loads have their 2/rev part.".into());
     Ok(())
 }

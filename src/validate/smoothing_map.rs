@@ -1,0 +1,385 @@
+//! Experiment kind `smoothing_map`: where the smoothed theory holds, in the unit of the full
+//! body's release-phase scatter, over returning launches of the elbow family and of
+//! controls that each change one thing (`boomerang::ladder::map_cell`).
+
+use super::{g, Outcome, Params, Runner};
+use boomerang::aero::{AeroSettings, InflowModel};
+use boomerang::launch::{Launch, LaunchFile};
+use boomerang::ladder::{map_cell, MapCell};
+use boomerang::models::{Compiled, Model, ModelConfig};
+use boomerang::plot;
+use boomerang::returning::best_of_grid;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::Arc;
+
+/// A row of the map: a boomerang, and whose launches it flies (controls fly their
+/// reference V's, so that only the one thing they change differs).
+struct MapRow {
+    label: String,
+    b: Arc<Compiled>,
+    launch_of: usize,
+}
+
+/// The family, then the controls: files, and the reference V with its inertia changed
+/// (the in-plane gap (I2 − I1)/I3 scaled, I1 + I2 kept; or every moment scaled).
+fn rows(r: &Runner, p: &Params) -> Result<(Vec<MapRow>, usize), String> {
+    let family = p.ss("boomerangs")?;
+    let reference = p.s("reference")?;
+    let mut out: Vec<MapRow> = Vec::new();
+    for n in &family {
+        out.push(MapRow {
+            label: n.clone(),
+            b: r.boomerang(n)?,
+            launch_of: out.len(),
+        });
+    }
+    let ref_index = family
+        .iter()
+        .position(|n| *n == reference)
+        .ok_or("params.reference: one of params.boomerangs")?;
+    for n in p.ss("controls")? {
+        out.push(MapRow {
+            label: format!("{n} ({reference}'s launch)"),
+            b: r.boomerang(&n)?,
+            launch_of: ref_index,
+        });
+    }
+    let base = r.boomerang(&reference)?;
+    for f in p.fs("gap_factors")? {
+        let mut b = base.boomerang.clone();
+        let i = b.inertia_principal_kg_m2;
+        let (mean, half) = (0.5 * (i.x + i.y), 0.5 * (i.y - i.x) * f);
+        b.inertia_principal_kg_m2 = nalgebra::Vector3::new(mean - half, mean + half, i.z);
+        out.push(MapRow {
+            label: format!("{reference} (I2 − I1)×{f}"),
+            b: Arc::new(Compiled::new(b)),
+            launch_of: ref_index,
+        });
+    }
+    let stiff = p.f("stiff_factor")?;
+    let mut b = base.boomerang.clone();
+    b.inertia_principal_kg_m2 *= stiff;
+    out.push(MapRow {
+        label: format!("{reference} inertia×{stiff}"),
+        b: Arc::new(Compiled::new(b)),
+        launch_of: ref_index,
+    });
+    Ok((out, family.len()))
+}
+
+/// The returning launch of a boomerang at χ0: the candidate (θ, ψ) at `speed` whose rigid
+/// flight (its defaults, phase 0) comes back best, at least `min_range` out.
+fn select_launches(
+    r: &Runner,
+    p: &Params,
+    rows: &[MapRow],
+    n_family: usize,
+    chis: &[f64],
+) -> Result<Vec<Vec<Launch>>, String> {
+    let (speed, min_range) = (p.f("speed_m_s")?, p.f("min_range_m")?);
+    let (thetas, psis) = (p.fs("theta_deg")?, p.fs("psi_deg")?);
+    let jobs: Vec<(usize, f64)> = (0..n_family)
+        .flat_map(|i| chis.iter().map(move |&c| (i, c)))
+        .collect();
+    r.pb.inc_length((jobs.len() * thetas.len() * psis.len()) as u64);
+    let picked: Vec<Result<Launch, String>> = jobs
+        .par_iter()
+        .map(|&(i, chi)| {
+            let b = &rows[i].b;
+            let spin = chi * speed / (2.0 * PI * b.radius_m);
+            let mut cands = Vec::new();
+            for &t in &thetas {
+                for &s in &psis {
+                    cands.push(r.launch(LaunchFile {
+                        spin_rev_s: Some(spin),
+                        speed_m_s: Some(speed),
+                        theta_deg: Some(t),
+                        psi_deg: Some(s),
+                        ..Default::default()
+                    })?);
+                }
+            }
+            let cfg = ModelConfig {
+                rtol: Some(p.f("rigid_rtol")?),
+                ..ModelConfig::new(Model::Rigid)
+            };
+            let best = best_of_grid(b, &cands, &cfg, min_range)
+                .map_err(|e| format!("{}: {e}", rows[i].label))?;
+            r.pb.inc(cands.len() as u64);
+            Ok(cands[best.0].clone())
+        })
+        .collect();
+    let mut out = vec![Vec::new(); n_family];
+    for ((i, _), l) in jobs.iter().zip(picked) {
+        out[*i].push(l?);
+    }
+    Ok(out)
+}
+
+fn settings_of(b: &Compiled, name: &str) -> Result<AeroSettings, String> {
+    Ok(match name {
+        "default" => b.aero_defaults,
+        other => AeroSettings {
+            inflow: other
+                .parse::<InflowModel>()
+                .map_err(|e| format!("params.inflows: {other}: {e}"))?,
+            ..b.aero_defaults
+        },
+    })
+}
+
+pub(super) fn smoothing_map(
+    r: &Runner,
+    p: &Params,
+    out: &Path,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let chis = p.fs("chi0")?;
+    let phases = p.f("release_phases")? as usize;
+    let (rows, n_family) = rows(r, p)?;
+    let launches = select_launches(r, p, &rows, n_family, &chis)?;
+    let mut csv = String::from("boomerang,inflow,inertia_gap,in_plane_gap,chi0,spin_rev_s,speed_m_s,theta_deg,psi_deg,t_smoothed_s,t_rigid_min_s,t_rigid_max_s,rigid_closest_return_m,landing_from_centroid_m,cloud_radius_m,path_rms_m,path_spread_m,divergence_over_spread,max_nutation_deg\n");
+    let mut launch_csv = String::from("boomerang,chi0,spin_rev_s,speed_m_s,theta_deg,psi_deg\n");
+    for (i, row) in rows.iter().enumerate().take(n_family) {
+        for (l, chi) in launches[i].iter().zip(&chis) {
+            let _ = writeln!(
+                launch_csv,
+                "{},{chi},{:.6},{},{},{}",
+                row.label,
+                l.spin_rad_s / (2.0 * PI),
+                l.speed_m_s,
+                l.theta_rad.to_degrees().round(),
+                l.psi_rad.to_degrees().round()
+            );
+        }
+    }
+    for inflow in p.ss("inflows")? {
+        let cells = fly_cells(r, &rows, &launches, &inflow, phases, p.f("rigid_rtol")?)?;
+        let grid = table_and_csv(o, &rows, &chis, &launches, &inflow, &cells, &mut csv)?;
+        draw(out, o, &rows, n_family, &chis, &inflow, &cells, phases)?;
+        let paths: Vec<Vec<f64>> = cells
+            .iter()
+            .map(|r| r.iter().map(|c| c.as_ref().map_or(f64::NAN, |c| c.against.path_m)).collect())
+            .collect();
+        findings(o, &rows, n_family, &chis, &inflow, &grid, &paths);
+    }
+    o.csvs.push(("map.csv".into(), csv));
+    o.csvs.push(("map-launches.csv".into(), launch_csv));
+    Ok(())
+}
+
+type Cells = Vec<Vec<Result<MapCell, String>>>;
+
+fn fly_cells(
+    r: &Runner,
+    rows: &[MapRow],
+    launches: &[Vec<Launch>],
+    inflow: &str,
+    phases: usize,
+    rtol: f64,
+) -> Result<Cells, String> {
+    let n_chi = launches[0].len();
+    let jobs: Vec<(usize, usize)> = (0..rows.len())
+        .flat_map(|i| (0..n_chi).map(move |k| (i, k)))
+        .collect();
+    r.pb.inc_length((jobs.len() * (phases + 1)) as u64);
+    let flown: Vec<Result<MapCell, String>> = jobs
+        .par_iter()
+        .map(|&(i, k)| {
+            let row = &rows[i];
+            let s = settings_of(&row.b, inflow)?;
+            let x = map_cell(&row.b, &launches[row.launch_of][k], s, phases, Some(rtol))
+                .map_err(|e| e.to_string());
+            r.pb.inc((phases + 1) as u64);
+            x
+        })
+        .collect();
+    let mut cells: Cells = (0..rows.len()).map(|_| Vec::new()).collect();
+    for ((i, _), c) in jobs.iter().zip(flown) {
+        cells[*i].push(c);
+    }
+    Ok(cells)
+}
+
+/// The report's table and the CSV rows; returns the divergence grid (NaN where a flight
+/// failed).
+fn table_and_csv(
+    o: &mut Outcome,
+    rows: &[MapRow],
+    chis: &[f64],
+    launches: &[Vec<Launch>],
+    inflow: &str,
+    cells: &Cells,
+    csv: &mut String,
+) -> Result<Vec<Vec<f64>>, String> {
+    let mut grid = vec![vec![f64::NAN; chis.len()]; rows.len()];
+    let mut table = Vec::new();
+    for (i, row) in rows.iter().enumerate() {
+        let b = &row.b.boomerang;
+        let gap = b.inertia_gap();
+        let ip = {
+            let x = b.inertia_principal_kg_m2;
+            (x.y - x.x) / x.z
+        };
+        let mut line = vec![row.label.clone()];
+        for (k, cell) in cells[i].iter().enumerate() {
+            let l = &launches[row.launch_of][k];
+            match cell {
+                Ok(c) => {
+                    let a = &c.against;
+                    let (t0, t1) = c.full_body.flight_time_range_s();
+                    let nut = boomerang::divergence::median(c.full_body.flights.iter().map(|f| f.max_nutation_deg().unwrap_or(0.0)).collect());
+                    grid[i][k] = a.divergence_over_spread;
+                    let _ = writeln!(
+                        csv,
+                        "{},{},{gap:.6},{ip:.6},{},{:.6},{},{},{},{:.4},{t0:.4},{t1:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{nut:.3}",
+                        row.label,
+                        settings_of(&row.b, inflow)?.inflow,
+                        chis[k],
+                        l.spin_rad_s / (2.0 * PI),
+                        l.speed_m_s,
+                        l.theta_rad.to_degrees().round(),
+                        l.psi_rad.to_degrees().round(),
+                        c.smoothed.touchdown().0,
+                        c.full_body.flights[0].closest_return().1,
+                        a.landing_from_centroid_m,
+                        a.cloud_radius_m,
+                        a.path_m,
+                        a.spread_m,
+                        a.divergence_over_spread,
+                    );
+                    line.push(format!("{} ({} / {} s)", g(a.divergence_over_spread), g(c.smoothed.touchdown().0), g(0.5 * (t0 + t1))));
+                }
+                Err(e) => {
+                    let _ = writeln!(csv, "{},{inflow},{gap:.6},{ip:.6},{},,,,,,,,,,,,,,", row.label, chis[k]);
+                    line.push(format!("failed: {e}"));
+                }
+            }
+        }
+        table.push(line);
+    }
+    let mut header = vec!["boomerang".to_string()];
+    header.extend(chis.iter().map(|c| format!("χ0 = {c}")));
+    o.tables.push((
+        format!("Divergence over spread (smoothed flight time / full body's, s), inflow {inflow}: the smoothed flight's median RMS path distance from the full body's release phases over their own median pairwise distance"),
+        header,
+        table,
+    ));
+    Ok(grid)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw(
+    out: &Path,
+    o: &mut Outcome,
+    rows: &[MapRow],
+    n_family: usize,
+    chis: &[f64],
+    inflow: &str,
+    cells: &Cells,
+    phases: usize,
+) -> Result<(), String> {
+    let values: Vec<Vec<f64>> = cells
+        .iter()
+        .map(|r| r.iter().map(|c| c.as_ref().map_or(f64::NAN, |c| c.against.divergence_over_spread)).collect())
+        .collect();
+    let notes: Vec<Vec<String>> = cells
+        .iter()
+        .map(|r| {
+            r.iter()
+                .map(|c| match c {
+                    Ok(c) => format!("{:.1}/{:.1} s", c.smoothed.touchdown().0, c.full_body.flights[0].touchdown().0),
+                    Err(_) => String::new(),
+                })
+                .collect()
+        })
+        .collect();
+    let names: Vec<String> = rows.iter().map(|r| r.label.clone()).collect();
+    let file = format!("divergence-map-{inflow}.svg");
+    let title = format!("Where smoothing holds: divergence over the full body's release scatter (inflow {inflow})");
+    let note = vec![format!("each cell: a returning launch at 25 m/s chosen for the row's V (controls fly their V's); the full body at {phases} release phases; value = smoothed path distance from them / their own spread (≤ 1: indistinguishable); second line: flight time smoothed / full body")];
+    plot::heatmap(
+        &out.join(&file),
+        &plot::Heatmap {
+            title: &title,
+            notes: &note,
+            x_label: "initial spin ratio χ0 = ω a / v",
+            y_label: "",
+            xs: chis,
+            ys: &[],
+            values: &values,
+            level: 1.0,
+            value_label: "divergence over spread",
+            y_names: &names,
+            contour_rows: n_family,
+            log_colour: true,
+            cell_notes: Some(&notes),
+        },
+    )?;
+    o.plots.push((file, format!("Divergence over spread with inflow {inflow} (log colour; black line: 1, over the elbow family only). Rows below the family are controls flying the reference V's launch.")));
+    Ok(())
+}
+
+/// Generated sentences: where the map holds (≤ 1) and the controls beside the V.
+fn findings(
+    o: &mut Outcome,
+    rows: &[MapRow],
+    n_family: usize,
+    chis: &[f64],
+    inflow: &str,
+    grid: &[Vec<f64>],
+    cells_path: &[Vec<f64>],
+) {
+    let cells: Vec<(usize, usize, f64)> = grid
+        .iter()
+        .enumerate()
+        .take(n_family)
+        .flat_map(|(i, r)| r.iter().enumerate().map(move |(k, v)| (i, k, *v)))
+        .filter(|c| c.2.is_finite())
+        .collect();
+    let holds: Vec<String> = cells
+        .iter()
+        .filter(|c| c.2 <= 1.0)
+        .map(|c| format!("{} at χ0 = {}", rows[c.0].label, chis[c.1]))
+        .collect();
+    let best = cells.iter().min_by(|a, b| a.2.total_cmp(&b.2));
+    let path = |i: usize| {
+        boomerang::divergence::median(
+            cells_path[i].iter().copied().filter(|v| v.is_finite()).collect(),
+        )
+    };
+    let median = boomerang::divergence::median(cells.iter().map(|c| c.2).collect());
+    let controls: Vec<String> = rows
+        .iter()
+        .enumerate()
+        .skip(n_family)
+        .map(|(i, r)| {
+            format!(
+                "{} {} ({} m RMS)",
+                r.label,
+                g(boomerang::divergence::median(grid[i].iter().copied().filter(|v| v.is_finite()).collect())),
+                g(path(i))
+            )
+        })
+        .collect();
+    o.fig(format!("median_divergence_over_spread_family_{inflow}"), median, "");
+    // The stiff limit: the full body must tend to the ideal top, so its path distance from
+    // the smoothed model falls far below the reference V's.
+    if let Some(stiff) = rows.iter().position(|r| r.label.contains("inertia×")) {
+        let reference = rows[stiff].launch_of;
+        o.fig(format!("stiff_over_reference_path_{inflow}"), path(stiff) / path(reference), "");
+    }
+    o.fig(format!("cells_holding_family_{inflow}"), holds.len() as f64, "");
+    o.findings.push(format!(
+        "Inflow {inflow}: on returning launches the smoothed theory lies within the full body's release-phase scatter (divergence over spread ≤ 1) in {} of {} cells of the elbow family{}; the median cell is {} spreads away{}. Controls flying the reference V's launches (median over χ0): {}.",
+        holds.len(),
+        cells.len(),
+        if holds.is_empty() { String::new() } else { format!(" ({})", holds.join(", ")) },
+        g(median),
+        best.map_or(String::new(), |b| format!(", the closest {} at χ0 = {} ({})", rows[b.0].label, chis[b.1], g(b.2))),
+        controls.join("; ")
+    ));
+}
