@@ -9,10 +9,11 @@ $b compare boomerangs/hess-6402.toml --plot docs/img/compare.png > /dev/null
 $b fly boomerangs/hess-6402.toml --model rigid --plot docs/img/fly.png > /dev/null
 $b sweep boomerangs/classic-110.toml --vary elbow_angle_deg=90:170:5 --vary spin_rev_s=8:16:3 \
   --out "$tmp/sweep.csv" --plot docs/img/sweep.png --no-progress > /dev/null
-for id in smoothing-map torque-free wobble-torque; do
+for id in smoothing-map torque-free wobble-torque ladder; do
   $b validate --only $id --png --out-dir "$tmp/validate" --no-progress > /dev/null
 done
-cp "$tmp/validate/smoothing-map/divergence-map.png" docs/img/validate-divergence-map.png
+cp "$tmp/validate/smoothing-map/divergence-map-default.png" docs/img/validate-divergence-map.png
+cp "$tmp/validate/ladder/ladder.png" docs/img/validate-ladder.png
 cp "$tmp/validate/torque-free/nutation-stable.png" docs/img/validate-torque-free.png
 cp "$tmp/validate/wobble-torque/wobble-torque.png" docs/img/validate-wobble-torque.png
 # The playback page, photographed by headless Chromium (Debian's chromium package).

@@ -180,3 +180,97 @@ pub fn map_cell(
         against,
     })
 }
+
+/// The full body's state averaged over one revolution, as a launch the smoothed model can
+/// start from: the mean c.m. position, the mean velocity (the displacement over the
+/// revolution / its length), the mean angular momentum's direction as the axis and |L|/I3
+/// as the spin. `rows` must resolve the revolution (≥ 20 rows); a right-handed body.
+pub fn revolution_averaged_launch(
+    b: &crate::Boomerang,
+    rows: &[crate::flight::Row],
+    template: &Launch,
+) -> Option<(f64, Launch)> {
+    use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
+    let (first, last) = (rows.first()?, rows.last()?);
+    let t_span = last.t_s - first.t_s;
+    let n = rows.len() as f64;
+    let mean_pos = rows
+        .iter()
+        .fold(Vector3::zeros(), |a, r| a + Vector3::from(r.pos_m) / n);
+    let vel = (Vector3::from(last.pos_m) - Vector3::from(first.pos_m)) / t_span;
+    let l = rows.iter().try_fold(Vector3::zeros(), |a, r| {
+        let x = r.rigid?;
+        let [w, i, j, k] = x.attitude_wxyz;
+        let q = UnitQuaternion::from_quaternion(Quaternion::new(w, i, j, k));
+        Some(a + q * b.inertia_principal_kg_m2.component_mul(&Vector3::from(x.omega_body_rad_s)) / n)
+    })?;
+    let zeta = l.normalize();
+    let in_plane = vel - zeta * vel.dot(&zeta);
+    let xi = -in_plane.normalize();
+    let (phi, theta, psi) =
+        crate::frames::euler_angles(&Matrix3::from_columns(&[xi, zeta.cross(&xi), zeta]));
+    let mut launch = template.clone();
+    launch.position_m = mean_pos.into();
+    launch.speed_m_s = vel.norm();
+    launch.alpha_rad = (-vel.dot(&zeta) / vel.norm()).asin();
+    launch.phi_rad = phi;
+    launch.theta_rad = theta;
+    launch.psi_rad = psi;
+    launch.spin_rad_s = l.norm() / b.inertia_principal_kg_m2.z;
+    launch.spin_phase_rad = 0.0;
+    Some((0.5 * (first.t_s + last.t_s), launch))
+}
+
+/// `f` from time `t0` on, its clock restarted at 0 (the rows before it dropped).
+pub fn from_time(f: &Flight, t0: f64) -> Flight {
+    let mut g = f.clone();
+    g.rows.retain(|r| r.t_s >= t0);
+    for r in &mut g.rows {
+        r.t_s -= t0;
+    }
+    if let Some(i) = g.impact.as_mut() {
+        i.first_contact_t_s = i.first_contact_t_s.map(|t| t - t0);
+    }
+    g
+}
+
+/// The release transient: the smoothed model (with `settings`) started from the full body's
+/// state averaged over its k-th revolution, against the full body from then on, beside the
+/// smoothed model from release over the same time. Returns, for each k, (start time,
+/// RMS path distance from the averaged start, the same from release), m.
+pub fn launch_transient(
+    c: &Compiled,
+    launch: &Launch,
+    settings: AeroSettings,
+    model: Model,
+    ks: &[usize],
+) -> Result<Vec<(f64, f64, f64)>, Error> {
+    let cfg = |m: Model| ModelConfig {
+        inflow: Some(settings.inflow),
+        reversed_load: Some(settings.reversed_load),
+        ..ModelConfig::new(m)
+    };
+    let mut fine = launch.clone();
+    fine.output_interval_s = Some(1e-3);
+    let rigid = models::fly(c, &fine, &cfg(Model::Rigid))?;
+    let mut coarse = launch.clone();
+    coarse.output_interval_s = Some(crate::divergence::SAMPLE_S);
+    let from_release = models::fly(c, &fine, &cfg(model))?;
+    let period = 2.0 * std::f64::consts::PI / launch.spin_rad_s;
+    let mut out = Vec::new();
+    for &k in ks {
+        let (t0, t1) = ((k - 1) as f64 * period, k as f64 * period);
+        let window: Vec<_> = rigid.rows.iter().filter(|r| r.t_s >= t0 && r.t_s <= t1).cloned().collect();
+        let Some((t_mid, l)) = revolution_averaged_launch(c, &window, &coarse) else {
+            continue;
+        };
+        let restarted = models::fly(c, &l, &cfg(model))?;
+        let truth = from_time(&rigid, t_mid);
+        out.push((
+            t_mid,
+            path_divergence(&restarted, &truth).rms_m,
+            path_divergence(&from_time(&from_release, t_mid), &truth).rms_m,
+        ));
+    }
+    Ok(out)
+}

@@ -28,5 +28,11 @@ unsafe impl std::alloc::GlobalAlloc for CountingAlloc {
 static GLOBAL: CountingAlloc = CountingAlloc;
 
 fn main() {
+    // Rust ignores SIGPIPE, so printing to a closed pipe (`boomerang inspect F | true`)
+    // panicked; with the default action the process ends quietly, as `cat` does.
+    #[cfg(unix)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     std::process::exit(cli::run());
 }

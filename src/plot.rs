@@ -954,72 +954,56 @@ mod tests {
             .collect()
     }
 
-    /// Ticks on the grid values, not on cell edges; the contour is promised only when drawn.
+    /// Rows are labelled by their grid values, cells sit at the true spacing of xs, each
+    /// cell prints 3 significant digits, the colour bar is drawn, and the contour is
+    /// promised only when drawn.
     #[test]
-    fn heatmap_ticks_are_grid_values_and_the_contour_note_is_honest() {
+    fn heatmap_rows_cells_colour_bar_and_an_honest_contour_note() {
         let p = temp("heat.svg");
-        let (xs, ys) = (
-            vec![8.0, 12.0, 16.0],
-            vec![90.0, 110.0, 130.0, 150.0, 170.0],
-        );
+        let (xs, ys) = (vec![0.6, 0.8, 1.0, 1.5], vec![90.0, 110.0, 130.0]);
+        let h = |values: &[Vec<f64>]| {
+            heatmap(
+                &p,
+                &Heatmap {
+                    title: "t",
+                    notes: &[],
+                    x_label: "x",
+                    y_label: "y",
+                    xs: &xs,
+                    ys: &ys,
+                    values,
+                    level: 2.0,
+                    value_label: "d (m)",
+                    y_names: &[],
+                    contour_rows: usize::MAX,
+                    log_colour: false,
+                    cell_notes: None,
+                },
+            )
+            .unwrap();
+            std::fs::read_to_string(&p).unwrap()
+        };
         let far: Vec<Vec<f64>> = ys
             .iter()
-            .map(|y| xs.iter().map(|x| x + y).collect())
+            .map(|y| xs.iter().map(|x| x * 10.0 + y).collect())
             .collect();
-        heatmap(
-            &p,
-            "t",
-            &[],
-            "x",
-            "y",
-            &xs,
-            &ys,
-            &far,
-            2.0,
-            "d (m)",
-            &[],
-            usize::MAX,
-        )
-        .unwrap();
-        let svg = std::fs::read_to_string(&p).unwrap();
+        let svg = h(&far);
         let texts = svg_texts(&svg);
-        for v in ["8", "12", "16", "90", "110", "130", "150", "170"] {
-            assert!(texts.iter().any(|t| t == v), "tick {v} missing: {texts:?}");
+        for v in ["90", "110", "130", "96.0", "116"] {
+            assert!(texts.iter().any(|t| t == v), "{v} missing: {texts:?}");
         }
-        for edge in ["100", "120", "10", "14"] {
-            assert!(
-                !texts.iter().any(|t| t == edge),
-                "edge tick {edge}: {texts:?}"
-            );
-        }
-        assert!(
-            svg.contains("no contour is drawn"),
-            "no crossing, no promise"
-        );
+        assert!(texts.iter().filter(|t| *t == "d (m)").count() >= 1, "colour bar label");
+        assert!(svg.contains("no contour is drawn"), "no crossing, no promise");
         let near: Vec<Vec<f64>> = ys
             .iter()
-            .map(|y| xs.iter().map(|x| (x - 12.0) + (y - 130.0) / 20.0).collect())
+            .map(|y| xs.iter().map(|x| (x - 0.8) * 10.0 + (y - 110.0) / 20.0).collect())
             .collect();
-        heatmap(
-            &p,
-            "t",
-            &[],
-            "x",
-            "y",
-            &xs,
-            &ys,
-            &near,
-            2.0,
-            "d (m)",
-            &[],
-            usize::MAX,
-        )
-        .unwrap();
-        let svg = std::fs::read_to_string(&p).unwrap();
-        assert!(
-            svg.contains("where it equals 2 m"),
-            "the unit goes with the level"
-        );
+        assert!(h(&near).contains("where the value equals 2 m"), "the unit goes with the level");
+        // True spacing: cell edges halfway between values.
+        let e = cell_edges(&xs);
+        for (a, b) in e.iter().zip([0.5, 0.7, 0.9, 1.25, 1.75]) {
+            assert!((a - b).abs() < 1e-12, "{e:?}");
+        }
     }
 
     /// Series lying on each other stay distinguishable (the second one is dashed), and the

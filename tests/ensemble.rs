@@ -60,7 +60,7 @@ fn compare_measures_the_smoothed_flight_against_the_release_scatter() {
     assert!(o.status.success(), "{}", text(&o));
     let t = text(&o);
     assert!(t.contains("release phases: 12 evenly over 360°"), "{t}");
-    let line = t.lines().find(|l| l.starts_with("smoothed   landing")).unwrap();
+    let line = t.lines().find(|l| l.starts_with("smoothed        landing")).unwrap();
     assert!(line.contains(": outside;"), "{line}");
     let csv = std::fs::read_to_string(&out).unwrap();
     let mut rdr = csv::Reader::from_reader(csv.as_bytes());
@@ -95,7 +95,7 @@ fn rapier_lies_inside_the_rigid_cloud_and_smoothed_fly_refuses_phases() {
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let t = text(&o);
-    let line = t.lines().find(|l| l.starts_with("rapier     landing")).unwrap();
+    let line = t.lines().find(|l| l.starts_with("rapier          landing")).unwrap();
     assert!(line.contains("): inside;"), "{line}");
     let o = bin(&[
         "fly",

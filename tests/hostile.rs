@@ -269,3 +269,28 @@ fn negative_flags_and_huge_numbers_read_plainly() {
     ]);
     assert!(text(&o).contains("air density 1.000e300 kg/m³"), "{}", text(&o));
 }
+
+/// `inspect`, `fly` and `trim` panicked ("failed printing to stdout: Broken pipe", exit 101)
+/// when stdout closed early; now they end as Unix tools do, quietly, never with a panic.
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    for args in [
+        vec!["inspect", "boomerangs/hess-6402.toml"],
+        vec!["fly", "boomerangs/hess-6402.toml", "--out", "-"],
+        vec!["trim", "boomerangs/hess-6402.toml"],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_boomerang"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_ne!(o.status.code(), Some(101), "{args:?}");
+    }
+}

@@ -338,7 +338,7 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     let mut csv = format!("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s,landing_rule,{}\n", super::ensembles::COMPARE_COLUMNS);
     println!("boomerang {}  ({})", b.name, launch_note(b, &launch));
     println!(
-        "{:10} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<8} {:>9} {:>9}",
+        "{:15} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<15} {:>9} {:>9}",
         "model",
         "time s",
         "land x m",
@@ -363,7 +363,7 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
             format!("{n:.2}")
         };
         println!(
-            "{:10} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9} | {:>20.3} {:>9.3}",
+            "{:15} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9} | {:>27.3} {:>9.3}",
             f.model,
             t,
             l[0],

@@ -32,7 +32,7 @@ pub(super) fn ensemble(
 fn fmt_e(e: &Ensemble) -> String {
     let ((c, _), (t0, t1)) = (e.centroid(), e.flight_time_range_s());
     format!(
-        "{:10} {:>6} {:>10.3} {:>10.3} {:>10.3} {:>8.3}–{:<8.3} {:>10.3}",
+        "{:15} {:>6} {:>10.3} {:>10.3} {:>10.3} {:>8.3}–{:<8.3} {:>10.3}",
         e.model,
         e.flights.len(),
         c[0],
@@ -84,7 +84,7 @@ pub(super) fn report(flights: &[Flight], ensembles: &[Option<Ensemble>], period_
     );
     let _ = writeln!(
         out,
-        "{:10} {:>6} {:>10} {:>10} {:>10} {:>17} {:>10}",
+        "{:15} {:>6} {:>10} {:>10} {:>10} {:>17} {:>10}",
         "model", "phases", "centre x m", "centre y m", "spread m", "time s (min–max)", "path spr m"
     );
     for e in ensembles.iter().flatten() {
@@ -114,7 +114,7 @@ pub(super) fn report(flights: &[Flight], ensembles: &[Option<Ensemble>], period_
 pub(super) fn against_line(model: &str, a: &AgainstEnsemble) -> String {
     let inside = |b: bool| if b { "inside" } else { "outside" };
     format!(
-        "{model:10} landing {:.3} m from the centroid (cloud radius {:.3} m): {}; path {:.3} m RMS = {:.2} × the path spread ({:.3} m): {}",
+        "{model:15} landing {:.3} m from the centroid (cloud radius {:.3} m): {}; path {:.3} m RMS = {:.2} × the path spread ({:.3} m): {}",
         a.landing_from_centroid_m,
         a.cloud_radius_m,
         inside(a.landing_inside()),

@@ -324,7 +324,7 @@ pub(super) fn instability(
     Ok(())
 }
 
-/// The ground-impact cases of the full-model issue.
+/// The ground-impact cases.
 /// The first elbow angle (of the [v_shape]) at which the body tumbles at each spin: peak
 /// nutation beyond 90°, the spin axis turned over.
 pub(super) fn first_tumbling(
@@ -506,11 +506,16 @@ pub(super) fn ground_impact(
     ));
     o.findings.push("An impulse never adds kinetic energy (the figure is ≤ 0 up to round-off). Rapier does push penetrations out by moving the body without a velocity; the potential energy this adds is listed separately (push-out energy) and is of the order m g × penetration.".into());
     o.findings.push(format!(
-        "Where the body comes to rest after landing is partly a solver artefact. Hess's default flight (with air) run with the contact shapes always in Rapier's world and with them added only near the ground (the default, for speed) is the same flight to the bit up to the first contact ({first_contact_shift:.1e} m apart there); Rapier then meets the same contact pairs in another order and shares the first impulse differently (the body angular velocity differs by 0.8 rad/s after that step; 4 or 16 PGS iterations per step instead of 1 leave the difference as it is, so it is not under-convergence), and the rest point moves by {rest_shift:.3} m ({} against {} separate contacts, at rest after {} against {} s). First contact, penetration and the energy balance are not affected; trust the slide after landing to decimetres only.",
+        "Hess's default flight (with air) run with the contact shapes always in Rapier's world and with them added only near the ground (the default, for speed) is the same flight up to the first contact ({first_contact_shift:.1e} m apart there); the rest points are {rest_shift:.3} m apart ({} against {} separate contacts, at rest after {} against {} s). {}",
         ia.contacts,
         ic.contacts,
         ia.rest_t_s.map(g).unwrap_or("—".into()),
         ic.rest_t_s.map(g).unwrap_or("—".into()),
+        if rest_shift < 0.01 {
+            "The order in which Rapier meets the contact pairs does not move the rest point here; what does (friction, restitution, dt) is not measured in this experiment."
+        } else {
+            "The order in which Rapier meets the contact pairs moves the rest point by that much: the slide after landing is uncertain to that order."
+        }
     ));
     Ok(())
 }

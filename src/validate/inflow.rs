@@ -428,6 +428,17 @@ fn flights(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Result<(), St
         rows.push(row);
     }
     let counts = count_returns(&plan, &labels, &flights, o);
+    o.headlines.push(format!(
+        "Hess's {} launches of his table 10.1, lying over (θ falls by 40° or more) and coming back within 5 m, out of {}: {}.",
+        launches.len(),
+        launches.len(),
+        counts
+            .iter()
+            .filter(|c| c[0] == "hess-6402")
+            .map(|c| format!("{} {} {}", c[1], c[2], c[7]))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
     rapier_agreement(&labels, &flights, o)?;
     o.tables.push((
         "Launches that lie over (θ falls by 40° or more) and come back (closest return to the thrower after the farthest point ≤ 5 m), out of Hess's launches".into(),

@@ -115,6 +115,7 @@ pub(super) fn ladder(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Res
         series.push(Series { name, points });
         record_figures(o, c, s, rungs, &step, spread);
     }
+    transient(r, &cases, &runs, o)?;
     o.tables.push((
         "The cost of each approximation: landing distance / RMS path distance between neighbouring rungs (ensembles: their centroids; phase by phase between the two rigid rungs), and the full body's own scatter (landing-cloud diameter / path spread)".into(),
         cols(&["case", "(a) Hess → (b) frame rates", "(b) → (c) transverse momentum", "(c) → (d) blade elements, I1 = I2", "(d) → (e) I1 ≠ I2", "(a) → (e) whole", "full body's scatter"]),
@@ -158,6 +159,21 @@ fn record_figures(
         (p[0] - e[0]).hypot(p[1] - e[1])
     };
     let closed = 1.0 - dist(1) / dist(0);
+    o.headlines.push(format!(
+        "{} on Hess's launch, inflow {}: the smoothed model lands {} from the full body's release-phase centroid, whose own landings span {}; keeping the frame rates Hess neglects (smoothed-rates) leaves {} ({}), the averaged top with transverse momentum {}, the full body with I1 = I2 forced {}.",
+        label(c, s).split(", inflow").next().unwrap_or(&c.boomerang),
+        s.inflow,
+        format_m(dist(0)),
+        format_m(2.0 * rungs.last().map_or(f64::NAN, |r| match &r.flight { boomerang::ladder::RungFlight::Phases(e) => e.centroid().1, _ => f64::NAN })),
+        format_m(dist(1)),
+        if closed >= 0.0 {
+            format!("{:.0} % of the gap closed", 100.0 * closed)
+        } else {
+            format!("the gap {:.0} % wider", -100.0 * closed)
+        },
+        format_m(dist(rungs.iter().position(|r| r.model == Model::AveragedTop).unwrap_or(2))),
+        format_m(dist(3)),
+    ));
     o.fig(format!("landing_gap_closed_by_rates_{key}"), closed, "");
     o.fig(format!("whole_landing_difference_{key}"), whole, "m");
     o.fig(format!("path_spread_{key}"), spread, "m");
@@ -178,5 +194,60 @@ fn record_figures(
 }
 
 fn format_m(x: f64) -> String {
-    format!("{} m", g(x))
+    format!("{} m", boomerang::plot::significant(x, 3))
+}
+
+/// The release transient: each averaged rung restarted from the full body's state averaged
+/// over its k-th revolution, against the full body from then on.
+fn transient(
+    _r: &Runner,
+    cases: &[Case],
+    runs: &[(std::sync::Arc<boomerang::models::Compiled>, boomerang::launch::Launch, AeroSettings)],
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let ks = [1usize, 2, 4];
+    let jobs: Vec<(usize, Model)> = (0..cases.len())
+        .flat_map(|i| [Model::Smoothed, Model::SmoothedRates].map(move |m| (i, m)))
+        .collect();
+    let results: Vec<Result<Vec<(f64, f64, f64)>, String>> = jobs
+        .par_iter()
+        .map(|&(i, m)| {
+            let (b, l, s) = &runs[i];
+            boomerang::ladder::launch_transient(b, l, *s, m, &ks).map_err(|e| e.to_string())
+        })
+        .collect();
+    let mut rows = Vec::new();
+    for ((i, m), res) in jobs.iter().zip(results) {
+        let res = res?;
+        let mut row = vec![label(&cases[*i], &runs[*i].2), m.to_string()];
+        for (k, (t, restarted, released)) in ks.iter().zip(&res) {
+            row.push(format!("{} / {} m (from {} s)", g(*restarted), g(*released), g(*t)));
+            if *k == 1 {
+                o.fig(
+                    format!("transient_ratio_{}_{}_{}", cases[*i].boomerang, runs[*i].2.inflow, m),
+                    restarted / released,
+                    "",
+                );
+            }
+        }
+        if let (Some(first), Some(last)) = (res.first(), res.last()) {
+            o.findings.push(format!(
+                "Release transient, {} ({}): started from the full body's state averaged over its first revolution the rung's RMS path distance from the full body is {} m against {} m from release; after {} revolutions {} m against {} m.",
+                label(&cases[*i], &runs[*i].2),
+                m,
+                g(first.1),
+                g(first.2),
+                ks.last().unwrap_or(&4),
+                g(last.1),
+                g(last.2)
+            ));
+        }
+        rows.push(row);
+    }
+    o.tables.push((
+        "The release transient: RMS path distance from the full body over the rest of the flight, for the averaged rung started from the full body's state averaged over its k-th revolution / started at release".into(),
+        cols(&["case", "rung", "k = 1", "k = 2", "k = 4"]),
+        rows,
+    ));
+    Ok(())
 }

@@ -150,6 +150,8 @@ struct Outcome {
     pages: Vec<(String, String)>,
     csvs: Vec<(String, String)>,
     findings: Vec<String>,
+    /// Sentences for the report's opening Findings (generated from the run's numbers).
+    headlines: Vec<String>,
     /// Wall times (what, s): written to the untracked timings.md only, so that a re-run
     /// changes no tracked file when nothing else changed.
     timings: Vec<(String, f64)>,
@@ -545,8 +547,19 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     let timings_path = out_root.join("timings.md");
     boomerang::output::write_atomic(&timings_path, timings)
         .map_err(|e| Error::Io(format!("{}: {e}", timings_path.display())))?;
-    boomerang::output::write_atomic(&report_path, report)
+    boomerang::output::write_atomic(&report_path, &report)
         .map_err(|e| Error::Io(format!("{}: {e}", report_path.display())))?;
+    // A full run of every experiment into the repository also renews README's copy of the
+    // Findings (tests/validate.rs holds the two equal).
+    if report_path == args.root.join("validation/REPORT.md") {
+        let readme_path = args.root.join("README.md");
+        if let Ok(readme) = std::fs::read_to_string(&readme_path) {
+            if let Some(new) = readme_with_findings(&readme, &findings_md(&results)) {
+                boomerang::output::write_atomic(&readme_path, new)
+                    .map_err(|e| Error::Io(format!("{}: {e}", readme_path.display())))?;
+            }
+        }
+    }
     print_results(&results);
     println!("report: {}", report_path.display());
     Ok(all_pass)

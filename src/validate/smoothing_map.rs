@@ -360,8 +360,8 @@ fn findings(
             format!(
                 "{} {} ({} m RMS)",
                 r.label,
-                g(boomerang::divergence::median(grid[i].iter().copied().filter(|v| v.is_finite()).collect())),
-                g(path(i))
+                s3(boomerang::divergence::median(grid[i].iter().copied().filter(|v| v.is_finite()).collect())),
+                s3(path(i))
             )
         })
         .collect();
@@ -373,13 +373,28 @@ fn findings(
         o.fig(format!("stiff_over_reference_path_{inflow}"), path(stiff) / path(reference), "");
     }
     o.fig(format!("cells_holding_family_{inflow}"), holds.len() as f64, "");
+    o.headlines.push(format!(
+        "Over the elbow family ({} V's × {} χ0 from {} to {}, each on the best-returning throw of a stated grid at 25 m/s), inflow {inflow}: the smoothed flight lies within the full body's release-phase scatter in {} of {} cells; the median cell is {} scatters away, the closest {}.",
+        n_family,
+        chis.len(),
+        chis.first().copied().unwrap_or(f64::NAN),
+        chis.last().copied().unwrap_or(f64::NAN),
+        holds.len(),
+        cells.len(),
+        s3(median),
+        best.map_or(String::new(), |b| format!("{} at χ0 = {} ({})", rows[b.0].label, chis[b.1], s3(b.2))),
+    ));
     o.findings.push(format!(
         "Inflow {inflow}: on returning launches the smoothed theory lies within the full body's release-phase scatter (divergence over spread ≤ 1) in {} of {} cells of the elbow family{}; the median cell is {} spreads away{}. Controls flying the reference V's launches (median over χ0): {}.",
         holds.len(),
         cells.len(),
         if holds.is_empty() { String::new() } else { format!(" ({})", holds.join(", ")) },
-        g(median),
-        best.map_or(String::new(), |b| format!(", the closest {} at χ0 = {} ({})", rows[b.0].label, chis[b.1], g(b.2))),
+        s3(median),
+        best.map_or(String::new(), |b| format!(", the closest {} at χ0 = {} ({})", rows[b.0].label, chis[b.1], s3(b.2))),
         controls.join("; ")
     ));
+}
+
+fn s3(x: f64) -> String {
+    boomerang::plot::significant(x, 3)
 }

@@ -277,6 +277,13 @@ pub(super) fn wobble_torque(
             format!("{} / {}", g(fs.touchdown().0), g(fr.touchdown().0)),
         ]);
     }
+    o.headlines.push(format!(
+        "Mean torque over each revolution against the ideal top's (1 = Hess's premise), no inflow: {}.",
+        rows.iter()
+            .map(|r| format!("{} {} at {}°", r[0], sig(&r[2]), sig(&r[3])))
+            .collect::<Vec<_>>()
+            .join("; ")
+    ));
     o.tables.push((
         format!("Mean torque across L over each revolution of the full body (ΔL/Δt, exact: gravity exerts none) against the ideal top's averaged over {INSTANTS} instants of the same revolution; Hess's default launch, no inflow, revolutions in the first {until_s:.2} s, at release phases {phases:?}°"),
         cols(&["body", "(I2 − I1)/I3", "ratio: mean over phases (range of the phases' means)", "angle between (deg)", "the precession rate in the blade speeds: largest change in size / mean turn", "torque harmonics 1/2/3 per rev over the mean", "free nutation ν/ω body / space", "max nutation (deg)", "flight time smoothed / rigid (s)"]),
@@ -294,4 +301,12 @@ pub(super) fn wobble_torque(
     o.csvs.push(("wobble-torque.csv".into(), csv));
     o.findings.push("The ideal top is what Hess's tables hold: the same blade elements averaged over one revolution of a body spinning exactly about its 3-axis (frame rates neglected), here averaged over sixteen states of each revolution of the full body. The torque harmonics say how strongly the loads vary within a revolution in space; a flat body's free nutation ν ≈ ω in the body frame sits at ω + ν ≈ 2ω in space, where a two-armed body's loads have their 2/rev part.".into());
     Ok(())
+}
+
+/// The leading number of a table cell to 3 significant digits.
+fn sig(cell: &str) -> String {
+    cell.split(' ')
+        .next()
+        .and_then(|x| x.parse::<f64>().ok())
+        .map_or(cell.to_string(), |x| boomerang::plot::significant(x, 3))
 }
