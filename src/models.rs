@@ -264,6 +264,28 @@ impl ModelConfig {
 
 type TableSlot = Arc<OnceLock<Result<Arc<AeroTables>, String>>>;
 
+/// The value of `cache` for `settings`, made by `make` on first use (once, even when many
+/// threads ask at the same time).
+fn once_per_setting(
+    cache: &Mutex<HashMap<AeroSettings, TableSlot>>,
+    settings: &AeroSettings,
+    at: &str,
+    make: impl FnOnce() -> Result<AeroTables, String>,
+) -> Result<Arc<AeroTables>, SimError> {
+    let slot = cache
+        .lock()
+        .expect("tables lock")
+        .entry(*settings)
+        .or_default()
+        .clone();
+    slot.get_or_init(|| make().map(Arc::new))
+        .clone()
+        .map_err(|what| SimError::Inflow {
+            at: at.into(),
+            what,
+        })
+}
+
 /// A boomerang compiled once for many flights.
 #[derive(Debug)]
 pub struct Compiled {
@@ -294,49 +316,22 @@ impl Compiled {
     /// The default-mesh tables for `settings`, built on first use (once, even when many
     /// threads ask at the same time).
     pub fn tables(&self, settings: &AeroSettings) -> Result<Arc<AeroTables>, SimError> {
-        let slot = self
-            .tables
-            .lock()
-            .expect("tables lock")
-            .entry(*settings)
-            .or_default()
-            .clone();
-        slot.get_or_init(|| {
+        once_per_setting(&self.tables, settings, "building the tables", || {
             self.tables_built
                 .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            AeroTables::default_mesh_with(&self.boomerang, settings)
-                .map(Arc::new)
-                .map_err(|e| e.to_string())
-        })
-        .clone()
-        .map_err(|what| SimError::Inflow {
-            at: "building the tables".into(),
-            what,
+            AeroTables::default_mesh_with(&self.boomerang, settings).map_err(|e| e.to_string())
         })
     }
 
     /// The default-mesh tables for `settings` with their frame-rate derivatives, built on
     /// first use from [`Compiled::tables`].
     pub fn rate_tables(&self, settings: &AeroSettings) -> Result<Arc<AeroTables>, SimError> {
-        let slot = self
-            .rate_tables
-            .lock()
-            .expect("tables lock")
-            .entry(*settings)
-            .or_default()
-            .clone();
-        slot.get_or_init(|| {
+        once_per_setting(&self.rate_tables, settings, "building the rate derivatives", || {
             let base = self.tables(settings).map_err(|e| e.to_string())?;
             (*base)
                 .clone()
                 .with_rate_derivatives(&self.boomerang)
-                .map(Arc::new)
                 .map_err(|e| e.to_string())
-        })
-        .clone()
-        .map_err(|what| SimError::Inflow {
-            at: "building the rate derivatives".into(),
-            what,
         })
     }
 

@@ -2,24 +2,9 @@
 
 mod common;
 use boomerang::ensemble::{release_phases_rad, symmetry_order};
-use common::{launch, shipped};
+use common::{bin, launch, shipped, text};
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn bin(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boomerang"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
 
 /// A V has no rotational symmetry as the air sees it (its inertia has a half turn's); n
 /// identical, evenly spaced arms repeat every 360°/n, so their phases span that only.

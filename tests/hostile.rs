@@ -1,25 +1,14 @@
 //! Regressions found by a hostile battery (the second pass): each test fails on the code
 //! before its fix. Through the binary, from the repository root.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod common;
+use common::{bin, text};
 
-fn bin(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_boomerang"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(args)
-        .output()
-        .unwrap()
-}
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
 }
 fn rows(p: &PathBuf) -> Vec<String> {
     let mut r: Vec<String> = std::fs::read_to_string(p)

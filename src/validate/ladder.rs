@@ -2,7 +2,7 @@
 //! body split into its causes, one approximation per rung (`boomerang::ladder`).
 
 use super::{cols, g, Outcome, Params, Runner};
-use boomerang::aero::{AeroSettings, InflowModel};
+use boomerang::aero::AeroSettings;
 use boomerang::launch::LaunchFile;
 use boomerang::ladder::{against_full_body, costs, fly_ladder, yardstick, Rung};
 use boomerang::models::Model;
@@ -37,16 +37,7 @@ fn cases(p: &Params) -> Result<Vec<Case>, String> {
 }
 
 fn settings(r: &Runner, c: &Case) -> Result<AeroSettings, String> {
-    let b = r.boomerang(&c.boomerang)?;
-    Ok(match c.inflow.as_str() {
-        "default" => b.aero_defaults,
-        other => AeroSettings {
-            inflow: other
-                .parse::<InflowModel>()
-                .map_err(|e| format!("params.inflows: {other}: {e}"))?,
-            ..b.aero_defaults
-        },
-    })
+    super::settings_named(&*r.boomerang(&c.boomerang)?, &c.inflow)
 }
 
 fn label(c: &Case, s: &AeroSettings) -> String {

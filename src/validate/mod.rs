@@ -361,6 +361,19 @@ impl Runner {
     }
 }
 
+/// An experiment's inflow setting: "default" (the boomerang's own) or an inflow model.
+fn settings_named(b: &Compiled, name: &str) -> Result<AeroSettings, String> {
+    Ok(match name {
+        "default" => b.aero_defaults,
+        other => AeroSettings {
+            inflow: other
+                .parse::<InflowModel>()
+                .map_err(|e| format!("params.inflows: {other}: {e}"))?,
+            ..b.aero_defaults
+        },
+    })
+}
+
 /// A table header.
 fn cols(names: &[&str]) -> Vec<String> {
     names.iter().map(|n| n.to_string()).collect()

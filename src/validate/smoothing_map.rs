@@ -3,7 +3,6 @@
 //! controls that each change one thing (`boomerang::ladder::map_cell`).
 
 use super::{g, Outcome, Params, Runner};
-use boomerang::aero::{AeroSettings, InflowModel};
 use boomerang::launch::{Launch, LaunchFile};
 use boomerang::ladder::{map_cell, MapCell};
 use boomerang::models::{Compiled, Model, ModelConfig};
@@ -119,18 +118,6 @@ fn select_launches(
     Ok(out)
 }
 
-fn settings_of(b: &Compiled, name: &str) -> Result<AeroSettings, String> {
-    Ok(match name {
-        "default" => b.aero_defaults,
-        other => AeroSettings {
-            inflow: other
-                .parse::<InflowModel>()
-                .map_err(|e| format!("params.inflows: {other}: {e}"))?,
-            ..b.aero_defaults
-        },
-    })
-}
-
 pub(super) fn smoothing_map(
     r: &Runner,
     p: &Params,
@@ -190,7 +177,7 @@ fn fly_cells(
         .par_iter()
         .map(|&(i, k)| {
             let row = &rows[i];
-            let s = settings_of(&row.b, inflow)?;
+            let s = super::settings_named(&row.b, inflow)?;
             let x = map_cell(&row.b, &launches[row.launch_of][k], s, phases, Some(rtol))
                 .map_err(|e| e.to_string());
             r.pb.inc((phases + 1) as u64);
@@ -237,7 +224,7 @@ fn table_and_csv(
                         csv,
                         "{},{},{gap:.6},{ip:.6},{},{:.6},{},{},{},{:.4},{t0:.4},{t1:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{nut:.3}",
                         row.label,
-                        settings_of(&row.b, inflow)?.inflow,
+                        super::settings_named(&row.b, inflow)?.inflow,
                         chis[k],
                         l.spin_rad_s / (2.0 * PI),
                         l.speed_m_s,

@@ -19,3 +19,21 @@ pub fn shipped(name: &str) -> Boomerang {
 pub fn launch(f: LaunchFile) -> Launch {
     Launch::resolve(&hess_default().overridden_by(&f), Path::new("test")).unwrap()
 }
+
+/// The `boomerang` binary run from the repository root.
+pub fn bin(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_boomerang"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// A run's standard output and error, for assertions.
+pub fn text(o: &std::process::Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
