@@ -186,6 +186,60 @@ fn harmonics(b: &Boomerang, f: &Flight, spin_rad_s: f64, revolutions: f64) -> Re
     Ok([amp(1), amp(2), amp(3)])
 }
 
+/// One body's windows at every release phase: the mean ratio of each phase, every
+/// window's angle and rate turn, the largest rate effect, and phase 0's ratios over time.
+struct PhaseStats {
+    means: Vec<f64>,
+    angles: Vec<f64>,
+    rate_effect: f64,
+    turns: Vec<f64>,
+    first: Vec<(f64, f64)>,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn phase_stats(
+    n: &str,
+    b: &Boomerang,
+    flown: &[&Flight],
+    phases: &[f64],
+    rho: f64,
+    until_s: f64,
+    csv: &mut String,
+) -> Result<PhaseStats, String> {
+    let mut st = PhaseStats {
+        means: Vec::new(),
+        angles: Vec::new(),
+        rate_effect: 0.0,
+        turns: Vec::new(),
+        first: Vec::new(),
+    };
+    for (q, (fr, ph)) in flown.iter().zip(phases).enumerate() {
+        let w = windows(b, fr, rho, until_s)?;
+        if w.is_empty() {
+            return Err(format!("{n}: no whole revolution before {until_s} s"));
+        }
+        for x in &w {
+            let _ = writeln!(
+                csv,
+                "{n},{ph},{:.6},{:.4},{:.6e},{:.6e},{:.5},{:.3}",
+                x.t_s, x.alpha_deg, x.rigid_nm, x.ideal_nm, x.rigid_nm / x.ideal_nm, x.angle_deg
+            );
+        }
+        let ratios: Vec<f64> = w.iter().map(|x| x.rigid_nm / x.ideal_nm).collect();
+        st.means.push(ratios.iter().sum::<f64>() / ratios.len() as f64);
+        st.angles.extend(w.iter().map(|x| x.angle_deg));
+        st.turns.extend(w.iter().map(|x| x.rate_turn_deg));
+        st.rate_effect = w
+            .iter()
+            .map(|x| (x.ideal_with_rate_nm / x.ideal_nm - 1.0).abs())
+            .fold(st.rate_effect, f64::max);
+        if q == 0 {
+            st.first = w.iter().map(|x| (x.t_s, x.rigid_nm / x.ideal_nm)).collect();
+        }
+    }
+    Ok(st)
+}
+
 pub(super) fn wobble_torque(
     r: &Runner,
     p: &Params,
@@ -225,36 +279,15 @@ pub(super) fn wobble_torque(
     for (k, (n, c)) in bodies.iter().enumerate() {
         let b = &c.boomerang;
         let fs = ok(&flights[k * per + phases.len()])?;
-        let mut means = Vec::new();
-        let (mut angles, mut rate_effect, mut turns) = (Vec::new(), 0.0f64, Vec::new());
-        for (q, ph) in phases.iter().enumerate() {
-            let fr = ok(&flights[k * per + q])?;
-            let w = windows(b, fr, whole.density_kg_m3, until_s)?;
-            if w.is_empty() {
-                return Err(format!("{n}: no whole revolution before {until_s} s"));
-            }
-            for x in &w {
-                let _ = writeln!(
-                    csv,
-                    "{n},{ph},{:.6},{:.4},{:.6e},{:.6e},{:.5},{:.3}",
-                    x.t_s, x.alpha_deg, x.rigid_nm, x.ideal_nm, x.rigid_nm / x.ideal_nm, x.angle_deg
-                );
-            }
-            let ratios: Vec<f64> = w.iter().map(|x| x.rigid_nm / x.ideal_nm).collect();
-            means.push(ratios.iter().sum::<f64>() / ratios.len() as f64);
-            angles.extend(w.iter().map(|x| x.angle_deg));
-            turns.extend(w.iter().map(|x| x.rate_turn_deg));
-            rate_effect = w
-                .iter()
-                .map(|x| (x.ideal_with_rate_nm / x.ideal_nm - 1.0).abs())
-                .fold(rate_effect, f64::max);
-            if q == 0 {
-                series.push(Series {
-                    name: n.clone(),
-                    points: w.iter().map(|x| (x.t_s, x.rigid_nm / x.ideal_nm)).collect(),
-                });
-            }
-        }
+        let flown: Vec<&Flight> = (0..phases.len())
+            .map(|q| ok(&flights[k * per + q]))
+            .collect::<Result<_, _>>()?;
+        let PhaseStats { means, angles, rate_effect, turns, first } =
+            phase_stats(n, b, &flown, &phases, whole.density_kg_m3, until_s, &mut csv)?;
+        series.push(Series {
+            name: n.clone(),
+            points: first,
+        });
         let fr = ok(&flights[k * per])?;
         let harm = harmonics(b, fr, whole.spin_rad_s, revolutions)?;
         let mean = means.iter().sum::<f64>() / means.len() as f64;
