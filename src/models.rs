@@ -101,6 +101,10 @@ impl std::str::FromStr for Model {
     }
 }
 
+/// The most steps one Rapier flight may take (about 10 s of computing at the default dt
+/// without contact; 1000 s of flight at 2.5e-4 s).
+pub const MAX_RAPIER_STEPS: f64 = 4e6;
+
 /// A model and its options.
 #[derive(Debug, Clone)]
 pub struct ModelConfig {
@@ -206,6 +210,18 @@ impl ModelConfig {
                 "--dt-s",
                 "a time step from 1e-6 to 0.01 s",
                 dt.to_string(),
+            ));
+        }
+        // Every run is bounded: Rapier's steps up front, as the adaptive models' evaluations.
+        let steps = (launch.t_max_s + self.rapier.after_landing_s) / dt;
+        if self.model == Model::Rapier && steps > MAX_RAPIER_STEPS {
+            return Err(err(
+                "--t-max-s",
+                &format!(
+                    "at most {MAX_RAPIER_STEPS:e} Rapier steps in one flight ((t_max_s + after_landing_s) / dt_s; at --dt-s {dt:e} that is {:.0} s): a shorter --t-max-s or a longer --dt-s",
+                    MAX_RAPIER_STEPS * dt - self.rapier.after_landing_s
+                ),
+                format!("{} s, {steps:.3e} steps", launch.t_max_s),
             ));
         }
         if !rigid_model && self.extra_torque_world.is_some() {

@@ -339,7 +339,7 @@ fn check_finite(t_s: f64, what: &str, v: &Vector3<f64>) -> Result<(), SimError> 
     } else {
         Err(SimError::NonFinite {
             t_s,
-            what: format!("{what} is [{}, {}, {}]", v.x, v.y, v.z),
+            what: format!("{what} is [{}, {}, {}] (a fixed step too long for this spin and loads goes unstable: try a smaller --dt-s; with a quasi-steady inflow, the momentum balance may have no solution here, as `--model rigid` names)", v.x, v.y, v.z),
         })
     }
 }

@@ -283,3 +283,27 @@ fn a_closed_stdout_ends_quietly() {
         assert_ne!(o.status.code(), Some(101), "{args:?}");
     }
 }
+
+/// Rapier had no step budget (`--gravity-m-s2 0 --t-max-s 3600` took 83 s, 5.7 h at
+/// `--dt-s 1e-6`); the bound is now checked before anything flies. A NaN from a step too
+/// long names dt.
+#[test]
+fn rapier_runs_are_bounded_and_a_blow_up_names_dt() {
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--model",
+        "rapier",
+        "--gravity-m-s2",
+        "0",
+        "--t-max-s",
+        "3600",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("Rapier steps"), "{}", text(&o));
+    let o = bin(&["fly", "boomerangs/hess-6402.toml", "--model", "rapier", "--dt-s", "0.01"]);
+    if !o.status.success() {
+        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+        assert!(text(&o).contains("--dt-s"), "{}", text(&o));
+    }
+}
