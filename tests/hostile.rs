@@ -307,3 +307,33 @@ fn rapier_runs_are_bounded_and_a_blow_up_names_dt() {
         assert!(text(&o).contains("--dt-s"), "{}", text(&o));
     }
 }
+
+/// Finite but absurd geometry used to panic in the Rapier adapter ("validated pieces have
+/// positive volume") or give NaN inertia and a 9e297-kg boomerang with exit 0; it is bad
+/// input now, naming the field (exit 2).
+#[test]
+fn absurd_geometry_is_refused_naming_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs/hess-6402.toml"),
+    )
+    .unwrap();
+    for (from, to, field) in [
+        ("radius_m = 0.005", "radius_m = 1e300", "ballast[0].radius_m"),
+        ("tip_thickness_m = 0.0092", "tip_thickness_m = 1e300", "tip_thickness_m"),
+        ("length_m = 0.286", "length_m = 1e300", "arms[0].length_m"),
+        ("mass_kg = 0.175", "density_kg_m3 = 5e-324", "density_kg_m3"),
+    ] {
+        let file = dir.path().join("b.toml");
+        std::fs::write(&file, base.replacen(from, to, 1)).unwrap();
+        for cmd in ["inspect", "fly"] {
+            let mut args = vec![cmd, s(&file)];
+            if cmd == "fly" {
+                args.extend(["--model", "rapier", "--t-max-s", "0.1"]);
+            }
+            let o = bin(&args);
+            assert_eq!(o.status.code(), Some(2), "{to}: {}", text(&o));
+            assert!(text(&o).contains(field), "{to}: {}", text(&o));
+        }
+    }
+}

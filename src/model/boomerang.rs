@@ -123,6 +123,13 @@ impl Boomerang {
     }
 }
 
+/// Bounds of what the models are for: lengths (chords, thicknesses, arms, ballast radii),
+/// masses and densities of boomerangs, with room on both sides (foam to tungsten; a
+/// 1-mm model to a 5-m one). Beyond them the geometry's own arithmetic overflows.
+const LENGTH_M: (f64, f64) = (1e-4, 5.0);
+const MASS_KG: (f64, f64) = (1e-6, 100.0);
+const DENSITY_KG_M3: (f64, f64) = (1.0, 3e4);
+
 struct Check<'a> {
     file: &'a Path,
     /// Every other file read while compiling (polar files), with its content fingerprint.
@@ -146,6 +153,32 @@ impl Check<'_> {
             Ok(x)
         } else {
             Err(self.err(field, "a positive finite number", number(x)))
+        }
+    }
+    /// A length of a boomerang's size (the models know nothing of others).
+    fn length(&self, field: &str, x: f64) -> Result<f64, InputError> {
+        self.within(field, x, LENGTH_M, "a length in metres")
+    }
+    /// A positive number in the closed range `range`.
+    fn within(
+        &self,
+        field: &str,
+        x: f64,
+        range: (f64, f64),
+        what: &str,
+    ) -> Result<f64, InputError> {
+        if x.is_finite() && x >= range.0 && x <= range.1 {
+            Ok(x)
+        } else {
+            Err(self.err(
+                field,
+                &format!(
+                    "{what} from {} to {} (the range the models are for)",
+                    number(range.0),
+                    number(range.1)
+                ),
+                number(x),
+            ))
         }
     }
     fn finite(&self, field: &str, x: f64) -> Result<f64, InputError> {
@@ -490,15 +523,15 @@ fn compile_section(
 ) -> Result<Section, InputError> {
     let f = |k: &str| format!("{prefix}.{k}");
     let chord = (
-        c.positive(&f("root_chord_m"), s.root_chord_m)?,
-        c.positive(&f("tip_chord_m"), s.tip_chord_m)?,
+        c.length(&f("root_chord_m"), s.root_chord_m)?,
+        c.length(&f("tip_chord_m"), s.tip_chord_m)?,
     );
     let thickness = (
-        c.positive(
+        c.length(
             &f("root_thickness_m"),
             s.root_thickness_m.unwrap_or(default_thickness),
         )?,
-        c.positive(
+        c.length(
             &f("tip_thickness_m"),
             s.tip_thickness_m.unwrap_or(default_thickness),
         )?,
@@ -617,7 +650,7 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
             ))
         }
     };
-    let thickness = c.positive("thickness_m", bf.thickness_m)?;
+    let thickness = c.length("thickness_m", bf.thickness_m)?;
     let n_elem = bf.elements_per_arm.unwrap_or(DEFAULT_ELEMENTS_PER_ARM);
     if n_elem == 0 || n_elem > 10_000 {
         return Err(c.err("elements_per_arm", "a whole number from 1 to 10000", n_elem));
@@ -649,7 +682,20 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
     let ballast_kg: f64 = ballast.iter().map(|b| b.mass_kg).sum();
     let volume = geometry::volume_m3(&pieces2d);
     let density = compile_density(&c, bf, ballast_kg, volume)?;
+    c.within(
+        if bf.mass_kg.is_some() { "mass_kg" } else { "density_kg_m3" },
+        density,
+        DENSITY_KG_M3,
+        "a mass that, less the ballast, gives the material a density in kg/m³",
+    )?;
     let (mass, com, inertia) = geometry::mass_properties(&pieces2d, density, &ballast);
+    if !(mass.is_finite() && mass > 0.0 && inertia.iter().all(|x| x.is_finite())) {
+        return Err(c.err(
+            "thickness_m",
+            "a geometry whose mass properties are finite (lengths, thicknesses and ballast of a boomerang's size)",
+            format!("mass {} kg", number(mass)),
+        ));
+    }
     let (mut moments, axes) = geometry::principal_axes(&inertia, mirror);
     let to_body = |p: Vector3<f64>| axes.transpose() * (p - com);
     let dir_body = |d: Vector3<f64>| axes.transpose() * d;
@@ -750,7 +796,7 @@ fn compile_arms(
         }
         (Some(v), true) => {
             let s = compile_section(c, "v_shape", &v.section(), thickness, names, profiles)?;
-            let length = c.positive("v_shape.arm_length_m", v.arm_length_m)?;
+            let length = c.length("v_shape.arm_length_m", v.arm_length_m)?;
             let elbow = v.elbow_angle_deg;
             if !(elbow.is_finite() && (30.0..=180.0).contains(&elbow)) {
                 return Err(c.err(
@@ -813,17 +859,18 @@ fn compile_arm(
     let root = if let Some(e) = a.eccentricity_m {
         // Hess: the line passes at signed distance e from the c.m.; the arm
         // starts at the foot of the perpendicular.
-        Point2::from(-lead * c.finite(&format!("{p}.eccentricity_m"), e)?)
+        Point2::from(-lead * c.within(&format!("{p}.eccentricity_m"), e, (-LENGTH_M.1, LENGTH_M.1), "a distance in metres")?)
     } else if let Some(r) = a.root_m {
         Point2::new(
-            c.finite(&format!("{p}.root_m[0]"), r[0])?,
-            c.finite(&format!("{p}.root_m[1]"), r[1])?,
+            c.within(&format!("{p}.root_m[0]"), r[0], (-LENGTH_M.1, LENGTH_M.1), "a coordinate in metres")?,
+            c.within(&format!("{p}.root_m[1]"), r[1], (-LENGTH_M.1, LENGTH_M.1), "a coordinate in metres")?,
         )
     } else {
         let r0 = c.non_negative(&format!("{p}.root_radius_m"), a.root_radius_m.unwrap())?;
+        c.within(&format!("{p}.root_radius_m"), r0, (0.0, LENGTH_M.1), "a radius in metres")?;
         Point2::from(dir * r0)
     };
-    let length = c.positive(&format!("{p}.length_m"), a.length_m)?;
+    let length = c.length(&format!("{p}.length_m"), a.length_m)?;
     Ok(ArmGeom::of_section(root, dir, length, &s, None))
 }
 
@@ -875,13 +922,13 @@ fn compile_ballast(
     for (i, bl) in bf.ballast.iter().enumerate() {
         let f = |k: &str| format!("ballast[{i}].{k}");
         let p = Point2::new(
-            c.finite(&f("position_m[0]"), bl.position_m[0])?,
-            c.finite(&f("position_m[1]"), bl.position_m[1])?,
+            c.within(&f("position_m[0]"), bl.position_m[0], (-LENGTH_M.1, LENGTH_M.1), "a coordinate in metres")?,
+            c.within(&f("position_m[1]"), bl.position_m[1], (-LENGTH_M.1, LENGTH_M.1), "a coordinate in metres")?,
         );
         ballast.push(geometry::Ballast {
-            mass_kg: c.positive(&f("mass_kg"), bl.mass_kg)?,
+            mass_kg: c.within(&f("mass_kg"), bl.mass_kg, MASS_KG, "a mass in kg")?,
             position_m: m2(p),
-            radius_m: c.positive(&f("radius_m"), bl.radius_m.unwrap_or(0.5 * thickness))?,
+            radius_m: c.length(&f("radius_m"), bl.radius_m.unwrap_or(0.5 * thickness))?,
         });
     }
     Ok(ballast)
@@ -896,7 +943,7 @@ fn compile_density(
 ) -> Result<f64, InputError> {
     Ok(match (bf.mass_kg, bf.density_kg_m3) {
         (Some(m), None) => {
-            let m = c.positive("mass_kg", m)?;
+            let m = c.within("mass_kg", m, MASS_KG, "a mass in kg")?;
             if m <= ballast_kg {
                 return Err(c.err(
                     "mass_kg",
@@ -906,7 +953,7 @@ fn compile_density(
             }
             (m - ballast_kg) / volume
         }
-        (None, Some(d)) => c.positive("density_kg_m3", d)?,
+        (None, Some(d)) => c.within("density_kg_m3", d, DENSITY_KG_M3, "a density in kg/m³")?,
         (Some(_), Some(_)) => {
             return Err(c.err(
                 "mass_kg",
@@ -1018,9 +1065,9 @@ fn compile_override(
     o: &MassOverrideFile,
     geometric: Vector3<f64>,
 ) -> Result<(f64, Option<f64>, Vector3<f64>), InputError> {
-    let m = c.positive("mass_override.mass_kg", o.mass_kg)?;
+    let m = c.within("mass_override.mass_kg", o.mass_kg, MASS_KG, "a mass in kg")?;
     let r = match o.radius_m {
-        Some(r) => Some(c.positive("mass_override.radius_m", r)?),
+        Some(r) => Some(c.length("mass_override.radius_m", r)?),
         None => None,
     };
     let i = match (o.inertia_principal_kg_m2, o.i3_kg_m2) {
