@@ -337,3 +337,34 @@ fn absurd_geometry_is_refused_naming_the_field() {
         }
     }
 }
+
+/// Polars that cannot describe a wing were taken: data only on one side of α = 0 gave 361
+/// rows of NaN from `polar` with exit 0, and α = 5e-324 beside 0 passed the duplicate
+/// check. Both are bad input now, naming the polar file (exit 2).
+#[test]
+fn polars_that_cannot_describe_a_wing_are_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs");
+    std::fs::create_dir_all(dir.path().join("polars")).unwrap();
+    // The file's own polar covers the whole circle; data that must be extended need a C_D,max.
+    let toml = std::fs::read_to_string(root.join("naca0015-sheldahl.toml")).unwrap();
+    let toml = toml.replacen(
+        "path = \"polars/naca0015-re160k-sheldahl-klimas-1981.csv\"",
+        "path = \"polars/naca0015-re160k-sheldahl-klimas-1981.csv\"\naspect_ratio = 6.7",
+        1,
+    );
+    std::fs::write(dir.path().join("b.toml"), toml).unwrap();
+    let csv = dir.path().join("polars/naca0015-re160k-sheldahl-klimas-1981.csv");
+    let one_side = "alpha_deg,cl,cd\n-15,-0.8,0.05\n-10,-0.7,0.02\n-5,-0.45,0.012\n0,0,0.01\n";
+    let twin = std::fs::read_to_string(root.join("polars/naca0015-re160k-sheldahl-klimas-1981.csv"))
+        .unwrap()
+        .replacen("\n0,", "\n5e-324,0.0000,0.0100\n0,", 1);
+    for (data, expected) in [(one_side, "both sides of α = 0°"), (twin.as_str(), "each angle once")] {
+        std::fs::write(&csv, data).unwrap();
+        let o = bin(&["polar", s(&dir.path().join("b.toml")), "--profile", "naca0015"]);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(text(&o).contains(expected), "{}", text(&o));
+        assert!(text(&o).contains("naca0015-re160k"), "{}", text(&o));
+        assert!(o.stdout.is_empty(), "no partial output");
+    }
+}

@@ -396,6 +396,17 @@ fn compile_polar_files(
         }
         with_cm.push(d.has_cm);
         let points = extend(&d, cd_max).map_err(|e| data_err(e.line, e.expected, e.got))?;
+        // Section data must describe a wing: finite coefficients of a sane size everywhere.
+        if let Some(p) = points
+            .iter()
+            .find(|p| p.iter().any(|x| !x.is_finite() || x.abs() > 1e3))
+        {
+            return Err(data_err(
+                0,
+                "coefficients that are finite and below 1000 in size once extended to ±180°".into(),
+                format!("CL {}, CD {}, CM {} at {}°", number(p[1]), number(p[2]), number(p[3]), number(p[0])),
+            ));
+        }
         polars.push((re, GridPolar::from_points(&points)));
     }
     if with_cm.iter().any(|h| *h != with_cm[0]) {

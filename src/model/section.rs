@@ -185,7 +185,9 @@ fn finish(
     }
     rows.sort_by(|a, b| a.1.total_cmp(&b.1));
     for w in rows.windows(2) {
-        if w[1].1 == w[0].1 {
+        // Angles closer than a micro-degree are the same angle (5e-324 beside 0 was taken
+        // as two, and the interpolant divides by their distance).
+        if (w[1].1 - w[0].1).abs() < 1e-6 {
             return Err(bad(
                 w[1].0.max(w[0].0),
                 &format!(
@@ -269,6 +271,14 @@ pub fn extend(d: &PolarData, cd_max_given: f64) -> Result<Vec<[f64; 4]>, PolarFi
         return Err(bad(
             0,
             "data inside (−90°, 90°) to be extended, or data over the whole circle −180…180°",
+            format!("{lo}° … {hi}°"),
+        ));
+    }
+    // Viterna–Corrigan starts from the data's last attached-flow points on either side.
+    if !(lo < 0.0 && hi > 0.0) {
+        return Err(bad(
+            0,
+            "data on both sides of α = 0° (the attached flow the extension starts from), or over the whole circle",
             format!("{lo}° … {hi}°"),
         ));
     }
