@@ -697,7 +697,8 @@ impl AeroTables {
             .flat_map(|&a| reduced_spin.iter().map(move |&s| (a, s)))
             .collect();
         // Mesh points are independent: spread them over rayon's pool (collect keeps order).
-        let results: Vec<_> = points
+        // Collected as one Result: the first failure stops the others (bounded time).
+        let results: Vec<(Coeffs, InflowState)> = points
             .par_iter()
             .map(|&(a, s)| {
                 phase_average_balanced(
@@ -715,19 +716,27 @@ impl AeroTables {
                         (a.to_degrees() * 1e9).round() / 1e9
                     ),
                     what: format!(
-                        "{} after {} iterations (residual {:e} m²/s² at v = 1 m/s)",
-                        settings.inflow, e.iterations, e.residual_m2_s2
+                        "{} after {} iterations (residual {:e} m²/s² at v = 1 m/s){}",
+                        settings.inflow,
+                        e.iterations,
+                        e.residual_m2_s2,
+                        if b.inputs.is_empty() {
+                            String::new()
+                        } else {
+                            format!(
+                                "; the section data of {} may give loads no momentum balance carries (try --inflow none to see them)",
+                                b.inputs
+                                    .iter()
+                                    .map(|i| i.path.display().to_string())
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            )
+                        }
                     ),
                 })
             })
-            .collect();
-        let mut values = Vec::with_capacity(points.len());
-        let mut inflow = Vec::with_capacity(points.len());
-        for r in results {
-            let (v, i) = r?;
-            values.push(v);
-            inflow.push(i);
-        }
+            .collect::<Result<_, _>>()?;
+        let (values, inflow): (Vec<Coeffs>, Vec<InflowState>) = results.into_iter().unzip();
         let mut t = Self::new(alpha_rad.to_vec(), reduced_spin.to_vec(), values);
         t.settings = *settings;
         t.inflow = inflow;

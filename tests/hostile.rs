@@ -368,3 +368,32 @@ fn polars_that_cannot_describe_a_wing_are_bad_input() {
         assert!(o.stdout.is_empty(), "no partial output");
     }
 }
+
+/// Section data whose loads no momentum balance carries (C_l 900 at α = 0) ran the
+/// smoothed model's tables for minutes before failing without naming the polar; the
+/// balance now has an evaluation bound, the first failing mesh point stops the others, and
+/// the message names the file.
+#[test]
+fn an_impossible_polar_fails_quickly_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs");
+    let toml = std::fs::read_to_string(root.join("naca0015-sheldahl.toml"))
+        .unwrap()
+        .replacen(
+            "path = \"polars/naca0015-re160k-sheldahl-klimas-1981.csv\"",
+            "path = \"huge.csv\"",
+            1,
+        );
+    std::fs::write(dir.path().join("b.toml"), toml).unwrap();
+    std::fs::write(
+        dir.path().join("huge.csv"),
+        "alpha_deg,cl,cd\n-180,0,0.02\n0,900,0.02\n180,0,0.02\n",
+    )
+    .unwrap();
+    let t0 = std::time::Instant::now();
+    let o = bin(&["fly", s(&dir.path().join("b.toml"))]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("huge.csv"), "{}", text(&o));
+    // Generous for a loaded machine: it took minutes before, about a second now.
+    assert!(t0.elapsed().as_secs() < 60, "{:?}", t0.elapsed());
+}

@@ -397,7 +397,11 @@ pub fn solve_quasi_steady(
     }
     let speed = disk.in_plane_m_s.hypot(disk.normal_m_s) + v0.abs();
     let scale = speed * speed + f0.norm() + 1e-300;
+    // A bound on the loads evaluated, so that loads no balance can carry (bad section data)
+    // fail in bounded time: a balance that converges takes a few tens.
+    let evaluations = std::cell::Cell::new(0usize);
     let res = |x: &[f64; 3], loads_at: &mut dyn FnMut(&InflowState) -> RotorLoads| {
+        evaluations.set(evaluations.get() + 1);
         let s = expand(model, disk, x);
         residual(model, disk, &loads_at(&s), &s, rho_kg_m3)
     };
@@ -406,11 +410,18 @@ pub fn solve_quasi_steady(
     let mut jac = Matrix3::identity();
     fd_jacobian(&mut jac, &x, &r, h, n, &mut |x| res(x, &mut loads_at));
     const MAX_ITERATIONS: usize = 60;
+    const MAX_EVALUATIONS: usize = 150;
     let norm = |r: &Vector3<f64>| r.rows(0, n).norm();
     for it in 0..MAX_ITERATIONS {
         let rn = norm(&r);
         if rn <= 1e-13 * scale {
             return Ok(expand(model, disk, &x));
+        }
+        if evaluations.get() > MAX_EVALUATIONS {
+            return Err(InflowNotConverged {
+                iterations: it,
+                residual_m2_s2: rn,
+            });
         }
         // The full 3 × 3 system (on the stack): with one unknown the other rows stay the
         // identity against a zero residual.
