@@ -141,7 +141,11 @@ impl AveragedTop {
     pub fn initial_state(&self, l: &Launch) -> [f64; 13] {
         let q = euler_quaternion(l.phi_rad, l.theta_rad, l.psi_rad);
         let v = l.speed_m_s;
-        let vel = q.transform_vector(&Vector3::new(-v * l.alpha_rad.cos(), 0.0, -v * l.alpha_rad.sin()));
+        let vel = q.transform_vector(&Vector3::new(
+            -v * l.alpha_rad.cos(),
+            0.0,
+            -v * l.alpha_rad.sin(),
+        ));
         let w3 = self.spin_sign * l.spin_rad_s;
         let mut w = Vector3::new(0.0, 0.0, w3);
         if self.steady_start && self.aero {
@@ -185,7 +189,10 @@ impl AveragedTop {
             speed_m_s: speed,
             spin_rev_s: spin / (2.0 * PI),
             reduced_spin: spin * self.radius_m / speed,
-            alpha_deg: (-vel.dot(&zeta) / speed).clamp(-1.0, 1.0).asin().to_degrees(),
+            alpha_deg: (-vel.dot(&zeta) / speed)
+                .clamp(-1.0, 1.0)
+                .asin()
+                .to_degrees(),
             theta_deg: theta.to_degrees(),
             phi_deg: unwrap_deg(prev.map(|r| r.phi_deg), phi.to_degrees()),
             psi_deg: unwrap_deg(prev.map(|r| r.psi_deg), psi.to_degrees()),
@@ -244,7 +251,11 @@ impl AveragedTop {
             let landed = self.lowest_z_m(&step.y1) <= 0.0 && self.lowest_z_m(&step.y0) > 0.0;
             if !landed {
                 extremes.see(&[step.y1[0], step.y1[1], step.y1[2]], &l.position_m);
-                extremes.see_nutation(self.row(step.t1(), &step.y1, &l, None).rigid.map_or(0.0, |x| x.nutation_deg));
+                extremes.see_nutation(
+                    self.row(step.t1(), &step.y1, &l, None)
+                        .rigid
+                        .map_or(0.0, |x| x.nutation_deg),
+                );
             }
             let t_land = if landed {
                 locate_event(&step, |y| self.lowest_z_m(y))

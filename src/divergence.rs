@@ -41,7 +41,11 @@ pub fn position_at(f: &Flight, t: f64) -> [f64; 3] {
     }
     let (a, b) = (&rows[i - 1], &rows[i]);
     // The touchdown may fall inside the last row interval (Rapier's first contact).
-    let (tb, pb) = if b.t_s > t_end { (t_end, p_end) } else { (b.t_s, b.pos_m) };
+    let (tb, pb) = if b.t_s > t_end {
+        (t_end, p_end)
+    } else {
+        (b.t_s, b.pos_m)
+    };
     let s = if tb > a.t_s {
         (t - a.t_s) / (tb - a.t_s)
     } else {
@@ -212,7 +216,9 @@ mod tests {
     /// as they are to each other: divergence over spread ≈ 1; a far line is ≫ 1.
     #[test]
     fn a_member_is_inside_its_own_ensemble() {
-        let members: Vec<Flight> = (0..9).map(|k| line(1.0 + 0.01 * k as f64, 1.0, 0.01)).collect();
+        let members: Vec<Flight> = (0..9)
+            .map(|k| line(1.0 + 0.01 * k as f64, 1.0, 0.01))
+            .collect();
         let spread = path_spread_m(&members);
         let mid = against_ensemble(&members[4], &members, spread);
         assert!(mid.divergence_over_spread < 1.0, "{mid:?}");

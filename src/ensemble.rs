@@ -96,6 +96,31 @@ impl Ensemble {
     pub fn path_spread_m(&self) -> f64 {
         path_spread_m(&self.flights)
     }
+
+    /// The CSV fields of [`CSV_COLUMNS`].
+    pub fn csv_fields(&self) -> String {
+        let ((c, _), (t0, t1)) = (self.centroid(), self.flight_time_range_s());
+        format!(
+            "{},{:.9e},{:.9e},{:.9e},{t0:.9e},{t1:.9e},{:.9e}",
+            self.flights.len(),
+            self.landing_spread_m(),
+            c[0],
+            c[1],
+            self.path_spread_m()
+        )
+    }
+}
+
+/// The columns an ensemble adds to a CSV row (`compare`, `sweep`).
+pub const CSV_COLUMNS: &str =
+    "ensemble_size,landing_spread_m,centroid_x_m,centroid_y_m,flight_time_min_s,flight_time_max_s,path_spread_m";
+
+/// `launch` with rows dense enough for the divergence (≤ `divergence::SAMPLE_S` apart).
+pub fn dense_rows(launch: &Launch) -> Launch {
+    let step = crate::divergence::SAMPLE_S;
+    let mut l = launch.clone();
+    l.output_interval_s = Some(l.output_interval_s.unwrap_or(step).min(step));
+    l
 }
 
 /// Checks an ensemble size from a flag.
@@ -125,7 +150,8 @@ pub fn fly_ensemble(
         return Err(Error::Input(InputError::Flag {
             source_name: "command line".into(),
             field: "--release-phases".into(),
-            expected: "a full-body model (rigid or rapier): the smoothed models have no spin phase".into(),
+            expected: "a full-body model (rigid or rapier): the smoothed models have no spin phase"
+                .into(),
             got: cfg.model.to_string(),
         }));
     }

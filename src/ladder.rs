@@ -202,7 +202,12 @@ pub fn revolution_averaged_launch(
         let x = r.rigid?;
         let [w, i, j, k] = x.attitude_wxyz;
         let q = UnitQuaternion::from_quaternion(Quaternion::new(w, i, j, k));
-        Some(a + q * b.inertia_principal_kg_m2.component_mul(&Vector3::from(x.omega_body_rad_s)) / n)
+        Some(
+            a + q * b
+                .inertia_principal_kg_m2
+                .component_mul(&Vector3::from(x.omega_body_rad_s))
+                / n,
+        )
     })?;
     let zeta = l.normalize();
     let in_plane = vel - zeta * vel.dot(&zeta);
@@ -260,7 +265,12 @@ pub fn launch_transient(
     let mut out = Vec::new();
     for &k in ks {
         let (t0, t1) = ((k - 1) as f64 * period, k as f64 * period);
-        let window: Vec<_> = rigid.rows.iter().filter(|r| r.t_s >= t0 && r.t_s <= t1).cloned().collect();
+        let window: Vec<_> = rigid
+            .rows
+            .iter()
+            .filter(|r| r.t_s >= t0 && r.t_s <= t1)
+            .cloned()
+            .collect();
         let Some((t_mid, l)) = revolution_averaged_launch(c, &window, &coarse) else {
             continue;
         };

@@ -101,8 +101,9 @@ impl std::str::FromStr for Model {
     }
 }
 
-/// The most steps one Rapier flight may take (about 10 s of computing at the default dt
-/// without contact; 1000 s of flight at 2.5e-4 s).
+/// The most steps one Rapier flight may take: 1000 s of flight at the default 2.5e-4 s,
+/// about 23 s of computing at the 5.8 µs per step measured on a 3600-s flight without
+/// gravity (83 s for 14.4e6 steps).
 pub const MAX_RAPIER_STEPS: f64 = 4e6;
 
 /// A model and its options.
@@ -342,13 +343,18 @@ impl Compiled {
     /// The default-mesh tables for `settings` with their frame-rate derivatives, built on
     /// first use from [`Compiled::tables`].
     pub fn rate_tables(&self, settings: &AeroSettings) -> Result<Arc<AeroTables>, SimError> {
-        once_per_setting(&self.rate_tables, settings, "building the rate derivatives", || {
-            let base = self.tables(settings).map_err(|e| e.to_string())?;
-            (*base)
-                .clone()
-                .with_rate_derivatives(&self.boomerang)
-                .map_err(|e| e.to_string())
-        })
+        once_per_setting(
+            &self.rate_tables,
+            settings,
+            "building the rate derivatives",
+            || {
+                let base = self.tables(settings).map_err(|e| e.to_string())?;
+                (*base)
+                    .clone()
+                    .with_rate_derivatives(&self.boomerang)
+                    .map_err(|e| e.to_string())
+            },
+        )
     }
 
     /// How many tables this compiled boomerang has built (for tests of reuse).
@@ -406,12 +412,8 @@ pub fn fly(c: &Compiled, launch: &Launch, cfg: &ModelConfig) -> Result<Flight, E
             let mean = 0.5 * (r.inertia_kg_m2.x + r.inertia_kg_m2.y);
             r.inertia_kg_m2.x = mean;
             r.inertia_kg_m2.y = mean;
-            let mut f = rigid::fly_reference(
-                &r,
-                launch,
-                &env,
-                cfg.tolerance(rigid::REFERENCE_TOLERANCE),
-            )?;
+            let mut f =
+                rigid::fly_reference(&r, launch, &env, cfg.tolerance(rigid::REFERENCE_TOLERANCE))?;
             f.model = cfg.model.name().into();
             f
         }

@@ -690,9 +690,15 @@ fn heatmap_on<DB: DrawingBackend>(
         .unwrap_or_default();
     let mut notes = h.notes.to_vec();
     notes.push(if segs.is_empty() {
-        format!("no neighbouring cells straddle {}{unit}, so no contour is drawn", tick(h.level))
+        format!(
+            "no neighbouring cells straddle {}{unit}, so no contour is drawn",
+            tick(h.level)
+        )
     } else {
-        format!("black line: where the value equals {}{unit} (interpolated between cell centres)", tick(h.level))
+        format!(
+            "black line: where the value equals {}{unit} (interpolated between cell centres)",
+            tick(h.level)
+        )
     });
     let area = header(root, h.title, &notes)?;
     let finite: Vec<f64> = values
@@ -713,9 +719,17 @@ fn heatmap_on<DB: DrawingBackend>(
         .y_label_area_size(if h.y_names.is_empty() {
             80
         } else {
-            20 + 7 * h.y_names.iter().map(|n| n.chars().count()).max().unwrap_or(10) as u32
+            20 + 7 * h
+                .y_names
+                .iter()
+                .map(|n| n.chars().count())
+                .max()
+                .unwrap_or(10) as u32
         })
-        .build_cartesian_2d(edges[0]..*edges.last().unwrap(), -0.5..values.len() as f64 - 0.5)
+        .build_cartesian_2d(
+            edges[0]..*edges.last().unwrap(),
+            -0.5..values.len() as f64 - 0.5,
+        )
         .map_err(err)?;
     let y_tick = |v: &f64| {
         let k = v.round();
@@ -742,7 +756,11 @@ fn heatmap_on<DB: DrawingBackend>(
     for (iy, row) in values.iter().enumerate() {
         for (ix, v) in row.iter().enumerate() {
             let (x0, x1, cy) = (edges[ix], edges[ix + 1], iy as f64);
-            let c = if v.is_finite() { colour(*v) } else { RGBColor(200, 200, 200) };
+            let c = if v.is_finite() {
+                colour(*v)
+            } else {
+                RGBColor(200, 200, 200)
+            };
             chart
                 .draw_series(std::iter::once(Rectangle::new(
                     [(x0, cy - 0.5), (x1, cy + 0.5)],
@@ -750,18 +768,35 @@ fn heatmap_on<DB: DrawingBackend>(
                 )))
                 .map_err(err)?;
             let dark = v.is_finite() && (scale(*v) - scale(lo)) / (scale(hi) - scale(lo)) > 0.6;
-            let style = ("sans-serif", 12).into_font().color(if dark { &WHITE } else { &BLACK });
-            let text = if v.is_finite() { significant(*v, 3) } else { "failed".into() };
+            let style = ("sans-serif", 12)
+                .into_font()
+                .color(if dark { &WHITE } else { &BLACK });
+            let text = if v.is_finite() {
+                significant(*v, 3)
+            } else {
+                "failed".into()
+            };
             let note = h.cell_notes.and_then(|n| n.get(iy)).and_then(|r| r.get(ix));
             let dy = if note.is_some() { 0.12 } else { 0.0 };
             let left = x0 + 0.08 * (x1 - x0);
             chart
-                .draw_series(std::iter::once(Text::new(text, (left, cy + dy + 0.1), style.clone())))
+                .draw_series(std::iter::once(Text::new(
+                    text,
+                    (left, cy + dy + 0.1),
+                    style.clone(),
+                )))
                 .map_err(err)?;
             if let Some(n) = note {
-                let small = ("sans-serif", 10).into_font().color(if dark { &WHITE } else { &BLACK });
+                let small =
+                    ("sans-serif", 10)
+                        .into_font()
+                        .color(if dark { &WHITE } else { &BLACK });
                 chart
-                    .draw_series(std::iter::once(Text::new(n.clone(), (left, cy - 0.12 + 0.1), small)))
+                    .draw_series(std::iter::once(Text::new(
+                        n.clone(),
+                        (left, cy - 0.12 + 0.1),
+                        small,
+                    )))
                     .map_err(err)?;
             }
         }
@@ -783,7 +818,13 @@ fn colour_bar<DB: DrawingBackend>(
     label: &str,
     colour: &dyn Fn(f64) -> RGBColor,
 ) -> DrawResult {
-    let at = |t: f64| if log { (lo.ln() + t * (hi.ln() - lo.ln())).exp() } else { lo + t * (hi - lo) };
+    let at = |t: f64| {
+        if log {
+            (lo.ln() + t * (hi.ln() - lo.ln())).exp()
+        } else {
+            lo + t * (hi - lo)
+        }
+    };
     let mut chart = ChartBuilder::on(area)
         .margin_top(20)
         .margin_bottom(57)
@@ -992,13 +1033,26 @@ mod tests {
         for v in ["90", "110", "130", "96.0", "116"] {
             assert!(texts.iter().any(|t| t == v), "{v} missing: {texts:?}");
         }
-        assert!(texts.iter().filter(|t| *t == "d (m)").count() >= 1, "colour bar label");
-        assert!(svg.contains("no contour is drawn"), "no crossing, no promise");
+        assert!(
+            texts.iter().filter(|t| *t == "d (m)").count() >= 1,
+            "colour bar label"
+        );
+        assert!(
+            svg.contains("no contour is drawn"),
+            "no crossing, no promise"
+        );
         let near: Vec<Vec<f64>> = ys
             .iter()
-            .map(|y| xs.iter().map(|x| (x - 0.8) * 10.0 + (y - 110.0) / 20.0).collect())
+            .map(|y| {
+                xs.iter()
+                    .map(|x| (x - 0.8) * 10.0 + (y - 110.0) / 20.0)
+                    .collect()
+            })
             .collect();
-        assert!(h(&near).contains("where the value equals 2 m"), "the unit goes with the level");
+        assert!(
+            h(&near).contains("where the value equals 2 m"),
+            "the unit goes with the level"
+        );
         // True spacing: cell edges halfway between values.
         let e = cell_edges(&xs);
         for (a, b) in e.iter().zip([0.5, 0.7, 0.9, 1.25, 1.75]) {

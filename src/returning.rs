@@ -223,9 +223,8 @@ pub fn best_of_grid(
         .par_iter()
         .map(|l| models::fly(c, l, cfg))
         .collect::<Result<Vec<_>, _>>()?;
-    let score = |f: &crate::flight::Flight| {
-        f.closest_return().1 + (min_range_m - f.max_range_m()).max(0.0)
-    };
+    let score =
+        |f: &crate::flight::Flight| f.closest_return().1 + (min_range_m - f.max_range_m()).max(0.0);
     let best = (0..flights.len())
         .min_by(|&i, &j| score(&flights[i]).total_cmp(&score(&flights[j])))
         .ok_or_else(|| Error::Io("no candidate launches".into()))?;

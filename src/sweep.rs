@@ -139,10 +139,6 @@ pub struct SweepArgs {
     pub release_phases: Option<usize>,
 }
 
-/// The columns a sweep with `--release-phases` adds.
-const ENSEMBLE_COLUMNS: &str =
-    "ensemble_size,landing_spread_m,centroid_x_m,centroid_y_m,flight_time_min_s,flight_time_max_s,path_spread_m";
-
 const SUMMARY: &str = "flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,stop,error";
 
 /// The boomerang with a new elbow angle (a `[v_shape]` file only), compiled through the
@@ -199,7 +195,11 @@ pub fn run(a: &SweepArgs) -> Result<(), Error> {
     let names: Vec<String> = a.vary.iter().map(|v| v.name.replace('.', "_")).collect();
     let header = match a.release_phases {
         None => format!("run,{},{SUMMARY}", names.join(",")),
-        Some(_) => format!("run,{},{SUMMARY},{ENSEMBLE_COLUMNS}", names.join(",")),
+        Some(_) => format!(
+            "run,{},{SUMMARY},{}",
+            names.join(","),
+            boomerang::ensemble::CSV_COLUMNS
+        ),
     };
     let manifest = manifest(a, &text, &base.boomerang);
     // The lock is taken before anything is read, removed or written, so that no second
@@ -312,24 +312,10 @@ fn fly_run(a: &SweepArgs, c: &Compiled, launch: &Launch) -> (Result<Flight, Stri
             String::new(),
         );
     };
-    let mut dense = launch.clone();
-    dense.output_interval_s = Some(
-        dense
-            .output_interval_s
-            .unwrap_or(boomerang::divergence::SAMPLE_S)
-            .min(boomerang::divergence::SAMPLE_S),
-    );
+    let dense = boomerang::ensemble::dense_rows(launch);
     match boomerang::ensemble::fly_ensemble(c, &dense, &a.config, n) {
         Ok(e) => {
-            let ((cx, _), (t0, t1)) = (e.centroid(), e.flight_time_range_s());
-            let fields = format!(
-                ",{},{:.9e},{:.9e},{:.9e},{t0:.9e},{t1:.9e},{:.9e}",
-                e.flights.len(),
-                e.landing_spread_m(),
-                cx[0],
-                cx[1],
-                e.path_spread_m()
-            );
+            let fields = format!(",{}", e.csv_fields());
             (Ok(e.flights.into_iter().next().expect("n ≥ 2")), fields)
         }
         Err(err) => (Err(err.to_string()), ",,,,,,,".into()),
@@ -569,8 +555,10 @@ fn row_run(
         .enumerate()
         .all(|(i, v)| rec.get(1 + i).and_then(|x| x.parse::<f64>().ok()) == Some(*v));
     // The numeric summary fields (flight time … nutation) parse, or are empty on a failure.
-    let numbers_ok = (1 + values.len()..1 + values.len() + 7)
-        .all(|i| rec.get(i).is_some_and(|x| x.is_empty() || x.parse::<f64>().is_ok()));
+    let numbers_ok = (1 + values.len()..1 + values.len() + 7).all(|i| {
+        rec.get(i)
+            .is_some_and(|x| x.is_empty() || x.parse::<f64>().is_ok())
+    });
     (same && numbers_ok).then_some(k)
 }
 

@@ -583,6 +583,55 @@ pub fn rectangle_phase_average(
     (force, torque)
 }
 
+/// `f` at every mesh point (α outer, Ω inner), spread over rayon's pool; collected as one
+/// Result in order, so the first failure stops the others (bounded time).
+fn over_mesh<T: Send>(
+    alpha_rad: &[f64],
+    reduced_spin: &[f64],
+    f: impl Fn(f64, f64) -> Result<T, SimError> + Sync,
+) -> Result<Vec<T>, SimError> {
+    use rayon::prelude::*;
+    let points: Vec<(f64, f64)> = alpha_rad
+        .iter()
+        .flat_map(|&a| reduced_spin.iter().map(move |&s| (a, s)))
+        .collect();
+    points.par_iter().map(|&(a, s)| f(a, s)).collect()
+}
+
+/// The error of a mesh point whose inflow balance failed, naming the boomerang's section
+/// data files when it has any (their loads may be what no balance carries).
+fn balance_failure(
+    b: &Boomerang,
+    settings: &AeroSettings,
+    e: &InflowNotConverged,
+    what: &str,
+    alpha_rad: f64,
+    reduced_spin: f64,
+) -> SimError {
+    let files = if b.inputs.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "; the section data of {} may give loads no momentum balance carries (try --inflow none to see them)",
+            b.inputs
+                .iter()
+                .map(|i| i.path.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    SimError::Inflow {
+        at: format!(
+            "{what} at α = {}°, Ω = {reduced_spin}",
+            (alpha_rad.to_degrees() * 1e9).round() / 1e9
+        ),
+        what: format!(
+            "{} after {} iterations (residual {:e} m²/s² at v = 1 m/s){files}",
+            settings.inflow, e.iterations, e.residual_m2_s2
+        ),
+    }
+}
+
 /// A rectangular table of the six coefficients over (α, Ω), with its splines.
 #[derive(Debug, Clone)]
 pub struct AeroTables {
@@ -631,31 +680,19 @@ impl AeroTables {
 
     /// These tables with the rate derivatives of `b` under the same settings added.
     pub fn with_rate_derivatives(mut self, b: &Boomerang) -> Result<Self, SimError> {
-        use rayon::prelude::*;
-        let points: Vec<(f64, f64)> = self
-            .alpha_rad
-            .iter()
-            .flat_map(|&a| self.reduced_spin.iter().map(move |&s| (a, s)))
-            .collect();
         let settings = self.settings;
-        let values = points
-            .par_iter()
-            .map(|&(a, s)| {
-                rate_derivatives(
-                    &b.aero,
-                    b.radius_m,
-                    b.handedness.spin_sign(),
-                    s,
-                    a,
-                    Quadrature::for_profiles(&b.aero.profiles),
-                    &settings,
-                )
-                .map_err(|e| SimError::Inflow {
-                    at: format!("in the rate derivatives at α = {:.3}°, Ω = {s}", a.to_degrees()),
-                    what: format!("{} after {} iterations", settings.inflow, e.iterations),
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let values = over_mesh(&self.alpha_rad, &self.reduced_spin, |a, s| {
+            rate_derivatives(
+                &b.aero,
+                b.radius_m,
+                b.handedness.spin_sign(),
+                s,
+                a,
+                Quadrature::for_profiles(&b.aero.profiles),
+                &settings,
+            )
+            .map_err(|e| balance_failure(b, &settings, &e, "in the rate derivatives", a, s))
+        })?;
         let splines = (0..12)
             .map(|c| {
                 let f: Vec<f64> = values.iter().map(|v| v[c / 6][c % 6]).collect();
@@ -691,51 +728,18 @@ impl AeroTables {
         reduced_spin: &[f64],
         settings: &AeroSettings,
     ) -> Result<Self, SimError> {
-        use rayon::prelude::*;
-        let points: Vec<(f64, f64)> = alpha_rad
-            .iter()
-            .flat_map(|&a| reduced_spin.iter().map(move |&s| (a, s)))
-            .collect();
-        // Mesh points are independent: spread them over rayon's pool (collect keeps order).
-        // Collected as one Result: the first failure stops the others (bounded time).
-        let results: Vec<(Coeffs, InflowState)> = points
-            .par_iter()
-            .map(|&(a, s)| {
-                phase_average_balanced(
-                    &b.aero,
-                    b.radius_m,
-                    b.handedness.spin_sign(),
-                    s,
-                    a,
-                    Quadrature::for_profiles(&b.aero.profiles),
-                    settings,
-                )
-                .map_err(|e| SimError::Inflow {
-                    at: format!(
-                        "in the tables at α = {}°, Ω = {s}",
-                        (a.to_degrees() * 1e9).round() / 1e9
-                    ),
-                    what: format!(
-                        "{} after {} iterations (residual {:e} m²/s² at v = 1 m/s){}",
-                        settings.inflow,
-                        e.iterations,
-                        e.residual_m2_s2,
-                        if b.inputs.is_empty() {
-                            String::new()
-                        } else {
-                            format!(
-                                "; the section data of {} may give loads no momentum balance carries (try --inflow none to see them)",
-                                b.inputs
-                                    .iter()
-                                    .map(|i| i.path.display().to_string())
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            )
-                        }
-                    ),
-                })
-            })
-            .collect::<Result<_, _>>()?;
+        let results = over_mesh(alpha_rad, reduced_spin, |a, s| {
+            phase_average_balanced(
+                &b.aero,
+                b.radius_m,
+                b.handedness.spin_sign(),
+                s,
+                a,
+                Quadrature::for_profiles(&b.aero.profiles),
+                settings,
+            )
+            .map_err(|e| balance_failure(b, settings, &e, "in the tables", a, s))
+        })?;
         let (values, inflow): (Vec<Coeffs>, Vec<InflowState>) = results.into_iter().unzip();
         let mut t = Self::new(alpha_rad.to_vec(), reduced_spin.to_vec(), values);
         t.settings = *settings;

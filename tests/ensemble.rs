@@ -5,7 +5,6 @@ use boomerang::ensemble::{release_phases_rad, symmetry_order};
 use common::{bin, launch, shipped, text};
 use std::path::Path;
 
-
 /// A V has no rotational symmetry as the air sees it (its inertia has a half turn's); n
 /// identical, evenly spaced arms repeat every 360°/n, so their phases span that only.
 #[test]
@@ -45,7 +44,10 @@ fn compare_measures_the_smoothed_flight_against_the_release_scatter() {
     assert!(o.status.success(), "{}", text(&o));
     let t = text(&o);
     assert!(t.contains("release phases: 12 evenly over 360°"), "{t}");
-    let line = t.lines().find(|l| l.starts_with("smoothed        landing")).unwrap();
+    let line = t
+        .lines()
+        .find(|l| l.starts_with("smoothed        landing"))
+        .unwrap();
     assert!(line.contains(": outside;"), "{line}");
     let csv = std::fs::read_to_string(&out).unwrap();
     let mut rdr = csv::Reader::from_reader(csv.as_bytes());
@@ -80,14 +82,12 @@ fn rapier_lies_inside_the_rigid_cloud_and_smoothed_fly_refuses_phases() {
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let t = text(&o);
-    let line = t.lines().find(|l| l.starts_with("rapier          landing")).unwrap();
+    let line = t
+        .lines()
+        .find(|l| l.starts_with("rapier          landing"))
+        .unwrap();
     assert!(line.contains("): inside;"), "{line}");
-    let o = bin(&[
-        "fly",
-        "boomerangs/hess-6402.toml",
-        "--release-phases",
-        "4",
-    ]);
+    let o = bin(&["fly", "boomerangs/hess-6402.toml", "--release-phases", "4"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("--release-phases"), "{}", text(&o));
     let o = bin(&[

@@ -118,7 +118,11 @@ fn damaged_rows_are_run_again_not_kept() {
     let o = bin(&args);
     assert!(o.status.success(), "{}", text(&o));
     assert!(text(&o).contains("1 new, 3 skipped"), "{}", text(&o));
-    assert!(text(&o).contains("removed and will be run again"), "{}", text(&o));
+    assert!(
+        text(&o).contains("removed and will be run again"),
+        "{}",
+        text(&o)
+    );
     assert_eq!(rows(&out), fresh);
 }
 
@@ -256,7 +260,11 @@ fn negative_flags_and_huge_numbers_read_plainly() {
         "--t-max-s",
         "0.01",
     ]);
-    assert!(text(&o).contains("air density 1.000e300 kg/m³"), "{}", text(&o));
+    assert!(
+        text(&o).contains("air density 1.000e300 kg/m³"),
+        "{}",
+        text(&o)
+    );
 }
 
 /// `inspect`, `fly` and `trim` panicked ("failed printing to stdout: Broken pipe", exit 101)
@@ -301,11 +309,17 @@ fn rapier_runs_are_bounded_and_a_blow_up_names_dt() {
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("Rapier steps"), "{}", text(&o));
-    let o = bin(&["fly", "boomerangs/hess-6402.toml", "--model", "rapier", "--dt-s", "0.01"]);
-    if !o.status.success() {
-        assert_eq!(o.status.code(), Some(1), "{}", text(&o));
-        assert!(text(&o).contains("--dt-s"), "{}", text(&o));
-    }
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--model",
+        "rapier",
+        "--dt-s",
+        "0.01",
+    ]);
+    // Measured: at dt 0.01 s the step goes non-finite at t = 0.07 s.
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(text(&o).contains("--dt-s"), "{}", text(&o));
 }
 
 /// Finite but absurd geometry used to panic in the Rapier adapter ("validated pieces have
@@ -319,8 +333,16 @@ fn absurd_geometry_is_refused_naming_the_field() {
     )
     .unwrap();
     for (from, to, field) in [
-        ("radius_m = 0.005", "radius_m = 1e300", "ballast[0].radius_m"),
-        ("tip_thickness_m = 0.0092", "tip_thickness_m = 1e300", "tip_thickness_m"),
+        (
+            "radius_m = 0.005",
+            "radius_m = 1e300",
+            "ballast[0].radius_m",
+        ),
+        (
+            "tip_thickness_m = 0.0092",
+            "tip_thickness_m = 1e300",
+            "tip_thickness_m",
+        ),
         ("length_m = 0.286", "length_m = 1e300", "arms[0].length_m"),
         ("mass_kg = 0.175", "density_kg_m3 = 5e-324", "density_kg_m3"),
     ] {
@@ -354,14 +376,25 @@ fn polars_that_cannot_describe_a_wing_are_bad_input() {
         1,
     );
     std::fs::write(dir.path().join("b.toml"), toml).unwrap();
-    let csv = dir.path().join("polars/naca0015-re160k-sheldahl-klimas-1981.csv");
+    let csv = dir
+        .path()
+        .join("polars/naca0015-re160k-sheldahl-klimas-1981.csv");
     let one_side = "alpha_deg,cl,cd\n-15,-0.8,0.05\n-10,-0.7,0.02\n-5,-0.45,0.012\n0,0,0.01\n";
-    let twin = std::fs::read_to_string(root.join("polars/naca0015-re160k-sheldahl-klimas-1981.csv"))
-        .unwrap()
-        .replacen("\n0,", "\n5e-324,0.0000,0.0100\n0,", 1);
-    for (data, expected) in [(one_side, "both sides of α = 0°"), (twin.as_str(), "each angle once")] {
+    let twin =
+        std::fs::read_to_string(root.join("polars/naca0015-re160k-sheldahl-klimas-1981.csv"))
+            .unwrap()
+            .replacen("\n0,", "\n5e-324,0.0000,0.0100\n0,", 1);
+    for (data, expected) in [
+        (one_side, "both sides of α = 0°"),
+        (twin.as_str(), "each angle once"),
+    ] {
         std::fs::write(&csv, data).unwrap();
-        let o = bin(&["polar", s(&dir.path().join("b.toml")), "--profile", "naca0015"]);
+        let o = bin(&[
+            "polar",
+            s(&dir.path().join("b.toml")),
+            "--profile",
+            "naca0015",
+        ]);
         assert_eq!(o.status.code(), Some(2), "{}", text(&o));
         assert!(text(&o).contains(expected), "{}", text(&o));
         assert!(text(&o).contains("naca0015-re160k"), "{}", text(&o));

@@ -14,7 +14,8 @@ fn rated_average_equals_the_rectangle_rule_with_the_full_cross_product() {
     for name in ["hess-6402.toml", "tri-blade.toml", "naca4410-xfoil.toml"] {
         let b = shipped(name);
         let a = b.radius_m;
-        for (omega_hat, alpha_deg, rate) in [(1.0, 5.0, [0.03, -0.02]), (2.0, 15.0, [-0.05, 0.04])] {
+        for (omega_hat, alpha_deg, rate) in [(1.0, 5.0, [0.03, -0.02]), (2.0, 15.0, [-0.05, 0.04])]
+        {
             let alpha = f64::to_radians(alpha_deg);
             let exact = phase_average_rated(
                 &b.aero,
@@ -71,7 +72,11 @@ use nalgebra::{Quaternion, UnitQuaternion};
 /// and the axis cones about the fixed L at |L| / I_t (closed form, to 1e-8).
 #[test]
 fn the_averaged_top_without_loads_cones_about_its_angular_momentum() {
-    let c = Compiled::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/boomerangs/hess-6402.toml"))).unwrap();
+    let c = Compiled::load(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/boomerangs/hess-6402.toml"
+    )))
+    .unwrap();
     let mut top = AveragedTop::new(&c, c.rate_tables(&c.aero_defaults).unwrap());
     top.aero = false;
     let l = common::launch(LaunchFile {
@@ -84,14 +89,25 @@ fn the_averaged_top_without_loads_cones_about_its_angular_momentum() {
     let mut y0 = top.initial_state(&l);
     y0[10] = 4.0; // ω1, ω2 (rad/s): a nutation of a few degrees
     y0[11] = -2.5;
-    let att = |y: &[f64; 13]| UnitQuaternion::from_quaternion(Quaternion::new(y[6], y[7], y[8], y[9]));
+    let att =
+        |y: &[f64; 13]| UnitQuaternion::from_quaternion(Quaternion::new(y[6], y[7], y[8], y[9]));
     let (it, i3) = (top.it_kg_m2, top.i3_kg_m2);
-    let l_world = |y: &[f64; 13]| att(y).transform_vector(&Vector3::new(it * y[10], it * y[11], i3 * y[12]));
+    let l_world =
+        |y: &[f64; 13]| att(y).transform_vector(&Vector3::new(it * y[10], it * y[11], i3 * y[12]));
     let energy = |y: &[f64; 13]| 0.5 * (it * (y[10].powi(2) + y[11].powi(2)) + i3 * y[12].powi(2));
-    let tol = Tolerance { rtol: 1e-12, atol: 1e-12, h_max: 1e-3, h_init: 1e-5 };
+    let tol = Tolerance {
+        rtol: 1e-12,
+        atol: 1e-12,
+        h_max: 1e-3,
+        h_init: 1e-5,
+    };
     let mut f = |_t: f64, y: &[f64; 13]| top.rhs(y, &l);
     let mut ode = Dopri5::new(0.0, y0, tol, &mut f);
-    let (l0, e0, zeta0) = (l_world(&y0), energy(&y0), att(&y0).transform_vector(&Vector3::z()));
+    let (l0, e0, zeta0) = (
+        l_world(&y0),
+        energy(&y0),
+        att(&y0).transform_vector(&Vector3::z()),
+    );
     let t_end = 1.0;
     let mut y = y0;
     while ode.t < t_end {
@@ -126,13 +142,26 @@ fn the_averaged_top_tends_to_the_smoothed_model_with_rates() {
     let (t1, p1) = land(&stiff, cfg(Model::AveragedTop));
     let (t2, p2) = land(&stiff, cfg(Model::SmoothedRates));
     let d = ((p1[0] - p2[0]).powi(2) + (p1[1] - p2[1]).powi(2)).sqrt();
-    assert!(d < 0.01 && (t1 - t2).abs() < 1e-3, "stiff: {d} m, {t1} vs {t2} s");
+    assert!(
+        d < 0.01 && (t1 - t2).abs() < 1e-3,
+        "stiff: {d} m, {t1} vs {t2} s"
+    );
     let c = Compiled::new(b);
     let released = land(&c, cfg(Model::AveragedTop)).1;
-    let steady = land(&c, ModelConfig { steady_start: true, ..cfg(Model::AveragedTop) }).1;
+    let steady = land(
+        &c,
+        ModelConfig {
+            steady_start: true,
+            ..cfg(Model::AveragedTop)
+        },
+    )
+    .1;
     let rates = land(&c, cfg(Model::SmoothedRates)).1;
     let dist = |a: [f64; 3], b: [f64; 3]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
-    assert!(dist(steady, rates) < dist(released, rates), "no release transient: closer");
+    assert!(
+        dist(steady, rates) < dist(released, rates),
+        "no release transient: closer"
+    );
 }
 
 /// Keeping the frame rates changes the averaged torque by the size the precession implies
@@ -141,7 +170,19 @@ fn the_averaged_top_tends_to_the_smoothed_model_with_rates() {
 fn the_frame_rates_change_the_averaged_torque() {
     let b = shipped("tri-blade.toml");
     let q = Quadrature::for_profiles(&b.aero.profiles);
-    let avg = |rate| phase_average_rated(&b.aero, b.radius_m, 1.0, 1.3, 0.0, q, ReversedLoad::Leading, None, rate);
+    let avg = |rate| {
+        phase_average_rated(
+            &b.aero,
+            b.radius_m,
+            1.0,
+            1.3,
+            0.0,
+            q,
+            ReversedLoad::Leading,
+            None,
+            rate,
+        )
+    };
     let (plain, rated) = (avg([0.0, 0.0]), avg([0.02, 0.0]));
     let t = (plain[3].powi(2) + plain[4].powi(2)).sqrt();
     let change = ((rated[3] - plain[3]).powi(2) + (rated[4] - plain[4]).powi(2)).sqrt();
@@ -153,7 +194,10 @@ fn the_frame_rates_change_the_averaged_torque() {
 #[test]
 fn rigid_symmetric_is_rigid_when_the_body_is_symmetric() {
     let c = Compiled::new(shipped("tri-blade.toml"));
-    let l = common::launch(LaunchFile { t_max_s: Some(0.5), ..Default::default() });
+    let l = common::launch(LaunchFile {
+        t_max_s: Some(0.5),
+        ..Default::default()
+    });
     let a = fly(&c, &l, &ModelConfig::new(Model::Rigid)).unwrap();
     let b = fly(&c, &l, &ModelConfig::new(Model::RigidSymmetric)).unwrap();
     let (pa, pb) = (a.landing().pos_m, b.landing().pos_m);

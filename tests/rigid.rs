@@ -658,8 +658,9 @@ fn cli_rigid_models_write_the_extra_columns_and_refuse_bad_input() {
         let text = std::fs::read_to_string(&out).unwrap();
         let header = text.lines().next().unwrap();
         assert!(header.starts_with(boomerang::flight::CSV_COLUMNS));
-        assert!(header
-            .ends_with(",omega1_rad_s,omega2_rad_s,omega3_rad_s,nutation_deg,contact,lowest_point_z_m"));
+        assert!(header.ends_with(
+            ",omega1_rad_s,omega2_rad_s,omega3_rad_s,nutation_deg,contact,lowest_point_z_m"
+        ));
         let first: Vec<f64> = text
             .lines()
             .nth(1)

@@ -563,10 +563,18 @@ fn fly_writes_the_contract_columns() {
         .split(',')
         .map(|x| x.parse().unwrap())
         .collect();
-    assert_eq!(*last.last().unwrap(), 0.0, "landing row: lowest point at z = 0");
+    assert_eq!(
+        *last.last().unwrap(),
+        0.0,
+        "landing row: lowest point at z = 0"
+    );
     let a = common::shipped("hess-6402.toml").radius_m;
     let expected_z = a * last[8].to_radians().sin();
-    assert!((last[3] - expected_z).abs() < 1e-9, "{} vs {expected_z}", last[3]);
+    assert!(
+        (last[3] - expected_z).abs() < 1e-9,
+        "{} vs {expected_z}",
+        last[3]
+    );
     assert!(stdout.contains("landing rule            the lowest point of the disk"));
 }
 

@@ -28,7 +28,11 @@ fn quick_validation_subset_passes() {
         .count();
     // One section per experiment, after the opening Findings and the table of results.
     assert!(report.contains("\n## Findings\n") && report.contains("\n## Experiments\n"));
-    assert_eq!(report.matches("\n## ").count(), n_experiments + 2, "{report}");
+    assert_eq!(
+        report.matches("\n## ").count(),
+        n_experiments + 2,
+        "{report}"
+    );
     assert!(!report.contains("FAIL") && !report.contains("MISMATCH"));
     let svgs = walk(out.path(), "svg");
     assert!(svgs >= n_experiments, "only {svgs} SVG plots");

@@ -398,7 +398,7 @@ pub fn solve_quasi_steady(
     let speed = disk.in_plane_m_s.hypot(disk.normal_m_s) + v0.abs();
     let scale = speed * speed + f0.norm() + 1e-300;
     // A bound on the loads evaluated, so that loads no balance can carry (bad section data)
-    // fail in bounded time: a balance that converges takes a few tens.
+    // fail in bounded time; no golden of the validation experiments moved with it.
     let evaluations = std::cell::Cell::new(0usize);
     let res = |x: &[f64; 3], loads_at: &mut dyn FnMut(&InflowState) -> RotorLoads| {
         evaluations.set(evaluations.get() + 1);

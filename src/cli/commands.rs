@@ -332,61 +332,7 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
         flights.push(fly_model(&c, &launch, &choice_for(m))?);
     }
     let ensemble_fields = compare_ensembles(&c, &launch, args, &choice_for)?;
-    let landing_xy = |f: &Flight| -> [f64; 3] { f.touchdown().1 };
-    let landing_t = |f: &Flight| f.touchdown().0;
-    let nut = |f: &Flight| f.max_nutation_deg().unwrap_or(f64::NAN);
-    let mut csv = format!("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s,landing_rule,{}\n", super::ensembles::COMPARE_COLUMNS);
-    println!("boomerang {}  ({})", b.name, launch_note(b, &launch));
-    println!(
-        "{:15} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<15} {:>9} {:>9}",
-        "model",
-        "time s",
-        "land x m",
-        "land y m",
-        "dist m",
-        "range m",
-        "height m",
-        "nut deg",
-        flights[0].model,
-        "Δland m",
-        "Δtime s"
-    );
-    let (l0, t0) = (landing_xy(&flights[0]), landing_t(&flights[0]));
-    for (f, extra) in flights.iter().zip(&ensemble_fields) {
-        let (l, t) = (landing_xy(f), landing_t(f));
-        let dist = horizontal_distance_m(&l, &launch.position_m);
-        let dl = horizontal_distance_m(&l, &l0);
-        let n = nut(f);
-        let n_text = if n.is_nan() {
-            "—".to_string()
-        } else {
-            format!("{n:.2}")
-        };
-        println!(
-            "{:15} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9} | {:>27.3} {:>9.3}",
-            f.model,
-            t,
-            l[0],
-            l[1],
-            dist,
-            f.max_range_m(),
-            f.max_height_m(),
-            n_text,
-            dl,
-            t - t0
-        );
-        csv += &format!(
-            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e},{},{extra}\n",
-            f.model,
-            l[0],
-            l[1],
-            f.max_range_m(),
-            f.max_height_m(),
-            nut(f),
-            t - t0,
-            f.landing_rule.key()
-        );
-    }
+    let csv = print_compare_table(b, &launch, &flights, &ensemble_fields);
     println!("landing: the lowest point of the body reaches z = 0 (of the disk of radius a in the smoothed models, which have no spin phase); the c.m. is given");
     if let Some(e) = &ensemble_fields.printed {
         print!("{e}");
@@ -425,6 +371,72 @@ pub(super) fn compare(args: &CompareArgs) -> Result<(), Error> {
     Ok(())
 }
 
+/// `compare`'s table on standard output; returns the same as CSV (with each model's
+/// ensemble fields).
+fn print_compare_table(
+    b: &Boomerang,
+    launch: &Launch,
+    flights: &[Flight],
+    ensemble_fields: &super::ensembles::Fields,
+) -> String {
+    let landing_xy = |f: &Flight| -> [f64; 3] { f.touchdown().1 };
+    let landing_t = |f: &Flight| f.touchdown().0;
+    let nut = |f: &Flight| f.max_nutation_deg().unwrap_or(f64::NAN);
+    let mut csv = format!("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s,landing_rule,{}\n", super::ensembles::compare_columns());
+    println!("boomerang {}  ({})", b.name, launch_note(b, launch));
+    println!(
+        "{:15} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<15} {:>9} {:>9}",
+        "model",
+        "time s",
+        "land x m",
+        "land y m",
+        "dist m",
+        "range m",
+        "height m",
+        "nut deg",
+        flights[0].model,
+        "Δland m",
+        "Δtime s"
+    );
+    let (l0, t0) = (landing_xy(&flights[0]), landing_t(&flights[0]));
+    for (f, extra) in flights.iter().zip(&ensemble_fields.rows) {
+        let (l, t) = (landing_xy(f), landing_t(f));
+        let dist = horizontal_distance_m(&l, &launch.position_m);
+        let dl = horizontal_distance_m(&l, &l0);
+        let n = nut(f);
+        let n_text = if n.is_nan() {
+            "—".to_string()
+        } else {
+            format!("{n:.2}")
+        };
+        println!(
+            "{:15} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>9} | {:>27.3} {:>9.3}",
+            f.model,
+            t,
+            l[0],
+            l[1],
+            dist,
+            f.max_range_m(),
+            f.max_height_m(),
+            n_text,
+            dl,
+            t - t0
+        );
+        csv += &format!(
+            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e},{},{extra}\n",
+            f.model,
+            l[0],
+            l[1],
+            f.max_range_m(),
+            f.max_height_m(),
+            nut(f),
+            t - t0,
+            f.landing_rule.key()
+        );
+    }
+    csv
+}
+
 /// With `--release-phases`: each full-body model's ensemble and the ensemble report
 /// (printed after the table), and each model's extra CSV fields.
 fn compare_ensembles<'a>(
@@ -438,7 +450,7 @@ fn compare_ensembles<'a>(
         return Ok(ensembles::Fields::empty(args.models.len()));
     };
     boomerang::ensemble::check_phases(n)?;
-    let dense = ensembles::dense(launch);
+    let dense = boomerang::ensemble::dense_rows(launch);
     let mut members = Vec::new();
     let mut fs = Vec::new();
     for &m in &args.models {

@@ -2,21 +2,20 @@
 //! and the other models measured against that scatter (printing only; the work is in
 //! `boomerang::ensemble` and `boomerang::divergence`).
 
-use boomerang::divergence::{against_ensemble, AgainstEnsemble, SAMPLE_S};
-use boomerang::ensemble::{fly_ensemble, Ensemble};
+use boomerang::divergence::{against_ensemble, AgainstEnsemble};
+use boomerang::ensemble::{dense_rows, fly_ensemble, Ensemble};
 use boomerang::flight::Flight;
 use boomerang::launch::Launch;
 use boomerang::models::{Compiled, ModelConfig};
 use boomerang::Error;
 
-/// The columns `compare --out` adds for ensembles (empty where they do not apply).
-pub(super) const COMPARE_COLUMNS: &str = "ensemble_size,landing_spread_m,centroid_x_m,centroid_y_m,flight_time_min_s,flight_time_max_s,path_spread_m,reference_ensemble,landing_from_centroid_m,path_rms_from_ensemble_m,divergence_over_spread";
-
-/// The launch with rows dense enough for the divergence (its rows are not written).
-pub(super) fn dense(launch: &Launch) -> Launch {
-    let mut l = launch.clone();
-    l.output_interval_s = Some(l.output_interval_s.unwrap_or(SAMPLE_S).min(SAMPLE_S));
-    l
+/// The columns `compare --out` adds for ensembles (empty where they do not apply): the
+/// ensemble's own, then the model against the reference ensemble.
+pub(super) fn compare_columns() -> String {
+    format!(
+        "{},reference_ensemble,landing_from_centroid_m,path_rms_from_ensemble_m,divergence_over_spread",
+        boomerang::ensemble::CSV_COLUMNS
+    )
 }
 
 /// The ensemble of `cfg` at `n` phases (its rows every ≤ 0.01 s).
@@ -26,7 +25,7 @@ pub(super) fn ensemble(
     cfg: &ModelConfig,
     n: usize,
 ) -> Result<Ensemble, Error> {
-    fly_ensemble(c, &dense(launch), cfg, n)
+    fly_ensemble(c, &dense_rows(launch), cfg, n)
 }
 
 fn fmt_e(e: &Ensemble) -> String {
@@ -59,17 +58,13 @@ impl Fields {
     }
 }
 
-impl<'a> IntoIterator for &'a Fields {
-    type Item = &'a String;
-    type IntoIter = std::slice::Iter<'a, String>;
-    fn into_iter(self) -> Self::IntoIter {
-        self.rows.iter()
-    }
-}
-
 /// The ensembles and, against the first (the reference), every other model: the report
 /// and each model's extra CSV fields (in the order of `flights`).
-pub(super) fn report(flights: &[Flight], ensembles: &[Option<Ensemble>], period_deg: f64) -> Fields {
+pub(super) fn report(
+    flights: &[Flight],
+    ensembles: &[Option<Ensemble>],
+    period_deg: f64,
+) -> Fields {
     use std::fmt::Write;
     let Some(reference) = ensembles.iter().flatten().next() else {
         let mut f = Fields::empty(flights.len());
@@ -132,17 +127,7 @@ fn csv_fields(
     vs: Option<&AgainstEnsemble>,
 ) -> String {
     let own = match e {
-        Some(e) => {
-            let ((c, _), (t0, t1)) = (e.centroid(), e.flight_time_range_s());
-            format!(
-                "{},{:.9e},{:.9e},{:.9e},{t0:.9e},{t1:.9e},{:.9e}",
-                e.flights.len(),
-                e.landing_spread_m(),
-                c[0],
-                c[1],
-                e.path_spread_m()
-            )
-        }
+        Some(e) => e.csv_fields(),
         None => {
             let (t, p) = f.touchdown();
             format!("1,0,{:.9e},{:.9e},{t:.9e},{t:.9e},0", p[0], p[1])

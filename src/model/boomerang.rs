@@ -313,31 +313,8 @@ fn compile_polar_files(
             "an empty list",
         ));
     }
-    if let Some(r) = reynolds {
-        if r.len() != paths.len() {
-            return Err(c.err(
-                &f("reynolds"),
-                &format!("one Reynolds number per file ({} files)", paths.len()),
-                format!("{} numbers", r.len()),
-            ));
-        }
-        for (k, re) in r.iter().enumerate() {
-            c.positive(&format!("{}[{k}]", f("reynolds")), *re)?;
-        }
-    }
-    let cd_max = match (aspect_ratio, cd_max) {
-        (Some(_), Some(_)) => {
-            return Err(c.err(
-                &f("cd_max"),
-                "either aspect_ratio or cd_max, not both",
-                "both",
-            ))
-        }
-        // Viterna & Corrigan (1982): C_D,max = 1.11 + 0.018 AR, for AR up to 50.
-        (Some(ar), None) => 1.11 + 0.018 * c.positive(&f("aspect_ratio"), ar)?.min(50.0),
-        (None, Some(cd)) => c.positive(&f("cd_max"), cd)?,
-        (None, None) => f64::NAN,
-    };
+    check_reynolds_list(c, &f("reynolds"), reynolds, paths.len())?;
+    let cd_max = polar_cd_max(c, &f, aspect_ratio, cd_max)?;
     let dir = c.file.parent().unwrap_or(Path::new("."));
     let mut polars = Vec::new();
     let mut with_cm = Vec::new();
@@ -366,25 +343,15 @@ fn compile_polar_files(
             parse_xfoil(&text)
         };
         let d = parsed.map_err(|e| data_err(e.line, e.expected, e.got))?;
-        let re = match (reynolds.map(|r| r[k]), d.reynolds) {
-            (Some(given), Some(stated)) if (given - stated).abs() > 0.01 * stated => {
-                return Err(c.err(
-                    &format!("{}[{k}]", f("reynolds")),
-                    &format!("the Reynolds number {} states ({stated:e})", file.display()),
-                    crate::error::number(given),
-                ))
-            }
-            (Some(given), _) => given,
-            (None, Some(stated)) => stated,
-            (None, None) if paths.len() == 1 => 1.0,
-            (None, None) => {
-                return Err(c.err(
-                    &f("reynolds"),
-                    "one Reynolds number per file (a CSV file states none)",
-                    "none",
-                ))
-            }
-        };
+        let re = polar_reynolds(
+            c,
+            &f("reynolds"),
+            k,
+            reynolds.map(|r| r[k]),
+            &d,
+            paths.len(),
+            &file,
+        )?;
         let full_circle =
             d.alpha_deg[0] <= -180.0 + 1e-9 && *d.alpha_deg.last().unwrap_or(&0.0) >= 180.0 - 1e-9;
         if cd_max.is_nan() && !full_circle {
@@ -396,17 +363,7 @@ fn compile_polar_files(
         }
         with_cm.push(d.has_cm);
         let points = extend(&d, cd_max).map_err(|e| data_err(e.line, e.expected, e.got))?;
-        // Section data must describe a wing: finite coefficients of a sane size everywhere.
-        if let Some(p) = points
-            .iter()
-            .find(|p| p.iter().any(|x| !x.is_finite() || x.abs() > 1e3))
-        {
-            return Err(data_err(
-                0,
-                "coefficients that are finite and below 1000 in size once extended to ±180°".into(),
-                format!("CL {}, CD {}, CM {} at {}°", number(p[1]), number(p[2]), number(p[3]), number(p[0])),
-            ));
-        }
+        check_extended(&points, &data_err)?;
         polars.push((re, GridPolar::from_points(&points)));
     }
     if with_cm.iter().any(|h| *h != with_cm[0]) {
@@ -431,6 +388,108 @@ fn compile_polar_files(
         polars.into_iter().map(|p| p.1).collect(),
         with_cm[0],
     )))
+}
+
+/// `reynolds`, when given: one positive number per file.
+fn check_reynolds_list(
+    c: &Check,
+    field: &str,
+    reynolds: Option<&[f64]>,
+    n_files: usize,
+) -> Result<(), InputError> {
+    if let Some(r) = reynolds {
+        if r.len() != n_files {
+            return Err(c.err(
+                field,
+                &format!("one Reynolds number per file ({} files)", n_files),
+                format!("{} numbers", r.len()),
+            ));
+        }
+        for (k, re) in r.iter().enumerate() {
+            c.positive(&format!("{}[{k}]", field), *re)?;
+        }
+    }
+    Ok(())
+}
+
+/// C_D,max for the Viterna–Corrigan extension, from the blade's aspect ratio or as given
+/// (NaN: neither, allowed for data over the whole circle).
+fn polar_cd_max(
+    c: &Check,
+    f: &dyn Fn(&str) -> String,
+    aspect_ratio: Option<f64>,
+    cd_max: Option<f64>,
+) -> Result<f64, InputError> {
+    Ok(match (aspect_ratio, cd_max) {
+        (Some(_), Some(_)) => {
+            return Err(c.err(
+                &f("cd_max"),
+                "either aspect_ratio or cd_max, not both",
+                "both",
+            ))
+        }
+        // Viterna & Corrigan (1982): C_D,max = 1.11 + 0.018 AR, for AR up to 50.
+        (Some(ar), None) => 1.11 + 0.018 * c.positive(&f("aspect_ratio"), ar)?.min(50.0),
+        (None, Some(cd)) => c.positive(&f("cd_max"), cd)?,
+        (None, None) => f64::NAN,
+    })
+}
+
+/// A polar file's Reynolds number: the one given for it (which must agree with what an
+/// XFOIL file states), else the stated one; one file alone may have none.
+fn polar_reynolds(
+    c: &Check,
+    field: &str,
+    k: usize,
+    given: Option<f64>,
+    d: &super::section::PolarData,
+    n_files: usize,
+    file: &Path,
+) -> Result<f64, InputError> {
+    Ok(match (given, d.reynolds) {
+        (Some(given), Some(stated)) if (given - stated).abs() > 0.01 * stated => {
+            return Err(c.err(
+                &format!("{field}[{k}]"),
+                &format!("the Reynolds number {} states ({stated:e})", file.display()),
+                crate::error::number(given),
+            ))
+        }
+        (Some(given), _) => given,
+        (None, Some(stated)) => stated,
+        (None, None) if n_files == 1 => 1.0,
+        (None, None) => {
+            return Err(c.err(
+                field,
+                "one Reynolds number per file (a CSV file states none)",
+                "none",
+            ))
+        }
+    })
+}
+
+/// Section data must describe a wing: finite coefficients of a sane size everywhere once
+/// extended to ±180°.
+fn check_extended(
+    points: &[[f64; 4]],
+    data_err: &dyn Fn(usize, String, String) -> InputError,
+) -> Result<(), InputError> {
+    match points
+        .iter()
+        .find(|p| p.iter().any(|x| !x.is_finite() || x.abs() > 1e3))
+    {
+        Some(p) => Err(data_err(
+            0,
+            "coefficients that are finite and below 1000 in size once extended to ±180°".into(),
+            format!(
+                "CL {}, CD {}, CM {} at {}°",
+                number(p[1]),
+                number(p[2]),
+                number(p[3]),
+                number(p[0])
+            ),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// One arm in the drawing frame, before mirroring.
@@ -565,25 +624,7 @@ fn compile_section(
     };
     let profile = lookup("profile", &s.profile)?;
     let (reversed_profile, reversed_zero_lift) = if profiles[profile].is_polar() {
-        for (k, present) in [
-            ("reversed_profile", s.reversed_profile.is_some()),
-            (
-                "reversed_root_zero_lift_deg",
-                s.reversed_root_zero_lift_deg.is_some(),
-            ),
-            (
-                "reversed_tip_zero_lift_deg",
-                s.reversed_tip_zero_lift_deg.is_some(),
-            ),
-        ] {
-            if present {
-                return Err(c.err(
-                    &f(k),
-                    "no reversed-flow fields with a polar profile (the polar covers ±180°)",
-                    "a value",
-                ));
-            }
-        }
+        no_reversed_fields(c, &f, s)?;
         (profile, zero_lift)
     } else {
         let need = |k: &str, v: Option<f64>| {
@@ -690,54 +731,15 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
 
     // Mass properties from the pieces and the ballast.
     let ballast = compile_ballast(&c, bf, thickness, &m2)?;
-    let ballast_kg: f64 = ballast.iter().map(|b| b.mass_kg).sum();
-    let volume = geometry::volume_m3(&pieces2d);
-    let density = compile_density(&c, bf, ballast_kg, volume)?;
-    c.within(
-        if bf.mass_kg.is_some() { "mass_kg" } else { "density_kg_m3" },
-        density,
-        DENSITY_KG_M3,
-        "a mass that, less the ballast, gives the material a density in kg/m³",
-    )?;
-    let (mass, com, inertia) = geometry::mass_properties(&pieces2d, density, &ballast);
-    if !(mass.is_finite() && mass > 0.0 && inertia.iter().all(|x| x.is_finite())) {
-        return Err(c.err(
-            "thickness_m",
-            "a geometry whose mass properties are finite (lengths, thicknesses and ballast of a boomerang's size)",
-            format!("mass {} kg", number(mass)),
-        ));
-    }
-    let (mut moments, axes) = geometry::principal_axes(&inertia, mirror);
+    let m = compile_mass(&c, bf, &pieces2d, &ballast, mirror)?;
+    let (density, com, axes, moments, radius) = (m.density, m.com, m.axes, m.moments, m.radius);
+    let mass_final = m.mass_kg;
     let to_body = |p: Vector3<f64>| axes.transpose() * (p - com);
     let dir_body = |d: Vector3<f64>| axes.transpose() * d;
-    let mut radius = pieces2d
-        .iter()
-        .flat_map(|p| p.polygon.iter())
-        .map(|p| (Vector2::new(p.x, p.y) - com.xy()).norm())
-        .fold(0.0, f64::max);
     let area: f64 = pieces2d.iter().map(|p| p.area_m2()).sum();
-    let mut mass_final = mass;
-    if let Some(o) = &bf.mass_override {
-        let (m, r, i) = compile_override(&c, o, moments)?;
-        mass_final = m;
-        if let Some(r) = r {
-            radius = r;
-        }
-        moments = i;
-    }
 
     // Blade elements: equal spans along each arm's quarter-chord line.
-    let stations = match bf.element_stations.as_deref() {
-        None | Some("equal") => None,
-        Some("gauss-legendre") => Some(gauss_legendre_stations(n_elem)),
-        Some(other) => {
-            return Err(c.err(
-                "element_stations",
-                "\"equal\" or \"gauss-legendre\"",
-                format!("\"{other}\""),
-            ))
-        }
-    };
+    let stations = element_stations(&c, bf, n_elem)?;
     let elements = blade_elements(
         &arms,
         n_elem,
@@ -768,21 +770,128 @@ pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError>
         area_m2: area,
         mass_overridden: bf.mass_override.is_some(),
         pieces,
-        ballast_body: ballast
-            .iter()
-            .map(|bl| {
-                (
-                    to_body(Vector3::new(bl.position_m.x, bl.position_m.y, 0.0)),
-                    bl.radius_m,
-                    bl.mass_kg,
-                )
-            })
-            .collect(),
+        ballast_body: ballast_in_body(&ballast, &to_body),
         aero: AeroModel { elements, profiles },
         aero_defaults: compile_aero(&c, bf.aero.as_ref())?,
         elbow_angle_deg: bf.v_shape.as_ref().map(|v| v.elbow_angle_deg),
         inputs: c.inputs.take(),
     })
+}
+
+/// Ballast spheres in body coordinates: (centre, radius, mass).
+fn ballast_in_body(
+    ballast: &[geometry::Ballast],
+    to_body: &dyn Fn(Vector3<f64>) -> Vector3<f64>,
+) -> Vec<(Vector3<f64>, f64, f64)> {
+    ballast
+        .iter()
+        .map(|bl| {
+            (
+                to_body(Vector3::new(bl.position_m.x, bl.position_m.y, 0.0)),
+                bl.radius_m,
+                bl.mass_kg,
+            )
+        })
+        .collect()
+}
+
+/// A polar profile covers ±180° itself: reversed-flow fields are refused beside it.
+fn no_reversed_fields(
+    c: &Check,
+    f: &dyn Fn(&str) -> String,
+    s: &SectionFile,
+) -> Result<(), InputError> {
+    for (k, present) in [
+        ("reversed_profile", s.reversed_profile.is_some()),
+        (
+            "reversed_root_zero_lift_deg",
+            s.reversed_root_zero_lift_deg.is_some(),
+        ),
+        (
+            "reversed_tip_zero_lift_deg",
+            s.reversed_tip_zero_lift_deg.is_some(),
+        ),
+    ] {
+        if present {
+            return Err(c.err(
+                &f(k),
+                "no reversed-flow fields with a polar profile (the polar covers ±180°)",
+                "a value",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A boomerang's mass properties as compiled (a `[mass_override]` applied).
+struct MassProperties {
+    density: f64,
+    mass_kg: f64,
+    com: Vector3<f64>,
+    axes: Matrix3<f64>,
+    moments: Vector3<f64>,
+    /// Hess's a: the farthest material from the c.m. in the plane (or the override's).
+    radius: f64,
+}
+
+/// Density, mass, c.m., principal axes and moments of the pieces and the ballast, and the
+/// radius a; checked finite, then replaced where `[mass_override]` says.
+fn compile_mass(
+    c: &Check,
+    bf: &BoomerangFile,
+    pieces2d: &[Piece2d],
+    ballast: &[geometry::Ballast],
+    mirror: bool,
+) -> Result<MassProperties, InputError> {
+    let ballast_kg: f64 = ballast.iter().map(|b| b.mass_kg).sum();
+    let density = compile_density(c, bf, ballast_kg, geometry::volume_m3(pieces2d))?;
+    let (mass, com, inertia) = geometry::mass_properties(pieces2d, density, ballast);
+    if !(mass.is_finite() && mass > 0.0 && inertia.iter().all(|x| x.is_finite())) {
+        return Err(c.err(
+            "thickness_m",
+            "a geometry whose mass properties are finite (lengths, thicknesses and ballast of a boomerang's size)",
+            format!("mass {} kg", number(mass)),
+        ));
+    }
+    let (moments, axes) = geometry::principal_axes(&inertia, mirror);
+    let radius = pieces2d
+        .iter()
+        .flat_map(|p| p.polygon.iter())
+        .map(|p| (Vector2::new(p.x, p.y) - com.xy()).norm())
+        .fold(0.0, f64::max);
+    let mut m = MassProperties {
+        density,
+        mass_kg: mass,
+        com,
+        axes,
+        moments,
+        radius,
+    };
+    if let Some(o) = &bf.mass_override {
+        let (mass, r, i) = compile_override(c, o, moments)?;
+        m.mass_kg = mass;
+        m.radius = r.unwrap_or(radius);
+        m.moments = i;
+    }
+    Ok(m)
+}
+
+/// Where the elements sit along an arm: `None` for equal strips, else Gauss–Legendre
+/// stations.
+fn element_stations(
+    c: &Check,
+    bf: &BoomerangFile,
+    n_elem: usize,
+) -> Result<Option<Vec<(f64, f64)>>, InputError> {
+    match bf.element_stations.as_deref() {
+        None | Some("equal") => Ok(None),
+        Some("gauss-legendre") => Ok(Some(gauss_legendre_stations(n_elem))),
+        Some(other) => Err(c.err(
+            "element_stations",
+            "\"equal\" or \"gauss-legendre\"",
+            format!("\"{other}\""),
+        )),
+    }
 }
 
 /// The arms of a `[v_shape]` or of `[[arms]]`, in the drawing frame, and the centre piece
@@ -870,15 +979,38 @@ fn compile_arm(
     let root = if let Some(e) = a.eccentricity_m {
         // Hess: the line passes at signed distance e from the c.m.; the arm
         // starts at the foot of the perpendicular.
-        Point2::from(-lead * c.within(&format!("{p}.eccentricity_m"), e, (-LENGTH_M.1, LENGTH_M.1), "a distance in metres")?)
+        Point2::from(
+            -lead
+                * c.within(
+                    &format!("{p}.eccentricity_m"),
+                    e,
+                    (-LENGTH_M.1, LENGTH_M.1),
+                    "a distance in metres",
+                )?,
+        )
     } else if let Some(r) = a.root_m {
         Point2::new(
-            c.within(&format!("{p}.root_m[0]"), r[0], (-LENGTH_M.1, LENGTH_M.1), "a coordinate in metres")?,
-            c.within(&format!("{p}.root_m[1]"), r[1], (-LENGTH_M.1, LENGTH_M.1), "a coordinate in metres")?,
+            c.within(
+                &format!("{p}.root_m[0]"),
+                r[0],
+                (-LENGTH_M.1, LENGTH_M.1),
+                "a coordinate in metres",
+            )?,
+            c.within(
+                &format!("{p}.root_m[1]"),
+                r[1],
+                (-LENGTH_M.1, LENGTH_M.1),
+                "a coordinate in metres",
+            )?,
         )
     } else {
         let r0 = c.non_negative(&format!("{p}.root_radius_m"), a.root_radius_m.unwrap())?;
-        c.within(&format!("{p}.root_radius_m"), r0, (0.0, LENGTH_M.1), "a radius in metres")?;
+        c.within(
+            &format!("{p}.root_radius_m"),
+            r0,
+            (0.0, LENGTH_M.1),
+            "a radius in metres",
+        )?;
         Point2::from(dir * r0)
     };
     let length = c.length(&format!("{p}.length_m"), a.length_m)?;
@@ -933,8 +1065,18 @@ fn compile_ballast(
     for (i, bl) in bf.ballast.iter().enumerate() {
         let f = |k: &str| format!("ballast[{i}].{k}");
         let p = Point2::new(
-            c.within(&f("position_m[0]"), bl.position_m[0], (-LENGTH_M.1, LENGTH_M.1), "a coordinate in metres")?,
-            c.within(&f("position_m[1]"), bl.position_m[1], (-LENGTH_M.1, LENGTH_M.1), "a coordinate in metres")?,
+            c.within(
+                &f("position_m[0]"),
+                bl.position_m[0],
+                (-LENGTH_M.1, LENGTH_M.1),
+                "a coordinate in metres",
+            )?,
+            c.within(
+                &f("position_m[1]"),
+                bl.position_m[1],
+                (-LENGTH_M.1, LENGTH_M.1),
+                "a coordinate in metres",
+            )?,
         );
         ballast.push(geometry::Ballast {
             mass_kg: c.within(&f("mass_kg"), bl.mass_kg, MASS_KG, "a mass in kg")?,
@@ -952,7 +1094,7 @@ fn compile_density(
     ballast_kg: f64,
     volume: f64,
 ) -> Result<f64, InputError> {
-    Ok(match (bf.mass_kg, bf.density_kg_m3) {
+    let density = match (bf.mass_kg, bf.density_kg_m3) {
         (Some(m), None) => {
             let m = c.within("mass_kg", m, MASS_KG, "a mass in kg")?;
             if m <= ballast_kg {
@@ -973,7 +1115,18 @@ fn compile_density(
             ))
         }
         (None, None) => return Err(c.err("mass_kg", "mass_kg or density_kg_m3", "neither")),
-    })
+    };
+    // A mass given for too small or too large a volume gives an absurd material.
+    c.within(
+        if bf.mass_kg.is_some() {
+            "mass_kg"
+        } else {
+            "density_kg_m3"
+        },
+        density,
+        DENSITY_KG_M3,
+        "a mass that, less the ballast, gives the material a density in kg/m³",
+    )
 }
 
 /// Equal spans along each arm's quarter-chord line, in body coordinates.

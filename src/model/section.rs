@@ -260,13 +260,8 @@ pub const BLEND_DEG: f64 = 5.0;
 /// AirfoilPrep's extension (Viterna–Corrigan to ±90°, the far side at 0.7 × the mirrored
 /// lift, linear to zero lift at ±180°; C_m from its centre-of-pressure model). Data that
 /// reach past ±90° must cover the whole circle and are taken as they are.
-pub fn extend(d: &PolarData, cd_max_given: f64) -> Result<Vec<[f64; 4]>, PolarFileError> {
-    let n = d.alpha_deg.len();
-    let (lo, hi) = (d.alpha_deg[0], d.alpha_deg[n - 1]);
-    let row = |k: usize| [d.alpha_deg[k], d.cl[k], d.cd[k], d.cm[k]];
-    if lo <= -180.0 + 1e-9 && hi >= 180.0 - 1e-9 {
-        return Ok((0..n).map(row).collect());
-    }
+/// Data that Viterna–Corrigan can extend: inside (−90°, 90°) and on both sides of 0°.
+fn extendable(lo: f64, hi: f64) -> Result<(), PolarFileError> {
     if hi >= 90.0 || lo <= -90.0 {
         return Err(bad(
             0,
@@ -282,6 +277,17 @@ pub fn extend(d: &PolarData, cd_max_given: f64) -> Result<Vec<[f64; 4]>, PolarFi
             format!("{lo}° … {hi}°"),
         ));
     }
+    Ok(())
+}
+
+pub fn extend(d: &PolarData, cd_max_given: f64) -> Result<Vec<[f64; 4]>, PolarFileError> {
+    let n = d.alpha_deg.len();
+    let (lo, hi) = (d.alpha_deg[0], d.alpha_deg[n - 1]);
+    let row = |k: usize| [d.alpha_deg[k], d.cl[k], d.cd[k], d.cm[k]];
+    if lo <= -180.0 + 1e-9 && hi >= 180.0 - 1e-9 {
+        return Ok((0..n).map(row).collect());
+    }
+    extendable(lo, hi)?;
     let cd_max = cd_max_given.max(d.cd.iter().copied().fold(0.0, f64::max));
     let (a_hi, cl_hi, cd_hi, cm_hi) = (hi.to_radians(), d.cl[n - 1], d.cd[n - 1], d.cm[n - 1]);
     let (a_lo, cl_lo, cd_lo) = (lo.to_radians(), d.cl[0], d.cd[0]);

@@ -3,8 +3,8 @@
 
 use super::{cols, g, Outcome, Params, Runner};
 use boomerang::aero::AeroSettings;
-use boomerang::launch::LaunchFile;
 use boomerang::ladder::{against_full_body, costs, fly_ladder, yardstick, Rung};
+use boomerang::launch::LaunchFile;
 use boomerang::models::Model;
 use boomerang::plot::Series;
 use rayon::prelude::*;
@@ -23,8 +23,7 @@ fn cases(p: &Params) -> Result<Vec<Case>, String> {
     if b.len() != s.len() {
         return Err("params.spin_rev_s: one per boomerang".into());
     }
-    Ok(b
-        .iter()
+    Ok(b.iter()
         .zip(&s)
         .flat_map(|(b, s)| {
             i.iter().map(move |i| Case {
@@ -73,7 +72,9 @@ pub(super) fn ladder(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Res
     let mut csv = String::from("case,rung,model,flight_time_s,landing_x_m,landing_y_m,step_landing_m,step_path_m,divergence_over_spread,full_body_path_spread_m\n");
     let (mut cost_rows, mut series) = (Vec::new(), Vec::new());
     for ((c, (_, _, s)), rungs) in cases.iter().zip(&runs).zip(&ladders) {
-        let rungs = rungs.as_ref().map_err(|e| format!("{}: {e}", c.boomerang))?;
+        let rungs = rungs
+            .as_ref()
+            .map_err(|e| format!("{}: {e}", c.boomerang))?;
         let name = label(c, s);
         let step = costs(rungs);
         let (spread, radius) = yardstick(rungs);
@@ -100,7 +101,10 @@ pub(super) fn ladder(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> Res
         }
         let m = |x: f64| format!("{x:.2} m");
         let mut row = vec![name.clone()];
-        row.extend(step.iter().map(|x| format!("{} / {}", m(x.landing_m), m(x.path_m))));
+        row.extend(
+            step.iter()
+                .map(|x| format!("{} / {}", m(x.landing_m), m(x.path_m))),
+        );
         row.push(format!("{} / {}", m(2.0 * radius), m(spread)));
         cost_rows.push(row);
         series.push(Series { name, points });
@@ -144,7 +148,10 @@ fn record_figures(
     let whole = step.last().map_or(f64::NAN, |x| x.landing_m);
     let rates = step.first().map_or(f64::NAN, |x| x.landing_m);
     // How much of the a → e landing gap rung (b) closes: 1 − |b − e| / |a − e|.
-    let e = rungs.last().map(|r| r.flight.landing_xy()).unwrap_or([f64::NAN; 2]);
+    let e = rungs
+        .last()
+        .map(|r| r.flight.landing_xy())
+        .unwrap_or([f64::NAN; 2]);
     let dist = |k: usize| {
         let p = rungs[k].flight.landing_xy();
         (p[0] - e[0]).hypot(p[1] - e[1])
@@ -155,7 +162,7 @@ fn record_figures(
         label(c, s).split(", inflow").next().unwrap_or(&c.boomerang),
         s.inflow,
         format_m(dist(0)),
-        format_m(2.0 * rungs.last().map_or(f64::NAN, |r| match &r.flight { boomerang::ladder::RungFlight::Phases(e) => e.centroid().1, _ => f64::NAN })),
+        format_m(2.0 * yardstick(rungs).1),
         format_m(dist(1)),
         if closed >= 0.0 {
             format!("{:.0} % of the gap closed", 100.0 * closed)
@@ -168,13 +175,16 @@ fn record_figures(
     o.fig(format!("landing_gap_closed_by_rates_{key}"), closed, "");
     o.fig(format!("whole_landing_difference_{key}"), whole, "m");
     o.fig(format!("path_spread_{key}"), spread, "m");
-    let top = rungs.iter().position(|r| r.model == Model::AveragedTop).unwrap_or(2);
+    let top = rungs
+        .iter()
+        .position(|r| r.model == Model::AveragedTop)
+        .unwrap_or(2);
     o.findings.push(format!(
         "{} (inflow {}): Hess's smoothed model lands {} from the full body's release-phase centroid (its landing cloud spans {}, path spread {}); keeping the frame rates moves it {} and leaves it {} away ({:.0} % of the gap closed); the averaged top (transverse momentum, release transient) leaves {}; the full body with I1 = I2 lands {} from the full body.",
         c.boomerang,
         s.inflow,
         format_m(dist(0)),
-        format_m(2.0 * rungs.last().map_or(f64::NAN, |r| match &r.flight { boomerang::ladder::RungFlight::Phases(e) => e.centroid().1, _ => f64::NAN })),
+        format_m(2.0 * yardstick(rungs).1),
         format_m(spread),
         format_m(rates),
         format_m(dist(1)),
@@ -193,7 +203,11 @@ fn format_m(x: f64) -> String {
 fn transient(
     _r: &Runner,
     cases: &[Case],
-    runs: &[(std::sync::Arc<boomerang::models::Compiled>, boomerang::launch::Launch, AeroSettings)],
+    runs: &[(
+        std::sync::Arc<boomerang::models::Compiled>,
+        boomerang::launch::Launch,
+        AeroSettings,
+    )],
     o: &mut Outcome,
 ) -> Result<(), String> {
     let ks = [1usize, 2, 4];
@@ -212,10 +226,18 @@ fn transient(
         let res = res?;
         let mut row = vec![label(&cases[*i], &runs[*i].2), m.to_string()];
         for (k, (t, restarted, released)) in ks.iter().zip(&res) {
-            row.push(format!("{} / {} m (from {} s)", g(*restarted), g(*released), g(*t)));
+            row.push(format!(
+                "{} / {} m (from {} s)",
+                g(*restarted),
+                g(*released),
+                g(*t)
+            ));
             if *k == 1 {
                 o.fig(
-                    format!("transient_ratio_{}_{}_{}", cases[*i].boomerang, runs[*i].2.inflow, m),
+                    format!(
+                        "transient_ratio_{}_{}_{}",
+                        cases[*i].boomerang, runs[*i].2.inflow, m
+                    ),
                     restarted / released,
                     "",
                 );

@@ -3,8 +3,8 @@
 //! controls that each change one thing (`boomerang::ladder::map_cell`).
 
 use super::{g, Outcome, Params, Runner};
-use boomerang::launch::{Launch, LaunchFile};
 use boomerang::ladder::{map_cell, MapCell};
+use boomerang::launch::{Launch, LaunchFile};
 use boomerang::models::{Compiled, Model, ModelConfig};
 use boomerang::plot;
 use boomerang::returning::best_of_grid;
@@ -149,7 +149,11 @@ pub(super) fn smoothing_map(
         draw(out, o, &rows, n_family, &chis, &inflow, &cells, phases)?;
         let paths: Vec<Vec<f64>> = cells
             .iter()
-            .map(|r| r.iter().map(|c| c.as_ref().map_or(f64::NAN, |c| c.against.path_m)).collect())
+            .map(|r| {
+                r.iter()
+                    .map(|c| c.as_ref().map_or(f64::NAN, |c| c.against.path_m))
+                    .collect()
+            })
             .collect();
         findings(o, &rows, n_family, &chis, &inflow, &grid, &paths);
     }
@@ -218,7 +222,13 @@ fn table_and_csv(
                 Ok(c) => {
                     let a = &c.against;
                     let (t0, t1) = c.full_body.flight_time_range_s();
-                    let nut = boomerang::divergence::median(c.full_body.flights.iter().map(|f| f.max_nutation_deg().unwrap_or(0.0)).collect());
+                    let nut = boomerang::divergence::median(
+                        c.full_body
+                            .flights
+                            .iter()
+                            .map(|f| f.max_nutation_deg().unwrap_or(0.0))
+                            .collect(),
+                    );
                     grid[i][k] = a.divergence_over_spread;
                     let _ = writeln!(
                         csv,
@@ -238,10 +248,19 @@ fn table_and_csv(
                         a.spread_m,
                         a.divergence_over_spread,
                     );
-                    line.push(format!("{} ({} / {} s)", g(a.divergence_over_spread), g(c.smoothed.touchdown().0), g(0.5 * (t0 + t1))));
+                    line.push(format!(
+                        "{} ({} / {} s)",
+                        g(a.divergence_over_spread),
+                        g(c.smoothed.touchdown().0),
+                        g(0.5 * (t0 + t1))
+                    ));
                 }
                 Err(e) => {
-                    let _ = writeln!(csv, "{},{inflow},{gap:.6},{ip:.6},{},,,,,,,,,,,,,,", row.label, chis[k]);
+                    let _ = writeln!(
+                        csv,
+                        "{},{inflow},{gap:.6},{ip:.6},{},,,,,,,,,,,,,,",
+                        row.label, chis[k]
+                    );
                     line.push(format!("failed: {e}"));
                 }
             }
@@ -271,14 +290,25 @@ fn draw(
 ) -> Result<(), String> {
     let values: Vec<Vec<f64>> = cells
         .iter()
-        .map(|r| r.iter().map(|c| c.as_ref().map_or(f64::NAN, |c| c.against.divergence_over_spread)).collect())
+        .map(|r| {
+            r.iter()
+                .map(|c| {
+                    c.as_ref()
+                        .map_or(f64::NAN, |c| c.against.divergence_over_spread)
+                })
+                .collect()
+        })
         .collect();
     let notes: Vec<Vec<String>> = cells
         .iter()
         .map(|r| {
             r.iter()
                 .map(|c| match c {
-                    Ok(c) => format!("{:.1}/{:.1} s", c.smoothed.touchdown().0, c.full_body.flights[0].touchdown().0),
+                    Ok(c) => format!(
+                        "{:.1}/{:.1} s",
+                        c.smoothed.touchdown().0,
+                        c.full_body.flights[0].touchdown().0
+                    ),
                     Err(_) => String::new(),
                 })
                 .collect()
@@ -286,7 +316,9 @@ fn draw(
         .collect();
     let names: Vec<String> = rows.iter().map(|r| r.label.clone()).collect();
     let file = format!("divergence-map-{inflow}.svg");
-    let title = format!("Where smoothing holds: divergence over the full body's release scatter (inflow {inflow})");
+    let title = format!(
+        "Where smoothing holds: divergence over the full body's release scatter (inflow {inflow})"
+    );
     let note = vec![format!("each cell: a returning launch at 25 m/s chosen for the row's V (controls fly their V's); the full body at {phases} release phases; value = smoothed path distance from them / their own spread (≤ 1: indistinguishable); second line: flight time smoothed / full body")];
     plot::heatmap(
         &out.join(&file),
@@ -335,7 +367,11 @@ fn findings(
     let best = cells.iter().min_by(|a, b| a.2.total_cmp(&b.2));
     let path = |i: usize| {
         boomerang::divergence::median(
-            cells_path[i].iter().copied().filter(|v| v.is_finite()).collect(),
+            cells_path[i]
+                .iter()
+                .copied()
+                .filter(|v| v.is_finite())
+                .collect(),
         )
     };
     let median = boomerang::divergence::median(cells.iter().map(|c| c.2).collect());
@@ -347,19 +383,33 @@ fn findings(
             format!(
                 "{} {} ({} m RMS)",
                 r.label,
-                s3(boomerang::divergence::median(grid[i].iter().copied().filter(|v| v.is_finite()).collect())),
+                s3(boomerang::divergence::median(
+                    grid[i].iter().copied().filter(|v| v.is_finite()).collect()
+                )),
                 s3(path(i))
             )
         })
         .collect();
-    o.fig(format!("median_divergence_over_spread_family_{inflow}"), median, "");
+    o.fig(
+        format!("median_divergence_over_spread_family_{inflow}"),
+        median,
+        "",
+    );
     // The stiff limit: the full body must tend to the ideal top, so its path distance from
     // the smoothed model falls far below the reference V's.
     if let Some(stiff) = rows.iter().position(|r| r.label.contains("inertia×")) {
         let reference = rows[stiff].launch_of;
-        o.fig(format!("stiff_over_reference_path_{inflow}"), path(stiff) / path(reference), "");
+        o.fig(
+            format!("stiff_over_reference_path_{inflow}"),
+            path(stiff) / path(reference),
+            "",
+        );
     }
-    o.fig(format!("cells_holding_family_{inflow}"), holds.len() as f64, "");
+    o.fig(
+        format!("cells_holding_family_{inflow}"),
+        holds.len() as f64,
+        "",
+    );
     o.headlines.push(format!(
         "Over the elbow family ({} V's × {} χ0 from {} to {}, each on the best-returning throw of a stated grid at 25 m/s), inflow {inflow}: the smoothed flight lies within the full body's release-phase scatter in {} of {} cells; the median cell is {} scatters away, the closest {}.",
         n_family,

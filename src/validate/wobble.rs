@@ -3,18 +3,18 @@
 //! place (spinning exactly about the 3-axis at the same mean state).
 
 use super::{cols, g, ok, parse_model, Outcome, Params, RunSpec, Runner};
-use boomerang::models::Compiled;
-use std::sync::Arc;
 use boomerang::aero::{AeroSettings, Conditions, InflowModel, ReversedLoad};
 use boomerang::flight::{Flight, Row};
 use boomerang::launch::LaunchFile;
 use boomerang::model::Boomerang;
+use boomerang::models::Compiled;
 use boomerang::plot::Series;
 use boomerang::tables::rectangle_phase_average;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::Path;
+use std::sync::Arc;
 
 /// Spin phases per revolution of the ideal-top average (midpoint rule: the flow-reversal
 /// jumps make its error O(1/n), about 5e-4 of the torque here).
@@ -133,7 +133,10 @@ fn windows(b: &Boomerang, f: &Flight, rho: f64, until_s: f64) -> Result<Vec<Wind
             ideal_with_rate_nm: across(with_rate).norm() / across(at_mid).norm() * c.norm(),
             rate_turn_deg: {
                 let (x, y) = (across(with_rate), across(at_mid));
-                (x.dot(&y) / (x.norm() * y.norm())).clamp(-1.0, 1.0).acos().to_degrees()
+                (x.dot(&y) / (x.norm() * y.norm()))
+                    .clamp(-1.0, 1.0)
+                    .acos()
+                    .to_degrees()
             },
         });
         k += n;
@@ -165,7 +168,12 @@ fn variants(r: &Runner, p: &Params) -> Result<Vec<(String, Arc<Compiled>)>, Stri
 
 /// Amplitudes of the world-frame torque ΔL/Δt at the harmonics k ω0 (k = 1, 2, 3) of the
 /// launch spin over `revolutions` whole revolutions, each over the mean torque's size.
-fn harmonics(b: &Boomerang, f: &Flight, spin_rad_s: f64, revolutions: f64) -> Result<[f64; 3], String> {
+fn harmonics(
+    b: &Boomerang,
+    f: &Flight,
+    spin_rad_s: f64,
+    revolutions: f64,
+) -> Result<[f64; 3], String> {
     let rows = &f.rows;
     let t_end = revolutions.floor() * 2.0 * PI / spin_rad_s;
     let mut sum = [[Vector3::<f64>::zeros(); 2]; 4];
@@ -182,7 +190,9 @@ fn harmonics(b: &Boomerang, f: &Flight, spin_rad_s: f64, revolutions: f64) -> Re
         n += 1;
     }
     let mean = sum[0][0].norm() / n as f64;
-    let amp = |k: usize| 2.0 * (sum[k][0].norm_squared() + sum[k][1].norm_squared()).sqrt() / n as f64 / mean;
+    let amp = |k: usize| {
+        2.0 * (sum[k][0].norm_squared() + sum[k][1].norm_squared()).sqrt() / n as f64 / mean
+    };
     Ok([amp(1), amp(2), amp(3)])
 }
 
@@ -222,11 +232,17 @@ fn phase_stats(
             let _ = writeln!(
                 csv,
                 "{n},{ph},{:.6},{:.4},{:.6e},{:.6e},{:.5},{:.3}",
-                x.t_s, x.alpha_deg, x.rigid_nm, x.ideal_nm, x.rigid_nm / x.ideal_nm, x.angle_deg
+                x.t_s,
+                x.alpha_deg,
+                x.rigid_nm,
+                x.ideal_nm,
+                x.rigid_nm / x.ideal_nm,
+                x.angle_deg
             );
         }
         let ratios: Vec<f64> = w.iter().map(|x| x.rigid_nm / x.ideal_nm).collect();
-        st.means.push(ratios.iter().sum::<f64>() / ratios.len() as f64);
+        st.means
+            .push(ratios.iter().sum::<f64>() / ratios.len() as f64);
         st.angles.extend(w.iter().map(|x| x.angle_deg));
         st.turns.extend(w.iter().map(|x| x.rate_turn_deg));
         st.rate_effect = w
@@ -282,8 +298,21 @@ pub(super) fn wobble_torque(
         let flown: Vec<&Flight> = (0..phases.len())
             .map(|q| ok(&flights[k * per + q]))
             .collect::<Result<_, _>>()?;
-        let PhaseStats { means, angles, rate_effect, turns, first } =
-            phase_stats(n, b, &flown, &phases, whole.density_kg_m3, until_s, &mut csv)?;
+        let PhaseStats {
+            means,
+            angles,
+            rate_effect,
+            turns,
+            first,
+        } = phase_stats(
+            n,
+            b,
+            &flown,
+            &phases,
+            whole.density_kg_m3,
+            until_s,
+            &mut csv,
+        )?;
         series.push(Series {
             name: n.clone(),
             points: first,
@@ -291,11 +320,21 @@ pub(super) fn wobble_torque(
         let fr = ok(&flights[k * per])?;
         let harm = harmonics(b, fr, whole.spin_rad_s, revolutions)?;
         let mean = means.iter().sum::<f64>() / means.len() as f64;
-        let (lo, hi) = means.iter().fold((f64::INFINITY, 0.0f64), |(a, c), &x| (a.min(x), c.max(x)));
+        let (lo, hi) = means
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, c), &x| (a.min(x), c.max(x)));
         let angle = angles.iter().sum::<f64>() / angles.len() as f64;
-        o.fig(format!("precession_rate_effect_{}", n.replace(' ', "_")), rate_effect, "");
+        o.fig(
+            format!("precession_rate_effect_{}", n.replace(' ', "_")),
+            rate_effect,
+            "",
+        );
         o.fig(format!("torque_ratio_{}", n.replace(' ', "_")), mean, "");
-        o.fig(format!("torque_ratio_phase_spread_{}", n.replace(' ', "_")), hi - lo, "");
+        o.fig(
+            format!("torque_ratio_phase_spread_{}", n.replace(' ', "_")),
+            hi - lo,
+            "",
+        );
         let i = b.inertia_principal_kg_m2;
         let nu = ((i.z - i.x) * (i.z - i.y) / (i.x * i.y)).sqrt();
         rows.push(vec![
@@ -303,7 +342,11 @@ pub(super) fn wobble_torque(
             g((i.y - i.x) / i.z),
             format!("{} ({}…{})", g(mean), g(lo), g(hi)),
             g(angle),
-            format!("{:.1} % / {}°", 100.0 * rate_effect, g(turns.iter().sum::<f64>() / turns.len() as f64)),
+            format!(
+                "{:.1} % / {}°",
+                100.0 * rate_effect,
+                g(turns.iter().sum::<f64>() / turns.len() as f64)
+            ),
             format!("{} / {} / {}", g(harm[0]), g(harm[1]), g(harm[2])),
             format!("{} / {}", g(nu), g(1.0 + nu)),
             g(fr.max_nutation_deg().unwrap_or(0.0)),
