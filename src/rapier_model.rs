@@ -725,6 +725,42 @@ struct Rotation<'a> {
     evals: &'a mut u64,
 }
 
+/// Each blade element's force (body frame) at its point, and the torque about the c.m.
+/// (body frame) those forces leave out of the elements' wrenches: the pitching moments and
+/// the offset of the reversed-flow load point. Applied together they carry the summed
+/// wrench of `rigid::aero_eval` at the same state. Pure.
+pub fn element_loads(
+    model: &RigidBoomerang,
+    s: &BodyState,
+    env: &Environment,
+    inflow: &InflowState,
+) -> (Vec<(Vector3<f64>, Vector3<f64>)>, Vector3<f64>) {
+    let mut residual_body = Vector3::zeros();
+    if !env.aero {
+        return (Vec::new(), residual_body);
+    }
+    let vel_air = air_velocity_body(s, env);
+    let conditions = element_conditions(model, s, env, inflow);
+    let forces = model
+        .aero
+        .elements
+        .iter()
+        .map(|el| {
+            let we = element_wrench_in(
+                el,
+                &model.aero.profiles,
+                &vel_air,
+                &s.omega_body_rad_s,
+                env.density_kg_m3,
+                &conditions,
+            );
+            residual_body += we.torque_nm - el.pos_body_m.cross(&we.force_n);
+            (we.force_n, el.pos_body_m)
+        })
+        .collect();
+    (forces, residual_body)
+}
+
 impl RapierWorld {
     /// Sets this step's forces on the body (summed, or element by element) and, in
     /// accurate mode, the true angular velocity (returned, world frame) for the contacts.
@@ -750,26 +786,16 @@ impl RapierWorld {
                 }
             }
             ForceApplication::PerElement => {
-                let vel_air = air_velocity_body(s, env);
-                if env.aero {
-                    let conditions = element_conditions(model, s, env, inflow);
-                    for el in &model.aero.elements {
-                        let we = element_wrench_in(
-                            el,
-                            &model.aero.profiles,
-                            &vel_air,
-                            &s.omega_body_rad_s,
-                            env.density_kg_m3,
-                            &conditions,
-                        );
-                        let p = s.pos_m + r.transform_vector(&el.pos_body_m);
-                        rb.add_force_at_point(
-                            to_glam(&r.transform_vector(&we.force_n)),
-                            to_glam(&p),
-                            true,
-                        );
-                    }
+                let (forces, residual_body) = element_loads(model, s, env, inflow);
+                for (force_body, point_body) in &forces {
+                    let p = s.pos_m + r.transform_vector(point_body);
+                    rb.add_force_at_point(
+                        to_glam(&r.transform_vector(force_body)),
+                        to_glam(&p),
+                        true,
+                    );
                 }
+                rb.add_torque(to_glam(&r.transform_vector(&residual_body)), true);
                 let extra = env.extra_torque_world.map(|f| f(s)).unwrap_or_default();
                 if opts.gyro == GyroMode::Accurate {
                     // Rotation is integrated here: take the element torques back out.
@@ -944,6 +970,49 @@ mod tests {
         match rw.check_enabled(0.2) {
             Err(SimError::Quarantined { t_s, .. }) => assert_eq!(t_s, 0.2),
             other => panic!("expected a quarantine error, got {other:?}"),
+        }
+    }
+
+    /// Per-element application carries the summed wrench: every inflow model and
+    /// reversed-flow load point, on a Hess-profile body and a polar body with pitching
+    /// moments, at a low spin ratio where the retreating blade meets reversed flow.
+    #[test]
+    fn element_loads_carry_the_summed_wrench() {
+        use crate::aero::{AeroSettings, ReversedLoad};
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut lf = hess_default();
+        lf.spin_rev_s = Some(6.0);
+        lf.alpha_deg = Some(8.0);
+        let l = Launch::resolve(&lf, std::path::Path::new("test")).unwrap();
+        for file in [
+            "boomerangs/hess-6402.toml",
+            "boomerangs/naca4410-xfoil.toml",
+        ] {
+            let model = RigidBoomerang::new(&Boomerang::load(&root.join(file)).unwrap());
+            let mut s = initial_state(&model, &l);
+            s.omega_body_rad_s += Vector3::new(3.0, -2.0, 0.0);
+            for inflow_model in InflowModel::ALL {
+                for reversed_load in [ReversedLoad::Leading, ReversedLoad::Upstream] {
+                    let env = Environment {
+                        settings: AeroSettings {
+                            inflow: inflow_model,
+                            reversed_load,
+                        },
+                        ..Environment::from_launch(&l, true)
+                    };
+                    let inflow = crate::rigid::initial_inflow(&model, &s, &env);
+                    let summed = aero_eval(&model, &s, &env, None, Some(&inflow)).wrench;
+                    let (forces, residual) = element_loads(&model, &s, &env, &inflow);
+                    let force: Vector3<f64> = forces.iter().map(|(f, _)| f).sum();
+                    let torque =
+                        residual + forces.iter().map(|(f, p)| p.cross(f)).sum::<Vector3<f64>>();
+                    let what = format!("{file}, {inflow_model:?}, {reversed_load:?}");
+                    let tol = 1e-12 * (1.0 + summed.force_n.norm());
+                    assert!((force - summed.force_n).norm() < tol, "{what}: force");
+                    let tol = 1e-12 * (1.0 + summed.torque_nm.norm());
+                    assert!((torque - summed.torque_nm).norm() < tol, "{what}: torque");
+                }
+            }
         }
     }
 }

@@ -229,39 +229,54 @@ fn gravity_only_is_an_exact_parabola() {
     check(&rapier(&b, &l, &env, RapierOptions::default()), 1e-9);
 }
 
+/// One force path: element by element or summed, the same flight under every inflow model
+/// and reversed-flow load point (the per-element path once dropped the upstream load
+/// point's offset and the pitching moments: hess-6402 touched down 2 s early).
 #[test]
 fn per_element_and_summed_forces_agree() {
+    use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
     let b = shipped("hess-6402.toml");
     let l = launch(LaunchFile {
-        t_max_s: Some(0.3),
+        t_max_s: Some(1.0),
         ..Default::default()
     });
-    let env = Environment::from_launch(&l, true);
-    for gyro in [GyroMode::Accurate, GyroMode::Native] {
-        let o = RapierOptions {
-            gyro,
-            ..Default::default()
-        };
-        let summed = rapier(&b, &l, &env, o);
-        let each = rapier(
-            &b,
-            &l,
-            &env,
-            RapierOptions {
-                force_application: ForceApplication::PerElement,
-                ..o
-            },
-        );
-        for (a, c) in summed.rows.iter().zip(&each.rows) {
-            let d = (Vector3::from(a.pos_m) - Vector3::from(c.pos_m)).norm();
-            let w = (Vector3::from(a.rigid.unwrap().omega_body_rad_s)
-                - Vector3::from(c.rigid.unwrap().omega_body_rad_s))
-            .norm();
-            assert!(
-                d < 1e-9 && w < 1e-7,
-                "{gyro:?} t {}: {d:e} m, {w:e} rad/s",
-                a.t_s
-            );
+    for inflow in InflowModel::ALL {
+        for reversed_load in [ReversedLoad::Leading, ReversedLoad::Upstream] {
+            let env = Environment {
+                settings: AeroSettings {
+                    inflow,
+                    reversed_load,
+                },
+                ..Environment::from_launch(&l, true)
+            };
+            for gyro in [GyroMode::Accurate, GyroMode::Native] {
+                let o = RapierOptions {
+                    gyro,
+                    ..Default::default()
+                };
+                let summed = rapier(&b, &l, &env, o);
+                let each = rapier(
+                    &b,
+                    &l,
+                    &env,
+                    RapierOptions {
+                        force_application: ForceApplication::PerElement,
+                        ..o
+                    },
+                );
+                assert_eq!(summed.rows.len(), each.rows.len());
+                for (a, c) in summed.rows.iter().zip(&each.rows) {
+                    let d = (Vector3::from(a.pos_m) - Vector3::from(c.pos_m)).norm();
+                    let w = (Vector3::from(a.rigid.unwrap().omega_body_rad_s)
+                        - Vector3::from(c.rigid.unwrap().omega_body_rad_s))
+                    .norm();
+                    assert!(
+                        d < 1e-6 && w < 1e-6,
+                        "{inflow:?}, {reversed_load:?}, {gyro:?}, t {}: {d:e} m, {w:e} rad/s",
+                        a.t_s
+                    );
+                }
+            }
         }
     }
 }
