@@ -98,7 +98,9 @@ impl LaunchFile {
                 crate::error::number_short(l.speed_m_s)
             ));
         }
-        if !(0.3..=3.0).contains(&l.density_kg_m3) {
+        if l.density_kg_m3 == 0.0 {
+            w.push("air density 0: a vacuum, so no aerodynamic loads and no induced velocity (every model flies with inflow none)".into());
+        } else if !(0.3..=3.0).contains(&l.density_kg_m3) {
             w.push(format!(
                 "air density {} kg/m³ is far from air (1.2 kg/m³)",
                 crate::error::number_short(l.density_kg_m3)

@@ -151,6 +151,48 @@ impl ModelConfig {
         b.aero_defaults.overridden(self.inflow, self.reversed_load)
     }
 
+    /// Rapier's fixed step must carry the dynamic inflow states stably: their fastest rate
+    /// at release (the loads' feedback included) times dt within RK4's stability limit on
+    /// the real axis.
+    fn check_inflow_step(&self, c: &Compiled, launch: &Launch) -> Result<(), InputError> {
+        let env = Environment {
+            settings: self.flight_settings(&c.boomerang, launch),
+            ..Environment::from_launch(launch, self.aero)
+        };
+        let l = rigid::physical_launch(&c.rigid, launch);
+        let s = rigid::initial_state(&c.rigid, &l);
+        let rate = rigid::dynamic_inflow_rate_per_s(&c.rigid, &s, &env);
+        let dt = self.rapier.dt_s;
+        if rate * dt > RK4_STEP_LIMIT || !rate.is_finite() {
+            return Err(InputError::Flag {
+                source_name: "model options".into(),
+                field: "--dt-s".into(),
+                expected: format!(
+                    "a step of at most {:.3} ms for this launch: the dynamic inflow's fastest rate is {} /s at release and RK4 is stable to rate × dt = {RK4_STEP_LIMIT}; or --inflow pitt-peters",
+                    1e3 * RK4_STEP_LIMIT / rate,
+                    crate::error::number_short(rate)
+                ),
+                got: format!("{dt}"),
+            });
+        }
+        Ok(())
+    }
+
+    /// The aerodynamic settings of one flight: in a vacuum (air density 0) the loads are
+    /// zero and induce no velocity, so the inflow is none whatever was asked (momentum
+    /// theory's balance is 0/0 there).
+    pub fn flight_settings(&self, b: &Boomerang, launch: &Launch) -> AeroSettings {
+        let s = self.settings(b);
+        if launch.density_kg_m3 == 0.0 {
+            AeroSettings {
+                inflow: InflowModel::None,
+                ..s
+            }
+        } else {
+            s
+        }
+    }
+
     /// Checks the options against the model, the boomerang and the launch.
     pub fn validate(&self, c: &Compiled, launch: &Launch) -> Result<(), InputError> {
         let err = |field: &str, expected: &str, got: String| InputError::Flag {
@@ -212,6 +254,9 @@ impl ModelConfig {
                 "a time step from 1e-6 to 0.01 s",
                 dt.to_string(),
             ));
+        }
+        if self.model == Model::Rapier {
+            self.check_inflow_step(c, launch)?;
         }
         // Every run is bounded: Rapier's steps up front, as the adaptive models' evaluations.
         let steps = (launch.t_max_s + self.rapier.after_landing_s) / dt;
@@ -303,6 +348,13 @@ fn once_per_setting(
         })
 }
 
+/// The largest (fastest inflow rate × dt) a Rapier flight may start with: RK4's stability
+/// limit on the negative real axis (the root of 1 + z + z²/2 + z³/6 + z⁴/24 = ±1 at
+/// z ≈ −2.785). Measured on hess-6402's default launch (rate 403 /s at release): rate × dt
+/// 2.42 (6 ms) flies, 2.82 (7 ms) flies off by 0.25 s in its first contact, 3.23 (8 ms) goes
+/// non-finite at 0.07 s.
+pub const RK4_STEP_LIMIT: f64 = 2.785;
+
 /// A boomerang compiled once for many flights.
 #[derive(Debug)]
 pub struct Compiled {
@@ -374,7 +426,7 @@ impl std::ops::Deref for Compiled {
 pub fn fly(c: &Compiled, launch: &Launch, cfg: &ModelConfig) -> Result<Flight, Error> {
     cfg.validate(c, launch)?;
     let b = &c.boomerang;
-    let settings = cfg.settings(b);
+    let settings = cfg.flight_settings(b, launch);
     let env = Environment {
         settings,
         extra_torque_world: cfg.extra_torque_world,

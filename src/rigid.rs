@@ -246,6 +246,35 @@ fn conditions_in_modes(
     }
 }
 
+/// The fastest rate (1/s) of the dynamic inflow states at a state, the loads' feedback
+/// included: the largest eigenvalue modulus of ∂(dv/dt)/∂v (central differences about the
+/// quasi-steady balance). A fixed step integrates the states stably only while this rate
+/// times the step stays inside RK4's stability region (2.78 on the real axis). 0 without
+/// dynamic inflow.
+pub fn dynamic_inflow_rate_per_s(b: &RigidBoomerang, s: &BodyState, env: &Environment) -> f64 {
+    if !env.aero || env.settings.inflow != InflowModel::PittPetersDynamic {
+        return 0.0;
+    }
+    let v0 = initial_inflow(b, s, env).to_array();
+    let scale = v0.iter().fold(1e-3_f64, |m, x| m.max(x.abs()));
+    let h = 1e-6 * scale;
+    let rate = |v: [f64; 3]| -> Vector3<f64> {
+        let st = InflowState::from_array(v);
+        Vector3::from(aero_eval(b, s, env, None, Some(&st)).inflow_rate.to_array())
+    };
+    let mut jac = nalgebra::Matrix3::zeros();
+    for j in 0..3 {
+        let (mut up, mut down) = (v0, v0);
+        up[j] += h;
+        down[j] -= h;
+        jac.set_column(j, &((rate(up) - rate(down)) / (2.0 * h)));
+    }
+    jac.complex_eigenvalues()
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max)
+}
+
 /// The quasi-steady Pitt–Peters inflow at a state: where the dynamic states start.
 pub fn initial_inflow(b: &RigidBoomerang, s: &BodyState, env: &Environment) -> InflowState {
     if !env.aero {

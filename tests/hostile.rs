@@ -293,8 +293,8 @@ fn a_closed_stdout_ends_quietly() {
 }
 
 /// Rapier had no step budget (`--gravity-m-s2 0 --t-max-s 3600` took 83 s, 5.7 h at
-/// `--dt-s 1e-6`); the bound is now checked before anything flies. A NaN from a step too
-/// long names dt.
+/// `--dt-s 1e-6`); the bound is now checked before anything flies. A step too long for
+/// the dynamic inflow is refused before it flies.
 #[test]
 fn rapier_runs_are_bounded_and_a_blow_up_names_dt() {
     let o = bin(&[
@@ -309,6 +309,24 @@ fn rapier_runs_are_bounded_and_a_blow_up_names_dt() {
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("Rapier steps"), "{}", text(&o));
+    // Measured: at dt 0.01 and 0.008 s the dynamic inflow went non-finite at t = 0.07 s
+    // (exit 1); the step is now refused up front, naming the limit.
+    for dt in ["0.01", "0.008"] {
+        let o = bin(&[
+            "fly",
+            "boomerangs/hess-6402.toml",
+            "--model",
+            "rapier",
+            "--dt-s",
+            dt,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+        assert!(
+            text(&o).contains("--dt-s") && text(&o).contains("dynamic inflow"),
+            "{}",
+            text(&o)
+        );
+    }
     let o = bin(&[
         "fly",
         "boomerangs/hess-6402.toml",
@@ -316,10 +334,10 @@ fn rapier_runs_are_bounded_and_a_blow_up_names_dt() {
         "rapier",
         "--dt-s",
         "0.01",
+        "--inflow",
+        "pitt-peters",
     ]);
-    // Measured: at dt 0.01 s the step goes non-finite at t = 0.07 s.
-    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
-    assert!(text(&o).contains("--dt-s"), "{}", text(&o));
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
 }
 
 /// Finite but absurd geometry used to panic in the Rapier adapter ("validated pieces have
@@ -429,4 +447,42 @@ fn an_impossible_polar_fails_quickly_naming_the_file() {
     assert!(text(&o).contains("huge.csv"), "{}", text(&o));
     // Generous for a loaded machine: it took minutes before, about a second now.
     assert!(t0.elapsed().as_secs() < 60, "{:?}", t0.elapsed());
+}
+
+/// Air density 0 was accepted, but the full body could fly it only with `--inflow none`
+/// (the quasi-steady balances blamed the vortex-ring state, the dynamic one went
+/// non-finite in `rigid` and hung in `rapier`). A vacuum has no loads to induce a
+/// velocity: every model and inflow option flies it, to the same ballistic landing.
+#[test]
+fn a_vacuum_flies_in_every_model_and_inflow() {
+    let mut landing: Option<String> = None;
+    for model in ["rigid", "rapier"] {
+        for inflow in ["none", "pitt-peters", "pitt-peters-dynamic"] {
+            let mut args = vec![
+                "fly",
+                "boomerangs/hess-6402.toml",
+                "--model",
+                model,
+                "--inflow",
+                inflow,
+                "--density-kg-m3",
+                "0",
+            ];
+            if model == "rapier" {
+                args.extend(["--after-landing-s", "0"]);
+            }
+            let o = bin(&args);
+            let t = text(&o);
+            assert_eq!(o.status.code(), Some(0), "{model} {inflow}: {t}");
+            assert!(t.contains("a vacuum"), "{model} {inflow}: {t}");
+            // The flight is the same whatever inflow was asked.
+            if model == "rigid" {
+                let line = t.lines().find(|l| l.starts_with("landing point")).unwrap();
+                match &landing {
+                    None => landing = Some(line.to_string()),
+                    Some(first) => assert_eq!(first, line, "{inflow}"),
+                }
+            }
+        }
+    }
 }

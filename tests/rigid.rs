@@ -854,3 +854,42 @@ fn rapier_free_flight_rk4_lands_closer_than_the_leapfrog() {
         "Rapier went on after the contact"
     );
 }
+
+/// The dynamic inflow's fastest rate predicts Rapier's step limit: with rate × dt below
+/// RK4's real-axis limit (2.785) the flight is finite, above it the states blow up (the
+/// check `ModelConfig::validate` makes, bypassed here by flying Rapier directly).
+#[test]
+fn the_inflow_rate_predicts_the_unstable_step() {
+    use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
+    use boomerang::models::RK4_STEP_LIMIT;
+    let b = shipped("hess-6402.toml");
+    let l = launch(LaunchFile {
+        t_max_s: Some(0.5),
+        ..Default::default()
+    });
+    let env = Environment {
+        settings: AeroSettings {
+            inflow: InflowModel::PittPetersDynamic,
+            reversed_load: ReversedLoad::Upstream,
+        },
+        ..Environment::from_launch(&l, true)
+    };
+    let rb = RigidBoomerang::new(&b);
+    let s = boomerang::rigid::initial_state(&rb, &boomerang::rigid::physical_launch(&rb, &l));
+    let rate = boomerang::rigid::dynamic_inflow_rate_per_s(&rb, &s, &env);
+    let limit_s = RK4_STEP_LIMIT / rate;
+    for (factor, finite) in [(0.85, true), (1.15, false)] {
+        let o = RapierOptions {
+            dt_s: factor * limit_s,
+            ..Default::default()
+        };
+        let flown = rapier_model::fly(&b, &l, &env, &o);
+        assert_eq!(
+            flown.is_ok(),
+            finite,
+            "dt {:e} s = {factor} × the predicted limit {limit_s:e} s (rate {rate} /s): {:?}",
+            o.dt_s,
+            flown.err()
+        );
+    }
+}
