@@ -69,46 +69,76 @@ fn rows(r: &Runner, p: &Params) -> Result<(Vec<MapRow>, usize), String> {
     Ok((out, family.len()))
 }
 
-/// The returning launch of a boomerang at χ0: the candidate (θ, ψ) at `speed` whose rigid
-/// flight (its defaults, phase 0) comes back best, at least `min_range` out.
+/// Candidate launches at spin ratio `chi` for boomerang radius `radius_m`: every
+/// (speed, θ, ψ, α) combination of the lists given.
+fn candidates(
+    r: &Runner,
+    chi: f64,
+    radius_m: f64,
+    grid: [&[f64]; 4],
+) -> Result<Vec<Launch>, String> {
+    let mut out = Vec::new();
+    for &v in grid[0] {
+        for &t in grid[1] {
+            for &s in grid[2] {
+                for &a in grid[3] {
+                    out.push(r.launch(LaunchFile {
+                        spin_rev_s: Some(chi * v / (2.0 * PI * radius_m)),
+                        speed_m_s: Some(v),
+                        theta_deg: Some(t),
+                        psi_deg: Some(s),
+                        alpha_deg: Some(a),
+                        ..Default::default()
+                    })?);
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The returning launch of a boomerang at χ0, by two grids whose rigid flights (its
+/// defaults, phase 0) come back best, at least `min_range` out: speed × ψ at the middle θ
+/// and α = 0, then θ × α at that speed and ψ. Returns the launch and its closest pass.
 fn select_launches(
     r: &Runner,
     p: &Params,
     rows: &[MapRow],
     n_family: usize,
     chis: &[f64],
-) -> Result<Vec<Vec<Launch>>, String> {
-    let (speed, min_range) = (p.f("speed_m_s")?, p.f("min_range_m")?);
-    let (thetas, psis) = (p.fs("theta_deg")?, p.fs("psi_deg")?);
+) -> Result<Vec<Vec<(Launch, f64)>>, String> {
+    let min_range = p.f("min_range_m")?;
+    let (speeds, thetas) = (p.fs("speeds_m_s")?, p.fs("theta_deg")?);
+    let (psis, alphas) = (p.fs("psi_deg")?, p.fs("alpha_deg")?);
+    let theta_mid = [*thetas
+        .get(thetas.len() / 2)
+        .ok_or("params.theta_deg: empty")?];
     let jobs: Vec<(usize, f64)> = (0..n_family)
         .flat_map(|i| chis.iter().map(move |&c| (i, c)))
         .collect();
-    r.pb.inc_length((jobs.len() * thetas.len() * psis.len()) as u64);
-    let picked: Vec<Result<Launch, String>> = jobs
+    let per_job = speeds.len() * psis.len() + thetas.len() * alphas.len();
+    r.pb.inc_length((jobs.len() * per_job) as u64);
+    let cfg = ModelConfig {
+        rtol: Some(p.f("rigid_rtol")?),
+        ..ModelConfig::new(Model::Rigid)
+    };
+    let picked: Vec<Result<(Launch, f64), String>> = jobs
         .par_iter()
         .map(|&(i, chi)| {
             let b = &rows[i].b;
-            let spin = chi * speed / (2.0 * PI * b.radius_m);
-            let mut cands = Vec::new();
-            for &t in &thetas {
-                for &s in &psis {
-                    cands.push(r.launch(LaunchFile {
-                        spin_rev_s: Some(spin),
-                        speed_m_s: Some(speed),
-                        theta_deg: Some(t),
-                        psi_deg: Some(s),
-                        ..Default::default()
-                    })?);
-                }
-            }
-            let cfg = ModelConfig {
-                rtol: Some(p.f("rigid_rtol")?),
-                ..ModelConfig::new(Model::Rigid)
+            let best = |c: &[Launch]| {
+                let x = best_of_grid(b, c, &cfg, min_range)
+                    .map_err(|e| format!("{}: {e}", rows[i].label));
+                r.pb.inc(c.len() as u64);
+                x
             };
-            let best = best_of_grid(b, &cands, &cfg, min_range)
-                .map_err(|e| format!("{}: {e}", rows[i].label))?;
-            r.pb.inc(cands.len() as u64);
-            Ok(cands[best.0].clone())
+            let first = candidates(r, chi, b.radius_m, [&speeds, &theta_mid, &psis, &[0.0]])?;
+            let l = &first[best(&first)?.0];
+            let speed = [l.speed_m_s];
+            let psi = [l.psi_rad.to_degrees()];
+            let second = candidates(r, chi, b.radius_m, [&speed, &thetas, &psi, &alphas])?;
+            let (k, flight) = best(&second)?;
+            Ok((second[k].clone(), flight.closest_return().1))
         })
         .collect();
     let mut out = vec![Vec::new(); n_family];
@@ -127,22 +157,30 @@ pub(super) fn smoothing_map(
     let chis = p.fs("chi0")?;
     let phases = p.f("release_phases")? as usize;
     let (rows, n_family) = rows(r, p)?;
-    let launches = select_launches(r, p, &rows, n_family, &chis)?;
+    let picked = select_launches(r, p, &rows, n_family, &chis)?;
     let mut csv = String::from("boomerang,inflow,inertia_gap,in_plane_gap,chi0,spin_rev_s,speed_m_s,theta_deg,psi_deg,t_smoothed_s,t_rigid_min_s,t_rigid_max_s,rigid_closest_return_m,landing_from_centroid_m,cloud_radius_m,path_rms_m,path_spread_m,divergence_over_spread,max_nutation_deg\n");
-    let mut launch_csv = String::from("boomerang,chi0,spin_rev_s,speed_m_s,theta_deg,psi_deg\n");
+    let mut launch_csv = String::from(
+        "boomerang,chi0,spin_rev_s,speed_m_s,theta_deg,psi_deg,alpha_deg,closest_return_m\n",
+    );
     for (i, row) in rows.iter().enumerate().take(n_family) {
-        for (l, chi) in launches[i].iter().zip(&chis) {
+        for ((l, closest_m), chi) in picked[i].iter().zip(&chis) {
             let _ = writeln!(
                 launch_csv,
-                "{},{chi},{:.6},{},{},{}",
+                "{},{chi},{:.6},{},{},{},{},{closest_m:.4}",
                 row.label,
                 l.spin_rad_s / (2.0 * PI),
                 l.speed_m_s,
                 l.theta_rad.to_degrees().round(),
-                l.psi_rad.to_degrees().round()
+                l.psi_rad.to_degrees().round(),
+                l.alpha_rad.to_degrees().round()
             );
         }
     }
+    let returns = returns_headline(&picked, p.f("min_range_m")?);
+    let launches: Vec<Vec<Launch>> = picked
+        .into_iter()
+        .map(|v| v.into_iter().map(|(l, _)| l).collect())
+        .collect();
     for inflow in p.ss("inflows")? {
         let cells = fly_cells(r, &rows, &launches, &inflow, phases, p.f("rigid_rtol")?)?;
         let grid = table_and_csv(o, &rows, &chis, &launches, &inflow, &cells, &mut csv)?;
@@ -157,9 +195,25 @@ pub(super) fn smoothing_map(
             .collect();
         findings(o, &rows, n_family, &chis, &inflow, &grid, &paths);
     }
+    o.headlines.push(returns);
     o.csvs.push(("map.csv".into(), csv));
     o.csvs.push(("map-launches.csv".into(), launch_csv));
     Ok(())
+}
+
+/// How close the chosen launches come back: the measure of "returning" the map rests on.
+fn returns_headline(picked: &[Vec<(Launch, f64)>], min_range_m: f64) -> String {
+    let mut closest: Vec<f64> = picked.iter().flatten().map(|(_, m)| *m).collect();
+    closest.sort_by(f64::total_cmp);
+    let within = |d: f64| closest.iter().filter(|m| **m <= d).count();
+    format!(
+        "The map's launches (the best of its grid for each elbow angle and χ0, at least {} m out) pass the thrower at a median {} m on their way back; {} of {} within 5 m and {} within 10 m.",
+        min_range_m,
+        s3(boomerang::divergence::median(closest.clone())),
+        within(5.0),
+        closest.len(),
+        within(10.0)
+    )
 }
 
 type Cells = Vec<Vec<Result<MapCell, String>>>;
@@ -319,7 +373,7 @@ fn draw(
     let title = format!(
         "Where smoothing holds: divergence over the full body's release scatter (inflow {inflow})"
     );
-    let note = vec![format!("each cell: a returning launch at 25 m/s chosen for the row's V (controls fly their V's); the full body at {phases} release phases; value = smoothed path distance from them / their own spread (≤ 1: indistinguishable); second line: flight time smoothed / full body")];
+    let note = vec![format!("each cell: the best-returning launch of the grid chosen for the row's V (controls fly their V's); the full body at {phases} release phases; value = smoothed path distance from them / their own spread (≤ 1: indistinguishable); second line: flight time smoothed / full body")];
     plot::heatmap(
         &out.join(&file),
         &plot::Heatmap {
@@ -411,7 +465,7 @@ fn findings(
         "",
     );
     o.headlines.push(format!(
-        "Over the elbow family ({} V's × {} χ0 from {} to {}, each on the best-returning throw of a stated grid at 25 m/s), inflow {inflow}: the smoothed flight lies within the full body's release-phase scatter in {} of {} cells; the median cell is {} scatters away, the closest {}.",
+        "Over the elbow family ({} V's × {} χ0 from {} to {}, each on the best-returning throw of the grid in Method), inflow {inflow}: the smoothed flight lies within the full body's release-phase scatter in {} of {} cells; the median cell is {} scatters away, the closest {}.",
         n_family,
         chis.len(),
         chis.first().copied().unwrap_or(f64::NAN),
