@@ -67,8 +67,16 @@ impl InputError {
             file: file.to_path_buf(),
             field: field.into(),
             expected: expected.into(),
-            got: got.to_string(),
+            got: plain_got(got.to_string()),
         }
+    }
+}
+
+/// A number written out in full (1e300 as 301 digits) is given in exponent form, exactly.
+fn plain_got(got: String) -> String {
+    match got.parse::<f64>() {
+        Ok(x) if got.len() > 16 => format!("{x:e}"),
+        _ => got,
     }
 }
 

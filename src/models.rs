@@ -163,7 +163,14 @@ impl ModelConfig {
         let s = rigid::initial_state(&c.rigid, &l);
         let rate = rigid::dynamic_inflow_rate_per_s(&c.rigid, &s, &env);
         let dt = self.rapier.dt_s;
-        if rate * dt > RK4_STEP_LIMIT || !rate.is_finite() {
+        if !rate.is_finite() {
+            return Err(err_flag(
+                "--inflow",
+                "loads at release from which the dynamic inflow's rate can be found; they are not finite (check the section data), or use --inflow none",
+                format!("{}", self.flight_settings(&c.boomerang, launch).inflow),
+            ));
+        }
+        if rate * dt > RK4_STEP_LIMIT {
             return Err(InputError::Flag {
                 source_name: "model options".into(),
                 field: "--dt-s".into(),
@@ -253,6 +260,24 @@ impl ModelConfig {
                 "--dt-s",
                 "a time step from 1e-6 to 0.01 s",
                 dt.to_string(),
+            ));
+        }
+        // Blade-element loads from incompressible sections hold well below the speed of
+        // sound; past it nothing here is physics (and 1e300 rev/s overflows the loads).
+        let tip_m_s = launch.speed_m_s + launch.spin_rad_s * c.radius_m;
+        if !(tip_m_s <= SPEED_OF_SOUND_M_S) {
+            return Err(err(
+                "spin_rev_s",
+                &format!(
+                    "a blade-tip air speed (speed + spin × radius, with a = {} m) below the speed of sound, {SPEED_OF_SOUND_M_S} m/s",
+                    crate::error::number_short(c.radius_m)
+                ),
+                format!(
+                    "{} m/s at {} rev/s and {} m/s",
+                    crate::error::number_short(tip_m_s),
+                    crate::error::number_short(launch.spin_rad_s / std::f64::consts::TAU),
+                    crate::error::number_short(launch.speed_m_s)
+                ),
             ));
         }
         if self.model == Model::Rapier {
@@ -346,6 +371,19 @@ fn once_per_setting(
             at: at.into(),
             what,
         })
+}
+
+/// The speed of sound in air at 15 °C (ISA sea level, 340.3 m/s): no blade may meet air
+/// faster.
+pub const SPEED_OF_SOUND_M_S: f64 = 340.0;
+
+fn err_flag(field: &str, expected: &str, got: String) -> InputError {
+    InputError::Flag {
+        source_name: "model options".into(),
+        field: field.into(),
+        expected: expected.into(),
+        got,
+    }
 }
 
 /// The largest (fastest inflow rate × dt) a Rapier flight may start with: RK4's stability

@@ -333,6 +333,38 @@ fn rotate_rk4(
     )
 }
 
+/// The loads at a step start must be finite; with a quasi-steady inflow a non-finite load
+/// is the momentum balance failing (as `rigid` reports it), not the step.
+fn check_loads(t_s: f64, env: &Environment, w: &Wrench) -> Result<(), SimError> {
+    let finite = w
+        .force_n
+        .iter()
+        .chain(w.torque_nm.iter())
+        .all(|x| x.is_finite());
+    if !finite && crate::rigid::quasi_steady_inflow(env) {
+        return Err(crate::rigid::balance_error(
+            env,
+            t_s,
+            "the aerodynamic load non-finite",
+        ));
+    }
+    check_finite(t_s, "the aerodynamic force", &w.force_n)?;
+    check_finite(t_s, "the aerodynamic torque", &w.torque_nm)
+}
+
+/// The angular velocity after the rotation's RK4 stages: with a quasi-steady inflow a
+/// non-finite one is, almost always, a stage where the momentum balance failed.
+fn check_omega(t_s: f64, env: &Environment, v: &Vector3<f64>) -> Result<(), SimError> {
+    if !v.iter().all(|x| x.is_finite()) && crate::rigid::quasi_steady_inflow(env) {
+        return Err(crate::rigid::balance_error(
+            env,
+            t_s,
+            "the body angular velocity non-finite after the step's RK4 stages; if the balance holds at every state, the step was too long: try a smaller --dt-s",
+        ));
+    }
+    check_finite(t_s, "the body angular velocity", v)
+}
+
 fn check_finite(t_s: f64, what: &str, v: &Vector3<f64>) -> Result<(), SimError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
@@ -393,8 +425,7 @@ pub fn fly_compiled(
             evals += 1;
             aero_eval(model, &s, env, None, Some(&inflow))
         };
-        check_finite(t, "the aerodynamic force", &e1.wrench.force_n)?;
-        check_finite(t, "the aerodynamic torque", &e1.wrench.torque_nm)?;
+        check_loads(t, env, &e1.wrench)?;
         let acc = s.attitude.transform_vector(&e1.wrench.force_n) / model.mass_kg + gravity;
         // Free flight by RK4 until a step would end within CONTACT_SHAPES_MARGIN_M of the
         // ground; from that step on (a step or two before the first contact) Rapier's
@@ -412,7 +443,7 @@ pub fn fly_compiled(
             // own step would only move it).
             (s, inflow) = (s1, inflow1);
             check_finite(t + h, "the position", &s.pos_m)?;
-            check_finite(t + h, "the body angular velocity", &s.omega_body_rad_s)?;
+            check_omega(t + h, env, &s.omega_body_rad_s)?;
             rw.place(&s);
             in_free_flight = true;
             step += 1;
@@ -644,7 +675,7 @@ fn start_flight(
         InflowState::default()
     };
     let e0 = aero_eval(model, &s, env, None, Some(&inflow));
-    check_finite(0.0, "the aerodynamic force", &e0.wrench.force_n)?;
+    check_loads(0.0, env, &e0.wrench)?;
     let gravity = Vector3::new(0.0, 0.0, -env.gravity_m_s2);
     let acc = s.attitude.transform_vector(&e0.wrench.force_n) / model.mass_kg + gravity;
     if opts.gyro == GyroMode::Accurate {
@@ -873,7 +904,7 @@ impl RapierWorld {
                 st.s.vel_m_s = linvel;
             }
         }
-        check_finite(t1, "the body angular velocity", &st.s.omega_body_rad_s)?;
+        check_omega(t1, st.env, &st.s.omega_body_rad_s)?;
         Ok((linvel, omega_after_impulse))
     }
 }

@@ -269,6 +269,10 @@ pub fn dynamic_inflow_rate_per_s(b: &RigidBoomerang, s: &BodyState, env: &Enviro
         down[j] -= h;
         jac.set_column(j, &((rate(up) - rate(down)) / (2.0 * h)));
     }
+    if !jac.iter().all(|x| x.is_finite()) {
+        // (An eigen-solver on non-finite entries need not end.)
+        return f64::NAN;
+    }
     jac.complex_eigenvalues()
         .iter()
         .map(|l| l.norm())
@@ -556,23 +560,33 @@ fn first_switch<const N: usize>(
     switch
 }
 
+/// Whether the inflow is balanced against the instantaneous loads (momentum theory).
+pub fn quasi_steady_inflow(env: &Environment) -> bool {
+    env.aero
+        && matches!(
+            env.settings.inflow,
+            InflowModel::Uniform | InflowModel::Linear | InflowModel::PittPeters
+        )
+}
+
+/// A quasi-steady momentum balance without solution at `t_s` (`detail`: what went
+/// non-finite), in the words every full-body model uses.
+pub fn balance_error(env: &Environment, t_s: f64, detail: &str) -> SimError {
+    SimError::Inflow {
+        at: format!("at t = {t_s:.6} s"),
+        what: format!(
+            "the {} momentum balance has no solution against the instantaneous loads ({detail}); momentum theory has none in the vortex-ring state (descent through the disk): use --inflow pitt-peters-dynamic, which has no such limit",
+            env.settings.inflow
+        ),
+    }
+}
+
 /// Why a step of the reference integrator failed: a non-finite derivative (with the
 /// quasi-steady inflow: a momentum balance without solution), else step-size underflow.
 fn step_error(env: &Environment, bad: Option<(f64, usize)>, t_s: f64, h_s: f64) -> SimError {
     match bad {
-        Some((t, i))
-            if matches!(
-                env.settings.inflow,
-                InflowModel::Uniform | InflowModel::Linear | InflowModel::PittPeters
-            ) =>
-        {
-            SimError::Inflow {
-                at: format!("at t = {t:.6} s"),
-                what: format!(
-                    "the {} momentum balance has no solution against the instantaneous loads (state component {i} non-finite); momentum theory has none in the vortex-ring state (descent through the disk): use --inflow pitt-peters-dynamic, which has no such limit",
-                    env.settings.inflow
-                ),
-            }
+        Some((t, i)) if quasi_steady_inflow(env) => {
+            balance_error(env, t, &format!("state component {i} non-finite"))
         }
         Some((t, i)) => SimError::NonFinite {
             t_s: t,

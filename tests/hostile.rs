@@ -486,3 +486,27 @@ fn a_vacuum_flies_in_every_model_and_inflow() {
         }
     }
 }
+
+/// A quasi-steady balance without solution (the vortex-ring state: a slow throw falling
+/// through its disk) is named as such by both full-body models; `rapier` used to report
+/// "the body angular velocity is [NaN, NaN, NaN]" and suggest a smaller step.
+#[test]
+fn the_vortex_ring_state_is_named_in_both_full_body_models() {
+    for model in ["rigid", "rapier"] {
+        let o = bin(&[
+            "fly",
+            "boomerangs/hess-6402.toml",
+            "--model",
+            model,
+            "--inflow",
+            "pitt-peters",
+            "--alpha-deg",
+            "80",
+            "--speed-m-s",
+            "5",
+        ]);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{model}: {t}");
+        assert!(t.contains("vortex-ring state"), "{model}: {t}");
+    }
+}

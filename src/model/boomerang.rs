@@ -129,6 +129,9 @@ impl Boomerang {
 const LENGTH_M: (f64, f64) = (1e-4, 5.0);
 const MASS_KG: (f64, f64) = (1e-6, 100.0);
 const DENSITY_KG_M3: (f64, f64) = (1.0, 3e4);
+/// The largest section coefficient in size a profile may give (a flat plate across the
+/// flow has C_D ≈ 2; 1000 leaves room for any table while keeping the loads finite).
+const MAX_COEFFICIENT: f64 = 1e3;
 
 struct Check<'a> {
     file: &'a Path,
@@ -188,6 +191,19 @@ impl Check<'_> {
             Err(self.err(field, "a finite number", number(x)))
         }
     }
+    /// A section coefficient (or its slope per degree): finite and below
+    /// `MAX_COEFFICIENT` in size, as the polar files' extended coefficients must be.
+    fn coefficient(&self, field: &str, x: f64) -> Result<f64, InputError> {
+        if x.is_finite() && x.abs() <= MAX_COEFFICIENT {
+            Ok(x)
+        } else {
+            Err(self.err(
+                field,
+                &format!("a finite coefficient of at most {MAX_COEFFICIENT} in size"),
+                number(x),
+            ))
+        }
+    }
     fn non_negative(&self, field: &str, x: f64) -> Result<f64, InputError> {
         if x.is_finite() && x >= 0.0 {
             Ok(x)
@@ -217,8 +233,16 @@ fn compile_profile(c: &Check, name: &str, p: &ProfileFile) -> Result<Profile, In
             drag_slope_per_deg,
         } => {
             let slope = c.positive(&f("lift_slope_per_deg"), *lift_slope_per_deg)?;
-            for (k, v) in [("cl1", cl1), ("cl2", cl2), ("cl3", cl3), ("cl4", cl4)] {
-                c.finite(&f(k), *v)?;
+            c.coefficient(&f("lift_slope_per_deg"), slope)?;
+            for (k, v) in [
+                ("cl1", cl1),
+                ("cl2", cl2),
+                ("cl3", cl3),
+                ("cl4", cl4),
+                ("cd_min", cd_min),
+                ("drag_slope_per_deg", drag_slope_per_deg),
+            ] {
+                c.coefficient(&f(k), *v)?;
             }
             if cl1 >= cl2 {
                 return Err(c.err(&f("cl2"), "CL2 (maximum lift) greater than CL1", cl2));
@@ -473,10 +497,10 @@ fn check_extended(
     points: &[[f64; 4]],
     data_err: &dyn Fn(usize, String, String) -> InputError,
 ) -> Result<(), InputError> {
-    match points
-        .iter()
-        .find(|p| p.iter().any(|x| !x.is_finite() || x.abs() > 1e3))
-    {
+    match points.iter().find(|p| {
+        p.iter()
+            .any(|x| !x.is_finite() || x.abs() > MAX_COEFFICIENT)
+    }) {
         Some(p) => Err(data_err(
             0,
             "coefficients that are finite and below 1000 in size once extended to ±180°".into(),
