@@ -27,6 +27,7 @@ pub mod rigid;
 pub mod search;
 pub mod smoothed;
 pub mod spline;
+pub mod stability;
 pub mod tables;
 pub mod trim;
 pub mod vassberg;

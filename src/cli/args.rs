@@ -29,6 +29,36 @@ pub(super) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Floquet analysis of the wobble: the multipliers of the spinning body's attitude
+    /// motion over one revolution at frozen flight conditions (growth per revolution and
+    /// frequency of each mode).
+    Stability {
+        /// Boomerang description file (TOML).
+        file: PathBuf,
+        /// Reduced spins Ω = ωa/v, comma-separated.
+        #[arg(
+            long,
+            value_delimiter = ',',
+            default_value = "1.0",
+            allow_hyphen_values = true
+        )]
+        reduced_spin: Vec<f64>,
+        /// Angles of incidence, degrees, comma-separated (default: the trim angle of
+        /// Vassberg's closed forms at each Ω, else 0).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        alpha_deg: Vec<f64>,
+        /// Air speed, m/s (Hess's default launch: 28).
+        #[arg(long, default_value_t = 28.0, allow_hyphen_values = true)]
+        speed_m_s: f64,
+        /// Write every mode as CSV here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Plot the largest growth per revolution against Ω, one line per α (.svg or .png).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        #[command(flatten)]
+        aero: AeroFlags,
+    },
     /// A section profile exactly as the models use it: CL, CD, CM every degree from −180°
     /// to 180° (CSV alpha_deg,cl,cd,cm).
     Polar {

@@ -6,6 +6,7 @@ mod args;
 mod bench;
 mod commands;
 mod ensembles;
+mod stability;
 
 use args::{Cli, Command};
 use boomerang::Error;
@@ -23,6 +24,23 @@ pub fn run() -> i32 {
     };
     let result = match cli.command {
         Command::Inspect { file, json } => inspect(&file, json),
+        Command::Stability {
+            file,
+            reduced_spin,
+            alpha_deg,
+            speed_m_s,
+            out,
+            plot,
+            aero,
+        } => stability::run(&stability::Request {
+            file: &file,
+            reduced_spins: &reduced_spin,
+            alphas_deg: &alpha_deg,
+            speed_m_s,
+            out: out.as_deref(),
+            plot: plot.as_deref(),
+            aero: &aero,
+        }),
         Command::Polar {
             file,
             profile,

@@ -1,0 +1,121 @@
+//! The Floquet analysis of the wobble (`boomerang::stability`) against closed forms and
+//! against the simulated motion it linearises.
+
+mod common;
+use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
+use boomerang::rigid::{Environment, RigidBoomerang};
+use boomerang::stability::{self, Condition};
+use common::{bin, shipped, text};
+use nalgebra::Complex;
+
+fn env(aero: bool, inflow: InflowModel) -> Environment {
+    Environment {
+        gravity_m_s2: 0.0,
+        density_kg_m3: boomerang::RHO_AIR_KG_M3,
+        wind: boomerang::launch::Wind {
+            speed_m_s: 0.0,
+            gradient_per_s: 0.0,
+            direction_rad: 0.0,
+        },
+        aero,
+        settings: AeroSettings {
+            inflow,
+            reversed_load: ReversedLoad::Upstream,
+        },
+        extra_torque_world: None,
+    }
+}
+
+fn condition(reduced_spin: f64, alpha_deg: f64) -> Condition {
+    Condition {
+        speed_m_s: 28.0,
+        alpha_rad: alpha_deg.to_radians(),
+        reduced_spin,
+    }
+}
+
+/// No air: Euler's equations about a steady spin. The nutation pair is e^{±2πi r} with
+/// r = √((I3 − I1)(I3 − I2)/(I1 I2)), to 1e-8; every other multiplier is 1 (the attitude
+/// returns after a revolution; the spin and its phase are neutral).
+#[test]
+fn torque_free_multipliers_are_eulers() {
+    for file in ["hess-6402.toml", "classic-160.toml", "tri-blade.toml"] {
+        let rb = RigidBoomerang::new(&shipped(file));
+        let f = stability::analyse(&rb, &env(false, InflowModel::None), &condition(1.0, 5.0));
+        let r = stability::torque_free_nutation_per_rev(&rb.inertia_kg_m2);
+        let expected = Complex::from_polar(1.0, 2.0 * std::f64::consts::PI * r);
+        let closest = |z: Complex<f64>| {
+            f.modes
+                .iter()
+                .map(|m| (m.multiplier - z).norm())
+                .fold(f64::INFINITY, f64::min)
+        };
+        assert!(closest(expected) < 1e-8, "{file}: {:?}", f.modes);
+        assert!(closest(expected.conj()) < 1e-8, "{file}: {:?}", f.modes);
+        for m in &f.modes {
+            assert!(m.growth_per_rev.abs() < 1e-6, "{file}: {m:?}");
+        }
+    }
+}
+
+/// Hess (1973): arms opened to about 150° or more make the boomerang unstable. At the same
+/// held condition (Ω = 0.8, α = 0, no inflow) the wobble of classic-160 grows every
+/// revolution, while hess-6402's, classic-110's and the three-armed tri-blade's are
+/// damped; the periodic motion analysed is found to 1e-9.
+#[test]
+fn obtuse_arms_make_the_wobble_grow() {
+    let e = env(true, InflowModel::None);
+    for (file, unstable) in [
+        ("classic-160.toml", true),
+        ("classic-110.toml", false),
+        ("hess-6402.toml", false),
+        ("tri-blade.toml", false),
+    ] {
+        let rb = RigidBoomerang::new(&shipped(file));
+        let f = stability::analyse(&rb, &e, &condition(0.8, 0.0));
+        assert!(
+            f.periodic_residual < 1e-9,
+            "{file}: {}",
+            f.periodic_residual
+        );
+        let g = f.max_growth_per_rev();
+        assert_eq!(
+            g > 0.0,
+            unstable,
+            "{file}: growth {g} per revolution; {:?}",
+            f.modes
+        );
+    }
+}
+
+/// The command prints every mode, writes the CSV, and each shipped V-shape analyses in well
+/// under a second.
+#[test]
+fn the_command_prints_and_writes_the_modes() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("s.csv");
+    let o = bin(&[
+        "stability",
+        "boomerangs/hess-6402.toml",
+        "--reduced-spin",
+        "0.8,1.2",
+        "--alpha-deg",
+        "0,4",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    assert!(rows.starts_with(stability::CSV_HEADER));
+    // 4 conditions × 9 modes (dynamic inflow: attitude 3, angular velocity 3, inflow 3).
+    assert_eq!(rows.lines().count(), 1 + 4 * 9, "{rows}");
+    assert!(text(&o).contains("largest growth"));
+    let o = bin(&[
+        "stability",
+        "boomerangs/hess-6402.toml",
+        "--reduced-spin",
+        "-1",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("--reduced-spin"));
+}
