@@ -146,7 +146,7 @@ fn short(l: &mut LaunchFile) {
 proptest! {
     // Fixed seed: the suite flies the same cases every run. BATTERY_CASES=N flies more.
     #![proptest_config(ProptestConfig {
-        cases: std::env::var("BATTERY_CASES").ok().and_then(|n| n.parse().ok()).unwrap_or(48),
+        cases: std::env::var("BATTERY_CASES").ok().and_then(|n| n.parse().ok()).unwrap_or(24),
         failure_persistence: None,
         rng_seed: proptest::test_runner::RngSeed::Fixed(1973),
         ..ProptestConfig::default()

@@ -290,8 +290,10 @@ fn absurd_inputs_end_quickly_with_a_reason() {
                 "--spin-rev-s",
                 "123456789",
             ],
-            1,
-            "evaluations",
+            // Once a failure after the evaluation bound; blade tips past the speed of
+            // sound are refused up front now.
+            2,
+            "speed of sound",
         ),
         (
             &[
@@ -495,7 +497,7 @@ fn hints_warnings_and_announcements() {
         "fly",
         "boomerangs/hess-6402.toml",
         "--spin-rev-s",
-        "1000",
+        "100",
         "--t-max-s",
         "0.1",
         "--out",
@@ -503,7 +505,7 @@ fn hints_warnings_and_announcements() {
     ]);
     assert!(o.status.success(), "{}", text(&o));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("warning: spin 1000 rev/s"), "{err}");
+    assert!(err.contains("warning: spin 100 rev/s"), "{err}");
     assert!(err.contains(&format!("wrote {}", csv.display())), "{err}");
 }
 

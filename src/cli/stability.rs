@@ -162,7 +162,7 @@ fn draw(
     plot::lines(
         path,
         &format!("{}: Floquet growth of the wobble", b.name),
-        &["translation frozen (Hess, Vassberg); > 0: a mode grows every revolution".into()],
+        &["speed, α and spin held (as Hess and Vassberg hold them); > 0: the wobble grows every revolution".into()],
         "reduced spin Ω = ωa/v",
         "largest growth per revolution (%)",
         &series,
