@@ -407,12 +407,20 @@ impl Launch {
             a.density_kg_m3,
             Some(crate::RHO_AIR_KG_M3),
         )?;
-        if rho < 0.0 {
-            return Err(err("air.density_kg_m3", "a density ≥ 0 kg/m³", rho));
+        // A fluid a boomerang can fly in: a vacuum, or air thin as at 30 km (0.018 kg/m³,
+        // US Standard Atmosphere 1976) up to water (1000 kg/m³); beyond, the loads
+        // overflow or vanish into subnormals.
+        if !(rho == 0.0 || (1e-3..=1e3).contains(&rho)) {
+            return Err(err(
+                "air.density_kg_m3",
+                "0 (a vacuum) or a density from 0.001 to 1000 kg/m³",
+                rho,
+            ));
         }
         let g = get("air.gravity_m_s2", a.gravity_m_s2, Some(crate::G_M_S2))?;
-        if g < 0.0 {
-            return Err(err("air.gravity_m_s2", "gravity ≥ 0 m/s²", g));
+        // Up to 100 g: beyond it a throw is a fall within a step.
+        if !(0.0..=1e3).contains(&g) {
+            return Err(err("air.gravity_m_s2", "gravity from 0 to 1000 m/s²", g));
         }
         Ok(Launch {
             spin_rad_s: 2.0 * PI * spin,

@@ -260,11 +260,9 @@ fn negative_flags_and_huge_numbers_read_plainly() {
         "--t-max-s",
         "0.01",
     ]);
-    assert!(
-        text(&o).contains("air density 1.000e300 kg/m³"),
-        "{}",
-        text(&o)
-    );
+    // Refused now (no air is that dense), the number still read plainly.
+    assert!(text(&o).contains("got 1e300"), "{}", text(&o));
+    assert!(!text(&o).contains("0000000000"), "{}", text(&o));
 }
 
 /// `inspect`, `fly` and `trim` panicked ("failed printing to stdout: Broken pipe", exit 101)
@@ -508,5 +506,28 @@ fn the_vortex_ring_state_is_named_in_both_full_body_models() {
         let t = text(&o);
         assert_eq!(o.status.code(), Some(1), "{model}: {t}");
         assert!(t.contains("vortex-ring state"), "{model}: {t}");
+    }
+}
+
+/// The battery found air densities of 1e300 and 5e-324 and gravity of 1e300 accepted with a
+/// warning and then failing as non-finite simulations; they are bad input now, naming
+/// the key.
+#[test]
+fn air_and_gravity_of_no_world_are_refused() {
+    for (flag, value, key) in [
+        ("--density-kg-m3", "1e300", "air.density_kg_m3"),
+        ("--density-kg-m3", "5e-324", "air.density_kg_m3"),
+        ("--gravity-m-s2", "1e300", "air.gravity_m_s2"),
+    ] {
+        let o = bin(&[
+            "fly",
+            "boomerangs/hess-6402.toml",
+            "--model",
+            "rigid",
+            flag,
+            value,
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {}", text(&o));
+        assert!(text(&o).contains(key), "{flag} {value}: {}", text(&o));
     }
 }
