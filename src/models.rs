@@ -151,6 +151,32 @@ impl ModelConfig {
         b.aero_defaults.overridden(self.inflow, self.reversed_load)
     }
 
+    /// Rapier's fixed step: within its range, stable for the dynamic inflow, and every run
+    /// bounded up front (as the adaptive models bound their evaluations).
+    fn check_rapier_steps(&self, c: &Compiled, launch: &Launch) -> Result<(), InputError> {
+        let dt = self.rapier.dt_s;
+        if !(dt.is_finite() && (1e-6..=0.01).contains(&dt)) {
+            return Err(err_flag(
+                "--dt-s",
+                "a time step from 1e-6 to 0.01 s",
+                dt.to_string(),
+            ));
+        }
+        self.check_inflow_step(c, launch)?;
+        let steps = (launch.t_max_s + self.rapier.after_landing_s) / dt;
+        if steps > MAX_RAPIER_STEPS {
+            return Err(err_flag(
+                "--t-max-s",
+                &format!(
+                    "at most {MAX_RAPIER_STEPS:e} Rapier steps in one flight ((t_max_s + after_landing_s) / dt_s; at --dt-s {dt:e} that is {:.0} s): a shorter --t-max-s or a longer --dt-s",
+                    MAX_RAPIER_STEPS * dt - self.rapier.after_landing_s
+                ),
+                format!("{} s, {steps:.3e} steps", launch.t_max_s),
+            ));
+        }
+        Ok(())
+    }
+
     /// Rapier's fixed step must carry the dynamic inflow states stably: their fastest rate
     /// at release (the loads' feedback included) times dt within RK4's stability limit on
     /// the real axis.
@@ -254,46 +280,9 @@ impl ModelConfig {
                 return Err(err("--rtol", "a tolerance in [1e-14, 1e-2]", t.to_string()));
             }
         }
-        let dt = self.rapier.dt_s;
-        if self.model == Model::Rapier && !(dt.is_finite() && (1e-6..=0.01).contains(&dt)) {
-            return Err(err(
-                "--dt-s",
-                "a time step from 1e-6 to 0.01 s",
-                dt.to_string(),
-            ));
-        }
-        // Blade-element loads from incompressible sections hold well below the speed of
-        // sound; past it nothing here is physics (and 1e300 rev/s overflows the loads).
-        let tip_m_s = launch.speed_m_s + launch.spin_rad_s * c.radius_m;
-        if !(tip_m_s <= SPEED_OF_SOUND_M_S) {
-            return Err(err(
-                "spin_rev_s",
-                &format!(
-                    "a blade-tip air speed (speed + spin × radius, with a = {} m) below the speed of sound, {SPEED_OF_SOUND_M_S} m/s",
-                    crate::error::number_short(c.radius_m)
-                ),
-                format!(
-                    "{} m/s at {} rev/s and {} m/s",
-                    crate::error::number_short(tip_m_s),
-                    crate::error::number_short(launch.spin_rad_s / std::f64::consts::TAU),
-                    crate::error::number_short(launch.speed_m_s)
-                ),
-            ));
-        }
+        check_tip_speed(c, launch)?;
         if self.model == Model::Rapier {
-            self.check_inflow_step(c, launch)?;
-        }
-        // Every run is bounded: Rapier's steps up front, as the adaptive models' evaluations.
-        let steps = (launch.t_max_s + self.rapier.after_landing_s) / dt;
-        if self.model == Model::Rapier && steps > MAX_RAPIER_STEPS {
-            return Err(err(
-                "--t-max-s",
-                &format!(
-                    "at most {MAX_RAPIER_STEPS:e} Rapier steps in one flight ((t_max_s + after_landing_s) / dt_s; at --dt-s {dt:e} that is {:.0} s): a shorter --t-max-s or a longer --dt-s",
-                    MAX_RAPIER_STEPS * dt - self.rapier.after_landing_s
-                ),
-                format!("{} s, {steps:.3e} steps", launch.t_max_s),
-            ));
+            self.check_rapier_steps(c, launch)?;
         }
         if !rigid_model && self.extra_torque_world.is_some() {
             return Err(err(
@@ -376,6 +365,28 @@ fn once_per_setting(
 /// The speed of sound in air at 15 °C (ISA sea level, 340.3 m/s): no blade may meet air
 /// faster.
 pub const SPEED_OF_SOUND_M_S: f64 = 340.0;
+
+/// Blade-element loads from incompressible sections hold well below the speed of sound;
+/// past it nothing here is physics (and 1e300 rev/s overflows the loads).
+fn check_tip_speed(c: &Compiled, launch: &Launch) -> Result<(), InputError> {
+    let tip_m_s = launch.speed_m_s + launch.spin_rad_s * c.radius_m;
+    if tip_m_s <= SPEED_OF_SOUND_M_S {
+        return Ok(());
+    }
+    Err(err_flag(
+        "spin_rev_s",
+        &format!(
+            "a blade-tip air speed (speed + spin × radius, with a = {} m) below the speed of sound, {SPEED_OF_SOUND_M_S} m/s",
+            crate::error::number_short(c.radius_m)
+        ),
+        format!(
+            "{} m/s at {} rev/s and {} m/s",
+            crate::error::number_short(tip_m_s),
+            crate::error::number_short(launch.spin_rad_s / std::f64::consts::TAU),
+            crate::error::number_short(launch.speed_m_s)
+        ),
+    ))
+}
 
 fn err_flag(field: &str, expected: &str, got: String) -> InputError {
     InputError::Flag {
