@@ -312,6 +312,25 @@ pub fn hess_default() -> LaunchFile {
     }
 }
 
+/// A fluid a boomerang can fly in: a vacuum, or air thin as at 30 km (0.018 kg/m³, US
+/// Standard Atmosphere 1976) up to water (1000 kg/m³); beyond, the loads overflow or
+/// vanish into subnormals. Gravity up to 100 g: beyond it a throw is a fall within a step.
+fn check_air(source: &Path, rho: f64, g: f64) -> Result<(), InputError> {
+    let err =
+        |k: &str, exp: &str, got: f64| InputError::field(source, k, exp, crate::error::number(got));
+    if !(rho == 0.0 || (1e-3..=1e3).contains(&rho)) {
+        return Err(err(
+            "air.density_kg_m3",
+            "0 (a vacuum) or a density from 0.001 to 1000 kg/m³",
+            rho,
+        ));
+    }
+    if !(0.0..=1e3).contains(&g) {
+        return Err(err("air.gravity_m_s2", "gravity from 0 to 1000 m/s²", g));
+    }
+    Ok(())
+}
+
 impl Launch {
     /// Validate and resolve. `source` names the file (or "flags") in errors.
     pub fn resolve(f: &LaunchFile, source: &Path) -> Result<Launch, InputError> {
@@ -407,21 +426,8 @@ impl Launch {
             a.density_kg_m3,
             Some(crate::RHO_AIR_KG_M3),
         )?;
-        // A fluid a boomerang can fly in: a vacuum, or air thin as at 30 km (0.018 kg/m³,
-        // US Standard Atmosphere 1976) up to water (1000 kg/m³); beyond, the loads
-        // overflow or vanish into subnormals.
-        if !(rho == 0.0 || (1e-3..=1e3).contains(&rho)) {
-            return Err(err(
-                "air.density_kg_m3",
-                "0 (a vacuum) or a density from 0.001 to 1000 kg/m³",
-                rho,
-            ));
-        }
         let g = get("air.gravity_m_s2", a.gravity_m_s2, Some(crate::G_M_S2))?;
-        // Up to 100 g: beyond it a throw is a fall within a step.
-        if !(0.0..=1e3).contains(&g) {
-            return Err(err("air.gravity_m_s2", "gravity from 0 to 1000 m/s²", g));
-        }
+        check_air(source, rho, g)?;
         Ok(Launch {
             spin_rad_s: 2.0 * PI * spin,
             speed_m_s: speed,

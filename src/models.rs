@@ -181,10 +181,7 @@ impl ModelConfig {
     /// at release (the loads' feedback included) times dt within RK4's stability limit on
     /// the real axis.
     fn check_inflow_step(&self, c: &Compiled, launch: &Launch) -> Result<(), InputError> {
-        let env = Environment {
-            settings: self.flight_settings(&c.boomerang, launch),
-            ..Environment::from_launch(launch, self.aero)
-        };
+        let env = self.environment(&c.boomerang, launch);
         let l = rigid::physical_launch(&c.rigid, launch);
         let s = rigid::initial_state(&c.rigid, &l);
         let rate = rigid::dynamic_inflow_rate_per_s(&c.rigid, &s, &env);
@@ -209,6 +206,16 @@ impl ModelConfig {
             });
         }
         Ok(())
+    }
+
+    /// The surroundings of one flight: the launch's air, wind and gravity with these
+    /// options' aerodynamics.
+    pub fn environment(&self, b: &Boomerang, launch: &Launch) -> Environment {
+        Environment {
+            settings: self.flight_settings(b, launch),
+            extra_torque_world: self.extra_torque_world,
+            ..Environment::from_launch(launch, self.aero)
+        }
     }
 
     /// The aerodynamic settings of one flight: in a vacuum (air density 0) the loads are
@@ -475,12 +482,8 @@ impl std::ops::Deref for Compiled {
 pub fn fly(c: &Compiled, launch: &Launch, cfg: &ModelConfig) -> Result<Flight, Error> {
     cfg.validate(c, launch)?;
     let b = &c.boomerang;
-    let settings = cfg.flight_settings(b, launch);
-    let env = Environment {
-        settings,
-        extra_torque_world: cfg.extra_torque_world,
-        ..Environment::from_launch(launch, cfg.aero)
-    };
+    let env = cfg.environment(b, launch);
+    let settings = env.settings;
     Ok(match cfg.model {
         Model::Smoothed | Model::Vassberg | Model::SmoothedRates => {
             let source = match (cfg.model, &cfg.tables) {

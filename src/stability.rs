@@ -85,12 +85,22 @@ impl Floquet {
             .map(|m| m.growth_per_rev)
             .fold(f64::NEG_INFINITY, f64::max)
     }
-    /// The fastest-growing nutation mode, if one was found.
-    pub fn nutation(&self) -> Option<&Mode> {
-        self.modes
-            .iter()
-            .filter(|m| m.kind == ModeKind::Nutation)
-            .max_by(|a, b| a.growth_per_rev.total_cmp(&b.growth_per_rev))
+}
+
+/// The surroundings of the analysis: sea-level air with `settings`, no wind; gravity 0
+/// (the condition is held, so the translation never enters).
+pub fn held_environment(settings: crate::aero::AeroSettings) -> Environment {
+    Environment {
+        gravity_m_s2: 0.0,
+        density_kg_m3: crate::RHO_AIR_KG_M3,
+        wind: crate::launch::Wind {
+            speed_m_s: 0.0,
+            gradient_per_s: 0.0,
+            direction_rad: 0.0,
+        },
+        aero: true,
+        settings,
+        extra_torque_world: None,
     }
 }
 

@@ -10,19 +10,11 @@ use nalgebra::Complex;
 
 fn env(aero: bool, inflow: InflowModel) -> Environment {
     Environment {
-        gravity_m_s2: 0.0,
-        density_kg_m3: boomerang::RHO_AIR_KG_M3,
-        wind: boomerang::launch::Wind {
-            speed_m_s: 0.0,
-            gradient_per_s: 0.0,
-            direction_rad: 0.0,
-        },
         aero,
-        settings: AeroSettings {
+        ..stability::held_environment(AeroSettings {
             inflow,
             reversed_load: ReversedLoad::Upstream,
-        },
-        extra_torque_world: None,
+        })
     }
 }
 

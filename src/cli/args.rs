@@ -32,33 +32,7 @@ pub(super) enum Command {
     /// Floquet analysis of the wobble: the multipliers of the spinning body's attitude
     /// motion over one revolution at frozen flight conditions (growth per revolution and
     /// frequency of each mode).
-    Stability {
-        /// Boomerang description file (TOML).
-        file: PathBuf,
-        /// Reduced spins Ω = ωa/v, comma-separated.
-        #[arg(
-            long,
-            value_delimiter = ',',
-            default_value = "1.0",
-            allow_hyphen_values = true
-        )]
-        reduced_spin: Vec<f64>,
-        /// Angles of incidence, degrees, comma-separated (default: the trim angle of
-        /// Vassberg's closed forms at each Ω, else 0).
-        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
-        alpha_deg: Vec<f64>,
-        /// Air speed, m/s (Hess's default launch: 28).
-        #[arg(long, default_value_t = 28.0, allow_hyphen_values = true)]
-        speed_m_s: f64,
-        /// Write every mode as CSV here.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Plot the largest growth per revolution against Ω, one line per α (.svg or .png).
-        #[arg(long)]
-        plot: Option<PathBuf>,
-        #[command(flatten)]
-        aero: AeroFlags,
-    },
+    Stability(StabilityArgs),
     /// A section profile exactly as the models use it: CL, CD, CM every degree from −180°
     /// to 180° (CSV alpha_deg,cl,cd,cm).
     Polar {
@@ -289,6 +263,36 @@ impl AeroFlags {
     pub(super) fn settings(&self, b: &Boomerang) -> AeroSettings {
         b.aero_defaults.overridden(self.inflow, self.reversed_load)
     }
+}
+
+/// `boomerang stability`.
+#[derive(Args)]
+pub(super) struct StabilityArgs {
+    /// Boomerang description file (TOML).
+    pub(super) file: PathBuf,
+    /// Reduced spins Ω = ωa/v, comma-separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "1.0",
+        allow_hyphen_values = true
+    )]
+    pub(super) reduced_spin: Vec<f64>,
+    /// Angles of incidence, degrees, comma-separated (default: the trim angle of
+    /// Vassberg's closed forms at each Ω, else 0).
+    #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+    pub(super) alpha_deg: Vec<f64>,
+    /// Air speed, m/s (Hess's default launch: 28).
+    #[arg(long, default_value_t = 28.0, allow_hyphen_values = true)]
+    pub(super) speed_m_s: f64,
+    /// Write every mode as CSV here.
+    #[arg(long)]
+    pub(super) out: Option<PathBuf>,
+    /// Plot the largest growth per revolution against Ω, one line per α (.svg or .png).
+    #[arg(long)]
+    pub(super) plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub(super) aero: AeroFlags,
 }
 
 /// Options of `--model rapier`.

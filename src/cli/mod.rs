@@ -24,23 +24,7 @@ pub fn run() -> i32 {
     };
     let result = match cli.command {
         Command::Inspect { file, json } => inspect(&file, json),
-        Command::Stability {
-            file,
-            reduced_spin,
-            alpha_deg,
-            speed_m_s,
-            out,
-            plot,
-            aero,
-        } => stability::run(&stability::Request {
-            file: &file,
-            reduced_spins: &reduced_spin,
-            alphas_deg: &alpha_deg,
-            speed_m_s,
-            out: out.as_deref(),
-            plot: plot.as_deref(),
-            aero: &aero,
-        }),
+        Command::Stability(args) => stability::run(&args),
         Command::Polar {
             file,
             profile,

@@ -1,23 +1,12 @@
 //! `boomerang stability`: parse, run the Floquet survey, print.
 
-use super::args::{flag_error, AeroFlags};
+use super::args::{flag_error, StabilityArgs};
 use boomerang::models::Compiled;
-use boomerang::rigid::Environment;
 use boomerang::stability::{self, Condition, Floquet};
 use boomerang::{plot, Error};
 use std::path::Path;
 
-pub(super) struct Request<'a> {
-    pub file: &'a Path,
-    pub reduced_spins: &'a [f64],
-    pub alphas_deg: &'a [f64],
-    pub speed_m_s: f64,
-    pub out: Option<&'a Path>,
-    pub plot: Option<&'a Path>,
-    pub aero: &'a AeroFlags,
-}
-
-pub(super) fn run(r: &Request) -> Result<(), Error> {
+pub(super) fn run(r: &StabilityArgs) -> Result<(), Error> {
     if !(r.speed_m_s.is_finite() && r.speed_m_s > 0.0 && r.speed_m_s < 340.0) {
         return Err(flag_error(
             "--speed-m-s",
@@ -26,7 +15,7 @@ pub(super) fn run(r: &Request) -> Result<(), Error> {
         ));
     }
     if let Some(o) = r
-        .reduced_spins
+        .reduced_spin
         .iter()
         .find(|o| !(o.is_finite() && **o > 0.0 && **o <= 10.0))
     {
@@ -37,15 +26,15 @@ pub(super) fn run(r: &Request) -> Result<(), Error> {
         ));
     }
     if let Some(a) = r
-        .alphas_deg
+        .alpha_deg
         .iter()
         .find(|a| !(a.is_finite() && a.abs() < 90.0))
     {
         return Err(flag_error("--alpha-deg", "angles with |α| < 90°", a));
     }
-    let c = Compiled::load(r.file)?;
+    let c = Compiled::load(&r.file)?;
     let b = &c.boomerang;
-    let tip = r.speed_m_s * (1.0 + r.reduced_spins.iter().fold(0.0_f64, |m, o| m.max(*o)));
+    let tip = r.speed_m_s * (1.0 + r.reduced_spin.iter().fold(0.0_f64, |m, o| m.max(*o)));
     if tip >= boomerang::models::SPEED_OF_SOUND_M_S {
         return Err(flag_error(
             "--reduced-spin",
@@ -54,12 +43,12 @@ pub(super) fn run(r: &Request) -> Result<(), Error> {
         ));
     }
     let mut conditions = Vec::new();
-    for &o in r.reduced_spins {
-        let alphas: Vec<f64> = if r.alphas_deg.is_empty() {
+    for &o in &r.reduced_spin {
+        let alphas: Vec<f64> = if r.alpha_deg.is_empty() {
             let trim = stability::vassberg_trim_alpha_rad(b, o, r.speed_m_s);
             vec![trim.unwrap_or(0.0)]
         } else {
-            r.alphas_deg.iter().map(|a| a.to_radians()).collect()
+            r.alpha_deg.iter().map(|a| a.to_radians()).collect()
         };
         for alpha_rad in alphas {
             conditions.push(Condition {
@@ -70,27 +59,16 @@ pub(super) fn run(r: &Request) -> Result<(), Error> {
         }
     }
     let settings = r.aero.settings(b);
-    let env = Environment {
-        gravity_m_s2: 0.0,
-        density_kg_m3: boomerang::RHO_AIR_KG_M3,
-        wind: boomerang::launch::Wind {
-            speed_m_s: 0.0,
-            gradient_per_s: 0.0,
-            direction_rad: 0.0,
-        },
-        aero: true,
-        settings,
-        extra_torque_world: None,
-    };
+    let env = stability::held_environment(settings);
     let results = stability::survey(&c.rigid, &env, &conditions);
     print_results(b, &settings, &results);
-    if let Some(p) = r.out {
+    if let Some(p) = &r.out {
         boomerang::output::write_atomic(p, stability::csv(&results))
             .map_err(|e| Error::Io(format!("{}: {e}", p.display())))?;
         eprintln!("wrote {}", p.display());
     }
-    if let Some(p) = r.plot {
-        draw(p, b, r.alphas_deg, &results)?;
+    if let Some(p) = &r.plot {
+        draw(p, b, &r.alpha_deg, &results)?;
         eprintln!("wrote {}", p.display());
     }
     Ok(())
