@@ -14,8 +14,9 @@ use crate::aero::InflowModel;
 use crate::rigid::{self, BodyState, Environment, RigidBoomerang};
 use nalgebra::{Complex, DMatrix, UnitQuaternion, Vector3};
 
-/// RK4 steps per revolution: the torque-free nutation multiplier to about 1e-10.
-pub const STEPS_PER_REVOLUTION: usize = 1000;
+/// RK4 steps per revolution: the torque-free nutation multiplier to about 1e-9 (1000 steps:
+/// 1e-10, at twice the cost).
+pub const STEPS_PER_REVOLUTION: usize = 500;
 /// Relative size of the finite-difference perturbations.
 const PERTURBATION: f64 = 1e-6;
 
@@ -73,9 +74,33 @@ pub struct Floquet {
     /// How far from periodic the motion analysed is: the largest relative change of its
     /// transverse angular velocity (and inflow states) over the revolution.
     pub periodic_residual: f64,
+    /// The forced wobble: the largest angle, over the periodic revolution, between the
+    /// body's 3-axis and its angular momentum (deg).
+    pub periodic_wobble_deg: f64,
 }
 
+/// Growth per revolution below which a mode counts as neutral: 0.1 % per revolution
+/// doubles in about 700 revolutions, longer than any flight (a 10-s flight at 12 rev/s is
+/// 120), and above the multipliers' numerical error at a residual of 1e-4.
+pub const NEUTRAL_GROWTH_PER_REV: f64 = 1e-3;
+
+/// The largest relative residual (transverse angular velocity over the spin) at which the
+/// motion analysed counts as periodic: Newton stalls near 1e-5 where flow reversals make
+/// the map rough, and the multipliers then move by about as much.
+pub const PERIODIC_RESIDUAL: f64 = 1e-3;
+
 impl Floquet {
+    /// Whether the periodic motion was found and every multiplier is finite.
+    pub fn found_periodic(&self) -> bool {
+        self.periodic_residual < PERIODIC_RESIDUAL && self.max_growth_per_rev().is_finite()
+    }
+
+    /// Whether the wobble grows (a nutation mode beyond [`NEUTRAL_GROWTH_PER_REV`]), or no
+    /// periodic motion was found to be stable about.
+    pub fn wobble_unstable(&self) -> bool {
+        !self.found_periodic() || self.max_growth_per_rev() > NEUTRAL_GROWTH_PER_REV
+    }
+
     /// The largest growth per revolution of the wobble: the nutation modes (the attitude
     /// modes are neutral by construction, the inflow states decay).
     pub fn max_growth_per_rev(&self) -> f64 {
@@ -164,34 +189,70 @@ fn analyse_n<const N: usize>(b: &RigidBoomerang, env: &Environment, c: &Conditio
     // The periodic motion: the transverse angular velocity and the inflow states that
     // return after a revolution (the attitude's tilt and the spin phase are neutral).
     let periodic: Vec<usize> = [3, 4].into_iter().chain(6..dim).collect();
-    let mut residual_rel = f64::INFINITY;
-    let mut m = DMatrix::zeros(dim, dim);
-    for _ in 0..MAX_NEWTON {
-        let end;
-        (end, m) = monodromy(b, env, c, &y0, period_s, &scale);
-        let change = coordinates(&y0, &end);
+    // Chord iterations: the Jacobian of the last monodromy is kept while each step cuts
+    // the residual fivefold (one flow per step instead of 2·dim + 1); otherwise the step is
+    // retried from a fresh monodromy at the last accepted point.
+    let residual_of = |y: &[f64; N], end: &[f64; N]| {
+        let change = coordinates(y, end);
         let r: Vec<f64> = periodic.iter().map(|&k| change[k]).collect();
-        residual_rel = r
+        let size = r
             .iter()
             .zip(&periodic)
             .map(|(x, &k)| (x / scale[k]).abs())
-            .fold(0.0, f64::max);
-        if residual_rel < 1e-11 {
+            .fold(0.0, |m: f64, x| {
+                if x.is_finite() {
+                    m.max(x)
+                } else {
+                    f64::INFINITY
+                }
+            });
+        (r, size)
+    };
+    let (_, mut m) = monodromy(b, env, c, &y0, period_s, &scale);
+    let (mut r, mut residual_rel) = {
+        let end = flow_in(b, env, c, &y0, period_s, &mut Sides::Own, None);
+        residual_of(&y0, &end)
+    };
+    let mut fresh = true;
+    for _ in 0..4 * MAX_NEWTON {
+        if !(residual_rel >= 1e-11 && residual_rel.is_finite()) {
             break;
         }
         let n = periodic.len();
         let jac = DMatrix::from_fn(n, n, |i, j| {
             m[(periodic[i], periodic[j])] - if i == j { 1.0 } else { 0.0 }
         });
-        let Some(step) = jac.lu().solve(&nalgebra::DVector::from_vec(r)) else {
+        let Some(step) = jac.lu().solve(&nalgebra::DVector::from_vec(r.clone())) else {
             break;
         };
+        let mut y = y0;
         for (i, &k) in periodic.iter().enumerate() {
-            y0 = perturbed(&y0, k, -step[i]);
+            y = perturbed(&y, k, -step[i]);
         }
+        let end = flow_in(b, env, c, &y, period_s, &mut Sides::Own, None);
+        let (r_new, size) = residual_of(&y, &end);
+        if fresh || size < 0.2 * residual_rel {
+            (y0, r, residual_rel, fresh) = (y, r_new, size, false);
+        } else {
+            m = monodromy(b, env, c, &y0, period_s, &scale).1;
+            fresh = true;
+        }
+    }
+    if !fresh {
+        m = monodromy(b, env, c, &y0, period_s, &scale).1;
     }
     let start = rigid::unpack(&y0);
     let modes = modes_of(&m, b, &start.omega_body_rad_s);
+    let mut wobble_rad = nutation_rad(b, &start.omega_body_rad_s);
+    flow_in(
+        b,
+        env,
+        c,
+        &y0,
+        period_s,
+        &mut Sides::Own,
+        Some(&mut wobble_rad),
+    );
     Floquet {
         period_s,
         spin_rad_s: spin,
@@ -199,6 +260,7 @@ fn analyse_n<const N: usize>(b: &RigidBoomerang, env: &Environment, c: &Conditio
         monodromy: m,
         periodic_start: start,
         periodic_residual: residual_rel,
+        periodic_wobble_deg: wobble_rad.to_degrees(),
     }
 }
 
@@ -213,13 +275,13 @@ fn monodromy<const N: usize>(
 ) -> ([f64; N], DMatrix<f64>) {
     let dim = scale.len();
     let mut recorded = Sides::Record(Vec::new());
-    let reference = flow_in(b, env, c, y0, period_s, &mut recorded);
+    let reference = flow_in(b, env, c, y0, period_s, &mut recorded, None);
     let Sides::Record(sides) = recorded else {
         unreachable!()
     };
     let replayed = |y: &[f64; N]| {
         let mut s = Sides::Replay(sides.clone(), 0);
-        flow_in(b, env, c, y, period_s, &mut s)
+        flow_in(b, env, c, y, period_s, &mut s, None)
     };
     let mut m = DMatrix::zeros(dim, dim);
     for k in 0..dim {
@@ -274,7 +336,7 @@ pub fn flow<const N: usize>(
     y0: &[f64; N],
     t_s: f64,
 ) -> [f64; N] {
-    flow_in(b, env, c, y0, t_s, &mut Sides::Own)
+    flow_in(b, env, c, y0, t_s, &mut Sides::Own, None)
 }
 
 /// Where a flow's stages take the elements' flow-reversal sides from. The loads jump where
@@ -294,6 +356,7 @@ fn flow_in<const N: usize>(
     y0: &[f64; N],
     t_s: f64,
     sides: &mut Sides,
+    mut wobble_rad: Option<&mut f64>,
 ) -> [f64; N] {
     let steps = STEPS_PER_REVOLUTION;
     let h = t_s / steps as f64;
@@ -338,8 +401,17 @@ fn flow_in<const N: usize>(
         }
         let q = rigid::unpack(&y).attitude;
         y[6..10].copy_from_slice(&[q.w, q.i, q.j, q.k]);
+        if let Some(w) = wobble_rad.as_deref_mut() {
+            *w = w.max(nutation_rad(b, &rigid::unpack(&y).omega_body_rad_s));
+        }
     }
     y
+}
+
+/// The angle between the body's 3-axis and its angular momentum.
+fn nutation_rad(b: &RigidBoomerang, omega_body_rad_s: &Vector3<f64>) -> f64 {
+    let l = b.inertia_kg_m2.component_mul(omega_body_rad_s);
+    (l.z.abs() / l.norm()).min(1.0).acos()
 }
 
 /// The multipliers and what each mode moves: its eigenvector's transverse momentum from
@@ -422,7 +494,7 @@ pub fn vassberg_trim_alpha_rad(
 }
 
 /// The CSV columns of a survey (one row per mode).
-pub const CSV_HEADER: &str = "reduced_spin,alpha_deg,speed_m_s,spin_rev_s,mode,kind,multiplier_re,multiplier_im,modulus,growth_per_rev,cycles_per_rev";
+pub const CSV_HEADER: &str = "reduced_spin,alpha_deg,speed_m_s,spin_rev_s,mode,kind,multiplier_re,multiplier_im,modulus,growth_per_rev,cycles_per_rev,periodic_wobble_deg,periodic_residual";
 
 /// A survey's CSV rows.
 pub fn csv(results: &[(Condition, Floquet)]) -> String {
@@ -430,7 +502,7 @@ pub fn csv(results: &[(Condition, Floquet)]) -> String {
     for (c, f) in results {
         for (k, m) in f.modes.iter().enumerate() {
             out += &format!(
-                "{},{:.6},{},{:.6},{k},{},{:.10},{:.10},{:.10},{:.10},{:.6}\n",
+                "{},{:.6},{},{:.6},{k},{},{:.10},{:.10},{:.10},{:.10},{:.6},{:.4},{:.3e}\n",
                 c.reduced_spin,
                 c.alpha_rad.to_degrees(),
                 c.speed_m_s,
@@ -440,7 +512,9 @@ pub fn csv(results: &[(Condition, Floquet)]) -> String {
                 m.multiplier.im,
                 m.multiplier.norm(),
                 m.growth_per_rev,
-                m.cycles_per_rev
+                m.cycles_per_rev,
+                f.periodic_wobble_deg,
+                f.periodic_residual
             );
         }
     }

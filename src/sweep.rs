@@ -141,20 +141,15 @@ pub struct SweepArgs {
 
 const SUMMARY: &str = "flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,stop,error";
 
-/// The boomerang with a new elbow angle (a `[v_shape]` file only), compiled through the
-/// file type.
+/// The boomerang with a new elbow angle (a `[v_shape]` file only).
 fn with_elbow(parsed: &BoomerangFile, file: &Path, angle: f64) -> Result<Boomerang, String> {
-    let mut f = parsed.clone();
-    match f.v_shape.as_mut() {
-        Some(v) => v.elbow_angle_deg = angle,
-        None => {
-            return Err(format!(
-                "{}: elbow_angle_deg can only be varied for a [v_shape] boomerang",
-                file.display()
-            ))
-        }
+    if parsed.v_shape.is_none() {
+        return Err(format!(
+            "{}: elbow_angle_deg can only be varied for a [v_shape] boomerang",
+            file.display()
+        ));
     }
-    compile(&f, file).map_err(|e| e.to_string())
+    boomerang::model::boomerang::with_elbow_angle(parsed, file, angle).map_err(|e| e.to_string())
 }
 
 fn summary(f: &Result<Flight, String>) -> String {

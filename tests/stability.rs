@@ -102,6 +102,7 @@ fn the_command_prints_and_writes_the_modes() {
     // 4 conditions × 9 modes (dynamic inflow: attitude 3, angular velocity 3, inflow 3).
     assert_eq!(rows.lines().count(), 1 + 4 * 9, "{rows}");
     assert!(text(&o).contains("largest growth"));
+    assert!(text(&o).contains("forced wobble"));
     let o = bin(&[
         "stability",
         "boomerangs/hess-6402.toml",
@@ -110,4 +111,39 @@ fn the_command_prints_and_writes_the_modes() {
     ]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("--reduced-spin"));
+}
+
+/// The forced wobble of the periodic motion: none without air (the steady spin is the
+/// periodic motion), and at the same held condition it grows as the elbow opens and
+/// (I3 − I2)/I3 falls (classic-110 < classic-140 < classic-160), while the torque-free
+/// nutation of these flat bodies stays near one cycle per revolution in the body.
+#[test]
+fn the_forced_wobble_grows_as_the_elbow_opens() {
+    let free = stability::analyse(
+        &RigidBoomerang::new(&shipped("classic-160.toml")),
+        &env(false, InflowModel::None),
+        &condition(0.8, 0.0),
+    );
+    assert!(
+        free.periodic_wobble_deg < 1e-9,
+        "{}",
+        free.periodic_wobble_deg
+    );
+    assert!(!free.wobble_unstable());
+    let e = env(true, InflowModel::None);
+    let wobble: Vec<f64> = ["classic-110.toml", "classic-140.toml", "classic-160.toml"]
+        .iter()
+        .map(|file| {
+            let rb = RigidBoomerang::new(&shipped(file));
+            let r = stability::torque_free_nutation_per_rev(&rb.inertia_kg_m2);
+            assert!((r - 1.0).abs() < 0.05, "{file}: {r} cycles/rev");
+            let f = stability::analyse(&rb, &e, &condition(0.8, 0.0));
+            assert!(f.found_periodic(), "{file}: {}", f.periodic_residual);
+            f.periodic_wobble_deg
+        })
+        .collect();
+    assert!(
+        wobble[0] > 1.0 && wobble[0] < wobble[1] && wobble[1] < wobble[2],
+        "{wobble:?}"
+    );
 }

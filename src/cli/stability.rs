@@ -91,12 +91,21 @@ fn print_results(
     );
     for (c, f) in results {
         println!(
-            "Ω = {:.3}, α = {:.2}°, v = {} m/s ({:.2} rev/s): largest growth {:+.4} % per revolution",
+            "Ω = {:.3}, α = {:.2}°, v = {} m/s ({:.2} rev/s): largest growth {:+.4} % per revolution; forced wobble {:.2}°{}",
             c.reduced_spin,
             c.alpha_rad.to_degrees(),
             c.speed_m_s,
             f.spin_rad_s / std::f64::consts::TAU,
-            100.0 * f.max_growth_per_rev()
+            100.0 * f.max_growth_per_rev(),
+            f.periodic_wobble_deg,
+            if f.found_periodic() {
+                String::new()
+            } else {
+                format!(
+                    " (no periodic motion found: residual {:.1e}; the multipliers describe a revolution that does not repeat)",
+                    f.periodic_residual
+                )
+            }
         );
         for m in &f.modes {
             println!(

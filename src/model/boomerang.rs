@@ -704,6 +704,29 @@ pub fn compilations() -> usize {
     COMPILATIONS.load(std::sync::atomic::Ordering::Relaxed)
 }
 
+/// The boomerang of a `[v_shape]` file with its elbow angle replaced (everything else as
+/// the file says), compiled through the file type; an error names the file when it has no
+/// `[v_shape]`.
+pub fn with_elbow_angle(
+    bf: &BoomerangFile,
+    path: &Path,
+    elbow_angle_deg: f64,
+) -> Result<Boomerang, InputError> {
+    let mut f = bf.clone();
+    match f.v_shape.as_mut() {
+        Some(v) => v.elbow_angle_deg = elbow_angle_deg,
+        None => {
+            return Err(InputError::field(
+                path,
+                "v_shape",
+                "a [v_shape] table (only its elbow angle can be varied)",
+                "no [v_shape] table",
+            ))
+        }
+    }
+    compile(&f, path)
+}
+
 /// Validate a parsed file and build the model (`path` names the file in errors). Public so
 /// that a sweep can vary a geometry parameter through the file type, not through text.
 pub fn compile(bf: &BoomerangFile, path: &Path) -> Result<Boomerang, InputError> {

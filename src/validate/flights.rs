@@ -225,13 +225,6 @@ pub(super) fn instability(
             points: vec![],
         })
         .collect();
-    let mut growth_series: Vec<Series> = spins
-        .iter()
-        .map(|s| Series {
-            name: format!("rigid, {s} rev/s"),
-            points: vec![],
-        })
-        .collect();
     let mut worst_disagreement = 0.0f64;
     let mut csv =
         String::from("boomerang,inertia_gap,spin_rev_s,model,max_nutation_deg,growth_rate_per_s\n");
@@ -254,7 +247,6 @@ pub(super) fn instability(
             }
             worst_disagreement = worst_disagreement.max((vals[0].0 - vals[1].0).abs());
             series[si].points.push((b.inertia_gap(), vals[0].0));
-            growth_series[si].points.push((b.inertia_gap(), vals[0].1));
             rows.push(vec![
                 n.clone(),
                 g(b.inertia_gap()),
@@ -302,24 +294,18 @@ pub(super) fn instability(
         cols(&["boomerang", "(I3 − I2)/I3", "spin (rev/s)", "peak nutation rigid (deg)", "peak nutation rapier (deg)", "growth rigid (1/s)", "growth rapier (1/s)"]),
         rows,
     ));
-    for (file, s, yl) in [
-        ("nutation-vs-gap.svg", series, "peak nutation (deg)"),
-        (
-            "growth-vs-gap.svg",
-            growth_series,
-            "nutation growth rate (1/s)",
-        ),
-    ] {
-        o.line_chart(
-            out,
-            file,
-            &format!("Obtuse-angle family: {yl} against (I3 − I2)/I3"),
-            format!("classic-090 … classic-170 (elbow angle rising to the left); Hess's default launch, first {t_obs} s; reference integrator"),
-            ("(I3 − I2)/I3", yl),
-            &s,
-            format!("{yl} against the inertia gap (obtuse elbows on the left)."),
-        )?;
-    }
+    // (No growth-rate figure: a saturated tumble has no growth rate; the wobble's growth
+    // is the stability experiment's Floquet analysis.)
+    let yl = "peak nutation (deg)";
+    o.line_chart(
+        out,
+        "nutation-vs-gap.svg",
+        &format!("Obtuse-angle family: {yl} against (I3 − I2)/I3"),
+        format!("classic-090 … classic-170 (elbow angle rising to the left); Hess's default launch, first {t_obs} s; reference integrator"),
+        ("(I3 − I2)/I3", yl),
+        &series,
+        format!("{yl} against the inertia gap (obtuse elbows on the left)."),
+    )?;
     o.csvs.push(("nutation.csv".into(), csv));
     Ok(())
 }

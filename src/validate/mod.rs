@@ -13,6 +13,7 @@ mod report;
 mod rigid_body;
 mod smoothed_theory;
 mod smoothing_map;
+mod stability;
 mod wobble;
 
 use flights::*;
@@ -438,6 +439,7 @@ fn kind(name: &str) -> Option<Kind> {
         "inflow" => inflow::inflow,
         "wobble_torque" => wobble::wobble_torque,
         "ladder" => ladder::ladder,
+        "stability" => stability::stability_kind,
         _ => return None,
     })
 }
