@@ -8,6 +8,7 @@
 pub mod aero;
 pub mod averaged_top;
 pub mod closed_form;
+pub mod contact_cases;
 pub mod divergence;
 pub mod ensemble;
 pub mod error;

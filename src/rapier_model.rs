@@ -59,6 +59,9 @@ pub struct RapierOptions {
     pub after_landing_s: f64,
     pub friction: f64,
     pub restitution: f64,
+    /// Rapier's relaxation (stabilisation) iterations per step, where its friction is
+    /// solved; see [`DEFAULT_CONTACT_ITERATIONS`].
+    pub contact_iterations: usize,
     pub ccd: bool,
     /// Take the (massless) contact shapes out of the world while the body is far above
     /// the ground.
@@ -76,6 +79,12 @@ pub struct RapierOptions {
 /// contact against the reference integrator): 15.7 mm at 1e-3 s, 8.8 mm at 5e-4 s, 3.5 mm
 /// at 2.5e-4 s, 2.6 mm at 1.25e-4 s. 2.5e-4 s keeps a factor 3 inside the 1 cm goal.
 pub const DEFAULT_DT_S: f64 = 2.5e-4;
+/// Chosen by measurement against closed forms (the validation experiment `contact`): a
+/// thin rod falling onto one end without slip leaves with 6.9 % too much spin at
+/// Rapier's default of 1 (its friction is solved in this pass only), 5.4 % at 2, 1.6 % at
+/// 4 and 8; the sliding plate and the restitution drop move by < 0.3 %. The iterations
+/// run only while something touches.
+pub const DEFAULT_CONTACT_ITERATIONS: usize = 4;
 /// Off by default: the ground is a halfspace, which cannot be tunnelled through, and CCD
 /// doubled the cost of a step (measured 12 → 5 µs without aerodynamics).
 const CCD_DEFAULT: bool = false;
@@ -89,6 +98,7 @@ impl Default for RapierOptions {
             after_landing_s: 3.0,
             friction: 0.5,
             restitution: 0.0,
+            contact_iterations: DEFAULT_CONTACT_ITERATIONS,
             ccd: CCD_DEFAULT,
             cull_contact_shapes: true,
             free_flight_rk4: false,
@@ -127,6 +137,7 @@ impl RapierWorld {
         let ip = &mut world.integration_parameters;
         ip.dt = opts.dt_s;
         ip.num_solver_iterations = 1; // one substep: forces are recomputed every step
+        ip.num_internal_stabilization_iterations = opts.contact_iterations;
         ip.max_ccd_substeps = if opts.ccd { 1 } else { 0 };
         ip.normalized_max_linear_velocity = 1e6;
         let mut builder = RigidBodyBuilder::dynamic()

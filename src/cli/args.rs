@@ -313,6 +313,10 @@ pub(super) struct RapierFlags {
     /// Rapier: restitution (default 0).
     #[arg(long, allow_hyphen_values = true)]
     pub(super) restitution: Option<f64>,
+    /// Rapier: relaxation iterations per step while in contact, where friction is solved
+    /// (default 4, chosen against closed-form contact cases; Rapier's own default is 1).
+    #[arg(long)]
+    pub(super) contact_iterations: Option<usize>,
     /// Rapier: apply the blade-element forces summed or one per element.
     #[arg(long, value_enum)]
     pub(super) force_application: Option<ForceName>,
@@ -372,6 +376,16 @@ impl RapierFlags {
                 return Err(flag_error("--restitution", "a coefficient in [0, 1]", r));
             }
             o.restitution = r;
+        }
+        if let Some(n) = self.contact_iterations {
+            if !(1..=64).contains(&n) {
+                return Err(flag_error(
+                    "--contact-iterations",
+                    "a count from 1 to 64",
+                    n,
+                ));
+            }
+            o.contact_iterations = n;
         }
         if let Some(g) = self.rapier_gyro {
             o.gyro = match g {

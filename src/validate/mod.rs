@@ -5,6 +5,7 @@
 //!
 //! Application layer: this module (like `cli`) does I/O; the physics stays in the library.
 
+mod contact;
 mod flights;
 mod golden;
 mod inflow;
@@ -440,6 +441,7 @@ fn kind(name: &str) -> Option<Kind> {
         "wobble_torque" => wobble::wobble_torque,
         "ladder" => ladder::ladder,
         "stability" => stability::stability_kind,
+        "contact" => contact::contact,
         _ => return None,
     })
 }
