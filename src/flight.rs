@@ -161,6 +161,10 @@ pub struct Impact {
     pub steps: u64,
 }
 
+/// Columns of [`Flight::catch_fields`]: the closest pass to the thrower after the farthest
+/// point and its height, and the first contact (time, c.m., distance from the thrower).
+pub const CATCH_COLUMNS: &str = "closest_return_m,closest_return_height_m,first_contact_t_s,first_contact_x_m,first_contact_y_m,first_contact_distance_m";
+
 pub const CSV_COLUMNS: &str = "t_s,x_m,y_m,z_m,speed_m_s,spin_rev_s,reduced_spin,alpha_deg,theta_deg,phi_deg,psi_deg,range_m,e_rot_j,e_trans_j,e_pot_j,e_total_j";
 
 impl Flight {
@@ -280,6 +284,21 @@ impl Flight {
         (r.t_s, d[far + i], r.pos_m[2])
     }
 
+    /// The catch and first-contact figures as CSV fields (the columns of
+    /// [`CATCH_COLUMNS`]); empty where there is no contact.
+    pub fn catch_fields(&self) -> String {
+        let (_, d, z) = self.closest_return();
+        let contact = self.first_contact().map_or(",,,".to_string(), |(t, p)| {
+            format!(
+                "{t:.9e},{:.9e},{:.9e},{:.9e}",
+                p[0],
+                p[1],
+                self.horizontal_distance_m(&p)
+            )
+        });
+        format!("{d:.9e},{z:.9e},{contact}")
+    }
+
     /// CSV with units in every header; 12 significant digits.
     pub fn write_csv(&self, w: impl Write) -> std::io::Result<()> {
         let mut w = std::io::BufWriter::new(w);
@@ -347,7 +366,21 @@ impl Flight {
             (StopReason::AfterLandingLimit, _) => ("time simulated", "c.m. at the end, moving"),
             (StopReason::TimeLimit, _) => ("time limit reached", "c.m. at the time limit"),
         };
+        // What a thrower wants first: how close it came back, and how high.
+        let (t_back, d_back, z_back) = self.closest_return();
         let mut out = format!(
+            "closest return          {d_back:.3} m from the thrower at {z_back:.3} m height, t = {t_back:.3} s (after the farthest point)\n"
+        );
+        if let Some((t, p)) = self.first_contact() {
+            out += &format!(
+                "first contact (c.m.)    {t:.4} s at ({:.3}, {:.3}, {:.3}) m, {:.3} m from the thrower\n",
+                p[0],
+                p[1],
+                p[2],
+                self.horizontal_distance_m(&p)
+            );
+        }
+        out += &format!(
             "model                   {}\n{time_label:<24}{:.3} s\n{point_label:<24}({:.3}, {:.3}, {:.3}) m\ndistance from thrower   {:.3} m\nmaximum range           {:.3} m\nmaximum height          {:.3} m\nstopped because         {}\nlanding rule            {}\nRHS evaluations         {}\n",
             self.model, l.t_s, l.pos_m[0], l.pos_m[1], l.pos_m[2], self.distance_from_thrower_m(), self.max_range_m(), self.max_height_m(), self.stop, self.landing_rule, self.rhs_evals_total
         );

@@ -139,7 +139,8 @@ pub struct SweepArgs {
     pub release_phases: Option<usize>,
 }
 
-const SUMMARY: &str = "flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,stop,error";
+/// The last six are `flight::CATCH_COLUMNS` (checked by a test).
+const SUMMARY: &str = "flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,stop,error,closest_return_m,closest_return_height_m,first_contact_t_s,first_contact_x_m,first_contact_y_m,first_contact_distance_m";
 
 /// The boomerang with a new elbow angle (a `[v_shape]` file only).
 fn with_elbow(parsed: &BoomerangFile, file: &Path, angle: f64) -> Result<Boomerang, String> {
@@ -158,7 +159,7 @@ fn summary(f: &Result<Flight, String>) -> String {
             let l = f.landing();
             let nut = f.max_nutation_deg().unwrap_or(f64::NAN);
             format!(
-                "{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},",
+                "{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{:.9e},{},{},,{}",
                 l.t_s,
                 l.pos_m[0],
                 l.pos_m[1],
@@ -170,10 +171,11 @@ fn summary(f: &Result<Flight, String>) -> String {
                 } else {
                     format!("{nut:.9e}")
                 },
-                f.stop.to_string().replace(' ', "_")
+                f.stop.to_string().replace(' ', "_"),
+                f.catch_fields()
             )
         }
-        Err(e) => format!(",,,,,,,failed,\"{}\"", e.replace('"', "'")),
+        Err(e) => format!(",,,,,,,failed,\"{}\",,,,,,", e.replace('"', "'")),
     }
 }
 
@@ -806,6 +808,15 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_summary_ends_with_the_catch_columns() {
+        assert!(SUMMARY.ends_with(boomerang::flight::CATCH_COLUMNS));
+        assert_eq!(
+            summary(&Err("x".into())).matches(',').count(),
+            SUMMARY.matches(',').count()
+        );
+    }
 
     /// Every key a sweep can vary gets an axis name with its unit, not the raw key.
     #[test]

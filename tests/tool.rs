@@ -618,3 +618,80 @@ fn bench_launch_needs_speed_goals_and_a_readable_file() {
     assert!(text(&o).contains("no-such-launch.toml"), "{}", text(&o));
     assert!(o.stdout.is_empty(), "no figures before the launch is read");
 }
+
+/// The catch comes first: `fly --model rapier` opens with the closest pass to the thrower
+/// after the farthest point (and its height), then the first contact with its distance from
+/// the thrower, before the rest point; `compare --out` carries the same figures, equal to the
+/// library's, per model.
+#[test]
+fn summaries_put_the_catch_and_the_first_contact_first() {
+    let o = bin(&[
+        "fly",
+        "boomerangs/hess-6402.toml",
+        "--model",
+        "rapier",
+        "--after-landing-s",
+        "0.5",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let lines: Vec<&str> = out.lines().collect();
+    let at = |p: &str| {
+        lines
+            .iter()
+            .position(|l| l.starts_with(p))
+            .unwrap_or(usize::MAX)
+    };
+    assert!(at("closest return") < at("first contact (c.m.)"), "{out}");
+    assert!(
+        at("first contact (c.m.)") < at("rest point")
+            || at("first contact (c.m.)") < at("c.m. at the end"),
+        "{out}"
+    );
+    assert!(
+        lines[at("first contact (c.m.)")].contains("from the thrower"),
+        "{out}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("c.csv");
+    let o = bin(&[
+        "compare",
+        "boomerangs/hess-6402.toml",
+        "--models",
+        "smoothed,rigid",
+        "--out",
+        s(&table),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let csv = std::fs::read_to_string(&table).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for name in boomerang::flight::CATCH_COLUMNS.split(',') {
+        col(name);
+    }
+    let rigid: Vec<&str> = csv.lines().nth(2).unwrap().split(',').collect();
+    let b = boomerang::models::Compiled::load(std::path::Path::new("boomerangs/hess-6402.toml"))
+        .unwrap();
+    let l = boomerang::launch::Launch::resolve(
+        &boomerang::launch::hess_default(),
+        std::path::Path::new("x"),
+    )
+    .unwrap();
+    let f = boomerang::models::fly(
+        &b,
+        &l,
+        &boomerang::models::ModelConfig::new(boomerang::models::Model::Rigid),
+    )
+    .unwrap();
+    let (_, d, z) = f.closest_return();
+    let got = |name: &str| rigid[col(name)].parse::<f64>().unwrap();
+    assert!(
+        (got("closest_return_m") - d).abs() < 1e-6
+            && (got("closest_return_height_m") - z).abs() < 1e-6,
+        "{csv}"
+    );
+    assert!(
+        (got("first_contact_t_s") - f.first_contact().unwrap().0).abs() < 1e-9,
+        "{csv}"
+    );
+}

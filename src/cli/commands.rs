@@ -382,7 +382,7 @@ fn print_compare_table(
     let landing_xy = |f: &Flight| -> [f64; 3] { f.touchdown().1 };
     let landing_t = |f: &Flight| f.touchdown().0;
     let nut = |f: &Flight| f.max_nutation_deg().unwrap_or(f64::NAN);
-    let mut csv = format!("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s,landing_rule,{}\n", super::ensembles::compare_columns());
+    let mut csv = format!("model,flight_time_s,landing_x_m,landing_y_m,distance_from_thrower_m,max_range_m,max_height_m,max_nutation_deg,landing_difference_m,flight_time_difference_s,landing_rule,{},{}\n", boomerang::flight::CATCH_COLUMNS, super::ensembles::compare_columns());
     println!("boomerang {}  ({})", b.name, launch_note(b, launch));
     println!(
         "{:15} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} | vs {:<15} {:>9} {:>9}",
@@ -423,7 +423,7 @@ fn print_compare_table(
             t - t0
         );
         csv += &format!(
-            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e},{},{extra}\n",
+            "{},{t:.9e},{:.9e},{:.9e},{dist:.9e},{:.9e},{:.9e},{:.9e},{dl:.9e},{:.9e},{},{},{extra}\n",
             f.model,
             l[0],
             l[1],
@@ -431,7 +431,8 @@ fn print_compare_table(
             f.max_height_m(),
             nut(f),
             t - t0,
-            f.landing_rule.key()
+            f.landing_rule.key(),
+            f.catch_fields()
         );
     }
     csv
