@@ -408,6 +408,12 @@ pub(super) fn ground_impact(
 ) -> Result<(), String> {
     let b = r.boomerang(&p.s("boomerang")?)?;
     let cases = impact_cases(r)?;
+    let with_cases: &[(String, LaunchFile)] = if p.b("sensitivity_impact_cases")? {
+        &cases
+    } else {
+        &[]
+    };
+    ground_sensitivity(r, &b, with_cases, out, o)?;
     let mut specs = impact_specs(r, &b, &cases)?;
     // Hess's default flight with air through landing to rest, twice: the contact shapes
     // always in the world, and (the default) only near the ground. The flights are the same
@@ -491,6 +497,201 @@ pub(super) fn ground_impact(
         rows,
     ));
     o.findings.push("An impulse never adds kinetic energy (the figure is ≤ 0 up to round-off). Rapier does push penetrations out by moving the body without a velocity; the potential energy this adds is listed separately (push-out energy) and is of the order m g × penetration.".into());
+    contact_order_finding(o, (&ia, &ic), first_contact_shift, rest_shift);
+    Ok(())
+}
+
+/// One contact setting of the sensitivity study, changed from the defaults.
+fn sensitivity_settings() -> Vec<(String, RapierOptions)> {
+    let d = RapierOptions {
+        after_landing_s: 5.0,
+        ..RapierOptions::default()
+    };
+    let mut v = vec![("defaults".to_string(), d)];
+    for mu in [0.2, 0.3, 0.8, 1.0] {
+        v.push((
+            format!("friction {mu}"),
+            RapierOptions { friction: mu, ..d },
+        ));
+    }
+    for e in [0.25, 0.5] {
+        v.push((
+            format!("restitution {e}"),
+            RapierOptions {
+                restitution: e,
+                ..d
+            },
+        ));
+    }
+    for dt in [1.25e-4, 5e-4] {
+        v.push((format!("dt {dt:e} s"), RapierOptions { dt_s: dt, ..d }));
+    }
+    v.push((
+        "1 contact iteration".into(),
+        RapierOptions {
+            contact_iterations: 1,
+            ..d
+        },
+    ));
+    v.push((
+        "contact shapes always".into(),
+        RapierOptions {
+            cull_contact_shapes: false,
+            ..d
+        },
+    ));
+    v.push(("CCD on".into(), RapierOptions { ccd: true, ..d }));
+    v
+}
+
+/// Where the body rests (or is at the end) and where it first touched.
+fn rest_and_contact(f: &Flight) -> (Vector3<f64>, Vector3<f64>) {
+    let i = f.impact.clone().unwrap_or_default();
+    (
+        Vector3::from(i.rest_position_m.unwrap_or(f.landing().pos_m)),
+        Vector3::from(f.touchdown().1),
+    )
+}
+
+/// The rest point's sensitivity to the contact settings: Hess's default flight (with air)
+/// and the four impact cases (without), one setting changed at a time from the defaults.
+pub(super) fn ground_sensitivity(
+    r: &Runner,
+    b: &Arc<Compiled>,
+    cases: &[(String, LaunchFile)],
+    out: &Path,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let settings = sensitivity_settings();
+    let mut launches = vec![(
+        "Hess's default launch".to_string(),
+        r.launch(LaunchFile::default())?,
+        true,
+    )];
+    for (name, lf) in cases {
+        let l = r.launch(LaunchFile {
+            t_max_s: Some(10.0),
+            ..lf.clone()
+        })?;
+        launches.push((name.clone(), l, false));
+    }
+    let mut specs = Vec::new();
+    for (_, l, aero) in &launches {
+        for (_, opts) in &settings {
+            specs.push(RunSpec {
+                aero: *aero,
+                ..RunSpec::new(b.clone(), l.clone(), rapier(*opts))
+            });
+        }
+    }
+    let flights = r.run(&specs);
+    let mut rows = Vec::new();
+    let mut csv = String::from(
+        "launch,setting,rest_x_m,rest_y_m,rest_shift_m,first_contact_shift_m,contacts,rest_t_s\n",
+    );
+    let mut worst: Vec<(String, f64, String)> = Vec::new();
+    let (mut hit_dt, mut hit_other) = (0.0f64, 0.0f64);
+    for (k, (lname, _, _)) in launches.iter().enumerate() {
+        let base = ok(&flights[k * settings.len()])?;
+        let (rest0, hit0) = rest_and_contact(base);
+        let mut max_shift = (0.0f64, String::new());
+        for (j, (sname, _)) in settings.iter().enumerate() {
+            let f = ok(&flights[k * settings.len() + j])?;
+            let (rest, hit) = rest_and_contact(f);
+            let i = f.impact.clone().unwrap_or_default();
+            let shift = (rest - rest0).xy().norm();
+            let hit_shift = (hit - hit0).norm();
+            if sname.starts_with("dt ") {
+                hit_dt = hit_dt.max(hit_shift);
+            } else {
+                hit_other = hit_other.max(hit_shift);
+            }
+            if shift > max_shift.0 {
+                max_shift = (shift, sname.clone());
+            }
+            let rest_t = i.rest_t_s.map_or(String::new(), |t| format!("{t:.4}"));
+            let _ = writeln!(
+                csv,
+                "{lname},{sname},{:.6},{:.6},{shift:.6},{:.6},{},{rest_t}",
+                rest.x,
+                rest.y,
+                (hit - hit0).norm(),
+                i.contacts
+            );
+            rows.push(vec![
+                lname.clone(),
+                sname.clone(),
+                format!("({:.2}, {:.2})", rest.x, rest.y),
+                g(shift),
+                g((hit - hit0).norm()),
+                i.contacts.to_string(),
+                i.rest_t_s.map_or("—".into(), g),
+            ]);
+        }
+        worst.push((lname.clone(), max_shift.0, max_shift.1));
+    }
+    o.csvs.push(("sensitivity.csv".into(), csv));
+    o.tables.push(("The rest point against the contact settings, one changed at a time from the defaults (friction 0.5, restitution 0, dt 2.5e-4 s, 4 contact iterations, contact shapes near the ground, CCD off); shifts are horizontal, from the defaults' rest point".into(), cols(&["launch", "setting", "rest point (m)", "rest shift (m)", "first-contact shift (m)", "contacts", "at rest (s)"]), rows));
+    energy_chart(out, o, &settings, &flights[..settings.len()])?;
+    let parts: Vec<String> = worst
+        .iter()
+        .map(|(l, s, why)| format!("{l} {} m ({why})", g(*s)))
+        .collect();
+    let line = format!("The rest point is as uncertain as the contact settings: over friction 0.2–1.0, restitution 0–0.5, dt 1.25e-4–5e-4 s, 1–4 contact iterations, contact shapes and CCD, the largest horizontal shift from the defaults' rest point is {}. Friction and restitution are choices (no published value for a boomerang on grass was found), so a rest point is a guess within that spread. The first contact moves by at most {} m with dt and {} m with every other setting.", parts.join("; "), g(hit_dt), g(hit_other));
+    o.findings.push(line.clone());
+    o.headlines.push(line);
+    Ok(())
+}
+
+/// Hess's default flight's mechanical energy from the first contact on, per setting.
+fn energy_chart(
+    out: &Path,
+    o: &mut Outcome,
+    settings: &[(String, RapierOptions)],
+    flights: &[Result<Flight, String>],
+) -> Result<(), String> {
+    let keep = [
+        "defaults",
+        "friction 0.2",
+        "friction 1",
+        "restitution 0.5",
+        "1 contact iteration",
+    ];
+    let mut series = Vec::new();
+    for ((name, _), f) in settings.iter().zip(flights) {
+        let Ok(f) = f else { continue };
+        if !keep.contains(&name.as_str()) {
+            continue;
+        }
+        let t0 = f.touchdown().0;
+        series.push(Series {
+            name: name.clone(),
+            points: f
+                .rows
+                .iter()
+                .filter(|r| r.t_s >= t0 - 0.05)
+                .map(|r| (r.t_s - t0, r.e_total_j()))
+                .collect(),
+        });
+    }
+    o.line_chart(
+        out,
+        "energy-after-landing.svg",
+        "Hess's default flight in Rapier: mechanical energy from the first contact",
+        "time 0 = first contact; each bounce is a drop in the energy".into(),
+        ("time after the first contact (s)", "mechanical energy (J)"),
+        &series,
+        "Mechanical energy against time after the first contact, by contact setting: the energy falls at each impact and during the slide.",
+    )
+}
+
+/// The finding of the contact-order pair (contact shapes always, and near the ground only).
+fn contact_order_finding(
+    o: &mut Outcome,
+    (ia, ic): (&Impact, &Impact),
+    first_contact_shift: f64,
+    rest_shift: f64,
+) {
     o.findings.push(format!(
         "Hess's default flight (with air) run with the contact shapes always in Rapier's world and with them added only near the ground (the default, for speed) is the same flight up to the first contact ({first_contact_shift:.1e} m apart there); the rest points are {rest_shift:.3} m apart ({} against {} separate contacts, at rest after {} against {} s). {}",
         ia.contacts,
@@ -503,5 +704,4 @@ pub(super) fn ground_impact(
             "The order in which Rapier meets the contact pairs moves the rest point by that much: the slide after landing is uncertain to that order."
         }
     ));
-    Ok(())
 }

@@ -102,6 +102,12 @@ struct Check {
 struct Params(toml::Table);
 
 impl Params {
+    fn b(&self, k: &str) -> Result<bool, String> {
+        match self.0.get(k) {
+            Some(toml::Value::Boolean(x)) => Ok(*x),
+            _ => Err(format!("params.{k}: expected true or false")),
+        }
+    }
     fn f(&self, k: &str) -> Result<f64, String> {
         match self.0.get(k) {
             Some(toml::Value::Float(x)) => Ok(*x),
