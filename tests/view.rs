@@ -1,7 +1,8 @@
 //! Issue 14: the 3-D playback page and the animated glTF.
 //! The browser and validator checks need Debian's `chromium` and the npm package in
-//! tests/js (`npm ci --prefix tests/js`); `.ci/run` installs both and sets
-//! BOOMERANG_REQUIRE_TOOLS=1, which turns a missing tool into a failure instead of a skip.
+//! tests/js (`npm ci --prefix tests/js`). Where build.rs did not find them those tests are
+//! reported `ignored`, with the install command; `.ci/run` installs both and sets
+//! BOOMERANG_REQUIRE_TOOLS=1, which turns a missing tool into a failure.
 
 mod common;
 use common::{launch, shipped};
@@ -183,6 +184,10 @@ fn element<'a>(dom: &'a str, id: &str) -> &'a str {
 /// `#t=…` opens paused at that moment with the flight's own numbers in the readout
 /// (for `fly`, and for every model of `compare`).
 #[test]
+#[cfg_attr(
+    not(boomerang_has_chromium),
+    ignore = "needs chromium on PATH (apt-get install chromium), then cargo test again"
+)]
 fn page_plays_in_headless_chromium() {
     let Some(chromium) = tool("chromium") else {
         return;
@@ -209,7 +214,15 @@ fn page_plays_in_headless_chromium() {
     let num = |name: &str| -> f64 { row[col(name)].parse().unwrap() };
     let t = num("t_s");
     let url = format!("file://{}#t={t}", page.display());
-    let dom = chromium_dom(&chromium, &url);
+    // Under load headless chromium sometimes dumps the DOM before the first frame is
+    // drawn (its virtual time does not hold back the GPU process): try up to three times.
+    let mut dom = chromium_dom(&chromium, &url);
+    for _ in 0..2 {
+        if dom.contains("data-drawn-pixels=\"") {
+            break;
+        }
+        dom = chromium_dom(&chromium, &url);
+    }
     assert_eq!(element(&dom, "errors").trim(), "", "script errors");
     let drawn: f64 = dom
         .split("data-drawn-pixels=\"")
@@ -255,13 +268,10 @@ fn page_plays_in_headless_chromium() {
     }
 }
 
-/// The glTF: a valid glTF 2.0 binary (the Khronos validator reports no error), with the
-/// boomerang's mesh and one translation and one rotation keyframe per row.
-#[test]
-fn gltf_is_valid_and_animates_every_row() {
-    let dir = tempfile::tempdir().unwrap();
-    let glb = dir.path().join("f.glb");
-    let csv = dir.path().join("f.csv");
+/// A Rapier flight of lefty-110 as a glTF binary in `dir`, with its CSV's row count.
+fn write_glb(dir: &Path) -> (PathBuf, usize) {
+    let glb = dir.join("f.glb");
+    let csv = dir.join("f.csv");
     let o = bin(&[
         "fly",
         "boomerangs/lefty-110.toml",
@@ -275,7 +285,14 @@ fn gltf_is_valid_and_animates_every_row() {
         csv.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let rows = csv::Reader::from_path(&csv).unwrap().records().count();
+    (glb, csv::Reader::from_path(&csv).unwrap().records().count())
+}
+
+/// The glTF: the boomerang's mesh and one translation and one rotation keyframe per row.
+#[test]
+fn gltf_animates_every_row() {
+    let dir = tempfile::tempdir().unwrap();
+    let (glb, rows) = write_glb(dir.path());
     let bytes = std::fs::read(&glb).unwrap();
     let g = gltf::Gltf::from_slice(&bytes).expect("a glTF binary");
     let anim = g.animations().next().expect("an animation");
@@ -291,15 +308,25 @@ fn gltf_is_valid_and_animates_every_row() {
         prim.get(&gltf::Semantic::Positions).unwrap().count(),
         view::mesh(&b).positions_m.len()
     );
+}
+
+/// The glTF is a valid glTF 2.0 binary: the Khronos validator reports no error.
+#[test]
+#[cfg_attr(
+    not(boomerang_has_gltf_validator),
+    ignore = "needs node and tests/js/node_modules (npm ci --prefix tests/js), then cargo test again"
+)]
+fn gltf_passes_the_khronos_validator() {
+    let dir = tempfile::tempdir().unwrap();
+    let (glb, _) = write_glb(dir.path());
     let Some(node) = tool("node") else {
         return;
     };
     let js = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/js");
-    if !js.join("node_modules/gltf-validator").is_dir() {
-        assert!(!require_tools(), "run `npm ci --prefix tests/js` first");
-        eprintln!("skipped: tests/js/node_modules missing (npm ci --prefix tests/js)");
-        return;
-    }
+    assert!(
+        js.join("node_modules/gltf-validator").is_dir(),
+        "run `npm ci --prefix tests/js` first"
+    );
     let o = Command::new(node)
         .arg(js.join("validate-gltf.mjs"))
         .arg(&glb)
