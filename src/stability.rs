@@ -310,6 +310,13 @@ fn perturbed<const N: usize>(y: &[f64; N], k: usize, h: f64) -> [f64; N] {
     out
 }
 
+/// The perturbation coordinates of `y` about `reference`, in the order of the monodromy
+/// matrix's rows: a rotation about the body axes (rad), the body angular velocity (rad/s),
+/// the inflow states.
+pub fn deviation<const N: usize>(reference: &[f64; N], y: &[f64; N]) -> Vec<f64> {
+    coordinates(reference, y)
+}
+
 /// The perturbation coordinates of `y` about `reference` (inverse of [`perturbed`]).
 fn coordinates<const N: usize>(reference: &[f64; N], y: &[f64; N]) -> Vec<f64> {
     let (r, s) = (rigid::unpack(reference), rigid::unpack(y));

@@ -147,3 +147,65 @@ fn the_forced_wobble_grows_as_the_elbow_opens() {
         "{wobble:?}"
     );
 }
+
+/// The multipliers predict the motion they linearise: a small disturbance of classic-160's
+/// periodic motion (Ω 0.8, α 0, no inflow) flown one revolution on, nonlinear, in the same
+/// held equations grows along the wobble mode (the deviation's component along its left
+/// eigenvector) by the largest multiplier, within 5 % of the predicted growth, whichever
+/// state it disturbs (ω1, ω2, a tilt). Over further revolutions it cannot be: the
+/// reference's attitude (tilt and spin phase, neutral at a held condition) does not return
+/// after a revolution, so the air meets it at another azimuth and the map changes.
+#[test]
+fn a_small_nutation_grows_as_the_largest_multiplier_says() {
+    use nalgebra::DMatrix;
+    let rb = RigidBoomerang::new(&shipped("classic-160.toml"));
+    let e = env(true, InflowModel::None);
+    let c = condition(0.8, 0.0);
+    let f = stability::analyse(&rb, &e, &c);
+    let wobble = f
+        .modes
+        .iter()
+        .filter(|m| m.kind == stability::ModeKind::Nutation)
+        .max_by(|a, b| a.growth_per_rev.total_cmp(&b.growth_per_rev))
+        .unwrap();
+    assert!(wobble.growth_per_rev > 0.01, "{wobble:?}");
+    // Left eigenvector: Mᵀ w = μ̄ w, the null vector of Mᵀ − μ̄ I.
+    let n = f.monodromy.nrows();
+    let m: DMatrix<Complex<f64>> = f.monodromy.transpose().map(|x| Complex::new(x, 0.0));
+    let a = m - DMatrix::identity(n, n) * wobble.multiplier.conj();
+    let svd = a.svd(false, true);
+    let k = (0..n)
+        .min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))
+        .unwrap();
+    let v_t = svd.v_t.unwrap();
+    let w: Vec<Complex<f64>> = (0..n).map(|i| v_t[(k, i)].conj()).collect();
+    let along = |d: &[f64]| -> f64 {
+        d.iter()
+            .zip(&w)
+            .map(|(x, wi)| wi.conj() * *x)
+            .sum::<Complex<f64>>()
+            .norm()
+    };
+    let reference: [f64; 13] = boomerang::rigid::pack_n(&f.periodic_start, &Default::default());
+    let after = stability::flow(&rb, &e, &c, &reference, f.period_s);
+    let tilt = {
+        let mut s = f.periodic_start;
+        s.attitude *=
+            nalgebra::UnitQuaternion::from_scaled_axis(nalgebra::Vector3::new(1e-6, 0.0, 0.0));
+        boomerang::rigid::pack_n::<13>(&s, &Default::default())
+    };
+    let mut omega1 = reference;
+    omega1[10] += 1e-6 * f.spin_rad_s;
+    let mut omega2 = reference;
+    omega2[11] += 1e-6 * f.spin_rad_s;
+    for (what, start) in [("ω1", omega1), ("ω2", omega2), ("a tilt", tilt)] {
+        let before = along(&stability::deviation(&reference, &start));
+        let end = stability::flow(&rb, &e, &c, &start, f.period_s);
+        let simulated = along(&stability::deviation(&after, &end)) / before - 1.0;
+        assert!(
+            (simulated / wobble.growth_per_rev - 1.0).abs() < 0.05,
+            "{what}: simulated {simulated} against predicted {}",
+            wobble.growth_per_rev
+        );
+    }
+}
