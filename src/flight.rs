@@ -371,6 +371,12 @@ impl Flight {
         let mut out = format!(
             "closest return          {d_back:.3} m from the thrower at {z_back:.3} m height, t = {t_back:.3} s (after the farthest point)\n"
         );
+        if d_back > crate::returning::CATCH_RADIUS_M {
+            out += &format!(
+                "                        not back within arm's reach ({} m): `boomerang return FILE --launch L` searches near this launch for one that comes back\n",
+                crate::returning::CATCH_RADIUS_M
+            );
+        }
         if let Some((t, p)) = self.first_contact() {
             out += &format!(
                 "first contact (c.m.)    {t:.4} s at ({:.3}, {:.3}, {:.3}) m, {:.3} m from the thrower\n",

@@ -33,6 +33,10 @@ pub struct ReturnFound {
 /// flight found stays inside it (Hess's 6402 on his default launch goes 19.4 m out).
 pub const COMPETITION_RANGE_M: f64 = 20.0;
 
+/// Within arm's reach counts as a catch: a returning flight passes the thrower closer than
+/// this (m) after its farthest point.
+pub const CATCH_RADIUS_M: f64 = 1.0;
+
 /// The value of a free key in a resolved launch (degrees, rev/s and metres, as in files).
 fn current(start: &Launch, name: &str) -> f64 {
     match name {

@@ -611,7 +611,7 @@ pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
     println!("miss distance: {:.4} m", found.miss_m);
     println!("maximum range: {:.3} m", found.max_range_m);
     // Within arm's reach counts as a catch; anything farther is said plainly.
-    const CATCH_M: f64 = 1.0;
+    const CATCH_M: f64 = boomerang::returning::CATCH_RADIUS_M;
     if !(found.max_range_m >= args.min_range_m) {
         println!(
             "no return found: the best launch in the search box goes only {:.2} m out (a return \
