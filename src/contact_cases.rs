@@ -105,8 +105,7 @@ pub fn sliding_plate(
         .map(|r| (r.t_s, r.speed_m_s))
         .collect();
     let (slope, intercept) = line_fit(&pts);
-    let end = f.landing();
-    let d = (end.pos_m[0] - f.start_m[0]).hypot(end.pos_m[1] - f.start_m[1]);
+    let d = f.distance_from_thrower_m();
     Ok([
         Measured {
             case: "sliding plate",
@@ -187,8 +186,7 @@ pub fn falling_rod(
         .find(|r| r.t_s >= t_contact + 4e-3)
         .and_then(|r| r.rigid)
         .map_or(f64::NAN, |x| {
-            let w = x.omega_body_rad_s;
-            (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt()
+            nalgebra::Vector3::from(x.omega_body_rad_s).norm()
         });
     let b = &rod.body.boomerang;
     let m = b.mass_kg;

@@ -3,6 +3,7 @@
 //! (`boomerang::stability`).
 
 use super::{cols, g, Outcome, Params, RunSpec, Runner};
+use boomerang::divergence::median;
 use boomerang::flight::Flight;
 use boomerang::launch::LaunchFile;
 use boomerang::model::boomerang::with_elbow_angle;
@@ -54,10 +55,6 @@ fn floquet(
         reduced_spin,
     };
     Ok(stability::analyse(&c.rigid, &env, &cond))
-}
-
-fn converged(f: &Floquet) -> bool {
-    f.found_periodic()
 }
 
 /// One cell of the diagram.
@@ -127,7 +124,7 @@ fn diagram_outputs(out: &Path, p: &Params, cells: &[Cell], o: &mut Outcome) -> R
             f.max_growth_per_rev(),
             f.periodic_wobble_deg,
             f.periodic_residual,
-            converged(f)
+            f.found_periodic()
         );
     }
     o.csvs.push(("diagram.csv".into(), csv));
@@ -144,7 +141,7 @@ fn diagram_outputs(out: &Path, p: &Params, cells: &[Cell], o: &mut Outcome) -> R
                     .iter()
                     .map(|s| {
                         cell(*e, *s)
-                            .filter(|c| converged(&c.floquet))
+                            .filter(|c| c.floquet.found_periodic())
                             .map_or(f64::NAN, |c| 100.0 * c.floquet.max_growth_per_rev())
                     })
                     .collect()
@@ -157,7 +154,7 @@ fn diagram_outputs(out: &Path, p: &Params, cells: &[Cell], o: &mut Outcome) -> R
                     .iter()
                     .map(|s| {
                         cell(*e, *s).map_or(String::new(), |c| {
-                            if converged(&c.floquet) {
+                            if c.floquet.found_periodic() {
                                 format!("wobble {:.0}°", c.floquet.periodic_wobble_deg)
                             } else {
                                 "no periodic motion".into()
@@ -260,22 +257,17 @@ impl Bracket {
     }
 }
 
-/// Bisect every case at once (each round in parallel): `fails(case, elbow)` for the mid of
-/// each open bracket. A case whose ends do not bracket the change is `None`.
-fn bisect_all<F>(n: usize, start: Bracket, fails: F) -> Result<Vec<Option<Bracket>>, String>
+/// Narrow every open bracket to 1° at once (each round in parallel): `fails(case, elbow)`
+/// at the mid of each. `None` stays `None` (a case whose change was not bracketed).
+fn bisect_from<F>(
+    mut brackets: Vec<Option<Bracket>>,
+    fails: &F,
+) -> Result<Vec<Option<Bracket>>, String>
 where
     F: Fn(usize, i32) -> Result<bool, String> + Sync,
 {
-    let ends: Vec<(bool, bool)> = (0..n)
-        .into_par_iter()
-        .map(|k| Ok((fails(k, start.lo)?, fails(k, start.hi)?)))
-        .collect::<Result<_, String>>()?;
-    let mut brackets: Vec<Option<Bracket>> = ends
-        .iter()
-        .map(|&(l, h)| (!l && h).then_some(start))
-        .collect();
     while brackets.iter().flatten().any(|b| !b.done()) {
-        let open: Vec<usize> = (0..n)
+        let open: Vec<usize> = (0..brackets.len())
             .filter(|&k| brackets[k].is_some_and(|b| !b.done()))
             .collect();
         let results: Vec<bool> = open
@@ -287,6 +279,23 @@ where
         }
     }
     Ok(brackets)
+}
+
+/// Bisect every case from the same bracket: a case whose ends do not bracket the change is
+/// `None`.
+fn bisect_all<F>(n: usize, start: Bracket, fails: F) -> Result<Vec<Option<Bracket>>, String>
+where
+    F: Fn(usize, i32) -> Result<bool, String> + Sync,
+{
+    let ends: Vec<(bool, bool)> = (0..n)
+        .into_par_iter()
+        .map(|k| Ok((fails(k, start.lo)?, fails(k, start.hi)?)))
+        .collect::<Result<_, String>>()?;
+    let brackets = ends
+        .iter()
+        .map(|&(l, h)| (!l && h).then_some(start))
+        .collect();
+    bisect_from(brackets, &fails)
 }
 
 /// As [`bisect_all`], from the first failing elbow of a scan over `start` in `step_deg`
@@ -311,24 +320,17 @@ where
         .par_iter()
         .map(|&(k, e)| fails(k, e))
         .collect::<Result<_, String>>()?;
-    let mut out = Vec::new();
-    for k in 0..n {
-        let row = &results[k * grid.len()..(k + 1) * grid.len()];
-        let first = row.iter().position(|f| *f).filter(|&i| i > 0);
-        let bracket = match first {
-            Some(i) => bisect_all(
-                1,
-                Bracket {
-                    lo: grid[i - 1],
-                    hi: grid[i],
-                },
-                |_, e| fails(k, e),
-            )?[0],
-            None => None,
-        };
-        out.push(bracket);
-    }
-    Ok(out)
+    let brackets = results
+        .chunks(grid.len())
+        .map(|row| {
+            let i = row.iter().position(|f| *f).filter(|&i| i > 0)?;
+            Some(Bracket {
+                lo: grid[i - 1],
+                hi: grid[i],
+            })
+        })
+        .collect();
+    bisect_from(brackets, &fails)
 }
 
 /// One (spin, variant) of the whole-flight search with the Floquet boundary at its
@@ -375,9 +377,15 @@ fn boundaries(r: &Runner, p: &Params, fam: &Family) -> Result<Vec<Boundary>, Str
         let mut f = r.run(&[spec]);
         f.pop().unwrap_or_else(|| Err("no flight".into()))
     };
+    // Each flight's tumble time, kept for the table (the boundary's flight is not flown
+    // twice).
+    let tumbles = std::sync::Mutex::new(std::collections::BTreeMap::new());
     let flights = bisect_all(cases.len(), start, |k, e| {
-        Ok(tumble_time_s(&fly(k, e)?).is_some())
+        let t = tumble_time_s(&fly(k, e)?);
+        tumbles.lock().expect("tumbles").insert((k, e), t);
+        Ok(t.is_some())
     })?;
+    let tumbles = tumbles.into_inner().expect("tumbles");
     // The linear boundary depends on the spin and α only: once per (spin, α).
     let linear = |k: usize, e: i32| -> Result<bool, String> {
         let (s, v) = cases[k];
@@ -400,19 +408,16 @@ fn boundaries(r: &Runner, p: &Params, fam: &Family) -> Result<Vec<Boundary>, Str
         })
         .collect();
     let step = p.f("floquet_scan_step_deg")? as i32;
-    r.pb.inc_length((keys.len() as i32 * ((start.hi - start.lo) / step.max(1) + 5)) as u64);
     let scan = Bracket {
         lo: p.f("floquet_scan_from_deg")? as i32,
         ..start
     };
+    r.pb.inc_length((keys.len() as i32 * ((scan.hi - scan.lo) / step.max(1) + 5)) as u64);
     let lin = scan_then_bisect(keys.len(), scan, step, |k, e| linear(key_case[k], e))?;
     let mut out = Vec::new();
     for (k, &(s, v)) in cases.iter().enumerate() {
         let flight_deg = flights[k].map(|b| b.hi);
-        let tumble_time_s = match flight_deg {
-            Some(e) => tumble_time_s(&fly(k, e)?),
-            None => None,
-        };
+        let tumble_time_s = flight_deg.and_then(|e| tumbles.get(&(k, e)).copied().flatten());
         let lk = keys
             .iter()
             .position(|key| *key == (s, v.alpha_deg))
@@ -524,7 +529,7 @@ fn boundary_outputs(
         let (lmin, lmax) = min_max(&linear);
         o.fig(
             format!("flight_boundary_elbow_deg_spin{s}"),
-            median(&flight),
+            median(flight.clone()),
             "deg",
         );
         o.fig(
@@ -535,7 +540,7 @@ fn boundary_outputs(
         o.fig(format!("floquet_boundary_elbow_deg_spin{s}"), lmin, "deg");
         o.findings.push(format!(
             "At {s} rev/s the smallest elbow angle that tumbles before touchdown is {}° (median of {} launch variant{}; {}–{}°{}); the Floquet analysis at the release condition finds the wobble growing from {}°{}.",
-            median(&flight), flight.len(), if flight.len() == 1 { "" } else { "s" }, fmin, fmax,
+            median(flight.clone()), flight.len(), if flight.len() == 1 { "" } else { "s" }, fmin, fmax,
             if flight.len() < at.len() { format!(", {} not bracketed", at.len() - flight.len()) } else { String::new() },
             lmin, if lmax > lmin { format!(" (to {lmax}° over the variants' α)") } else { String::new() }
         ));
@@ -554,16 +559,6 @@ fn min_max(x: &[f64]) -> (f64, f64) {
         })
 }
 
-fn median(x: &[f64]) -> f64 {
-    let mut v = x.to_vec();
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => v[n / 2],
-        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
-    }
-}
-
 /// The forced wobble of the periodic motion along the diagram's first inflow setting at the
 /// reduced spin nearest Hess's launch (Ω 0.8).
 fn wobble_sentence(p: &Params, cells: &[Cell]) -> Result<String, String> {
@@ -576,7 +571,7 @@ fn wobble_sentence(p: &Params, cells: &[Cell]) -> Result<String, String> {
         .unwrap_or(0.8);
     let mut along: Vec<&Cell> = cells
         .iter()
-        .filter(|c| c.inflow == inflow && c.reduced_spin == omega && converged(&c.floquet))
+        .filter(|c| c.inflow == inflow && c.reduced_spin == omega && c.floquet.found_periodic())
         .collect();
     along.sort_by(|a, b| a.elbow_deg.total_cmp(&b.elbow_deg));
     let stable_end = along
@@ -610,7 +605,7 @@ fn headline(spins: &[f64], bs: &[Boundary], wobble: &str) -> String {
             let (fmin, fmax) = min_max(&f);
             format!(
                 "{s} rev/s {}° ({fmin}–{fmax}°; Floquet {}°)",
-                median(&f),
+                median(f.clone()),
                 min_max(&l).0
             )
         })
