@@ -406,6 +406,7 @@ pub fn fly_compiled(
     env: &Environment,
     opts: &RapierOptions,
 ) -> Result<Flight, SimError> {
+    let _warm = crate::aero::inflow::WarmScope::open();
     let l = physical_launch(model, launch);
     let h = opts.dt_s;
     let start = l.position_m;

@@ -656,6 +656,7 @@ fn fly_reference_n<const N: usize>(
     tol: Tolerance,
     cut_at_reversal: bool,
 ) -> Result<Flight, SimError> {
+    let _warm = crate::aero::inflow::WarmScope::open();
     let l = physical_launch(b, launch);
     let s0 = initial_state(b, &l);
     let inflow0 = if N == 16 {

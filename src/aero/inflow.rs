@@ -369,7 +369,9 @@ pub struct InflowNotConverged {
 /// The quasi-steady inflow of `model` under loads that depend on it (`loads_at`: the
 /// phase-averaged or the instantaneous loads with that inflow), by Newton's method with a
 /// finite-difference Jacobian refreshed by Broyden updates. Starts from Glauert's v0 under
-/// the loads without inflow.
+/// the loads without inflow, or, inside a [`WarmScope`], from the last balance found on
+/// this thread (its unknowns and Jacobian): the same tolerance either way, so the two
+/// agree to it; a warm start that does not converge is retried cold.
 pub fn solve_quasi_steady(
     model: InflowModel,
     disk: &Disk,
@@ -379,43 +381,117 @@ pub fn solve_quasi_steady(
     if model == InflowModel::None {
         return Ok(InflowState::default());
     }
+    let warm = WARM.with(|w| match &*w.borrow() {
+        Some(Some(x)) if x.model == model => Some(*x),
+        _ => None,
+    });
+    let found = match warm.map(|x| balance(model, disk, rho_kg_m3, &mut loads_at, Some(x))) {
+        Some(Ok(x)) => Ok(x),
+        _ => balance(model, disk, rho_kg_m3, &mut loads_at, None),
+    };
+    WARM.with(|w| {
+        let mut w = w.borrow_mut();
+        if let (Some(slot), Ok(x)) = (w.as_mut(), &found) {
+            *slot = Some(*x);
+        }
+    });
+    found.map(|x| expand(model, disk, &x.unknowns))
+}
+
+/// A balance found: the model, its unknowns and the Jacobian of its residual there (the
+/// next nearby balance's start).
+#[derive(Debug, Clone, Copy)]
+struct Balance {
+    model: InflowModel,
+    unknowns: [f64; 3],
+    jacobian: Matrix3<f64>,
+}
+
+thread_local! {
+    /// `None` outside a [`WarmScope`]; inside, the last balance found (if any).
+    static WARM: std::cell::RefCell<Option<Option<Balance>>> = const { std::cell::RefCell::new(None) };
+}
+
+/// While alive, quasi-steady balances on this thread start from the previous one: a flight
+/// solves one per right-hand side at nearby states, and a warm start needs one or two
+/// Newton steps where a cold one needs a Jacobian and four. Opened by a flight's step loop
+/// and dropped with it, so that what a flight computes depends on nothing before it.
+pub struct WarmScope(());
+
+impl WarmScope {
+    pub fn open() -> Self {
+        WARM.with(|w| *w.borrow_mut() = Some(None));
+        WarmScope(())
+    }
+}
+
+impl Drop for WarmScope {
+    fn drop(&mut self) {
+        WARM.with(|w| *w.borrow_mut() = None);
+    }
+}
+
+fn balance(
+    model: InflowModel,
+    disk: &Disk,
+    rho_kg_m3: f64,
+    loads_at: &mut dyn FnMut(&InflowState) -> RotorLoads,
+    warm: Option<Balance>,
+) -> Result<Balance, InflowNotConverged> {
     let n = match model {
         InflowModel::Uniform | InflowModel::Linear => 1,
         _ => 3,
     };
-    let loads0 = loads_at(&InflowState::default());
-    let f0 = forcing(disk, &loads0, rho_kg_m3);
-    let v0 = glauert_fixed_thrust(disk, f0.x);
-    let mut x = [v0, 0.0, 0.0];
-    if n == 3 {
-        // The Pitt–Peters state at those loads with the flow parameters at v0.
-        let (v_t, v_m, cos_chi) = flow_parameters(disk, v0);
-        if v_t > 0.0 && v_m > 0.0 {
-            let g = l_matrix(cos_chi) * f0.component_div(&Vector3::new(v_t, v_m, v_m));
-            x = [g.x, g.y, g.z];
-        }
-    }
-    let speed = disk.in_plane_m_s.hypot(disk.normal_m_s) + v0.abs();
-    let scale = speed * speed + f0.norm() + 1e-300;
     // A bound on the loads evaluated, so that loads no balance can carry (bad section data)
     // fail in bounded time; no golden of the validation experiments moved with it.
     let evaluations = std::cell::Cell::new(0usize);
-    let res = |x: &[f64; 3], loads_at: &mut dyn FnMut(&InflowState) -> RotorLoads| {
+    let mut res = |x: &[f64; 3]| {
         evaluations.set(evaluations.get() + 1);
         let s = expand(model, disk, x);
-        residual(model, disk, &loads_at(&s), &s, rho_kg_m3)
+        let loads = loads_at(&s);
+        (
+            residual(model, disk, &loads, &s, rho_kg_m3),
+            forcing(disk, &loads, rho_kg_m3),
+        )
     };
-    let mut r = res(&x, &mut loads_at);
+    let (mut x, mut r, f0, mut jac, v0) = match warm {
+        Some(w) => {
+            let (r, f) = res(&w.unknowns);
+            (w.unknowns, r, f, w.jacobian, w.unknowns[0])
+        }
+        None => {
+            let (_, f0) = res(&[0.0; 3]);
+            let v0 = glauert_fixed_thrust(disk, f0.x);
+            let mut x = [v0, 0.0, 0.0];
+            if n == 3 {
+                // The Pitt–Peters state at those loads with the flow parameters at v0.
+                let (v_t, v_m, cos_chi) = flow_parameters(disk, v0);
+                if v_t > 0.0 && v_m > 0.0 {
+                    let g = l_matrix(cos_chi) * f0.component_div(&Vector3::new(v_t, v_m, v_m));
+                    x = [g.x, g.y, g.z];
+                }
+            }
+            let (r, _) = res(&x);
+            (x, r, f0, Matrix3::identity(), v0)
+        }
+    };
+    let speed = disk.in_plane_m_s.hypot(disk.normal_m_s) + v0.abs();
+    let scale = speed * speed + f0.norm() + 1e-300;
     let h = 1e-7 * (speed + 1e-3);
-    let mut jac = Matrix3::identity();
-    fd_jacobian(&mut jac, &x, &r, h, n, &mut |x| res(x, &mut loads_at));
+    if warm.is_none() {
+        fd_jacobian(&mut jac, &x, &r, h, n, &mut |x| res(x).0);
+    }
     const MAX_ITERATIONS: usize = 60;
     const MAX_EVALUATIONS: usize = 150;
     let norm = |r: &Vector3<f64>| r.rows(0, n).norm();
     for it in 0..MAX_ITERATIONS {
         let rn = norm(&r);
         if rn <= 1e-13 * scale {
-            return Ok(expand(model, disk, &x));
+            return Ok(Balance {
+                model,
+                unknowns: x,
+                jacobian: jac,
+            });
         }
         if evaluations.get() > MAX_EVALUATIONS {
             return Err(InflowNotConverged {
@@ -439,7 +515,7 @@ pub fn solve_quasi_steady(
             for i in 0..n {
                 x_try[i] -= t * dx[i];
             }
-            let r_try = res(&x_try, &mut loads_at);
+            let r_try = res(&x_try).0;
             if norm(&r_try) < rn || t < 1e-3 {
                 break (x_try, r_try);
             }
@@ -448,7 +524,7 @@ pub fn solve_quasi_steady(
         let step = Vector3::from(x_new) - Vector3::from(x);
         if t < 1e-3 || step == Vector3::zeros() {
             // No descent along the Broyden direction: a fresh finite-difference Jacobian.
-            fd_jacobian(&mut jac, &x, &r, h, n, &mut |x| res(x, &mut loads_at));
+            fd_jacobian(&mut jac, &x, &r, h, n, &mut |x| res(x).0);
             if norm(&r_new) >= rn {
                 continue;
             }
@@ -568,6 +644,44 @@ mod tests {
         // k_x at 90° is 15π/32 ≈ 1.47.
         assert!((k_x(0.0) - 15.0 * PI / 32.0).abs() < 1e-15);
         assert!(lin.vc_m_s > 0.0, "more inflow downstream");
+    }
+
+    /// Loads that fall with the inflow, as a blade element's do (thrust ∝ the angle of
+    /// attack, which the induced velocity reduces), with first moments from vs and vc.
+    fn falling_loads(s: &InflowState) -> RotorLoads {
+        RotorLoads {
+            thrust_n: 2.0 - 0.3 * s.v0_m_s,
+            moment_s_nm: 0.05 - 0.02 * s.vs_m_s,
+            moment_c_nm: -0.03 - 0.02 * s.vc_m_s,
+        }
+    }
+
+    #[test]
+    fn a_warm_start_finds_the_cold_balance_in_fewer_loads() {
+        let count = |d: &Disk| {
+            let mut n = 0;
+            let st = solve_quasi_steady(InflowModel::PittPeters, d, 1.2, |s| {
+                n += 1;
+                falling_loads(s)
+            })
+            .unwrap();
+            (st.to_array(), n)
+        };
+        let (a, b) = (disk(25.0, -1.0), disk(24.9, -1.05));
+        let (cold_b, cold_n) = count(&b);
+        let scope = WarmScope::open();
+        let _ = count(&a);
+        let (warm_b, warm_n) = count(&b);
+        drop(scope);
+        for (w, c) in warm_b.iter().zip(&cold_b) {
+            assert!(
+                (w - c).abs() <= 1e-11 * (1.0 + c.abs()),
+                "{warm_b:?} vs {cold_b:?}"
+            );
+        }
+        assert!(warm_n < cold_n, "warm {warm_n} vs cold {cold_n} loads");
+        // Out of the scope the next balance starts cold again.
+        assert_eq!(count(&b), (cold_b, cold_n));
     }
 
     #[test]
