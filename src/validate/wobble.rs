@@ -144,24 +144,46 @@ fn windows(b: &Boomerang, f: &Flight, rho: f64, until_s: f64) -> Result<Vec<Wind
     Ok(out)
 }
 
-/// A body the experiment flies: a shipped boomerang, or one with its inertia changed (I1 = I2
-/// forced, their mean; or every moment scaled), as a mass override would.
+/// A body the experiment flies: a shipped boomerang, or one with its mass properties
+/// changed as a mass override would: the in-plane gap I2 − I1 scaled (I1 + I2 kept; × 0 is
+/// I1 = I2), every moment scaled (the rotation stiffened), the mass scaled (the
+/// translation stiffened), or both (the whole response to the loads slowed).
 fn variants(r: &Runner, p: &Params) -> Result<Vec<(String, Arc<Compiled>)>, String> {
     let mut out = Vec::new();
     for n in p.ss("boomerangs")? {
         out.push((n.clone(), r.boomerang(&n)?));
     }
+    let scaled = |n: &str, label: String, f: &dyn Fn(&mut Boomerang)| {
+        let mut b = r.boomerang(n)?.boomerang.clone();
+        f(&mut b);
+        Ok::<_, String>((format!("{n} {label}"), Arc::new(Compiled::new(b))))
+    };
     for n in p.ss("symmetric")? {
-        let mut b = r.boomerang(&n)?.boomerang.clone();
-        let i = b.inertia_principal_kg_m2;
-        let mean = 0.5 * (i.x + i.y);
-        b.inertia_principal_kg_m2 = Vector3::new(mean, mean, i.z);
-        out.push((format!("{n} I1=I2"), Arc::new(Compiled::new(b))));
+        for gap in p.fs("gap_factors")? {
+            let label = if gap == 0.0 {
+                "I1=I2".to_string()
+            } else {
+                format!("(I2−I1)×{gap}")
+            };
+            out.push(scaled(&n, label, &|b| {
+                let i = b.inertia_principal_kg_m2;
+                let (mean, half) = (0.5 * (i.x + i.y), 0.5 * (i.y - i.x) * gap);
+                b.inertia_principal_kg_m2 = Vector3::new(mean - half, mean + half, i.z);
+            })?);
+        }
     }
     for n in p.ss("stiff")? {
-        let mut b = r.boomerang(&n)?.boomerang.clone();
-        b.inertia_principal_kg_m2 *= 100.0;
-        out.push((format!("{n} I×100"), Arc::new(Compiled::new(b))));
+        let k = p.f("stiff_factor")?;
+        out.push(scaled(&n, format!("I×{k}"), &|b| {
+            b.inertia_principal_kg_m2 *= k
+        })?);
+        out.push(scaled(&n, format!("m×{k}"), &|b| b.mass_kg *= k)?);
+        for k in p.fs("whole_stiff_factors")? {
+            out.push(scaled(&n, format!("I×{k} m×{k}"), &|b| {
+                b.inertia_principal_kg_m2 *= k;
+                b.mass_kg *= k;
+            })?);
+        }
     }
     Ok(out)
 }
@@ -292,9 +314,13 @@ pub(super) fn wobble_torque(
         "boomerang,release_phase_deg,t_s,alpha_deg,torque_rigid_n_m,torque_ideal_top_n_m,ratio,angle_deg\n",
     );
     let per = phases.len() + 1;
+    let mut ratios: Vec<(String, f64)> = Vec::new();
     for (k, (n, c)) in bodies.iter().enumerate() {
         let b = &c.boomerang;
-        let fs = ok(&flights[k * per + phases.len()])?;
+        // The smoothed flight may fail where the rigid one does not (a body too heavy to fly
+        // falls flat through (7.1)'s singularity); the table says so.
+        let t_smoothed = ok(&flights[k * per + phases.len()])
+            .map_or("failed".to_string(), |f| g(f.touchdown().0));
         let flown: Vec<&Flight> = (0..phases.len())
             .map(|q| ok(&flights[k * per + q]))
             .collect::<Result<_, _>>()?;
@@ -330,6 +356,7 @@ pub(super) fn wobble_torque(
             "",
         );
         o.fig(format!("torque_ratio_{}", n.replace(' ', "_")), mean, "");
+        ratios.push((n.clone(), mean));
         o.fig(
             format!("torque_ratio_phase_spread_{}", n.replace(' ', "_")),
             hi - lo,
@@ -350,7 +377,7 @@ pub(super) fn wobble_torque(
             format!("{} / {} / {}", g(harm[0]), g(harm[1]), g(harm[2])),
             format!("{} / {}", g(nu), g(1.0 + nu)),
             g(fr.max_nutation_deg().unwrap_or(0.0)),
-            format!("{} / {}", g(fs.touchdown().0), g(fr.touchdown().0)),
+            format!("{t_smoothed} / {}", g(fr.touchdown().0)),
         ]);
     }
     o.headlines.push(format!(
@@ -360,6 +387,7 @@ pub(super) fn wobble_torque(
             .collect::<Vec<_>>()
             .join("; ")
     ));
+    stiff_finding(o, p, &ratios)?;
     o.tables.push((
         format!("Mean torque across L over each revolution of the full body (ΔL/Δt, exact: gravity exerts none) against the ideal top's averaged over {INSTANTS} instants of the same revolution; Hess's default launch, no inflow, revolutions in the first {until_s:.2} s, at release phases {phases:?}°"),
         cols(&["body", "(I2 − I1)/I3", "ratio: mean over phases (range of the phases' means)", "angle between (deg)", "the precession rate in the blade speeds: largest change in size / mean turn", "torque harmonics 1/2/3 per rev over the mean", "free nutation ν/ω body / space", "max nutation (deg)", "flight time smoothed / rigid (s)"]),
@@ -376,6 +404,53 @@ pub(super) fn wobble_torque(
     )?;
     o.csvs.push(("wobble-torque.csv".into(), csv));
     o.findings.push("The ideal top is what Hess's tables hold: the same blade elements averaged over one revolution of a body spinning exactly about its 3-axis (frame rates neglected), here averaged over sixteen states of each revolution of the full body. The torque harmonics say how strongly the loads vary within a revolution in space; a flat body's free nutation ν ≈ ω in the body frame sits at ω + ν ≈ 2ω in space, where a two-armed body's loads have their 2/rev part.".into());
+    Ok(())
+}
+
+/// The generated sentence on the stiff limit: which stiffening makes the full body receive
+/// the ideal top's torque (the rotation alone, the translation alone, or both).
+fn stiff_finding(o: &mut Outcome, p: &Params, ratios: &[(String, f64)]) -> Result<(), String> {
+    let k = p.f("stiff_factor")?;
+    let whole = p.fs("whole_stiff_factors")?;
+    let of = |label: String| {
+        ratios
+            .iter()
+            .find(|(n, _)| *n == label)
+            .map_or("—".to_string(), |(_, x)| {
+                boomerang::plot::significant(*x, 3)
+            })
+    };
+    for n in p.ss("stiff")? {
+        let joint: Vec<String> = whole
+            .iter()
+            .map(|j| {
+                format!(
+                    "{} with mass and moments × {j}",
+                    of(format!("{n} I×{j} m×{j}"))
+                )
+            })
+            .collect();
+        let rotation = of(format!("{n} I×{k}"));
+        let gap = |label: String| {
+            ratios
+                .iter()
+                .find(|(m, _)| *m == label)
+                .map_or(f64::NAN, |(_, x)| (x - 1.0).abs())
+        };
+        let last = whole.last().copied().unwrap_or(k);
+        let verdict = if gap(format!("{n} I×{k}")) > 2.0 * gap(format!("{n} I×{last} m×{last}"))
+        {
+            " Stiffening the rotation alone does not reach the ideal top: the c.m. still oscillates within each revolution under the 1/rev and 2/rev forces, locked to the blades' phase as the wobble is, so the blades see that velocity at first order in the mean; Hess's ideal top has neither."
+        } else {
+            ""
+        };
+        o.findings.push(format!(
+            "The stiff limit, {n}: the full body receives {} of the ideal top's torque as itself, {rotation} with every moment × {k} (the rotation stiffened), {} with the mass × {k} (the translation stiffened; it then falls, and is compared at its own states) and {}.{verdict}",
+            of(n.clone()),
+            of(format!("{n} m×{k}")),
+            joint.join(", ")
+        ));
+    }
     Ok(())
 }
 
