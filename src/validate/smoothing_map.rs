@@ -7,7 +7,7 @@ use boomerang::ladder::{map_cell, MapCell};
 use boomerang::launch::{Launch, LaunchFile};
 use boomerang::models::{Compiled, Model, ModelConfig};
 use boomerang::plot;
-use boomerang::returning::best_of_grid;
+use boomerang::returning::{self, best_of_grid};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 use std::fmt::Write as _;
@@ -116,7 +116,8 @@ fn select_launches(
     let jobs: Vec<(usize, f64)> = (0..n_family)
         .flat_map(|i| chis.iter().map(move |&c| (i, c)))
         .collect();
-    let per_job = speeds.len() * psis.len() + thetas.len() * alphas.len();
+    let refine = p.f("refine_flights")? as usize;
+    let per_job = speeds.len() * psis.len() + thetas.len() * alphas.len() + refine;
     r.pb.inc_length((jobs.len() * per_job) as u64);
     let cfg = ModelConfig {
         rtol: Some(p.f("rigid_rtol")?),
@@ -138,7 +139,16 @@ fn select_launches(
             let psi = [l.psi_rad.to_degrees()];
             let second = candidates(r, chi, b.radius_m, [&speed, &thetas, &psi, &alphas])?;
             let (k, flight) = best(&second)?;
-            Ok((second[k].clone(), flight.closest_return().1))
+            let found = (second[k].clone(), flight.closest_return().1);
+            if found.1 <= returning::CATCH_RADIUS_M || refine == 0 {
+                return Ok(found);
+            }
+            let x = refine_launch(r, b, &cfg, chi, &found.0, refine, min_range);
+            r.pb.inc(refine as u64);
+            Ok(match x {
+                Some(x) if x.1 < found.1 => x,
+                _ => found,
+            })
         })
         .collect();
     let mut out = vec![Vec::new(); n_family];
@@ -146,6 +156,63 @@ fn select_launches(
         out[*i].push(l?);
     }
     Ok(out)
+}
+
+/// Beyond the grid: a Nelder–Mead search (`search::nelder_mead`, the return search's) over
+/// speed, θ, ψ and α from the grid's best launch, the spin tied to χ0 = ω a / v, within
+/// 10–40 m/s, θ 30–110°, ψ −45…30° and α −10…20°, on the grid's objective (closest pass
+/// after the farthest point plus any range short of `min_range_m`), in `budget` flights.
+/// A candidate whose flight fails scores +∞ (a search, not a result); `None` when no
+/// candidate reached the range.
+fn refine_launch(
+    r: &Runner,
+    b: &Compiled,
+    cfg: &ModelConfig,
+    chi: f64,
+    start: &Launch,
+    budget: usize,
+    min_range_m: f64,
+) -> Option<(Launch, f64)> {
+    const LO: [f64; 4] = [10.0, 30.0, -45.0, -10.0];
+    const HI: [f64; 4] = [40.0, 110.0, 30.0, 20.0];
+    let at = |x: &[f64]| {
+        let x: Vec<f64> = (0..4).map(|j| x[j].clamp(LO[j], HI[j])).collect();
+        r.launch(LaunchFile {
+            spin_rev_s: Some(chi * x[0] / (2.0 * PI * b.radius_m)),
+            speed_m_s: Some(x[0]),
+            theta_deg: Some(x[1]),
+            psi_deg: Some(x[2]),
+            alpha_deg: Some(x[3]),
+            ..Default::default()
+        })
+    };
+    let mut best: Option<(Launch, f64)> = None;
+    let mut objective = |x: &[f64]| -> f64 {
+        let flown = at(x).and_then(|l| {
+            boomerang::models::fly(b, &l, cfg)
+                .map(|f| (l, f))
+                .map_err(|e| e.to_string())
+        });
+        match flown {
+            Ok((l, f)) => {
+                let closest = f.closest_return().1;
+                let score = closest + (min_range_m - f.max_range_m()).max(0.0);
+                if f.max_range_m() >= min_range_m && best.as_ref().is_none_or(|b| closest < b.1) {
+                    best = Some((l, closest));
+                }
+                score
+            }
+            Err(_) => f64::INFINITY,
+        }
+    };
+    let x0 = [
+        start.speed_m_s,
+        start.theta_rad.to_degrees(),
+        start.psi_rad.to_degrees(),
+        start.alpha_rad.to_degrees(),
+    ];
+    boomerang::search::nelder_mead(&mut objective, &x0, &[3.0, 10.0, 5.0, 3.0], budget, 0.05);
+    best
 }
 
 pub(super) fn smoothing_map(
@@ -166,13 +233,13 @@ pub(super) fn smoothing_map(
         for ((l, closest_m), chi) in picked[i].iter().zip(&chis) {
             let _ = writeln!(
                 launch_csv,
-                "{},{chi},{:.6},{},{},{},{},{closest_m:.4}",
+                "{},{chi},{:.6},{:.4},{:.3},{:.3},{:.3},{closest_m:.4}",
                 row.label,
                 l.spin_rad_s / (2.0 * PI),
                 l.speed_m_s,
-                l.theta_rad.to_degrees().round(),
-                l.psi_rad.to_degrees().round(),
-                l.alpha_rad.to_degrees().round()
+                l.theta_rad.to_degrees(),
+                l.psi_rad.to_degrees(),
+                l.alpha_rad.to_degrees()
             );
         }
     }
@@ -181,10 +248,18 @@ pub(super) fn smoothing_map(
         .into_iter()
         .map(|v| v.into_iter().map(|(l, _)| l).collect())
         .collect();
+    let with_controls = p.ss("control_inflows")?;
     for inflow in p.ss("inflows")? {
-        let cells = fly_cells(r, &rows, &launches, &inflow, phases, p.f("rigid_rtol")?)?;
-        let grid = table_and_csv(o, &rows, &chis, &launches, &inflow, &cells, &mut csv)?;
-        draw(out, o, &rows, n_family, &chis, &inflow, &cells, phases)?;
+        // The controls fly in the settings named for them (quasi-steady inflow in the full
+        // body costs a balance per right-hand side).
+        let rows = if with_controls.contains(&inflow) {
+            &rows[..]
+        } else {
+            &rows[..n_family]
+        };
+        let cells = fly_cells(r, rows, &launches, &inflow, phases, p.f("rigid_rtol")?)?;
+        let grid = table_and_csv(o, rows, &chis, &launches, &inflow, &cells, &mut csv)?;
+        draw(out, o, rows, n_family, &chis, &inflow, &cells, phases)?;
         let paths: Vec<Vec<f64>> = cells
             .iter()
             .map(|r| {
@@ -193,7 +268,7 @@ pub(super) fn smoothing_map(
                     .collect()
             })
             .collect();
-        findings(o, &rows, n_family, &chis, &inflow, &grid, &paths);
+        findings(o, rows, n_family, &chis, &inflow, &grid, &paths);
     }
     o.headlines.push(returns);
     o.csvs.push(("map.csv".into(), csv));
@@ -286,14 +361,14 @@ fn table_and_csv(
                     grid[i][k] = a.divergence_over_spread;
                     let _ = writeln!(
                         csv,
-                        "{},{},{gap:.6},{ip:.6},{},{:.6},{},{},{},{:.4},{t0:.4},{t1:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{nut:.3}",
+                        "{},{},{gap:.6},{ip:.6},{},{:.6},{:.4},{:.3},{:.3},{:.4},{t0:.4},{t1:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{nut:.3}",
                         row.label,
                         super::settings_named(&row.b, inflow)?.inflow,
                         chis[k],
                         l.spin_rad_s / (2.0 * PI),
                         l.speed_m_s,
-                        l.theta_rad.to_degrees().round(),
-                        l.psi_rad.to_degrees().round(),
+                        l.theta_rad.to_degrees(),
+                        l.psi_rad.to_degrees(),
                         c.smoothed.touchdown().0,
                         c.full_body.flights[0].closest_return().1,
                         a.landing_from_centroid_m,
@@ -482,7 +557,7 @@ fn findings(
         if holds.is_empty() { String::new() } else { format!(" ({})", holds.join(", ")) },
         s3(median),
         best.map_or(String::new(), |b| format!(", the closest {} at χ0 = {} ({})", rows[b.0].label, chis[b.1], s3(b.2))),
-        controls.join("; ")
+        if controls.is_empty() { "not flown in this setting".to_string() } else { controls.join("; ") }
     ));
 }
 
