@@ -7,6 +7,7 @@
 
 pub mod aero;
 pub mod averaged_top;
+pub mod body;
 pub mod closed_form;
 pub mod contact_cases;
 pub mod divergence;

@@ -8,12 +8,13 @@
 
 use crate::aero::{AeroSettings, InflowModel, ReversedLoad};
 use crate::averaged_top::AveragedTop;
+use crate::body::{self, BodyState, Environment, RigidBoomerang};
 use crate::error::{Error, InputError, SimError};
 use crate::flight::Flight;
 use crate::launch::Launch;
 use crate::ode::Tolerance;
 use crate::rapier_model::{self, RapierOptions};
-use crate::rigid::{self, BodyState, Environment, RigidBoomerang};
+use crate::rigid;
 use crate::smoothed::{CoefficientSource, SmoothedModel};
 use crate::tables::AeroTables;
 use crate::vassberg::VassbergBlades;
@@ -182,9 +183,9 @@ impl ModelConfig {
     /// the real axis.
     fn check_inflow_step(&self, c: &Compiled, launch: &Launch) -> Result<(), InputError> {
         let env = self.environment(&c.boomerang, launch);
-        let l = rigid::physical_launch(&c.rigid, launch);
-        let s = rigid::initial_state(&c.rigid, &l);
-        let rate = rigid::dynamic_inflow_rate_per_s(&c.rigid, &s, &env);
+        let l = body::physical_launch(&c.rigid, launch);
+        let s = body::initial_state(&c.rigid, &l);
+        let rate = body::dynamic_inflow_rate_per_s(&c.rigid, &s, &env);
         let dt = self.rapier.dt_s;
         if !rate.is_finite() {
             return Err(err_flag(
@@ -314,7 +315,7 @@ impl ModelConfig {
             }
         }
         if rigid_model {
-            let clearance = rigid::clearance_m(&c.rigid, launch);
+            let clearance = body::clearance_m(&c.rigid, launch);
             if clearance <= 0.0 {
                 return Err(InputError::Flag {
                     source_name: "command line".into(),

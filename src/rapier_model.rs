@@ -17,15 +17,15 @@
 use crate::aero::inflow::InflowState;
 use crate::aero::InflowModel;
 use crate::aero::{element_wrench_in, Wrench};
-use crate::error::SimError;
-use crate::flight::{Flight, Impact, OutputClock, StepExtremes, StopReason};
-use crate::launch::Launch;
-use crate::model::Boomerang;
-use crate::rigid::{
+use crate::body::{
     aero_eval, air_velocity_body, element_conditions, initial_inflow, initial_state, nutation_rad,
     omega_dot, physical_launch, quaternion_dot, row, AeroEval, BodyState, Environment,
     RigidBoomerang,
 };
+use crate::error::SimError;
+use crate::flight::{Flight, Impact, OutputClock, StepExtremes, StopReason};
+use crate::launch::Launch;
+use crate::model::Boomerang;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use rapier3d_f64::glamx::{DQuat, DVec3};
 use rapier3d_f64::prelude::{
@@ -352,8 +352,8 @@ fn check_loads(t_s: f64, env: &Environment, w: &Wrench) -> Result<(), SimError> 
         .iter()
         .chain(w.torque_nm.iter())
         .all(|x| x.is_finite());
-    if !finite && crate::rigid::quasi_steady_inflow(env) {
-        return Err(crate::rigid::balance_error(
+    if !finite && crate::body::quasi_steady_inflow(env) {
+        return Err(crate::body::balance_error(
             env,
             t_s,
             "the aerodynamic load non-finite",
@@ -366,8 +366,8 @@ fn check_loads(t_s: f64, env: &Environment, w: &Wrench) -> Result<(), SimError> 
 /// The angular velocity after the rotation's RK4 stages: with a quasi-steady inflow a
 /// non-finite one is, almost always, a stage where the momentum balance failed.
 fn check_omega(t_s: f64, env: &Environment, v: &Vector3<f64>) -> Result<(), SimError> {
-    if !v.iter().all(|x| x.is_finite()) && crate::rigid::quasi_steady_inflow(env) {
-        return Err(crate::rigid::balance_error(
+    if !v.iter().all(|x| x.is_finite()) && crate::body::quasi_steady_inflow(env) {
+        return Err(crate::body::balance_error(
             env,
             t_s,
             "the body angular velocity non-finite after the step's RK4 stages; if the balance holds at every state, the step was too long: try a smaller --dt-s",
@@ -932,14 +932,14 @@ fn free_flight_rk4(
     h: f64,
     evals: &mut u64,
 ) -> (BodyState, InflowState) {
-    let y0: [f64; 16] = crate::rigid::pack_n(s, inflow);
+    let y0: [f64; 16] = crate::body::pack_n(s, inflow);
     let dynamic = env.settings.inflow == InflowModel::PittPetersDynamic;
     let f = |y: &[f64; 16], evals: &mut u64| -> [f64; 16] {
         *evals += 1;
-        let st = crate::rigid::unpack(y);
+        let st = crate::body::unpack(y);
         let inf = InflowState::from_array([y[13], y[14], y[15]]);
         let e = aero_eval(model, &st, env, None, Some(&inf));
-        crate::rigid::rhs_from_eval(model, y, env, &e)
+        crate::body::rhs_from_eval(model, y, env, &e)
     };
     let add = |y: &[f64; 16], k: &[f64; 16], c: f64| -> [f64; 16] {
         let mut out = *y;
@@ -948,7 +948,7 @@ fn free_flight_rk4(
         }
         out
     };
-    let k1 = crate::rigid::rhs_from_eval(model, &y0, env, e1);
+    let k1 = crate::body::rhs_from_eval(model, &y0, env, e1);
     let k2 = f(&add(&y0, &k1, 0.5 * h), evals);
     let k3 = f(&add(&y0, &k2, 0.5 * h), evals);
     let k4 = f(&add(&y0, &k3, h), evals);
@@ -956,7 +956,7 @@ fn free_flight_rk4(
     for i in 0..16 {
         y1[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
-    let s1 = crate::rigid::unpack(&y1);
+    let s1 = crate::body::unpack(&y1);
     let inflow1 = if dynamic {
         InflowState::from_array([y1[13], y1[14], y1[15]])
     } else {
@@ -1043,7 +1043,7 @@ mod tests {
                         },
                         ..Environment::from_launch(&l, true)
                     };
-                    let inflow = crate::rigid::initial_inflow(&model, &s, &env);
+                    let inflow = crate::body::initial_inflow(&model, &s, &env);
                     let summed = aero_eval(&model, &s, &env, None, Some(&inflow)).wrench;
                     let (forces, residual) = element_loads(&model, &s, &env, &inflow);
                     let force: Vector3<f64> = forces.iter().map(|(f, _)| f).sum();

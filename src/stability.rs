@@ -11,7 +11,7 @@
 
 use crate::aero::packed::FlowModes;
 use crate::aero::InflowModel;
-use crate::rigid::{self, BodyState, Environment, RigidBoomerang};
+use crate::body::{self, BodyState, Environment, RigidBoomerang};
 use nalgebra::{Complex, DMatrix, UnitQuaternion, Vector3};
 
 /// RK4 steps per revolution: the torque-free nutation multiplier to about 1e-9 (1000 steps:
@@ -168,11 +168,11 @@ const MAX_NEWTON: usize = 12;
 fn analyse_n<const N: usize>(b: &RigidBoomerang, env: &Environment, c: &Condition) -> Floquet {
     let s0 = start_state(b, c);
     let inflow0 = if N == 16 {
-        rigid::initial_inflow(b, &s0, env)
+        body::initial_inflow(b, &s0, env)
     } else {
         Default::default()
     };
-    let mut y0 = rigid::pack_n::<N>(&s0, &inflow0);
+    let mut y0 = body::pack_n::<N>(&s0, &inflow0);
     let spin = s0.omega_body_rad_s.z.abs();
     let period_s = 2.0 * std::f64::consts::PI / spin;
     let dim = N - 7;
@@ -241,7 +241,7 @@ fn analyse_n<const N: usize>(b: &RigidBoomerang, env: &Environment, c: &Conditio
     if !fresh {
         m = monodromy(b, env, c, &y0, period_s, &scale).1;
     }
-    let start = rigid::unpack(&y0);
+    let start = body::unpack(&y0);
     let modes = modes_of(&m, b, &start.omega_body_rad_s);
     let mut wobble_rad = nutation_rad(b, &start.omega_body_rad_s);
     flow_in(
@@ -302,7 +302,7 @@ fn perturbed<const N: usize>(y: &[f64; N], k: usize, h: f64) -> [f64; N] {
     if k < 3 {
         let mut axis = Vector3::zeros();
         axis[k] = h;
-        let q = rigid::unpack(y).attitude * UnitQuaternion::from_scaled_axis(axis);
+        let q = body::unpack(y).attitude * UnitQuaternion::from_scaled_axis(axis);
         out[6..10].copy_from_slice(&[q.w, q.i, q.j, q.k]);
     } else {
         out[k + 7] += h;
@@ -319,7 +319,7 @@ pub fn deviation<const N: usize>(reference: &[f64; N], y: &[f64; N]) -> Vec<f64>
 
 /// The perturbation coordinates of `y` about `reference` (inverse of [`perturbed`]).
 fn coordinates<const N: usize>(reference: &[f64; N], y: &[f64; N]) -> Vec<f64> {
-    let (r, s) = (rigid::unpack(reference), rigid::unpack(y));
+    let (r, s) = (body::unpack(reference), body::unpack(y));
     let rot = (r.attitude.inverse() * s.attitude).scaled_axis();
     let mut out = vec![rot.x, rot.y, rot.z];
     out.extend((10..N).map(|i| y[i] - reference[i]));
@@ -369,12 +369,12 @@ fn flow_in<const N: usize>(
     let h = t_s / steps as f64;
     let mut f = |y: &[f64; N]| {
         let mut held = *y;
-        held[3..6].copy_from_slice(held_air_velocity(&rigid::unpack(y), c).as_slice());
+        held[3..6].copy_from_slice(held_air_velocity(&body::unpack(y), c).as_slice());
         let modes = match sides {
             Sides::Own => None,
             Sides::Record(list) => {
-                let s = rigid::unpack(&held);
-                let v = rigid::air_velocity_body(&s, env);
+                let s = body::unpack(&held);
+                let v = body::air_velocity_body(&s, env);
                 let m =
                     b.packed_aero
                         .flow_modes(&v, &s.omega_body_rad_s, env.settings.reversed_load);
@@ -386,7 +386,7 @@ fn flow_in<const N: usize>(
                 list[*k - 1].clone()
             }
         };
-        let mut d = rigid::rhs_in_modes(b, &held, env, modes.as_ref());
+        let mut d = body::rhs_in_modes(b, &held, env, modes.as_ref());
         d[..6].fill(0.0);
         // The spin is held (Hess's slow variable): the loads stay periodic.
         d[12] = 0.0;
@@ -406,10 +406,10 @@ fn flow_in<const N: usize>(
         for i in 0..N {
             y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
         }
-        let q = rigid::unpack(&y).attitude;
+        let q = body::unpack(&y).attitude;
         y[6..10].copy_from_slice(&[q.w, q.i, q.j, q.k]);
         if let Some(w) = wobble_rad.as_deref_mut() {
-            *w = w.max(nutation_rad(b, &rigid::unpack(&y).omega_body_rad_s));
+            *w = w.max(nutation_rad(b, &body::unpack(&y).omega_body_rad_s));
         }
     }
     y
