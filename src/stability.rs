@@ -500,6 +500,58 @@ pub fn vassberg_trim_alpha_rad(
         .map(|t| t.alpha_rad)
 }
 
+/// The smoothed theory's linearisation at a condition: what a symmetric top (I_t =
+/// (I1 + I2)/2, I3) does under the loads averaged over the spin phase.
+#[derive(Debug, Clone, Copy)]
+pub struct AveragedModes {
+    /// The nutation's growth per revolution, e^{Re λ · 2π/ω3} − 1.
+    pub nutation_growth_per_rev: f64,
+    /// Its frequency in space, Im λ / ω3 cycles per revolution (≈ I3/I_t).
+    pub nutation_cycles_per_rev: f64,
+}
+
+/// The averaged loads' derivatives in the frame rates (ω1, ω2) come from the same phase
+/// average (`tables::rate_derivatives`). In the frame that follows the axis without
+/// spinning (the averaged top's equations), I_t ω̇1 = T1(ω⊥) − ω2 I3 ω3 and
+/// I_t ω̇2 = T2(ω⊥) + ω1 I3 ω3, so a small nutation grows as e^{λt}, λ the eigenvalues of
+///     (1/I_t) [[D11, D12 − I3 ω3], [D21 + I3 ω3, D22]],  D = ∂T⊥/∂ω⊥.
+/// Where the body has I1 = I2 and no 2/rev loads (three or more arms) the Floquet
+/// nutation pair must agree with it.
+pub fn averaged_modes(
+    b: &crate::model::Boomerang,
+    settings: &crate::aero::AeroSettings,
+    density_kg_m3: f64,
+    c: &Condition,
+) -> Result<AveragedModes, crate::aero::inflow::InflowNotConverged> {
+    use crate::tables::{rate_derivatives, Quadrature};
+    let (a, sign) = (b.radius_m, b.handedness.spin_sign());
+    let quadrature = Quadrature::for_profiles(&b.aero.profiles);
+    let [dp, dq] = rate_derivatives(
+        &b.aero,
+        a,
+        sign,
+        c.reduced_spin,
+        c.alpha_rad,
+        quadrature,
+        settings,
+    )?;
+    // ∂T/∂ω = ∂C/∂(ω a / v) · ρ v² a³ · a / v.
+    let k = density_kg_m3 * c.speed_m_s * a.powi(4);
+    let d = nalgebra::Matrix2::new(dp[3] * k, dq[3] * k, dp[4] * k, dq[4] * k);
+    let i = b.inertia_principal_kg_m2;
+    let i_t = 0.5 * (i.x + i.y);
+    let omega3 = sign * c.reduced_spin * c.speed_m_s / a;
+    let h = i.z * omega3;
+    let m = nalgebra::Matrix2::new(d[(0, 0)], d[(0, 1)] - h, d[(1, 0)] + h, d[(1, 1)]) / i_t;
+    let (tr, det) = (m.trace(), m.determinant());
+    let im = (det - 0.25 * tr * tr).max(0.0).sqrt();
+    let period = 2.0 * std::f64::consts::PI / omega3.abs();
+    Ok(AveragedModes {
+        nutation_growth_per_rev: (0.5 * tr * period).exp() - 1.0,
+        nutation_cycles_per_rev: im / omega3.abs(),
+    })
+}
+
 /// The CSV columns of a survey (one row per mode).
 pub const CSV_HEADER: &str = "reduced_spin,alpha_deg,speed_m_s,spin_rev_s,mode,kind,multiplier_re,multiplier_im,modulus,growth_per_rev,cycles_per_rev,periodic_wobble_deg,periodic_residual";
 

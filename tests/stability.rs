@@ -209,3 +209,43 @@ fn a_small_nutation_grows_as_the_largest_multiplier_says() {
         );
     }
 }
+
+/// I1 = I2 and no 2/rev loads (tri-blade's three arms): the Floquet nutation pair grows
+/// per revolution as the smoothed theory's linearisation says (the symmetric top under
+/// the phase-averaged loads and their frame-rate derivatives), within 1 % of the growth
+/// (measured: 0.2–0.4 %).
+#[test]
+fn three_arms_wobble_as_the_smoothed_linearisation_says() {
+    let b = shipped("tri-blade.toml");
+    let rigid = RigidBoomerang::new(&b);
+    let e = env(true, InflowModel::None);
+    for reduced_spin in [0.8, 1.0, 1.25] {
+        let c = condition(reduced_spin, 3.0);
+        let f = stability::analyse(&rigid, &e, &c);
+        assert!(f.found_periodic(), "Ω {reduced_spin}: no periodic motion");
+        let smoothed = stability::averaged_modes(&b, &e.settings, e.density_kg_m3, &c).unwrap();
+        let nutation: Vec<&stability::Mode> = f
+            .modes
+            .iter()
+            .filter(|m| m.kind == stability::ModeKind::Nutation)
+            .collect();
+        assert_eq!(nutation.len(), 2, "Ω {reduced_spin}: {:?}", f.modes);
+        let expected = smoothed.nutation_growth_per_rev;
+        assert!(expected < -0.01, "a measurable damping: {smoothed:?}");
+        println!(
+            "Ω {reduced_spin}: nutation growth per rev, Floquet {} / smoothed {expected}",
+            nutation[0].growth_per_rev
+        );
+        for m in &nutation {
+            let rel = (m.growth_per_rev - expected).abs() / expected.abs();
+            assert!(
+                rel < 0.01,
+                "Ω {reduced_spin}: Floquet {} against the smoothed {expected} ({rel})",
+                m.growth_per_rev
+            );
+        }
+        // In space the smoothed nutation turns at about I3/I_t per revolution.
+        let i = b.inertia_principal_kg_m2;
+        assert!((smoothed.nutation_cycles_per_rev - 2.0 * i.z / (i.x + i.y)).abs() < 0.05);
+    }
+}
