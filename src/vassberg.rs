@@ -67,6 +67,22 @@ pub fn level_flight(
     (v2.is_finite() && v2 > 0.0).then(|| (theta, v2.sqrt()))
 }
 
+/// Vassberg's published form of the level-flight inclination: the same balance with the
+/// boomerang taken as a uniform disk (I3 = m R²/2), so that sin²θ = 2κ/χ = 1/(3/4 + χ²/2),
+/// independent of the boomerang. `None` where sin²θ > 1 (χ < 1/√2).
+pub fn level_flight_uniform_disk(chi: f64) -> Option<f64> {
+    let s2 = 1.0 / (0.75 + 0.5 * chi * chi);
+    (s2.is_finite() && (0.0..=1.0).contains(&s2)).then(|| s2.sqrt().asin())
+}
+
+/// The χ below which level flight is impossible (sin²θ = (m R²/I3) 2/(3 + 2χ²) > 1): √(m R²/I3
+/// − 3/2), 0 where m R²/I3 ≤ 3/2. A uniform disk (m R²/I3 = 2) gives 1/√2.
+pub fn level_flight_min_chi(mass_kg: f64, radius_m: f64, i3_kg_m2: f64) -> f64 {
+    (mass_kg * radius_m * radius_m / i3_kg_m2 - 1.5)
+        .max(0.0)
+        .sqrt()
+}
+
 /// ⟨∫₀¹ |a+bη|(a+bη) cos ψ dη⟩ and ⟨∫₀¹ |a+bη|(a+bη) η dη⟩ over ψ, a = cos ψ, b = χ:
 /// the in-plane drag along the flight path and the spin-down moment of a constant C_D.
 /// Inner integrals in closed form; the ψ average by Gauss–Legendre on the smooth pieces

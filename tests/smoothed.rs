@@ -788,3 +788,51 @@ fn trim_balances_t0xi_against_the_full_normal_force_of_5_7() {
         }
     }
 }
+
+/// Vassberg's published level-flight form takes a uniform disk, sin²θ = 1/(3/4 + χ²/2); the
+/// boomerang's own I3 gives sin²θ = (m R²/I3) 2/(3 + 2χ²). With I3 = m R²/2 the two are one,
+/// and for his Table II boomerang they differ as the closed forms say; `trim` prints both.
+#[test]
+fn vassbergs_uniform_disk_inclination_beside_the_own_inertia_one() {
+    use boomerang::vassberg::{
+        level_flight, level_flight_min_chi, level_flight_uniform_disk, VassbergBlades,
+    };
+    let b = shipped("vassberg-2012.toml");
+    let vb = VassbergBlades::from_boomerang(&b, None);
+    let (rho, g) = (1.2, 9.8);
+    let r = vb.radius_m;
+    for chi in [0.8, 1.0, 2.0, 3.0] {
+        let disk = level_flight_uniform_disk(chi).unwrap();
+        let (own, _) = level_flight(&vb, b.mass_kg, 0.5 * b.mass_kg * r * r, chi, rho, g).unwrap();
+        assert!((disk - own).abs() < 1e-12, "χ {chi}: {disk} vs {own}");
+    }
+    assert!(level_flight_uniform_disk(0.70).is_none());
+    assert!((level_flight_min_chi(1.0, 1.0, 0.5) - 0.5f64.sqrt()).abs() < 1e-15);
+    // Table II: I3/(m R²) = 0.179 (the file imposes his moments).
+    let ratio = b.i3() / (b.mass_kg * r * r);
+    assert!((ratio - 0.179).abs() < 0.001, "{ratio}");
+    let own =
+        |chi: f64| level_flight(&vb, b.mass_kg, b.i3(), chi, rho, g).map(|x| x.0.to_degrees());
+    assert!(own(0.85).is_none());
+    assert!((level_flight_uniform_disk(0.85).unwrap().to_degrees() - 71.55).abs() < 0.01);
+    assert!((own(3.0).unwrap() - 46.82).abs() < 0.02);
+    assert!((level_flight_uniform_disk(3.0).unwrap().to_degrees() - 25.88).abs() < 0.01);
+    let min = level_flight_min_chi(b.mass_kg, r, b.i3());
+    assert!(
+        own(min * 0.99).is_none() && own(min * 1.01).is_some(),
+        "{min}"
+    );
+    let out = common::text(&common::bin(&[
+        "trim",
+        "boomerangs/vassberg-2012.toml",
+        "--model",
+        "vassberg",
+        "--reduced-spin",
+        "3",
+    ]));
+    assert!(out.contains("level-flight inclination: 46.8"), "{out}");
+    assert!(
+        out.contains("Vassberg's uniform disk (I3 = m R²/2): 25.87"),
+        "{out}"
+    );
+}

@@ -863,12 +863,25 @@ pub(super) fn trim(
             Some((theta, speed)) => {
                 println!("level-flight inclination: {:.4} deg", theta.to_degrees());
                 println!(
-                    "  (α = 0, sin²θ = (m R²/I3) κ/χ; the turn's speed {speed:.3} m/s, spin {:.3} rev/s)",
+                    "  (the boomerang's own I3: α = 0, sin²θ = (m R²/I3) κ/χ; the turn's speed {speed:.3} m/s, spin {:.3} rev/s)",
                     chi * speed / v.radius_m / (2.0 * std::f64::consts::PI)
                 );
             }
             None => println!(
-                "level-flight inclination: none (sin²θ = (m R²/I3) κ/χ > 1 at χ = {chi:.4}: too little spin for level flight)"
+                "level-flight inclination: none (the boomerang's own I3: sin²θ = (m R²/I3) κ/χ > 1 at χ = {chi:.4}: too little spin for level flight)"
+            ),
+        }
+        println!(
+            "  level flight needs χ ≥ {:.4} with the boomerang's own I3",
+            boomerang::vassberg::level_flight_min_chi(b.mass_kg, v.radius_m, b.i3())
+        );
+        match boomerang::vassberg::level_flight_uniform_disk(chi) {
+            Some(theta) => println!(
+                "level-flight inclination, Vassberg's uniform disk (I3 = m R²/2): {:.4} deg (sin²θ = 1/(3/4 + χ²/2))",
+                theta.to_degrees()
+            ),
+            None => println!(
+                "level-flight inclination, Vassberg's uniform disk (I3 = m R²/2): none (sin²θ = 1/(3/4 + χ²/2) > 1 at χ = {chi:.4} < 1/√2)"
             ),
         }
     }
