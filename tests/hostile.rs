@@ -238,6 +238,19 @@ fn outputs_write_through_links_and_refuse_devices_for_sweeps() {
     assert!(text(&o).contains("not a regular file"), "{}", text(&o));
 }
 
+/// `polar` without `--profile` names the profiles the file has, not a bare clap error.
+#[test]
+fn polar_without_a_profile_lists_the_profiles() {
+    let o = bin(&["polar", "boomerangs/hess-6402.toml"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(o.stdout.is_empty(), "no partial output");
+    let t = text(&o);
+    assert!(
+        t.contains("field `--profile`") && t.contains("hess-normal, hess-reversed"),
+        "{t}"
+    );
+}
+
 /// Small things: a negative `--reynolds` is a bad value (not clap's "unexpected
 /// argument"), and a warning prints 1e300 in exponent form, not as 300 digits.
 #[test]

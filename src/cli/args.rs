@@ -38,9 +38,9 @@ pub(super) enum Command {
     Polar {
         /// Boomerang description file (TOML).
         file: PathBuf,
-        /// The profile's name under [profiles] in the file.
+        /// The profile's name under [profiles] in the file (without it: the names).
         #[arg(long)]
-        profile: String,
+        profile: Option<String>,
         /// Reynolds number for section data given at several (default: the lowest
         /// file's; the models use each element's own).
         #[arg(long, allow_hyphen_values = true)]

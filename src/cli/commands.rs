@@ -912,14 +912,15 @@ pub(super) fn trim(
 /// `boomerang polar`: a profile as the models evaluate it, every degree over ±180°.
 pub(super) fn polar(
     file: &Path,
-    profile: &str,
+    profile: Option<&str>,
     reynolds: Option<f64>,
     out: Option<&Path>,
     plot: Option<&Path>,
 ) -> Result<(), Error> {
     use boomerang::model::Profile;
     let b = boomerang::Boomerang::load(file)?;
-    let Some(index) = b.profile_names.iter().position(|n| n == profile) else {
+    let found = profile.and_then(|p| b.profile_names.iter().position(|n| n == p));
+    let Some(index) = found else {
         return Err(flag_error(
             "--profile",
             &format!(
@@ -927,9 +928,10 @@ pub(super) fn polar(
                 file.display(),
                 b.profile_names.join(", ")
             ),
-            profile,
+            profile.unwrap_or("no --profile"),
         ));
     };
+    let profile = &b.profile_names[index];
     if let Some(r) = reynolds {
         if !(r.is_finite() && r > 0.0) {
             return Err(flag_error("--reynolds", "a Reynolds number > 0", r));

@@ -31,7 +31,13 @@ pub fn run() -> i32 {
             reynolds,
             out,
             plot,
-        } => polar(&file, &profile, reynolds, out.as_deref(), plot.as_deref()),
+        } => polar(
+            &file,
+            profile.as_deref(),
+            reynolds,
+            out.as_deref(),
+            plot.as_deref(),
+        ),
         Command::Tables {
             file,
             alpha_deg,
