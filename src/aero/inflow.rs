@@ -431,6 +431,25 @@ impl Drop for WarmScope {
     }
 }
 
+/// The cold start: Glauert's v0 under the loads without inflow (forcing `f0`), and for
+/// Pitt–Peters the state at those loads with the flow parameters at v0.
+fn cold_start(disk: &Disk, f0: &Vector3<f64>, n: usize) -> ([f64; 3], f64) {
+    let v0 = glauert_fixed_thrust(disk, f0.x);
+    let mut x = [v0, 0.0, 0.0];
+    if n == 3 {
+        let (v_t, v_m, cos_chi) = flow_parameters(disk, v0);
+        if v_t > 0.0 && v_m > 0.0 {
+            let g = l_matrix(cos_chi) * f0.component_div(&Vector3::new(v_t, v_m, v_m));
+            x = [g.x, g.y, g.z];
+        }
+    }
+    (x, v0)
+}
+
+/// Bounds on a balance's Newton iterations and load evaluations.
+const MAX_ITERATIONS: usize = 60;
+const MAX_EVALUATIONS: usize = 150;
+
 fn balance(
     model: InflowModel,
     disk: &Disk,
@@ -461,16 +480,7 @@ fn balance(
         }
         None => {
             let (_, f0) = res(&[0.0; 3]);
-            let v0 = glauert_fixed_thrust(disk, f0.x);
-            let mut x = [v0, 0.0, 0.0];
-            if n == 3 {
-                // The Pitt–Peters state at those loads with the flow parameters at v0.
-                let (v_t, v_m, cos_chi) = flow_parameters(disk, v0);
-                if v_t > 0.0 && v_m > 0.0 {
-                    let g = l_matrix(cos_chi) * f0.component_div(&Vector3::new(v_t, v_m, v_m));
-                    x = [g.x, g.y, g.z];
-                }
-            }
+            let (x, v0) = cold_start(disk, &f0, n);
             let (r, _) = res(&x);
             (x, r, f0, Matrix3::identity(), v0)
         }
@@ -481,8 +491,6 @@ fn balance(
     if warm.is_none() {
         fd_jacobian(&mut jac, &x, &r, h, n, &mut |x| res(x).0);
     }
-    const MAX_ITERATIONS: usize = 60;
-    const MAX_EVALUATIONS: usize = 150;
     let norm = |r: &Vector3<f64>| r.rows(0, n).norm();
     for it in 0..MAX_ITERATIONS {
         let rn = norm(&r);

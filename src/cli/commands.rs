@@ -857,33 +857,7 @@ pub(super) fn trim(
         println!("no trim angle of incidence in −5° … 45°");
     }
     if let Some(v) = vassberg {
-        // Vassberg's level flight (α = 0) at this reduced spin.
-        let chi = reduced_spin * v.radius_m / b.radius_m;
-        match boomerang::vassberg::level_flight(&v, b.mass_kg, b.i3(), chi, rho, g) {
-            Some((theta, speed)) => {
-                println!("level-flight inclination: {:.4} deg", theta.to_degrees());
-                println!(
-                    "  (the boomerang's own I3: α = 0, sin²θ = (m R²/I3) κ/χ; the turn's speed {speed:.3} m/s, spin {:.3} rev/s)",
-                    chi * speed / v.radius_m / (2.0 * std::f64::consts::PI)
-                );
-            }
-            None => println!(
-                "level-flight inclination: none (the boomerang's own I3: sin²θ = (m R²/I3) κ/χ > 1 at χ = {chi:.4}: too little spin for level flight)"
-            ),
-        }
-        println!(
-            "  level flight needs χ ≥ {:.4} with the boomerang's own I3",
-            boomerang::vassberg::level_flight_min_chi(b.mass_kg, v.radius_m, b.i3())
-        );
-        match boomerang::vassberg::level_flight_uniform_disk(chi) {
-            Some(theta) => println!(
-                "level-flight inclination, Vassberg's uniform disk (I3 = m R²/2): {:.4} deg (sin²θ = 1/(3/4 + χ²/2))",
-                theta.to_degrees()
-            ),
-            None => println!(
-                "level-flight inclination, Vassberg's uniform disk (I3 = m R²/2): none (sin²θ = 1/(3/4 + χ²/2) > 1 at χ = {chi:.4} < 1/√2)"
-            ),
-        }
+        print_level_flight(&b, &v, reduced_spin, rho, g);
     }
     for t in &trims {
         let c = m.coeffs(reduced_spin, t.alpha_rad);
@@ -910,6 +884,44 @@ pub(super) fn trim(
 }
 
 /// `boomerang polar`: a profile as the models evaluate it, every degree over ±180°.
+/// Vassberg's level flight (α = 0) at this reduced spin: with the boomerang's own I3, the χ
+/// it needs, and his uniform-disk form, each labelled.
+fn print_level_flight(
+    b: &boomerang::Boomerang,
+    v: &boomerang::vassberg::VassbergBlades,
+    reduced_spin: f64,
+    rho: f64,
+    g: f64,
+) {
+    // Vassberg's level flight (α = 0) at this reduced spin.
+    let chi = reduced_spin * v.radius_m / b.radius_m;
+    match boomerang::vassberg::level_flight(v, b.mass_kg, b.i3(), chi, rho, g) {
+        Some((theta, speed)) => {
+            println!("level-flight inclination: {:.4} deg", theta.to_degrees());
+            println!(
+                "  (the boomerang's own I3: α = 0, sin²θ = (m R²/I3) κ/χ; the turn's speed {speed:.3} m/s, spin {:.3} rev/s)",
+                chi * speed / v.radius_m / (2.0 * std::f64::consts::PI)
+            );
+        }
+        None => println!(
+            "level-flight inclination: none (the boomerang's own I3: sin²θ = (m R²/I3) κ/χ > 1 at χ = {chi:.4}: too little spin for level flight)"
+        ),
+    }
+    println!(
+        "  level flight needs χ ≥ {:.4} with the boomerang's own I3",
+        boomerang::vassberg::level_flight_min_chi(b.mass_kg, v.radius_m, b.i3())
+    );
+    match boomerang::vassberg::level_flight_uniform_disk(chi) {
+        Some(theta) => println!(
+            "level-flight inclination, Vassberg's uniform disk (I3 = m R²/2): {:.4} deg (sin²θ = 1/(3/4 + χ²/2))",
+            theta.to_degrees()
+        ),
+        None => println!(
+            "level-flight inclination, Vassberg's uniform disk (I3 = m R²/2): none (sin²θ = 1/(3/4 + χ²/2) > 1 at χ = {chi:.4} < 1/√2)"
+        ),
+    }
+}
+
 pub(super) fn polar(
     file: &Path,
     profile: Option<&str>,
