@@ -444,7 +444,132 @@ pub(super) fn stability_kind(
     let cells = diagram(r, p, &fam)?;
     diagram_outputs(out, p, &cells, o)?;
     let bs = boundaries(r, p, &fam)?;
-    boundary_outputs(p, &bs, &cells, o)
+    boundary_outputs(p, &bs, &cells, o)?;
+    vassberg_form(p, &fam, out, o)
+}
+
+/// One elbow angle's Vassberg form at one χ: the trim α, dκ/dα there, and the level-flight
+/// inclination with the body's own I3 and with Vassberg's uniform disk (NaN: none).
+struct VassbergPoint {
+    chi: f64,
+    reduced_spin: f64,
+    trim_alpha_rad: f64,
+    dkappa_dalpha: f64,
+    own_rad: f64,
+    disk_rad: f64,
+}
+
+fn vassberg_points(c: &Compiled, chis: &[f64], speed_m_s: f64) -> Vec<VassbergPoint> {
+    use boomerang::vassberg::{
+        cl_bar, cm_bar, level_flight, level_flight_uniform_disk, VassbergBlades,
+    };
+    let b = &c.boomerang;
+    let vb = VassbergBlades::from_boomerang(b, None);
+    let (cl0, cla) = (vb.cl0, vb.cl_alpha_per_rad);
+    chis.iter()
+        .map(|&chi| {
+            let reduced_spin = chi * b.radius_m / vb.radius_m;
+            let alpha =
+                stability::vassberg_trim_alpha_rad(b, reduced_spin, speed_m_s).unwrap_or(f64::NAN);
+            let kappa = |a: f64| cm_bar(chi, a, cl0, cla) / cl_bar(chi, a, cl0, cla);
+            let h = 1e-5;
+            VassbergPoint {
+                chi,
+                reduced_spin,
+                trim_alpha_rad: alpha,
+                dkappa_dalpha: (kappa(alpha + h) - kappa(alpha - h)) / (2.0 * h),
+                own_rad: level_flight(&vb, b.mass_kg, b.i3(), chi, 1.2, 9.8)
+                    .map_or(f64::NAN, |x| x.0),
+                disk_rad: level_flight_uniform_disk(chi).unwrap_or(f64::NAN),
+            }
+        })
+        .collect()
+}
+
+/// Vassberg's form over the family: the trim α, dκ/dα at it and the level-flight
+/// inclination (the body's own I3 and his uniform disk) against χ = ω R / V, with the χ
+/// below which each elbow has no level flight.
+fn vassberg_form(p: &Params, fam: &Family, out: &Path, o: &mut Outcome) -> Result<(), String> {
+    let (elbows, chis) = (p.fs("vassberg_elbows_deg")?, p.fs("vassberg_chi")?);
+    let speed = p.f("speed_m_s")?;
+    let mut csv = String::from("elbow_angle_deg,chi,reduced_spin,trim_alpha_deg,dkappa_dalpha_per_rad,inclination_own_inertia_deg,inclination_uniform_disk_deg\n");
+    let (mut trim, mut slope, mut incl) = (Vec::new(), Vec::new(), Vec::new());
+    let mut needs = Vec::new();
+    let finite = |pts: Vec<(f64, f64)>| pts.into_iter().filter(|x| x.1.is_finite()).collect();
+    for &e in &elbows {
+        let c = fam.at(e)?;
+        let pts = vassberg_points(&c, &chis, speed);
+        // Empty where there is none (no trim, no level flight).
+        let cell = |x: f64, digits: usize| {
+            if x.is_finite() {
+                format!("{x:.digits$}")
+            } else {
+                String::new()
+            }
+        };
+        for q in &pts {
+            let _ = writeln!(
+                csv,
+                "{e},{},{:.6},{},{},{},{}",
+                q.chi,
+                q.reduced_spin,
+                cell(q.trim_alpha_rad.to_degrees(), 4),
+                cell(q.dkappa_dalpha, 6),
+                cell(q.own_rad.to_degrees(), 4),
+                cell(q.disk_rad.to_degrees(), 4)
+            );
+        }
+        let name = format!("{e}°");
+        let series = |f: &dyn Fn(&VassbergPoint) -> f64| plot::Series {
+            name: name.clone(),
+            points: finite(pts.iter().map(|q| (q.chi, f(q))).collect()),
+        };
+        trim.push(series(&|q| q.trim_alpha_rad.to_degrees()));
+        slope.push(series(&|q| q.dkappa_dalpha));
+        incl.push(series(&|q| q.own_rad.to_degrees()));
+        let b = &c.boomerang;
+        let r = boomerang::vassberg::VassbergBlades::from_boomerang(b, None).radius_m;
+        needs.push(format!(
+            "{e}° from χ = {}",
+            plot::significant(
+                boomerang::vassberg::level_flight_min_chi(b.mass_kg, r, b.i3()),
+                3
+            )
+        ));
+    }
+    incl.push(plot::Series {
+        name: "uniform disk (Vassberg's form)".into(),
+        points: finite(
+            chis.iter()
+                .map(|&x| {
+                    let t = boomerang::vassberg::level_flight_uniform_disk(x);
+                    (x, t.map_or(f64::NAN, f64::to_degrees))
+                })
+                .collect(),
+        ),
+    });
+    let note = format!(
+        "Vassberg's closed-form averaged coefficients of each elbow angle of {}, {speed} m/s",
+        fam.file.name
+    );
+    o.line_chart(out, "vassberg-trim.svg", "Vassberg's trim angle of incidence against χ", note.clone(), ("χ = ω R / V", "trim α (deg)"), &trim, "Vassberg's trim α (the first stable trim of his closed forms at θ = 90°) against χ, one curve per elbow angle.")?;
+    o.line_chart(
+        out,
+        "vassberg-dkappa.svg",
+        "Vassberg's stability slope dκ/dα at trim",
+        note.clone(),
+        ("χ = ω R / V", "dκ/dα (1/rad)"),
+        &slope,
+        "dκ/dα at the trim, κ = C̄M/C̄L (Vassberg's stability criterion), one curve per elbow angle.",
+    )?;
+    o.line_chart(out, "vassberg-inclination.svg", "Level-flight inclination against χ", note, ("χ = ω R / V", "inclination θ (deg)"), &incl, "The level-flight inclination (α = 0) with each body's own I3, and Vassberg's uniform-disk form sin²θ = 1/(3/4 + χ²/2); a curve starts where level flight becomes possible.")?;
+    o.findings.push(format!(
+        "Vassberg's level flight (α = 0) with the body's own I3 is possible over the family from: {}; his uniform-disk form from χ = {} (1/√2) at every elbow angle. The inclinations differ: the disk's I3 = m R²/2 is not a boomerang's.",
+        needs.join(", "),
+        plot::significant(std::f64::consts::FRAC_1_SQRT_2, 3)
+    ));
+    o.csvs.push(("vassberg-form.csv".into(), csv));
+    Ok(())
 }
 
 /// The closed form: with no air the multipliers are the torque-free nutation's
