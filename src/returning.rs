@@ -212,6 +212,12 @@ pub fn find_return(
     })
 }
 
+/// How badly a flight fails to come back (m): its closest pass to the thrower after its
+/// farthest point plus the range short of `min_range_m`.
+pub fn return_score_m(f: &crate::flight::Flight, min_range_m: f64) -> f64 {
+    f.closest_return().1 + (min_range_m - f.max_range_m()).max(0.0)
+}
+
 /// Among `candidates`, the launch whose flight in `cfg` comes back best: the smallest
 /// closest pass to the thrower after the farthest point plus the range short of
 /// `min_range_m` (the return search's objective, on a grid instead of a simplex). Flown in
@@ -227,8 +233,7 @@ pub fn best_of_grid(
         .par_iter()
         .map(|l| models::fly(c, l, cfg))
         .collect::<Result<Vec<_>, _>>()?;
-    let score =
-        |f: &crate::flight::Flight| f.closest_return().1 + (min_range_m - f.max_range_m()).max(0.0);
+    let score = |f: &crate::flight::Flight| return_score_m(f, min_range_m);
     let best = (0..flights.len())
         .min_by(|&i, &j| score(&flights[i]).total_cmp(&score(&flights[j])))
         .ok_or_else(|| Error::Io("no candidate launches".into()))?;

@@ -100,6 +100,15 @@ impl Boomerang {
     pub fn lambda(&self) -> f64 {
         self.inertia_principal_kg_m2.z / (self.mass_kg * self.radius_m * self.radius_m)
     }
+    /// This boomerang with its in-plane gap I2 − I1 scaled by `factor`, I1 + I2 and I3 kept,
+    /// as a mass override would (× 0: I1 = I2, their mean).
+    pub fn with_in_plane_gap_scaled(&self, factor: f64) -> Boomerang {
+        let mut b = self.clone();
+        let i = b.inertia_principal_kg_m2;
+        let (mean, half) = (0.5 * (i.x + i.y), 0.5 * (i.y - i.x) * factor);
+        b.inertia_principal_kg_m2 = nalgebra::Vector3::new(mean - half, mean + half, i.z);
+        b
+    }
     /// (I3 − I2)/I3: how far the body is from the I2 = I3 limit of obtuse arms.
     pub fn inertia_gap(&self) -> f64 {
         let i = self.inertia_principal_kg_m2;

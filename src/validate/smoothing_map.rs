@@ -48,10 +48,7 @@ fn rows(r: &Runner, p: &Params) -> Result<(Vec<MapRow>, usize), String> {
     }
     let base = r.boomerang(&reference)?;
     for f in p.fs("gap_factors")? {
-        let mut b = base.boomerang.clone();
-        let i = b.inertia_principal_kg_m2;
-        let (mean, half) = (0.5 * (i.x + i.y), 0.5 * (i.y - i.x) * f);
-        b.inertia_principal_kg_m2 = nalgebra::Vector3::new(mean - half, mean + half, i.z);
+        let b = base.boomerang.with_in_plane_gap_scaled(f);
         out.push(MapRow {
             label: format!("{reference} (I2 − I1)×{f}"),
             b: Arc::new(Compiled::new(b)),
@@ -196,11 +193,10 @@ fn refine_launch(
         match flown {
             Ok((l, f)) => {
                 let closest = f.closest_return().1;
-                let score = closest + (min_range_m - f.max_range_m()).max(0.0);
                 if f.max_range_m() >= min_range_m && best.as_ref().is_none_or(|b| closest < b.1) {
                     best = Some((l, closest));
                 }
-                score
+                returning::return_score_m(&f, min_range_m)
             }
             Err(_) => f64::INFINITY,
         }

@@ -166,9 +166,7 @@ fn variants(r: &Runner, p: &Params) -> Result<Vec<(String, Arc<Compiled>)>, Stri
                 format!("(I2−I1)×{gap}")
             };
             out.push(scaled(&n, label, &|b| {
-                let i = b.inertia_principal_kg_m2;
-                let (mean, half) = (0.5 * (i.x + i.y), 0.5 * (i.y - i.x) * gap);
-                b.inertia_principal_kg_m2 = Vector3::new(mean - half, mean + half, i.z);
+                *b = b.with_in_plane_gap_scaled(gap)
             })?);
         }
     }
@@ -278,6 +276,54 @@ fn phase_stats(
     Ok(st)
 }
 
+/// One body's figures (its mean ratio, the ratio's spread over release phases, the largest
+/// precession-rate effect) and its table row; returns the mean ratio and the row.
+fn summary_row(
+    o: &mut Outcome,
+    n: &str,
+    b: &Boomerang,
+    st: &PhaseStats,
+    harm: [f64; 3],
+    fr: &Flight,
+    t_smoothed: &str,
+) -> (f64, Vec<String>) {
+    let mean = st.means.iter().sum::<f64>() / st.means.len() as f64;
+    let (lo, hi) = st
+        .means
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, c), &x| (a.min(x), c.max(x)));
+    let angle = st.angles.iter().sum::<f64>() / st.angles.len() as f64;
+    o.fig(
+        format!("precession_rate_effect_{}", n.replace(' ', "_")),
+        st.rate_effect,
+        "",
+    );
+    o.fig(format!("torque_ratio_{}", n.replace(' ', "_")), mean, "");
+    o.fig(
+        format!("torque_ratio_phase_spread_{}", n.replace(' ', "_")),
+        hi - lo,
+        "",
+    );
+    let i = b.inertia_principal_kg_m2;
+    let nu = ((i.z - i.x) * (i.z - i.y) / (i.x * i.y)).sqrt();
+    let row = vec![
+        n.to_string(),
+        g((i.y - i.x) / i.z),
+        format!("{} ({}…{})", g(mean), g(lo), g(hi)),
+        g(angle),
+        format!(
+            "{:.1} % / {}°",
+            100.0 * st.rate_effect,
+            g(st.turns.iter().sum::<f64>() / st.turns.len() as f64)
+        ),
+        format!("{} / {} / {}", g(harm[0]), g(harm[1]), g(harm[2])),
+        format!("{} / {}", g(nu), g(1.0 + nu)),
+        g(fr.max_nutation_deg().unwrap_or(0.0)),
+        format!("{t_smoothed} / {}", g(fr.touchdown().0)),
+    ];
+    (mean, row)
+}
+
 pub(super) fn wobble_torque(
     r: &Runner,
     p: &Params,
@@ -324,13 +370,7 @@ pub(super) fn wobble_torque(
         let flown: Vec<&Flight> = (0..phases.len())
             .map(|q| ok(&flights[k * per + q]))
             .collect::<Result<_, _>>()?;
-        let PhaseStats {
-            means,
-            angles,
-            rate_effect,
-            turns,
-            first,
-        } = phase_stats(
+        let st = phase_stats(
             n,
             b,
             &flown,
@@ -341,44 +381,13 @@ pub(super) fn wobble_torque(
         )?;
         series.push(Series {
             name: n.clone(),
-            points: first,
+            points: st.first.clone(),
         });
         let fr = ok(&flights[k * per])?;
         let harm = harmonics(b, fr, whole.spin_rad_s, revolutions)?;
-        let mean = means.iter().sum::<f64>() / means.len() as f64;
-        let (lo, hi) = means
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(a, c), &x| (a.min(x), c.max(x)));
-        let angle = angles.iter().sum::<f64>() / angles.len() as f64;
-        o.fig(
-            format!("precession_rate_effect_{}", n.replace(' ', "_")),
-            rate_effect,
-            "",
-        );
-        o.fig(format!("torque_ratio_{}", n.replace(' ', "_")), mean, "");
+        let (mean, row) = summary_row(o, n, b, &st, harm, fr, &t_smoothed);
         ratios.push((n.clone(), mean));
-        o.fig(
-            format!("torque_ratio_phase_spread_{}", n.replace(' ', "_")),
-            hi - lo,
-            "",
-        );
-        let i = b.inertia_principal_kg_m2;
-        let nu = ((i.z - i.x) * (i.z - i.y) / (i.x * i.y)).sqrt();
-        rows.push(vec![
-            n.clone(),
-            g((i.y - i.x) / i.z),
-            format!("{} ({}…{})", g(mean), g(lo), g(hi)),
-            g(angle),
-            format!(
-                "{:.1} % / {}°",
-                100.0 * rate_effect,
-                g(turns.iter().sum::<f64>() / turns.len() as f64)
-            ),
-            format!("{} / {} / {}", g(harm[0]), g(harm[1]), g(harm[2])),
-            format!("{} / {}", g(nu), g(1.0 + nu)),
-            g(fr.max_nutation_deg().unwrap_or(0.0)),
-            format!("{t_smoothed} / {}", g(fr.touchdown().0)),
-        ]);
+        rows.push(row);
     }
     o.headlines.push(format!(
         "Mean torque over each revolution against the ideal top's (1 = Hess's premise), no inflow: {}.",
@@ -412,14 +421,11 @@ pub(super) fn wobble_torque(
 fn stiff_finding(o: &mut Outcome, p: &Params, ratios: &[(String, f64)]) -> Result<(), String> {
     let k = p.f("stiff_factor")?;
     let whole = p.fs("whole_stiff_factors")?;
+    let ratio = |label: &str| ratios.iter().find(|(n, _)| n == label).map(|(_, x)| *x);
     let of = |label: String| {
-        ratios
-            .iter()
-            .find(|(n, _)| *n == label)
-            .map_or("—".to_string(), |(_, x)| {
-                boomerang::plot::significant(*x, 3)
-            })
+        ratio(&label).map_or("—".to_string(), |x| boomerang::plot::significant(x, 3))
     };
+    let gap = |label: String| ratio(&label).map_or(f64::NAN, |x| (x - 1.0).abs());
     for n in p.ss("stiff")? {
         let joint: Vec<String> = whole
             .iter()
@@ -431,12 +437,6 @@ fn stiff_finding(o: &mut Outcome, p: &Params, ratios: &[(String, f64)]) -> Resul
             })
             .collect();
         let rotation = of(format!("{n} I×{k}"));
-        let gap = |label: String| {
-            ratios
-                .iter()
-                .find(|(m, _)| *m == label)
-                .map_or(f64::NAN, |(_, x)| (x - 1.0).abs())
-        };
         let last = whole.last().copied().unwrap_or(k);
         let verdict = if gap(format!("{n} I×{k}")) > 2.0 * gap(format!("{n} I×{last} m×{last}"))
         {
