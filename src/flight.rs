@@ -165,6 +165,15 @@ pub struct Impact {
 /// point and its height, and the first contact (time, c.m., distance from the thrower).
 pub const CATCH_COLUMNS: &str = "closest_return_m,closest_return_height_m,first_contact_t_s,first_contact_x_m,first_contact_y_m,first_contact_distance_m";
 
+/// One column of the flight CSV: its header (with unit) and values; `integer` columns
+/// (counts, flags) are written without a fraction.
+#[derive(Debug, Clone)]
+pub struct Column {
+    pub name: &'static str,
+    pub integer: bool,
+    pub values: Vec<f64>,
+}
+
 pub const CSV_COLUMNS: &str = "t_s,x_m,y_m,z_m,speed_m_s,spin_rev_s,reduced_spin,alpha_deg,theta_deg,phi_deg,psi_deg,range_m,e_rot_j,e_trans_j,e_pot_j,e_total_j";
 
 impl Flight {
@@ -299,59 +308,70 @@ impl Flight {
         format!("{d:.9e},{z:.9e},{contact}")
     }
 
-    /// CSV with units in every header; 12 significant digits.
+    /// The flight CSV's columns in its order, each named with its unit: the one source of
+    /// `write_csv` and of the Python bindings' arrays. `rhs_evals` (smoothed models) and
+    /// the rigid columns appear only when the flight has them.
+    pub fn columns(&self) -> Vec<Column> {
+        let col = |name: &'static str, integer: bool, f: &dyn Fn(&Row) -> f64| Column {
+            name,
+            integer,
+            values: self.rows.iter().map(f).collect(),
+        };
+        let mut out: Vec<Column> = vec![
+            col("t_s", false, &|r| r.t_s),
+            col("x_m", false, &|r| r.pos_m[0]),
+            col("y_m", false, &|r| r.pos_m[1]),
+            col("z_m", false, &|r| r.pos_m[2]),
+            col("speed_m_s", false, &|r| r.speed_m_s),
+            col("spin_rev_s", false, &|r| r.spin_rev_s),
+            col("reduced_spin", false, &|r| r.reduced_spin),
+            col("alpha_deg", false, &|r| r.alpha_deg),
+            col("theta_deg", false, &|r| r.theta_deg),
+            col("phi_deg", false, &|r| r.phi_deg),
+            col("psi_deg", false, &|r| r.psi_deg),
+            col("range_m", false, &|r| r.range_m),
+            col("e_rot_j", false, &|r| r.e_rot_j),
+            col("e_trans_j", false, &|r| r.e_trans_j),
+            col("e_pot_j", false, &|r| r.e_pot_j),
+            col("e_total_j", false, &|r| r.e_total_j()),
+        ];
+        if self.rows.iter().any(|r| r.rhs_evals.is_some()) {
+            out.push(col("rhs_evals", true, &|r| r.rhs_evals.unwrap_or(0) as f64));
+        }
+        if self.rows.iter().any(|r| r.rigid.is_some()) {
+            let rigid = |r: &Row| r.rigid.unwrap_or_default();
+            out.push(col("omega1_rad_s", false, &|r| {
+                rigid(r).omega_body_rad_s[0]
+            }));
+            out.push(col("omega2_rad_s", false, &|r| {
+                rigid(r).omega_body_rad_s[1]
+            }));
+            out.push(col("omega3_rad_s", false, &|r| {
+                rigid(r).omega_body_rad_s[2]
+            }));
+            out.push(col("nutation_deg", false, &|r| rigid(r).nutation_deg));
+            out.push(col("contact", true, &|r| rigid(r).contact as u8 as f64));
+        }
+        out.push(col("lowest_point_z_m", false, &|r| r.lowest_z_m));
+        out
+    }
+
+    /// CSV with units in every header; 12 significant digits (integers as integers).
     pub fn write_csv(&self, w: impl Write) -> std::io::Result<()> {
         let mut w = std::io::BufWriter::new(w);
-        let smoothed = self.rows.iter().any(|r| r.rhs_evals.is_some());
-        let rigid = self.rows.iter().any(|r| r.rigid.is_some());
-        write!(w, "{CSV_COLUMNS}")?;
-        if smoothed {
-            write!(w, ",rhs_evals")?;
-        }
-        if rigid {
-            write!(
-                w,
-                ",omega1_rad_s,omega2_rad_s,omega3_rad_s,nutation_deg,contact"
-            )?;
-        }
-        writeln!(w, ",lowest_point_z_m")?;
-        for r in &self.rows {
-            let v = [
-                r.t_s,
-                r.pos_m[0],
-                r.pos_m[1],
-                r.pos_m[2],
-                r.speed_m_s,
-                r.spin_rev_s,
-                r.reduced_spin,
-                r.alpha_deg,
-                r.theta_deg,
-                r.phi_deg,
-                r.psi_deg,
-                r.range_m,
-                r.e_rot_j,
-                r.e_trans_j,
-                r.e_pot_j,
-                r.e_total_j(),
-            ];
-            let s: Vec<String> = v.iter().map(|x| format!("{x:.12e}")).collect();
-            write!(w, "{}", s.join(","))?;
-            if smoothed {
-                write!(w, ",{}", r.rhs_evals.unwrap_or(0))?;
+        let columns = self.columns();
+        let names: Vec<&str> = columns.iter().map(|c| c.name).collect();
+        writeln!(w, "{}", names.join(","))?;
+        for k in 0..self.rows.len() {
+            for (i, c) in columns.iter().enumerate() {
+                let sep = if i == 0 { "" } else { "," };
+                if c.integer {
+                    write!(w, "{sep}{}", c.values[k] as u64)?;
+                } else {
+                    write!(w, "{sep}{:.12e}", c.values[k])?;
+                }
             }
-            if rigid {
-                let x = r.rigid.unwrap_or_default();
-                write!(
-                    w,
-                    ",{:.12e},{:.12e},{:.12e},{:.12e},{}",
-                    x.omega_body_rad_s[0],
-                    x.omega_body_rad_s[1],
-                    x.omega_body_rad_s[2],
-                    x.nutation_deg,
-                    x.contact as u8
-                )?;
-            }
-            writeln!(w, ",{:.12e}", r.lowest_z_m)?;
+            writeln!(w)?;
         }
         w.flush()
     }

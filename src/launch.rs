@@ -147,6 +147,71 @@ impl LaunchFile {
         }
     }
 
+    /// The names a launch value takes outside a launch file: the command line's flags
+    /// without `--` and with `_` for `-` (the Python bindings' keyword arguments).
+    pub const FLAG_NAMES: [&'static str; 17] = [
+        "spin_rev_s",
+        "speed_m_s",
+        "alpha_deg",
+        "theta_deg",
+        "phi_deg",
+        "psi_deg",
+        "z_m",
+        "position_m",
+        "t_max_s",
+        "output_interval_s",
+        "omega_body_rad_s",
+        "spin_phase_deg",
+        "wind_speed_m_s",
+        "wind_gradient_per_s",
+        "wind_direction_deg",
+        "density_kg_m3",
+        "gravity_m_s2",
+    ];
+
+    /// Sets one value by its flag name (see [`Self::FLAG_NAMES`]):
+    /// three numbers for `position_m` and `omega_body_rad_s`, one for the rest.
+    pub fn set_named(&mut self, name: &str, values: &[f64]) -> Result<(), InputError> {
+        let bad = |expected: &str, got: String| InputError::Flag {
+            source_name: "launch arguments".into(),
+            field: name.into(),
+            expected: expected.into(),
+            got,
+        };
+        let triple = matches!(name, "position_m" | "omega_body_rad_s");
+        let n = if triple { 3 } else { 1 };
+        if values.len() != n {
+            return Err(bad(
+                if triple {
+                    "three numbers"
+                } else {
+                    "one number"
+                },
+                format!("{} values", values.len()),
+            ));
+        }
+        let v = values[0];
+        match name {
+            "position_m" => self.position_m = Some([values[0], values[1], values[2]]),
+            "omega_body_rad_s" => self.omega_body_rad_s = Some([values[0], values[1], values[2]]),
+            "t_max_s" => self.t_max_s = Some(v),
+            "output_interval_s" => self.output_interval_s = Some(v),
+            "spin_phase_deg" => self.spin_phase_deg = Some(v),
+            "wind_speed_m_s" | "wind_gradient_per_s" | "wind_direction_deg" => {
+                self.set(&name.replacen("wind_", "wind.", 1), v)
+            }
+            "density_kg_m3" | "gravity_m_s2" => self.set(&format!("air.{name}"), v),
+            k if LAUNCH_KEYS.contains(&k) => self.set(k, v),
+            _ => {
+                return Err(bad(
+                    &format!("one of {}", Self::FLAG_NAMES.join(", ")),
+                    name.to_string(),
+                ))
+            }
+        }
+        Ok(())
+    }
+
     /// Remove `[wind]` and `[air]` tables that set nothing (left by `set` on a copy).
     pub fn drop_empty_tables(&mut self) {
         if self.wind.as_ref().is_some_and(|w| {
@@ -283,6 +348,19 @@ impl Launch {
 }
 
 /// The launch keys that `LaunchFile::set` knows (`z_m`: the start height).
+/// A launch file (`None`: Hess's default launch) with `overrides` on top, resolved; errors
+/// name the file, or the default launch and the arguments.
+pub fn resolve_over(file: Option<&Path>, overrides: &LaunchFile) -> Result<Launch, InputError> {
+    let (base, source) = match file {
+        Some(p) => (LaunchFile::load(p)?, p.to_path_buf()),
+        None => (
+            hess_default(),
+            std::path::PathBuf::from("(default launch + command line)"),
+        ),
+    };
+    Launch::resolve(&base.overridden_by(overrides), &source)
+}
+
 pub const LAUNCH_KEYS: [&str; 12] = [
     "spin_rev_s",
     "speed_m_s",
@@ -481,5 +559,33 @@ impl Launch {
         m.position_m[1] = -self.position_m[1];
         m.wind.direction_rad = -self.wind.direction_rad;
         m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every flag name sets the field the flag sets, and nothing else is accepted.
+    #[test]
+    fn every_flag_name_sets_its_launch_value() {
+        let mut lf = LaunchFile::default();
+        for (k, name) in LaunchFile::FLAG_NAMES.iter().enumerate() {
+            let x = k as f64 + 0.5;
+            let values = if matches!(*name, "position_m" | "omega_body_rad_s") {
+                vec![x, x, x]
+            } else {
+                vec![x]
+            };
+            lf.set_named(name, &values).unwrap();
+        }
+        assert_eq!(lf.spin_rev_s, Some(0.5));
+        assert_eq!(lf.position_m, Some([7.5, 7.5, 7.5]));
+        assert_eq!(lf.omega_body_rad_s, Some([10.5, 10.5, 10.5]));
+        assert_eq!(lf.wind.as_ref().unwrap().direction_deg, Some(14.5));
+        assert_eq!(lf.air.as_ref().unwrap().gravity_m_s2, Some(16.5));
+        assert!(lf.set_named("spin", &[1.0]).is_err());
+        assert!(lf.set_named("position_m", &[1.0]).is_err());
+        assert!(lf.set_named("theta_deg", &[1.0, 2.0]).is_err());
     }
 }

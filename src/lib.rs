@@ -6,6 +6,7 @@
 //! aerodynamic kernel (`aero`). See ARCHITECTURE.md.
 
 pub mod aero;
+pub mod analysis;
 pub mod averaged_top;
 pub mod body;
 pub mod closed_form;
@@ -30,6 +31,7 @@ pub mod search;
 pub mod smoothed;
 pub mod spline;
 pub mod stability;
+pub mod sweep_grid;
 pub mod table_cache;
 pub mod tables;
 pub mod torque_split;

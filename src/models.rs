@@ -147,6 +147,13 @@ impl ModelConfig {
         }
     }
 
+    /// For sweeps, searches and comparisons, whose rows record the landing: Rapier stops
+    /// at first contact instead of flying on to rest.
+    pub fn stopping_at_landing(mut self) -> Self {
+        self.rapier.after_landing_s = 0.0;
+        self
+    }
+
     /// The aerodynamic settings this configuration flies `b` with.
     pub fn settings(&self, b: &Boomerang) -> AeroSettings {
         b.aero_defaults.overridden(self.inflow, self.reversed_load)

@@ -116,6 +116,28 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_csv_reads_back_as_numbers_and_text_columns() {
+        let text = "run,x_m,stop,error\n0,1.5e0,landed,\n1,,failed,\"why, it broke\"\n";
+        let cols = csv_columns(text, &["error"]).unwrap();
+        let names: Vec<&str> = cols.iter().map(|c| c.0.as_str()).collect();
+        assert_eq!(names, ["run", "x_m", "stop", "error"]);
+        assert_eq!(cols[0].1, CsvColumn::Numbers(vec![0.0, 1.0]));
+        match &cols[1].1 {
+            CsvColumn::Numbers(v) => assert!(v[0] == 1.5 && v[1].is_nan()),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(
+            cols[2].1,
+            CsvColumn::Text(vec!["landed".into(), "failed".into()])
+        );
+        assert_eq!(
+            cols[3].1,
+            CsvColumn::Text(vec!["".into(), "why, it broke".into()])
+        );
+        assert!(csv_columns("a,b\n1,2,3\n", &[]).is_err());
+    }
+
+    #[test]
     fn writes_whole_files_and_leaves_nothing_else() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("a.csv");
@@ -183,4 +205,50 @@ pub fn csv_optional(value: Option<f64>) -> String {
     value
         .filter(|v| !v.is_nan())
         .map_or(String::new(), |v| format!("{v:.9e}"))
+}
+
+/// One column of a CSV read back: numbers (an empty field is NaN) or text.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CsvColumn {
+    Numbers(Vec<f64>),
+    Text(Vec<String>),
+}
+
+/// A CSV this program wrote (header, then rows), as named columns: a column is numbers
+/// when every field parses as one or is empty, else text; `text_columns` are text always
+/// (a sweep's `stop` and `error`). Rows that do not parse as CSV are an error.
+pub fn csv_columns(text: &str, text_columns: &[&str]) -> Result<Vec<(String, CsvColumn)>, String> {
+    let mut reader = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| e.to_string())?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let records: Vec<csv::StringRecord> = reader
+        .records()
+        .collect::<Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    Ok(header
+        .into_iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let texts: Vec<&str> = records.iter().map(|r| r.get(i).unwrap_or("")).collect();
+            let numbers: Option<Vec<f64>> = texts
+                .iter()
+                .map(|t| {
+                    if t.is_empty() {
+                        Some(f64::NAN)
+                    } else {
+                        t.parse().ok()
+                    }
+                })
+                .collect();
+            let column = match numbers {
+                Some(v) if !text_columns.contains(&name.as_str()) => CsvColumn::Numbers(v),
+                _ => CsvColumn::Text(texts.iter().map(|t| t.to_string()).collect()),
+            };
+            (name, column)
+        })
+        .collect())
 }

@@ -1,13 +1,11 @@
 //! One function a command (bench apart): load, fly through `models`, print and write.
 
 use super::args::*;
-use boomerang::aero::{AeroSettings, InflowModel};
 use boomerang::flight::{horizontal_distance_m, Flight};
 use boomerang::launch::{hess_default, Launch, LaunchFile};
 use boomerang::models::{self, Compiled, Model, ModelConfig};
 use boomerang::smoothed::{CoefficientSource, SmoothedModel};
-use boomerang::tables::{AeroTables, DEFAULT_ALPHA_DEG, DEFAULT_REDUCED_SPIN};
-use boomerang::vassberg::VassbergBlades;
+use boomerang::tables::AeroTables;
 use boomerang::{Boomerang, Error};
 use std::path::{Path, PathBuf};
 
@@ -85,33 +83,6 @@ pub(super) fn inspect(file: &std::path::Path, json: bool) -> Result<(), Error> {
     Ok(())
 }
 
-pub(super) fn check_mesh(field: &str, v: &[f64], positive: bool) -> Result<(), Error> {
-    if v.is_empty() {
-        return Err(flag_error(field, "at least one value", 0));
-    }
-    for w in v.windows(2) {
-        if !(w[1] > w[0]) {
-            return Err(flag_error(
-                field,
-                "strictly increasing finite values",
-                format!("{} then {}", w[0], w[1]),
-            ));
-        }
-    }
-    if v.iter().any(|x| !x.is_finite() || (positive && *x <= 0.0)) {
-        return Err(flag_error(
-            field,
-            if positive {
-                "finite values > 0"
-            } else {
-                "finite values"
-            },
-            format!("{v:?}"),
-        ));
-    }
-    Ok(())
-}
-
 pub(super) fn tables(
     file: &Path,
     alpha_deg: Option<Vec<f64>>,
@@ -120,33 +91,7 @@ pub(super) fn tables(
     aero: &AeroFlags,
 ) -> Result<(), Error> {
     let b = Boomerang::load(file)?;
-    let alpha = alpha_deg.unwrap_or_else(|| DEFAULT_ALPHA_DEG.to_vec());
-    let spin = spin.unwrap_or_else(|| DEFAULT_REDUCED_SPIN.to_vec());
-    check_mesh("--alpha-deg", &alpha, false)?;
-    if alpha.iter().any(|a| a.abs() >= 90.0) {
-        return Err(flag_error(
-            "--alpha-deg",
-            "angles with |α| < 90°",
-            format!("{alpha:?}"),
-        ));
-    }
-    check_mesh("--reduced-spin", &spin, true)?;
-    let a: Vec<f64> = alpha.iter().map(|d| d.to_radians()).collect();
-    let settings = aero.settings(&b);
-    let t = AeroTables::compute_with(&b, &a, &spin, &settings)?;
-    let without = (settings.inflow != InflowModel::None)
-        .then(|| {
-            AeroTables::compute_with(
-                &b,
-                &a,
-                &spin,
-                &AeroSettings {
-                    inflow: InflowModel::None,
-                    ..settings
-                },
-            )
-        })
-        .transpose()?;
+    let (t, without) = boomerang::analysis::tables(&b, alpha_deg, spin, &aero.settings(&b))?;
     write_output(out.as_deref(), |w| t.write_csv_beside(w, without.as_ref()))
 }
 
@@ -174,48 +119,12 @@ pub(super) fn coefficient_source(
     tables: Option<&Path>,
     aero: &AeroFlags,
 ) -> Result<CoefficientSource, Error> {
-    let b = &c.boomerang;
-    Ok(match (model, tables) {
-        (Model::Vassberg, None) => {
-            if let Some(i) = aero.inflow.filter(|i| *i != InflowModel::None) {
-                return Err(flag_error(
-                    "--inflow",
-                    "none with --model vassberg (its closed forms have no induced velocity)",
-                    i,
-                ));
-            }
-            CoefficientSource::Vassberg(VassbergBlades::from_boomerang(b, None))
-        }
-        (Model::Vassberg, Some(_)) => {
-            return Err(flag_error(
-                "--tables",
-                "no tables with --model vassberg (its coefficients are closed forms)",
-                "a file",
-            ))
-        }
-        (Model::Smoothed, Some(p)) => CoefficientSource::Tables(AeroTables::read_csv(p)?),
-        (Model::Smoothed, None) => {
-            CoefficientSource::Tables((*c.tables(&aero.settings(b))?).clone())
-        }
-        (other, _) => {
-            return Err(flag_error(
-                "--model",
-                "smoothed or vassberg (trim and coefficient tables belong to the smoothed theory)",
-                other,
-            ))
-        }
-    })
+    let tables = tables.map(AeroTables::read_csv).transpose()?;
+    boomerang::analysis::coefficient_source(c, model, tables, aero.inflow, aero.reversed_load)
 }
 
 pub(super) fn resolve_launch(launch: Option<&Path>, flags: &LaunchFlags) -> Result<Launch, Error> {
-    let (base, source) = match launch {
-        Some(p) => (LaunchFile::load(p)?, p.to_path_buf()),
-        None => (
-            hess_default(),
-            PathBuf::from("(default launch + command line)"),
-        ),
-    };
-    let l = Launch::resolve(&base.overridden_by(&flags.as_launch_file()?), &source)?;
+    let l = boomerang::launch::resolve_over(launch, &flags.as_launch_file()?)?;
     // The warnings are about the aerodynamics' range: nothing to warn of without it.
     if !flags.no_aero {
         for w in LaunchFile::warnings(&l) {
@@ -519,7 +428,7 @@ pub(super) fn check_extension(flag: &str, p: &Path, ext: &str) -> Result<(), Err
 }
 
 pub(super) fn sweep(args: &SweepCli) -> Result<(), Error> {
-    use crate::sweep;
+    use boomerang::sweep_grid as sweep;
     let (base, source) = match &args.launch {
         Some(p) => (LaunchFile::load(p)?, p.clone()),
         None => (
@@ -547,19 +456,21 @@ pub(super) fn sweep(args: &SweepCli) -> Result<(), Error> {
     config.aero = !args.launch_flags.no_aero;
     config.inflow = args.aero.inflow;
     config.reversed_load = args.aero.reversed_load;
-    config.rapier.after_landing_s = 0.0;
-    sweep::run(&sweep::SweepArgs {
-        file: args.file.clone(),
-        base,
-        base_source: source,
-        vary,
-        config,
+    let config = config.stopping_at_landing();
+    crate::sweep_file::run(&crate::sweep_file::SweepArgs {
+        grid: sweep::Grid {
+            file: args.file.clone(),
+            base,
+            base_source: source,
+            vary,
+            config,
+            shard: sweep::parse_shard(&args.shard)?,
+            release_phases: args.release_phases,
+        },
         out: args.out.clone(),
         plot: args.plot.clone(),
-        shard: sweep::parse_shard(&args.shard)?,
         progress: !args.no_progress,
         restart: args.restart,
-        release_phases: args.release_phases,
     })
 }
 
@@ -578,7 +489,7 @@ pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
     config.aero = !args.launch_flags.no_aero;
     config.inflow = args.aero.inflow;
     config.reversed_load = args.aero.reversed_load;
-    config.rapier.after_landing_s = 0.0;
+    let config = config.stopping_at_landing();
     eprintln!(
         "searching for a return: up to {} {} flights (one at a time; can take a minute)…",
         args.max_flights, args.model
@@ -874,19 +785,7 @@ pub(super) fn trim(
     tables: Option<&Path>,
     aero: &AeroFlags,
 ) -> Result<(), Error> {
-    if !(reduced_spin.is_finite() && reduced_spin > 0.0) {
-        return Err(flag_error(
-            "--reduced-spin",
-            "a reduced spin > 0",
-            reduced_spin,
-        ));
-    }
-    if !(speed.is_finite() && speed > 0.0) {
-        return Err(flag_error("--speed-m-s", "a speed > 0 m/s", speed));
-    }
-    if !(0.0..=180.0).contains(&theta_deg) {
-        return Err(flag_error("--theta-deg", "θ from 0° to 180°", theta_deg));
-    }
+    let condition = boomerang::analysis::trim_condition(reduced_spin, theta_deg, psi_deg, speed)?;
     let c = Compiled::load(file)?;
     let b = &c.boomerang;
     let src = coefficient_source(&c, model, tables, aero)?;
@@ -896,16 +795,8 @@ pub(super) fn trim(
         None
     };
     let m = SmoothedModel::new(b, src);
-    let (rho, g) = (boomerang::RHO_AIR_KG_M3, boomerang::G_M_S2);
-    let condition = boomerang::trim::TrimCondition {
-        reduced_spin,
-        speed_m_s: speed,
-        theta_rad: theta_deg.to_radians(),
-        psi_rad: psi_deg.to_radians(),
-        density_kg_m3: rho,
-        gravity_m_s2: g,
-    };
-    let trims = boomerang::trim::find_trims(&m, &condition);
+    let (rho, g) = (condition.density_kg_m3, condition.gravity_m_s2);
+    let trims = boomerang::analysis::trims(b, &m, &condition, vassberg.as_ref());
     println!("boomerang {}  Ω = {reduced_spin}  θ = {theta_deg}°  ψ = {psi_deg}°  v = {speed} m/s  λ = {:.4}", b.name, b.lambda());
     // (5.8): T0ξ/F0ζ = λΩ, gravity-free small-α form, for comparison.
     let lam_omega = b.lambda() * reduced_spin;
@@ -917,23 +808,20 @@ pub(super) fn trim(
         println!("no trim angle of incidence in −5° … 45°");
     }
     if let Some(v) = vassberg {
-        print_level_flight(&b, &v, reduced_spin, rho, g);
+        print_level_flight(b, &v, reduced_spin, rho, g);
     }
     for t in &trims {
-        let c = m.coeffs(reduced_spin, t.alpha_rad);
         println!(
             "trim α = {:.4}°  d(F1/mv)/dα = {:.5} /s  d(Tξ/I3ω)/dα = {:.5} /s  {}  T0ξ/F0ζ = {:.5}  (5.7) T0ξ/(F1/ρv²a²) = {:.5}  radius (5.13) = {:.3} m",
-            t.alpha_rad.to_degrees(),
-            t.slope_force,
-            t.slope_torque,
+            t.alpha_deg,
+            t.slope_force_per_s,
+            t.slope_torque_per_s,
             if t.stable { "stable" } else { "unstable" },
-            c[3] / c[2],
-            boomerang::trim::balanced_ratio(&m, &condition, t.alpha_rad),
+            t.t0xi_over_f0zeta,
+            t.balanced_ratio,
             t.radius_m
         );
-        if let Some(v) = vassberg {
-            let chi = reduced_spin * v.radius_m / b.radius_m;
-            let (dk, ok) = v.stability(chi, t.alpha_rad);
+        if let Some((dk, ok)) = t.vassberg {
             println!(
                 "  Vassberg (35): ∂κ/∂α = {dk:.5} → {}",
                 if ok { "stable" } else { "unstable" }
@@ -991,51 +879,29 @@ pub(super) fn polar(
 ) -> Result<(), Error> {
     use boomerang::model::Profile;
     let b = boomerang::Boomerang::load(file)?;
-    let found = profile.and_then(|p| b.profile_names.iter().position(|n| n == p));
-    let Some(index) = found else {
-        return Err(flag_error(
-            "--profile",
-            &format!(
-                "a profile of {} ({})",
-                file.display(),
-                b.profile_names.join(", ")
-            ),
-            profile.unwrap_or("no --profile"),
-        ));
-    };
-    let profile = &b.profile_names[index];
-    if let Some(r) = reynolds {
-        if !(r.is_finite() && r > 0.0) {
-            return Err(flag_error("--reynolds", "a Reynolds number > 0", r));
-        }
-    }
+    let polar = boomerang::analysis::polar(&b, profile, reynolds)?;
     if let Some(p) = out {
         check_out_path("--out", p)?;
     }
     if let Some(p) = plot {
         check_plot_path(p)?;
     }
-    let p = &b.aero.profiles[index];
-    let re = match p {
-        Profile::Section(s) => {
-            let re = reynolds.unwrap_or(s.reynolds[0]);
-            if s.reynolds.len() > 1 {
-                eprintln!(
-                    "profile {profile}: data at Re = {}; shown at Re = {re:e} (--reynolds to choose)",
-                    s.reynolds.iter().map(|r| format!("{r:e}")).collect::<Vec<_>>().join(", ")
-                );
-            }
-            re
-        }
-        _ => reynolds.unwrap_or(1.0),
-    };
-    let rows: Vec<(f64, (f64, f64, f64))> = (-180..=180)
-        .map(|a| (a as f64, p.coefficients_at((a as f64).to_radians(), re)))
-        .collect();
-    let mut csv = String::from("alpha_deg,cl,cd,cm\n");
-    for (a, (cl, cd, cm)) in &rows {
-        csv += &format!("{a},{cl:.9e},{cd:.9e},{cm:.9e}\n");
+    if let Some(n) = &polar.note {
+        eprintln!("{n}");
     }
+    let (profile, re) = (&polar.profile, polar.reynolds);
+    let index = b
+        .profile_names
+        .iter()
+        .position(|n| n == profile)
+        .expect("found");
+    let p = &b.aero.profiles[index];
+    let rows: Vec<(f64, (f64, f64, f64))> = polar
+        .rows
+        .iter()
+        .map(|&(a, cl, cd, cm)| (a, (cl, cd, cm)))
+        .collect();
+    let csv = polar.csv();
     write_output(out, |w| w.write_all(csv.as_bytes()))?;
     if let Some(path) = plot {
         use boomerang::plot::{self, Series};
