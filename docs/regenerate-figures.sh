@@ -21,3 +21,6 @@ $b fly boomerangs/hess-6402.toml --model rigid --view "$tmp/view.html" > /dev/nu
 chromium --headless --no-sandbox --use-angle=swiftshader --enable-unsafe-swiftshader \
   --virtual-time-budget=3000 --window-size=1100,700 --screenshot=docs/img/view.png \
   "file://$tmp/view.html#t=0.6" 2> /dev/null
+# The Python package's worked example (docs/python.md), in the tests' virtual environment.
+[ -x target/python-venv/bin/python ] || bash python/run-tests.sh > /dev/null
+MPLBACKEND=Agg target/python-venv/bin/python examples/notebook.py --out docs/img > /dev/null

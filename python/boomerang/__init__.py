@@ -1,0 +1,253 @@
+"""Boomerang flight dynamics from Python: Hess's smoothed theory beside a full rigid body.
+
+The same library as the ``boomerang`` command, called directly (no subprocess, no CSV
+parsing): a boomerang file is loaded once, then flown in any model.
+
+    >>> import boomerang
+    >>> b = boomerang.load("boomerangs/hess-6402.toml")
+    >>> f = b.fly(model="rigid", spin_rev_s=12, theta_deg=90)
+    >>> f["x_m"], f.flight_time_s
+
+Units are SI inside; degrees and rev/s where the names say so (``theta_deg``,
+``spin_rev_s``), exactly as the command line's flags and CSV headers. Launch values are
+keyword arguments named as the flags (``LAUNCH_NAMES``); without ``launch=`` they are laid
+over Hess's default launch, with it over that launch file.
+
+Errors are :class:`InputError` (bad input; the CLI's exit code 2) and
+:class:`SimulationError` (a flight that could not go on), with the CLI's messages.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _native
+from ._native import LAUNCH_NAMES, SWEEP_VARIABLES, InputError, SimulationError
+
+__all__ = [
+    "Boomerang",
+    "Ensemble",
+    "Flight",
+    "InputError",
+    "LAUNCH_NAMES",
+    "LaunchWarning",
+    "SWEEP_VARIABLES",
+    "SimulationError",
+    "compare",
+    "load",
+]
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+class LaunchWarning(UserWarning):
+    """A launch outside the range the aerodynamics were made for (the CLI's warnings)."""
+
+
+def _path(p: Optional[PathLike]) -> Optional[str]:
+    return None if p is None else os.fspath(p)
+
+
+def _arrays(columns: Mapping[str, Sequence[Any]]) -> Dict[str, np.ndarray]:
+    out = {}
+    for name, values in columns.items():
+        is_text = len(values) > 0 and isinstance(values[0], str)
+        out[name] = np.asarray(values, dtype=object if is_text else float)
+    return out
+
+
+class Flight:
+    """One flight. ``f["x_m"]`` is a column of the CLI's flight CSV as a numpy array (same
+    names, same units); the summary (the sweep CSV's fields: ``flight_time_s``,
+    ``landing_x_m``, ``distance_from_thrower_m``, ``max_height_m``, ``closest_return_m``,
+    ``stop`` …) are attributes; ``summary_text`` is what ``boomerang fly`` prints."""
+
+    def __init__(self, raw: Mapping[str, Any]):
+        self.model: str = raw["model"]
+        self.columns: Dict[str, np.ndarray] = _arrays(raw["columns"])
+        self.summary: Dict[str, Any] = dict(raw["summary"])
+        self.summary_text: str = raw["summary_text"]
+        for w in raw.get("warnings", ()):
+            warnings.warn(w, LaunchWarning, stacklevel=3)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.columns[name]
+        except KeyError:
+            raise KeyError(f"{name!r}: not a column of this flight; its columns are {', '.join(self.columns)}") from None
+
+    def __getattr__(self, name: str) -> Any:
+        summary = self.__dict__.get("summary", {})
+        if name in summary:
+            return summary[name]
+        raise AttributeError(f"Flight has no attribute {name!r}; summary fields: {', '.join(summary)}")
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.columns)
+
+    def keys(self) -> List[str]:
+        """The column names (with units), in the CSV's order."""
+        return list(self.columns)
+
+    def __len__(self) -> int:
+        return len(self.columns["t_s"])
+
+    def to_pandas(self):
+        """The columns as a pandas DataFrame (pandas is needed only here)."""
+        import pandas as pd
+
+        return pd.DataFrame(self.columns)
+
+    def __repr__(self) -> str:
+        return (f"<Flight {self.model}: {len(self)} rows, {self.flight_time_s:.3f} s, "
+                f"lands {self.distance_from_thrower_m:.3f} m from the thrower ({self.stop})>")
+
+
+class Ensemble:
+    """The full body flown at N release spin phases (``--release-phases N``): its member
+    ``flights``, the landing cloud's ``landing_centroid_m`` and ``landing_spread_m``, the
+    ``path_spread_m`` and ``flight_time_range_s``."""
+
+    def __init__(self, raw: Mapping[str, Any]):
+        self.model: str = raw["model"]
+        self.phases_deg = np.asarray(raw["phases_deg"], dtype=float)
+        self.flights: List[Flight] = [Flight(f) for f in raw["flights"]]
+        self.landing_centroid_m = np.asarray(raw["landing_centroid_m"], dtype=float)
+        self.landing_spread_m: float = raw["landing_spread_m"]
+        self.path_spread_m: float = raw["path_spread_m"]
+        self.flight_time_range_s: Tuple[float, float] = tuple(raw["flight_time_range_s"])
+
+    def landings_m(self) -> np.ndarray:
+        """Each member's landing point (x, y), m: one row a phase."""
+        return np.array([[f.landing_x_m, f.landing_y_m] for f in self.flights])
+
+    def __repr__(self) -> str:
+        return (f"<Ensemble {self.model}: {len(self.flights)} phases, landing spread "
+                f"{self.landing_spread_m:.3f} m>")
+
+
+class Boomerang:
+    """A boomerang loaded from its file: what it *is*. Properties are SI floats and numpy
+    arrays; the methods fly it (``fly``, ``ensemble``, ``sweep``, ``find_return``) and
+    analyse it (``tables``, ``polar``, ``trim``) as the commands of the same names do."""
+
+    def __init__(self, native: "_native.Boomerang"):
+        self._native = native
+
+    name = property(lambda self: self._native.name, doc="The boomerang's name.")
+    file = property(lambda self: self._native.file, doc="The file it was loaded from.")
+    mass_kg = property(lambda self: self._native.mass_kg, doc="Mass (kg).")
+    arm_count = property(lambda self: self._native.arm_count, doc="Number of arms.")
+    handedness = property(lambda self: self._native.handedness, doc="right or left.")
+    radius_m = property(lambda self: self._native.radius_m, doc="Hess's radius a (m).")
+    lambda_ = property(lambda self: self._native.lambda_, doc="Hess's λ = I3/(m a²).")
+    inertia_gap = property(lambda self: self._native.inertia_gap, doc="(I3 − I2)/I3.")
+    area_m2 = property(lambda self: self._native.area_m2, doc="Planform area (m²).")
+    profile_names = property(lambda self: self._native.profile_names, doc="Profiles, for polar().")
+
+    @property
+    def com_m(self) -> np.ndarray:
+        """Centre of mass in the drawing's frame (m)."""
+        return np.asarray(self._native.com_m)
+
+    @property
+    def inertia_principal_kg_m2(self) -> np.ndarray:
+        """Principal moments I1 ≤ I2 ≤ I3 (kg m²)."""
+        return np.asarray(self._native.inertia_principal_kg_m2)
+
+    @property
+    def principal_axes(self) -> np.ndarray:
+        """Row k: principal axis k+1 as a unit vector in the drawing's frame."""
+        return np.asarray(self._native.principal_axes)
+
+    @property
+    def elements(self) -> Dict[str, np.ndarray]:
+        """The blade elements: position_m, span_dir, chord_dir (N×3, body frame), chord_m,
+        span_m, arm."""
+        return {k: np.asarray(v) for k, v in self._native.elements().items()}
+
+    def fly(self, model: str = "smoothed", launch: Optional[PathLike] = None, inflow: Optional[str] = None,
+            reversed_load: Optional[str] = None, rtol: Optional[float] = None, aero: bool = True,
+            **launch_values: Union[float, Sequence[float]]) -> Flight:
+        """One flight, as ``boomerang fly``. ``model``: smoothed, vassberg, averaged-top,
+        rigid or rapier; ``launch``: a launch file; launch values by the flags' names
+        (``spin_rev_s``, ``speed_m_s``, ``theta_deg``, ``psi_deg``, ``position_m`` …)."""
+        return Flight(self._native.fly(model=model, launch=_path(launch), inflow=inflow,
+                                       reversed_load=reversed_load, rtol=rtol, aero=aero, **launch_values))
+
+    def ensemble(self, release_phases: int, model: str = "rigid", launch: Optional[PathLike] = None,
+                 inflow: Optional[str] = None, reversed_load: Optional[str] = None,
+                 rtol: Optional[float] = None, aero: bool = True, **launch_values: Any) -> Ensemble:
+        """The full body (rigid or rapier) at ``release_phases`` spin phases at release, as
+        ``boomerang fly --release-phases N``: the scatter no smoothed model can resolve."""
+        return Ensemble(self._native.ensemble(release_phases, model=model, launch=_path(launch), inflow=inflow,
+                                              reversed_load=reversed_load, rtol=rtol, aero=aero, **launch_values))
+
+    def tables(self, alpha_deg: Optional[Sequence[float]] = None, reduced_spin: Optional[Sequence[float]] = None,
+               inflow: Optional[str] = None, reversed_load: Optional[str] = None) -> Dict[str, np.ndarray]:
+        """Hess's F0, T0 tables as ``boomerang tables`` writes them (its CSV's columns)."""
+        return _arrays(self._native.tables(alpha_deg=_list(alpha_deg), reduced_spin=_list(reduced_spin),
+                                           inflow=inflow, reversed_load=reversed_load))
+
+    def polar(self, profile: str, reynolds: Optional[float] = None) -> Dict[str, Any]:
+        """A profile's C_l, C_d, C_m (quarter chord) every degree over ±180°, as
+        ``boomerang polar``."""
+        raw = dict(self._native.polar(profile, reynolds=reynolds))
+        for k in ("alpha_deg", "cl", "cd", "cm"):
+            raw[k] = np.asarray(raw[k], dtype=float)
+        return raw
+
+    def trim(self, reduced_spin: float = 1.0, theta_deg: float = 90.0, psi_deg: float = 0.0,
+             speed_m_s: float = 28.0, model: str = "smoothed", inflow: Optional[str] = None,
+             reversed_load: Optional[str] = None) -> List[Dict[str, Any]]:
+        """The trim angles of incidence of the smoothed theory (smoothed or vassberg), as
+        ``boomerang trim``: one dict a trim (alpha_deg, slopes in 1/s, stable, radius_m …)."""
+        return list(self._native.trim(reduced_spin=reduced_spin, theta_deg=theta_deg, psi_deg=psi_deg,
+                                      speed_m_s=speed_m_s, model=model, inflow=inflow, reversed_load=reversed_load))
+
+    def find_return(self, model: str = "smoothed", free: Optional[Sequence[str]] = None, max_flights: int = 300,
+                    min_range_m: float = 0.0, launch: Optional[PathLike] = None, inflow: Optional[str] = None,
+                    reversed_load: Optional[str] = None, aero: bool = True, **launch_values: Any) -> Dict[str, Any]:
+        """A launch near the given one that comes back, as ``boomerang return``: the
+        launch found as launch-file text (``launch_toml``), ``miss_m``, ``max_range_m``."""
+        return dict(self._native.find_return(model=model, free=_list(free), max_flights=max_flights,
+                                             min_range_m=min_range_m, launch=_path(launch), inflow=inflow,
+                                             reversed_load=reversed_load, aero=aero, **launch_values))
+
+    def sweep(self, grid: Mapping[str, Union[str, Sequence[float]]], model: str = "smoothed",
+              launch: Optional[PathLike] = None, inflow: Optional[str] = None, reversed_load: Optional[str] = None,
+              aero: bool = True, shard: Tuple[int, int] = (1, 1), release_phases: Optional[int] = None,
+              **launch_values: Any) -> Dict[str, np.ndarray]:
+        """Every point of ``grid`` (name → values, or "START:STOP:N" as ``--vary``), flown
+        in parallel on the library's threads with the GIL released, as ``boomerang sweep``:
+        a dict of its CSV's columns, ready for ``pandas.DataFrame``. Ctrl-C stops it."""
+        values = {k: (v if isinstance(v, str) else [float(x) for x in v]) for k, v in grid.items()}
+        return _arrays(self._native.sweep(values, model=model, launch=_path(launch), inflow=inflow,
+                                          reversed_load=reversed_load, aero=aero, shard=tuple(shard),
+                                          release_phases=release_phases, **launch_values))
+
+    def __repr__(self) -> str:
+        return f"<Boomerang {self.name} ({self.file})>"
+
+
+def _list(v: Optional[Sequence[Any]]) -> Optional[list]:
+    return None if v is None else list(v)
+
+
+def load(path: PathLike) -> Boomerang:
+    """Load and compile a boomerang file (its polar files too)."""
+    return Boomerang(_native.load(os.fspath(path)))
+
+
+def compare(b: Boomerang, models: Sequence[str] = ("smoothed", "rigid", "rapier"), launch: Optional[PathLike] = None,
+            inflow: Optional[str] = None, reversed_load: Optional[str] = None, rtol: Optional[float] = None,
+            aero: bool = True, **launch_values: Any) -> Dict[str, Flight]:
+    """The same launch in several models, as ``boomerang compare`` (Rapier stops at first
+    contact): model name → Flight."""
+    raws = b._native.compare(list(models), launch=_path(launch), inflow=inflow, reversed_load=reversed_load,
+                             rtol=rtol, aero=aero, **launch_values)
+    return {m: Flight(r) for m, r in zip(models, raws)}

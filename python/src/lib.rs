@@ -1,0 +1,326 @@
+//! `boomerang._native`: the library's entry points as the commands use them, for Python.
+//! Nothing is computed here: each method turns keyword arguments into the library's
+//! configuration, calls the function the command calls, and hands back plain lists and
+//! dicts (the package's Python layer makes them numpy arrays). The GIL is released while
+//! the library works; a sweep polls for Ctrl-C.
+
+use boomerang::analysis;
+use boomerang::ensemble::{dense_rows, fly_ensemble, Ensemble};
+use boomerang::flight::Flight;
+use boomerang::launch::{resolve_over, Launch, LaunchFile};
+use boomerang::models::{self, Compiled, Model, ModelConfig};
+use boomerang::output::{csv_columns, CsvColumn};
+use boomerang::smoothed::{CoefficientSource, SmoothedModel};
+use boomerang::sweep_grid::{self, Grid, Vary};
+use boomerang::{Error, InputError as LibInputError};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex};
+
+create_exception!(
+    _native,
+    InputError,
+    PyValueError,
+    "Bad input: names the file or argument, the field and what was expected (the CLI's exit code 2)."
+);
+create_exception!(
+    _native,
+    SimulationError,
+    PyRuntimeError,
+    "A simulation that could not go on (non-finite state, a bound reached): says when and why."
+);
+
+/// The library's error as the Python exception of its kind, with the CLI's message.
+fn py_err(e: Error) -> PyErr {
+    match e {
+        Error::Input(i) => InputError::new_err(i.to_string()),
+        Error::Sim(s) => SimulationError::new_err(s.to_string()),
+        Error::Io(m) => PyOSError::new_err(m),
+        other => PyRuntimeError::new_err(other.to_string()),
+    }
+}
+
+fn arg_error(field: &str, expected: &str, got: impl std::fmt::Display) -> PyErr {
+    py_err(Error::Input(LibInputError::Flag {
+        source_name: "arguments".into(),
+        field: field.into(),
+        expected: expected.into(),
+        got: got.to_string(),
+    }))
+}
+
+fn parsed<T: std::str::FromStr>(
+    field: &str,
+    expected: &str,
+    v: Option<&str>,
+) -> PyResult<Option<T>> {
+    v.map(|s| s.parse::<T>().map_err(|_| arg_error(field, expected, s)))
+        .transpose()
+}
+
+/// Launch values given as keyword arguments (the CLI's flag names), over a launch file or
+/// Hess's default launch, resolved as the CLI resolves them; the warnings it would print.
+fn launch_from(
+    file: Option<PathBuf>,
+    values: Option<&Bound<'_, PyDict>>,
+    aero: bool,
+) -> PyResult<(Launch, Vec<String>)> {
+    let overrides = launch_overrides(values)?;
+    let l = resolve_over(file.as_deref(), &overrides).map_err(|e| py_err(e.into()))?;
+    let warnings = if aero {
+        LaunchFile::warnings(&l)
+    } else {
+        Vec::new()
+    };
+    Ok((l, warnings))
+}
+
+fn launch_overrides(values: Option<&Bound<'_, PyDict>>) -> PyResult<LaunchFile> {
+    let mut lf = LaunchFile::default();
+    if let Some(d) = values {
+        for (k, v) in d.iter() {
+            let name: String = k.extract()?;
+            let numbers: Vec<f64> = match v.extract::<f64>() {
+                Ok(x) => vec![x],
+                Err(_) => v.extract::<Vec<f64>>().map_err(|_| {
+                    arg_error(
+                        &name,
+                        "a number (three for position_m, omega_body_rad_s)",
+                        v.to_string(),
+                    )
+                })?,
+            };
+            lf.set_named(&name, &numbers)
+                .map_err(|e| py_err(e.into()))?;
+        }
+    }
+    lf.drop_empty_tables();
+    Ok(lf)
+}
+
+/// The model and its options from keyword arguments, as the CLI's flags give them.
+fn config_from(
+    model: &str,
+    inflow: Option<&str>,
+    reversed_load: Option<&str>,
+    rtol: Option<f64>,
+    aero: bool,
+) -> PyResult<ModelConfig> {
+    let model: Model = parsed(
+        "model",
+        "smoothed, vassberg, averaged-top, rigid or rapier",
+        Some(model),
+    )?
+    .expect("given");
+    let mut cfg = ModelConfig::new(model);
+    cfg.aero = aero;
+    cfg.rtol = rtol;
+    cfg.inflow = parsed(
+        "inflow",
+        "none, uniform, linear, pitt-peters or pitt-peters-dynamic",
+        inflow,
+    )?;
+    cfg.reversed_load = parsed(
+        "reversed_load",
+        "quarter-chord or three-quarter-chord",
+        reversed_load,
+    )?;
+    Ok(cfg)
+}
+
+/// A flight as the Python layer wants it: the CSV's columns, the sweep row's summary
+/// fields, the printed summary.
+fn flight_dict<'py>(
+    py: Python<'py>,
+    f: &Flight,
+    warnings: &[String],
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("model", &f.model)?;
+    let columns = PyDict::new(py);
+    for c in f.columns() {
+        columns.set_item(c.name, c.values)?;
+    }
+    d.set_item("columns", columns)?;
+    let text = format!(
+        "{}\n{}\n",
+        sweep_grid::SUMMARY,
+        sweep_grid::summary_row(&Ok(f.clone()))
+    );
+    d.set_item(
+        "summary",
+        columns_dict(py, &text, &["stop", "error"], true)?,
+    )?;
+    d.set_item("summary_text", f.summary())?;
+    d.set_item("warnings", warnings.to_vec())?;
+    Ok(d)
+}
+
+/// A CSV the library wrote, as a dict of columns (lists), or of single values (`first`).
+fn columns_dict<'py>(
+    py: Python<'py>,
+    text: &str,
+    text_columns: &[&str],
+    first: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, col) in csv_columns(text, text_columns).map_err(PyRuntimeError::new_err)? {
+        match (col, first) {
+            (CsvColumn::Numbers(v), false) => d.set_item(name, v)?,
+            (CsvColumn::Text(v), false) => d.set_item(name, v)?,
+            (CsvColumn::Numbers(v), true) => d.set_item(name, v[0])?,
+            (CsvColumn::Text(v), true) => d.set_item(name, v[0].clone())?,
+        }
+    }
+    Ok(d)
+}
+
+fn ensemble_dict<'py>(py: Python<'py>, e: &Ensemble) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let ((c, _), (t0, t1)) = (e.centroid(), e.flight_time_range_s());
+    d.set_item("model", &e.model)?;
+    d.set_item(
+        "phases_deg",
+        e.phases_rad
+            .iter()
+            .map(|p| p.to_degrees())
+            .collect::<Vec<_>>(),
+    )?;
+    d.set_item("landing_centroid_m", c.to_vec())?;
+    d.set_item("landing_spread_m", e.landing_spread_m())?;
+    d.set_item("path_spread_m", e.path_spread_m())?;
+    d.set_item("flight_time_range_s", (t0, t1))?;
+    let flights = PyList::empty(py);
+    for f in &e.flights {
+        flights.append(flight_dict(py, f, &[])?)?;
+    }
+    d.set_item("flights", flights)?;
+    Ok(d)
+}
+
+/// A boomerang loaded from its file: what it is (geometry, mass properties, aerodynamics).
+#[pyclass(frozen, name = "Boomerang", module = "boomerang._native")]
+struct PyBoomerang {
+    compiled: Arc<Compiled>,
+    file: PathBuf,
+}
+
+#[pyfunction]
+fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyBoomerang> {
+    let c = py
+        .detach(|| Compiled::load(&path))
+        .map_err(|e| py_err(e.into()))?;
+    Ok(PyBoomerang {
+        compiled: Arc::new(c),
+        file: path,
+    })
+}
+
+mod boomerang_methods;
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_class::<PyBoomerang>()?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add("SimulationError", m.py().get_type::<SimulationError>())?;
+    m.add("LAUNCH_NAMES", LaunchFile::FLAG_NAMES.to_vec())?;
+    m.add("SWEEP_VARIABLES", sweep_grid::variables())?;
+    Ok(())
+}
+
+/// A sweep flown on rayon's threads with the GIL released; Ctrl-C (checked every 50 ms)
+/// stops it after the flights in progress. Rows in run order.
+fn fly_sweep(py: Python<'_>, grid: &Grid) -> PyResult<String> {
+    let plan = py.detach(|| grid.plan()).map_err(py_err)?;
+    let rows = Mutex::new(Vec::<(usize, String)>::new());
+    let stop = AtomicBool::new(false);
+    let todo: Vec<_> = plan.jobs.iter().collect();
+    let interrupted = py.detach(|| {
+        std::thread::scope(|s| {
+            let worker = s.spawn(|| {
+                grid.fly_rows(&todo, &stop, &|job, line, _| {
+                    rows.lock().expect("lock").push((job.run, line));
+                    true
+                })
+            });
+            let mut interrupted = None;
+            while !worker.is_finished() {
+                std::thread::sleep(std::time::Duration::from_millis(50));
+                if interrupted.is_none() {
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                        interrupted = Some(e);
+                    }
+                }
+            }
+            interrupted
+        })
+    });
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
+    let mut rows = rows.into_inner().expect("lock");
+    rows.sort_by_key(|r| r.0);
+    let mut text = format!("{}\n", grid.header());
+    for (_, line) in rows {
+        text.push_str(&line);
+    }
+    Ok(text)
+}
+
+fn vary_from(grid: &Bound<'_, PyDict>) -> PyResult<Vec<Vary>> {
+    let mut out = Vec::new();
+    for (k, v) in grid.iter() {
+        let name: String = k.extract()?;
+        let vary = match v.extract::<String>() {
+            Ok(range) => sweep_grid::parse_vary(&format!("{name}={range}")),
+            Err(_) => {
+                let values: Vec<f64> = v.extract().map_err(|_| {
+                    arg_error(
+                        &name,
+                        "a sequence of numbers or \"START:STOP:N\"",
+                        v.to_string(),
+                    )
+                })?;
+                Vary::new(&name, values)
+            }
+        };
+        out.push(vary.map_err(py_err)?);
+    }
+    Ok(out)
+}
+
+fn trims_list<'py>(py: Python<'py>, rows: &[analysis::TrimRow]) -> PyResult<Bound<'py, PyList>> {
+    let out = PyList::empty(py);
+    for t in rows {
+        let d = PyDict::new(py);
+        d.set_item("alpha_deg", t.alpha_deg)?;
+        d.set_item("slope_force_per_s", t.slope_force_per_s)?;
+        d.set_item("slope_torque_per_s", t.slope_torque_per_s)?;
+        d.set_item("stable", t.stable)?;
+        d.set_item("t0xi_over_f0zeta", t.t0xi_over_f0zeta)?;
+        d.set_item("balanced_ratio", t.balanced_ratio)?;
+        d.set_item("radius_m", t.radius_m)?;
+        d.set_item("vassberg_dkappa_dalpha", t.vassberg.map(|v| v.0))?;
+        d.set_item("vassberg_stable", t.vassberg.map(|v| v.1))?;
+        out.append(d)?;
+    }
+    Ok(out)
+}
+
+fn trim_source(c: &Compiled, cfg: &ModelConfig) -> PyResult<CoefficientSource> {
+    analysis::coefficient_source(c, cfg.model, None, cfg.inflow, cfg.reversed_load).map_err(py_err)
+}
+
+fn smoothed_model(c: &Compiled, src: CoefficientSource) -> SmoothedModel {
+    SmoothedModel::new(&c.boomerang, src)
+}
+
+fn fly_one(c: &Compiled, launch: &Launch, cfg: &ModelConfig) -> Result<Flight, Error> {
+    models::fly(c, launch, cfg)
+}

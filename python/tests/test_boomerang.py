@@ -1,0 +1,221 @@
+"""The Python package against the CLI: the same numbers, the same errors, the GIL released.
+
+The CLI is the program built from the same repository (target/release/boomerang, or
+$BOOMERANG_BIN); python/run-tests.sh builds it first.
+"""
+
+import csv
+import io
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import boomerang
+
+ROOT = Path(__file__).resolve().parents[2]
+HESS = ROOT / "boomerangs" / "hess-6402.toml"
+BIN = Path(os.environ.get("BOOMERANG_BIN", ROOT / "target" / "release" / "boomerang"))
+LAUNCH = dict(spin_rev_s=11.0, theta_deg=85.0, psi_deg=-25.0, t_max_s=4.0)
+FLAGS = ["--spin-rev-s", "11", "--theta-deg", "85", "--psi-deg", "-25", "--t-max-s", "4"]
+
+
+def cli(*args, check=True):
+    r = subprocess.run([str(BIN), "--no-cache", *map(str, args)], capture_output=True, text=True, cwd=ROOT)
+    if check and r.returncode != 0:
+        raise AssertionError(f"boomerang {' '.join(map(str, args))} failed ({r.returncode}): {r.stderr}")
+    return r
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def same_printed(value, text):
+    """The value as the CLI prints it (12 significant digits, correctly rounded)."""
+    if text == "":
+        return np.isnan(value)
+    return float("%.12e" % value) == float(text)
+
+
+@pytest.fixture(scope="module")
+def hess():
+    return boomerang.load(HESS)
+
+
+def test_properties_are_the_cli_inspect_figures(hess):
+    import json
+
+    j = json.loads(cli("inspect", HESS, "--json").stdout)
+    assert hess.name == j["name"]
+    assert hess.mass_kg == j["mass_kg"]
+    assert np.array_equal(hess.com_m, j["com_m"])
+    assert np.array_equal(hess.inertia_principal_kg_m2, j["inertia_principal_kg_m2"])
+    assert np.array_equal(hess.principal_axes, j["principal_axes"])
+    assert hess.radius_m == j["radius_m"] and hess.lambda_ == j["lambda"]
+    i1, i2, i3 = hess.inertia_principal_kg_m2
+    assert i1 < i2 < i3
+    assert hess.elements["position_m"].shape == (j["elements"], 3)
+
+
+@pytest.mark.parametrize("model", ["smoothed", "vassberg", "averaged-top", "rigid", "rapier"])
+def test_fly_gives_the_cli_csv_in_every_model(hess, model, tmp_path):
+    out = tmp_path / "f.csv"
+    cli("fly", HESS, "--model", model, *FLAGS, "--out", out)
+    header, rows = read_csv(out)
+    f = hess.fly(model=model, **LAUNCH)
+    assert f.keys() == header
+    assert len(f) == len(rows)
+    for k, name in enumerate(header):
+        column = f[name]
+        bad = [i for i, r in enumerate(rows) if not same_printed(column[i], r[k])]
+        assert not bad, f"{model} {name}: row {bad[0]}: {column[bad[0]]!r} against the CLI's {rows[bad[0]][k]}"
+    assert f.flight_time_s == pytest.approx(f["t_s"][-1], rel=1e-12, abs=1e-9)
+
+
+def test_sweep_equals_the_cli_sweep(hess, tmp_path):
+    out = tmp_path / "s.csv"
+    cli("sweep", HESS, "--vary", "spin_rev_s=9:13:3", "--vary", "psi_deg=-30:-20:2", "--t-max-s", "4",
+        "--model", "rigid", "--out", out, "--no-progress")
+    header, rows = read_csv(out)
+    s = hess.sweep({"spin_rev_s": "9:13:3", "psi_deg": [-30.0, -20.0]}, model="rigid", t_max_s=4.0)
+    assert list(s) == header
+    for k, name in enumerate(header):
+        got = s[name]
+        for i, r in enumerate(rows):
+            if got.dtype == object:
+                assert got[i] == r[k], (name, i)
+            elif r[k] == "":
+                assert np.isnan(got[i]), (name, i)
+            else:
+                assert got[i] == float(r[k]), (name, i, got[i], r[k])
+
+
+def test_tables_polar_and_trim_are_the_cli_s(hess, tmp_path):
+    out = tmp_path / "t.csv"
+    cli("tables", HESS, "--alpha-deg=-5,0,10", "--reduced-spin", "0.8,1.2", "--out", out)
+    header, rows = read_csv(out)
+    t = hess.tables(alpha_deg=[-5, 0, 10], reduced_spin=[0.8, 1.2])
+    assert list(t) == header
+    for k, name in enumerate(header):
+        assert [float(r[k]) for r in rows] == list(t[name]), name
+    profile = hess.profile_names[0]
+    cli("polar", HESS, "--profile", profile, "--out", tmp_path / "p.csv")
+    header, rows = read_csv(tmp_path / "p.csv")
+    p = hess.polar(profile)
+    for k, name in enumerate(header):
+        assert all(float("%.9e" % p[name][i]) == float(r[k]) for i, r in enumerate(rows)), name
+    printed = cli("trim", HESS, "--reduced-spin", "1.1").stdout
+    trims = hess.trim(reduced_spin=1.1)
+    assert trims, printed
+    for tr in trims:
+        assert f"trim α = {tr['alpha_deg']:.4f}°" in printed
+
+
+def test_errors_are_exceptions_with_the_cli_messages(hess, tmp_path):
+    r = cli("fly", HESS, "--spin-rev-s", "-1", check=False)
+    assert r.returncode == 2
+    with pytest.raises(boomerang.InputError) as e:
+        hess.fly(spin_rev_s=-1)
+    assert f"error: {e.value}" == r.stderr.strip()
+    missing = tmp_path / "none.toml"
+    r = cli("inspect", missing, check=False)
+    with pytest.raises(boomerang.InputError) as e:
+        boomerang.load(missing)
+    assert f"error: {e.value}" == r.stderr.strip()
+    r = cli("fly", HESS, "--spin-rev-s", "0.3", check=False)
+    assert r.returncode == 1
+    with pytest.raises(boomerang.SimulationError) as e:
+        hess.fly(spin_rev_s=0.3)
+    assert f"error: {e.value}" in r.stderr
+    with pytest.raises(boomerang.InputError, match="spin_rev_s"):
+        hess.fly(spin_rev_per_s=10)
+    with pytest.raises(boomerang.InputError, match="one of"):
+        hess.sweep({"spin": [1.0]})
+
+
+def test_ensemble_compare_return_and_pandas(hess):
+    e = hess.ensemble(3, model="rigid", **LAUNCH)
+    assert len(e.flights) == 3 and len(e.phases_deg) == 3
+    landings = e.landings_m()
+    assert np.allclose(landings.mean(axis=0), e.landing_centroid_m, atol=1e-9)
+    assert e.landing_spread_m > 0
+    flights = boomerang.compare(hess, models=["smoothed", "rigid"], **LAUNCH)
+    assert set(flights) == {"smoothed", "rigid"}
+    assert flights["rigid"].flight_time_s == hess.fly(model="rigid", **LAUNCH).flight_time_s
+    found = hess.find_return(max_flights=15)
+    assert found["miss_m"] <= found["start_miss_m"]
+    assert "spin_rev_s" in found["launch_toml"]
+    pd = pytest.importorskip("pandas")
+    df = flights["rigid"].to_pandas()
+    assert isinstance(df, pd.DataFrame) and list(df.columns) == flights["rigid"].keys()
+
+
+def test_a_sweep_releases_the_gil(hess):
+    """While a sweep runs, another Python thread runs; two sweeps on two threads overlap."""
+    grid = {"spin_rev_s": [10.0, 11.0]}
+    ticks = []
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    t0 = time.perf_counter()
+    hess.sweep(grid, model="rigid")
+    wall = time.perf_counter() - t0
+    done.set()
+    counter.join()
+    # With the GIL held the counter would stop for the whole sweep.
+    gaps = np.diff([t for t in ticks if t0 <= t <= t0 + wall])
+    assert len(gaps) > 0.2 * wall / 0.001 and gaps.max() < 0.5 * wall, (len(gaps), gaps.max(), wall)
+
+    def one_flight_wall():
+        t = time.perf_counter()
+        hess.sweep({"spin_rev_s": [10.0]}, model="rigid")
+        return time.perf_counter() - t
+
+    single = min(one_flight_wall() for _ in range(2))
+    threads = [threading.Thread(target=one_flight_wall) for _ in range(2)]
+    t = time.perf_counter()
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    both = time.perf_counter() - t
+    # Two one-flight sweeps at once on two cores: about one flight's wall time, not two.
+    assert both < 1.5 * single * (2 if (os.cpu_count() or 1) < 2 else 1), (both, single)
+
+
+def test_ctrl_c_stops_a_long_sweep():
+    script = textwrap.dedent(f"""
+        import boomerang, sys
+        b = boomerang.load({str(HESS)!r})
+        print("ready", flush=True)
+        try:
+            b.sweep({{"spin_rev_s": [8.0 + 0.01 * k for k in range(400)]}}, model="rigid")
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+            sys.exit(3)
+    """)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(2.0)
+    t = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=60)
+    assert p.returncode == 3 and "interrupted" in out
+    # It stops after the flights in progress, not after 400.
+    assert time.perf_counter() - t < 20
