@@ -540,9 +540,12 @@ pub fn phase_average_balanced_rated(
         radius_m,
     );
     let (a2, a3) = (radius_m * radius_m, radius_m * radius_m * radius_m);
+    // The solver's last evaluation is at the state it returns: kept, not averaged again.
+    let mut last: Option<(InflowState, Coeffs)> = None;
     // Averages are at ρ = 1, v = 1: F = F0 a², T = T0 a³.
     let state = solve_quasi_steady(model, &disk, 1.0, |s| {
         let (c, section) = average(Some(s));
+        last = Some((*s, c));
         RotorLoads::from_wrench(
             &Wrench {
                 force_n: Vector3::new(c[0], c[1], c[2]) * a2,
@@ -552,7 +555,10 @@ pub fn phase_average_balanced_rated(
             &disk,
         )
     })?;
-    Ok((average(Some(&state)).0, state))
+    match last {
+        Some((s, c)) if s == state => Ok((c, state)),
+        _ => Ok((average(Some(&state)).0, state)),
+    }
 }
 
 /// The same average by the plain rectangle rule over `n` equal phases (a check).
@@ -618,19 +624,25 @@ pub fn rectangle_phase_average(
     (force, torque)
 }
 
-/// `f` at every mesh point (α outer, Ω inner), spread over rayon's pool; collected as one
-/// Result in order, so the first failure stops the others (bounded time).
+/// `f` at every mesh point (α outer, Ω inner): the α rows spread over rayon's pool, each
+/// row's points in order on one thread with the quasi-steady balances warm-started from
+/// the previous point's (`inflow::WarmScope`; a warm start that fails is retried cold, and
+/// the balance is the same to its tolerance). Collected in order; the first failure ends
+/// its row and the result (bounded time).
 fn over_mesh<T: Send>(
     alpha_rad: &[f64],
     reduced_spin: &[f64],
     f: impl Fn(f64, f64) -> Result<T, SimError> + Sync,
 ) -> Result<Vec<T>, SimError> {
     use rayon::prelude::*;
-    let points: Vec<(f64, f64)> = alpha_rad
-        .iter()
-        .flat_map(|&a| reduced_spin.iter().map(move |&s| (a, s)))
-        .collect();
-    points.par_iter().map(|&(a, s)| f(a, s)).collect()
+    let rows: Vec<Vec<T>> = alpha_rad
+        .par_iter()
+        .map(|&a| {
+            let _warm = crate::aero::inflow::WarmScope::open();
+            reduced_spin.iter().map(|&s| f(a, s)).collect()
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(rows.into_iter().flatten().collect())
 }
 
 /// The error of a mesh point whose inflow balance failed, naming the boomerang's section

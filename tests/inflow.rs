@@ -441,3 +441,49 @@ fn pitt_peters_forcing_leaves_out_the_sections_pitching_moments() {
     );
     assert!((with.moment_s_nm - m_s).abs() + (with.moment_c_nm - m_c).abs() > 1e-3 * scale);
 }
+
+/// The tables warm-start each mesh point's balance from the previous point of its row; the
+/// coefficients are the cold balance's, point by point, to the balance's tolerance.
+#[test]
+fn warm_started_tables_equal_the_cold_balance_at_every_point() {
+    use boomerang::tables::AeroTables;
+    for name in ["hess-6402.toml", "classic-150.toml"] {
+        let b = shipped(name);
+        let settings = AeroSettings {
+            inflow: InflowModel::PittPeters,
+            reversed_load: ReversedLoad::Upstream,
+        };
+        let alpha: Vec<f64> = [0.0f64, 10.0, 30.0]
+            .iter()
+            .map(|d| d.to_radians())
+            .collect();
+        let spin = [0.5, 1.0, 1.5, 3.0];
+        let t = AeroTables::compute_with(&b, &alpha, &spin, &settings).unwrap();
+        for (i, &a) in alpha.iter().enumerate() {
+            for (j, &s) in spin.iter().enumerate() {
+                let (cold, state) = phase_average_balanced(
+                    &b.aero,
+                    b.radius_m,
+                    b.handedness.spin_sign(),
+                    s,
+                    a,
+                    Quadrature::for_profiles(&b.aero.profiles),
+                    &settings,
+                )
+                .unwrap();
+                let k = i * spin.len() + j;
+                for (w, c) in t.values[k].iter().zip(&cold) {
+                    assert!(
+                        (w - c).abs() <= 1e-10 * (1.0 + c.abs()),
+                        "{name} α {a} Ω {s}: {w} vs {c}"
+                    );
+                }
+                assert!(
+                    (t.inflow[k].v0_m_s - state.v0_m_s).abs() <= 1e-10,
+                    "{name}: {:?} vs {state:?}",
+                    t.inflow[k]
+                );
+            }
+        }
+    }
+}

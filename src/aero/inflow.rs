@@ -527,19 +527,20 @@ thread_local! {
 /// While alive, quasi-steady balances on this thread start from the previous one: a flight
 /// solves one per right-hand side at nearby states, and a warm start needs one or two
 /// Newton steps where a cold one needs a Jacobian and four. Opened by a flight's step loop
-/// and dropped with it, so that what a flight computes depends on nothing before it.
-pub struct WarmScope(());
+/// (and by each row of a table's mesh) and dropped with it, so that what a flight computes
+/// depends on nothing before it; a scope opened inside another restores it when dropped.
+pub struct WarmScope(Option<Option<Balance>>);
 
 impl WarmScope {
     pub fn open() -> Self {
-        WARM.with(|w| *w.borrow_mut() = Some(None));
-        WarmScope(())
+        WarmScope(WARM.with(|w| w.borrow_mut().replace(None)))
     }
 }
 
 impl Drop for WarmScope {
     fn drop(&mut self) {
-        WARM.with(|w| *w.borrow_mut() = None);
+        let outer = self.0.take();
+        WARM.with(|w| *w.borrow_mut() = outer);
     }
 }
 
@@ -996,6 +997,42 @@ mod tests {
         assert!(warm_n < cold_n, "warm {warm_n} vs cold {cold_n} loads");
         // Out of the scope the next balance starts cold again.
         assert_eq!(count(&b), (cold_b, cold_n));
+    }
+
+    /// A scope opened inside another (a table built during a flight) hands the outer one
+    /// back as it was when dropped.
+    #[test]
+    fn a_nested_warm_scope_restores_the_outer_one() {
+        let count = |d: &Disk| {
+            let mut n = 0;
+            solve_quasi_steady(InflowModel::PittPeters, d, 1.2, |s| {
+                n += 1;
+                falling_loads(s)
+            })
+            .unwrap();
+            n
+        };
+        let (a, b) = (disk(25.0, -1.0), disk(24.9, -1.05));
+        let cold = count(&b);
+        let outer = WarmScope::open();
+        let _ = count(&a);
+        let warm = count(&b);
+        {
+            let _inner = WarmScope::open();
+            assert_eq!(
+                count(&b),
+                cold,
+                "inside the inner scope the first balance is cold"
+            );
+        }
+        let _ = count(&a);
+        assert_eq!(
+            count(&b),
+            warm,
+            "the outer scope warm again after the inner one"
+        );
+        drop(outer);
+        assert_eq!(count(&b), cold);
     }
 
     #[test]
