@@ -348,16 +348,22 @@ impl Launch {
 }
 
 /// The launch keys that `LaunchFile::set` knows (`z_m`: the start height).
-/// A launch file (`None`: Hess's default launch) with `overrides` on top, resolved; errors
-/// name the file, or the default launch and the arguments.
-pub fn resolve_over(file: Option<&Path>, overrides: &LaunchFile) -> Result<Launch, InputError> {
-    let (base, source) = match file {
+/// The launch a command starts from: the launch file, or (`None`) Hess's default launch;
+/// with the name its errors give.
+pub fn base_file(file: Option<&Path>) -> Result<(LaunchFile, std::path::PathBuf), InputError> {
+    Ok(match file {
         Some(p) => (LaunchFile::load(p)?, p.to_path_buf()),
         None => (
             hess_default(),
             std::path::PathBuf::from("(default launch + command line)"),
         ),
-    };
+    })
+}
+
+/// A launch file (`None`: Hess's default launch) with `overrides` on top, resolved; errors
+/// name the file, or the default launch and the arguments.
+pub fn resolve_over(file: Option<&Path>, overrides: &LaunchFile) -> Result<Launch, InputError> {
+    let (base, source) = base_file(file)?;
     Launch::resolve(&base.overridden_by(overrides), &source)
 }
 

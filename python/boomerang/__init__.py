@@ -56,7 +56,7 @@ def _arrays(columns: Mapping[str, Sequence[Any]]) -> Dict[str, np.ndarray]:
     out = {}
     for name, values in columns.items():
         is_text = len(values) > 0 and isinstance(values[0], str)
-        out[name] = np.asarray(values, dtype=object if is_text else float)
+        out[name] = np.asarray(values, dtype=object if is_text else (int if name == "run" else float))
     return out
 
 

@@ -96,7 +96,7 @@ impl PyBoomerang {
         let cfg = config_from(model, inflow, reversed_load, rtol, aero)?;
         let (l, warnings) = launch_from(launch, launch_values, aero)?;
         let c = &self.compiled;
-        let f = py.detach(|| fly_one(c, &l, &cfg)).map_err(py_err)?;
+        let f = released(py, || fly_one(c, &l, &cfg)).map_err(py_err)?;
         flight_dict(py, &f, &warnings)
     }
 
@@ -133,7 +133,7 @@ impl PyBoomerang {
                 cfg = cfg.stopping_at_landing();
             }
             let c = &self.compiled;
-            let f = py.detach(|| fly_one(c, &l, &cfg)).map_err(py_err)?;
+            let f = released(py, || fly_one(c, &l, &cfg)).map_err(py_err)?;
             out.append(flight_dict(py, &f, &warnings)?)?;
         }
         Ok(out)
@@ -164,9 +164,10 @@ impl PyBoomerang {
         }
         let (l, _) = launch_from(launch, launch_values, aero)?;
         let c = &self.compiled;
-        let e = py
-            .detach(|| fly_ensemble(c, &dense_rows(&l), &cfg, release_phases))
-            .map_err(py_err)?;
+        let e = released(py, || {
+            fly_ensemble(c, &dense_rows(&l), &cfg, release_phases)
+        })
+        .map_err(py_err)?;
         ensemble_dict(py, &e)
     }
 
@@ -183,9 +184,10 @@ impl PyBoomerang {
         let cfg = config_from("smoothed", inflow, reversed_load, None, true)?;
         let b = &self.compiled.boomerang;
         let settings = cfg.settings(b);
-        let (t, without) = py
-            .detach(|| analysis::tables(b, alpha_deg, reduced_spin, &settings))
-            .map_err(py_err)?;
+        let (t, without) = released(py, || {
+            analysis::tables(b, alpha_deg, reduced_spin, &settings)
+        })
+        .map_err(py_err)?;
         let mut csv = Vec::new();
         t.write_csv_beside(&mut csv, without.as_ref())
             .map_err(|e| PyOSError::new_err(e.to_string()))?;
@@ -230,7 +232,7 @@ impl PyBoomerang {
             .map_err(py_err)?;
         let cfg = config_from(model, inflow, reversed_load, None, true)?;
         let c = &self.compiled;
-        let rows = py.detach(|| -> PyResult<_> {
+        let rows = released(py, || -> PyResult<_> {
             let src = trim_source(c, &cfg)?;
             let vassberg = match &src {
                 CoefficientSource::Vassberg(v) => Some(*v),
@@ -269,33 +271,24 @@ impl PyBoomerang {
                 .map(String::from)
                 .to_vec()
         });
-        let (base, source) = match &launch {
-            Some(p) => (
-                LaunchFile::load(p).map_err(|e| py_err(e.into()))?,
-                p.clone(),
-            ),
-            None => (
-                boomerang::launch::hess_default(),
-                PathBuf::from("(default launch + command line)"),
-            ),
-        };
+        let (base, source) =
+            boomerang::launch::base_file(launch.as_deref()).map_err(|e| py_err(e.into()))?;
         let base = boomerang::launch::hess_default()
             .overridden_by(&base.overridden_by(&launch_overrides(launch_values)?));
         let c = &self.compiled;
-        let found = py
-            .detach(|| {
-                boomerang::returning::find_return(
-                    c,
-                    &base,
-                    &source,
-                    &free,
-                    &cfg,
-                    max_flights,
-                    min_range_m,
-                    &mut |_| {},
-                )
-            })
-            .map_err(py_err)?;
+        let found = released(py, || {
+            boomerang::returning::find_return(
+                c,
+                &base,
+                &source,
+                &free,
+                &cfg,
+                max_flights,
+                min_range_m,
+                &mut |_| {},
+            )
+        })
+        .map_err(py_err)?;
         let d = PyDict::new(py);
         d.set_item(
             "launch_toml",
@@ -326,16 +319,8 @@ impl PyBoomerang {
         launch_values: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let shard = sweep_grid::parse_shard(&format!("{}/{}", shard.0, shard.1)).map_err(py_err)?;
-        let (base, source) = match &launch {
-            Some(p) => (
-                LaunchFile::load(p).map_err(|e| py_err(e.into()))?,
-                p.clone(),
-            ),
-            None => (
-                boomerang::launch::hess_default(),
-                PathBuf::from("(default launch + command line)"),
-            ),
-        };
+        let (base, source) =
+            boomerang::launch::base_file(launch.as_deref()).map_err(|e| py_err(e.into()))?;
         let g = Grid {
             file: self.file.clone(),
             base: base.overridden_by(&launch_overrides(launch_values)?),

@@ -209,11 +209,39 @@ struct PyBoomerang {
     file: PathBuf,
 }
 
+/// The library's thread pool for this process, built on first use and built again in a
+/// forked child: a forked copy of a pool has no threads, and work handed to it (a sweep, a
+/// table's mesh) would wait for ever (concurrent.futures forks by default on Linux).
+fn pool() -> Arc<rayon::ThreadPool> {
+    static POOL: Mutex<Option<(u32, Arc<rayon::ThreadPool>)>> = Mutex::new(None);
+    let pid = std::process::id();
+    let mut slot = POOL.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((id, p)) = &*slot {
+        if *id == pid {
+            return Arc::clone(p);
+        }
+    }
+    let p = Arc::new(
+        rayon::ThreadPoolBuilder::new()
+            .build()
+            .expect("a thread pool"),
+    );
+    // The parent's pool, copied without its threads, is never dropped in the child.
+    if let Some(old) = slot.replace((pid, Arc::clone(&p))) {
+        std::mem::forget(old);
+    }
+    p
+}
+
+/// `f` with the GIL released, on this process's pool (so that the library's parallel
+/// loops use it).
+fn released<T: Send>(py: Python<'_>, f: impl FnOnce() -> T + Send) -> T {
+    py.detach(|| pool().install(f))
+}
+
 #[pyfunction]
 fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyBoomerang> {
-    let c = py
-        .detach(|| Compiled::load(&path))
-        .map_err(|e| py_err(e.into()))?;
+    let c = released(py, || Compiled::load(&path)).map_err(|e| py_err(e.into()))?;
     Ok(PyBoomerang {
         compiled: Arc::new(c),
         file: path,
@@ -236,16 +264,18 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// A sweep flown on rayon's threads with the GIL released; Ctrl-C (checked every 50 ms)
 /// stops it after the flights in progress. Rows in run order.
 fn fly_sweep(py: Python<'_>, grid: &Grid) -> PyResult<String> {
-    let plan = py.detach(|| grid.plan()).map_err(py_err)?;
+    let plan = released(py, || grid.plan()).map_err(py_err)?;
     let rows = Mutex::new(Vec::<(usize, String)>::new());
     let stop = AtomicBool::new(false);
     let todo: Vec<_> = plan.jobs.iter().collect();
     let interrupted = py.detach(|| {
         std::thread::scope(|s| {
             let worker = s.spawn(|| {
-                grid.fly_rows(&todo, &stop, &|job, line, _| {
-                    rows.lock().expect("lock").push((job.run, line));
-                    true
+                pool().install(|| {
+                    grid.fly_rows(&todo, &stop, &|job, line, _| {
+                        rows.lock().expect("lock").push((job.run, line));
+                        true
+                    })
                 })
             });
             let mut interrupted = None;

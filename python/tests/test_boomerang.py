@@ -219,3 +219,39 @@ def test_ctrl_c_stops_a_long_sweep():
     assert p.returncode == 3 and "interrupted" in out
     # It stops after the flights in progress, not after 400.
     assert time.perf_counter() - t < 20
+
+
+
+def test_shards_on_an_executor_concatenate_to_the_whole_sweep():
+    """README's "Sweeps past one machine": shards on concurrent.futures (forked workers, after
+    the parent's own sweep has started the library's threads), rows in run order. In a
+    child process with a time limit, since a forked copy of a running thread pool would
+    wait for ever rather than fail."""
+    script = textwrap.dedent(f"""
+        from concurrent.futures import ProcessPoolExecutor
+        import numpy as np
+        import boomerang
+
+        GRID = {{"spin_rev_s": "9:12:4", "psi_deg": [-25.0, -15.0]}}
+
+        def shard(i, n=3):
+            return boomerang.load({str(HESS)!r}).sweep(GRID, shard=(i, n))
+
+        if __name__ == "__main__":
+            whole = boomerang.load({str(HESS)!r}).sweep(GRID)
+            with ProcessPoolExecutor(max_workers=2) as pool:
+                parts = list(pool.map(shard, [1, 2, 3]))
+            order = np.argsort(np.concatenate([p["run"] for p in parts]), kind="stable")
+            for name, column in whole.items():
+                joined = np.concatenate([p[name] for p in parts])[order]
+                same = list(joined) == list(column) if column.dtype == object else np.array_equal(joined, column, equal_nan=True)
+                assert same, name
+            print("same", len(whole["run"]))
+    """)
+    path = Path(os.environ.get("TMPDIR", "/tmp")) / f"boomerang-shards-{os.getpid()}.py"
+    path.write_text(script)
+    try:
+        r = subprocess.run([sys.executable, str(path)], capture_output=True, text=True, timeout=180)
+    finally:
+        path.unlink()
+    assert r.returncode == 0 and r.stdout.strip() == "same 8", r.stdout + r.stderr

@@ -429,13 +429,7 @@ pub(super) fn check_extension(flag: &str, p: &Path, ext: &str) -> Result<(), Err
 
 pub(super) fn sweep(args: &SweepCli) -> Result<(), Error> {
     use boomerang::sweep_grid as sweep;
-    let (base, source) = match &args.launch {
-        Some(p) => (LaunchFile::load(p)?, p.clone()),
-        None => (
-            hess_default(),
-            PathBuf::from("(default launch + command line)"),
-        ),
-    };
+    let (base, source) = boomerang::launch::base_file(args.launch.as_deref())?;
     let base = base.overridden_by(&args.launch_flags.as_launch_file()?);
     if let Some(p) = &args.plot {
         check_plot_path(p)?;
@@ -476,13 +470,7 @@ pub(super) fn sweep(args: &SweepCli) -> Result<(), Error> {
 
 pub(super) fn return_search(args: &ReturnArgs) -> Result<(), Error> {
     let c = Compiled::load(&args.file)?;
-    let (base, source) = match &args.launch {
-        Some(p) => (LaunchFile::load(p)?, p.clone()),
-        None => (
-            hess_default(),
-            PathBuf::from("(default launch + command line)"),
-        ),
-    };
+    let (base, source) = boomerang::launch::base_file(args.launch.as_deref())?;
     let base =
         hess_default().overridden_by(&base.overridden_by(&args.launch_flags.as_launch_file()?));
     let mut config = ModelConfig::new(args.model);
