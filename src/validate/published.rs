@@ -5,6 +5,7 @@ use super::flights::hess_launch_files;
 use super::{cols, parse_model, Outcome, Params, RunSpec, Runner};
 use boomerang::aero::{AeroSettings, InflowModel, ReversedLoad};
 use boomerang::flight::Flight;
+use boomerang::launch::{hess_default, Launch, LaunchFile};
 use boomerang::plot::{self, Path3};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -125,6 +126,7 @@ pub(super) fn published(r: &Runner, p: &Params, out: &Path, o: &mut Outcome) -> 
     o.csvs.push(("published.csv".into(), csv));
     o.tables.push((format!("{name} on {launch_name}: loop diameter (farthest horizontal distance from the thrower), greatest height, the closest return after the farthest point (time, miss) and the flight time"), cols(&["model", "inflow", "load point", "loop diameter (m)", "greatest height (m)", "closest return at (s)", "miss (m)", "flight time (s)", ""]), rows));
     summary(p, &name, &b.aero_defaults, &cases, &flights, o)?;
+    departures(r, p, &name, &launch_name, o)?;
     paths(
         out,
         &name,
@@ -210,5 +212,90 @@ fn paths(
         &series,
     )?;
     o.plots.push((file.into(), "The published launch in the three models on the paper's own inflow setting, three projections at one scale.".into()));
+    Ok(())
+}
+
+/// Why the published launch does not come back: one launch value changed at a time (the
+/// rest as published), in one model on the file's own aerodynamic setting.
+fn departures(
+    r: &Runner,
+    p: &Params,
+    name: &str,
+    launch_name: &str,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let b = r.boomerang(name)?;
+    let model = p.s("departure_model")?;
+    let path = r
+        .root
+        .join("boomerangs/launches")
+        .join(format!("{launch_name}.toml"));
+    let file = LaunchFile::load(&path).map_err(|e| e.to_string())?;
+    // (key, value, launch, whether it is the published launch itself)
+    let mut plan: Vec<(String, f64, Launch, bool)> = Vec::new();
+    let text = |f: &LaunchFile| toml::to_string(f).unwrap_or_default();
+    for key in p.ss("departure_keys")? {
+        for x in p.fs(&format!("departure_{key}"))? {
+            let mut f = file.clone();
+            f.set(&key, x);
+            let l = Launch::resolve(&hess_default().overridden_by(&f), &path)
+                .map_err(|e| format!("departure {key} = {x}: {e}"))?;
+            plan.push((key.clone(), x, l, text(&f) == text(&file)));
+        }
+    }
+    let specs: Vec<RunSpec> = plan
+        .iter()
+        .map(|(_, _, l, _)| Ok(RunSpec::new(b.clone(), l.clone(), parse_model(&model)?)))
+        .collect::<Result<_, String>>()?;
+    let flights = r.run(&specs);
+    let mut csv = String::from("key,value,loop_diameter_m,max_height_m,closest_return_t_s,closest_return_m,flight_time_s,max_nutation_deg,error\n");
+    let mut rows = Vec::new();
+    // (key, value, miss, nutation) of the closest pass for each key; the published flight.
+    let mut best: Vec<(String, f64, f64, Option<f64>)> = Vec::new();
+    let mut as_published = None;
+    for ((key, x, _, published), f) in plan.iter().zip(&flights) {
+        let (cells, error) = match f {
+            Ok(f) => {
+                let mut c: Vec<String> = figures(f).map(|v| format!("{v:.4}")).to_vec();
+                let nutation = f.max_nutation_deg();
+                c.push(nutation.map_or(String::new(), |n| format!("{n:.2}")));
+                let miss = figures(f)[3];
+                if *published {
+                    as_published = Some((miss, nutation));
+                }
+                match best.iter_mut().find(|b| &b.0 == key) {
+                    Some(b) if miss < b.2 => *b = (key.clone(), *x, miss, nutation),
+                    Some(_) => {}
+                    None => best.push((key.clone(), *x, miss, nutation)),
+                }
+                (c, String::new())
+            }
+            Err(e) => (vec![String::new(); 6], e.replace(',', ";")),
+        };
+        let _ = writeln!(csv, "{key},{x},{},{error}", cells.join(","));
+        let mut row = vec![key.clone(), format!("{x}")];
+        row.extend(cells.iter().map(|c| {
+            if c.is_empty() {
+                "—".into()
+            } else {
+                c.clone()
+            }
+        }));
+        rows.push(row);
+    }
+    o.csvs.push(("departures.csv".into(), csv));
+    o.tables.push((format!("Why {name} does not come back: one launch value changed at a time from {launch_name} (the rest as published), {model} model, the file's own inflow"), cols(&["launch key", "value", "loop diameter (m)", "greatest height (m)", "closest return at (s)", "miss (m)", "flight time (s)", "max nutation (deg)"]), rows));
+    let nut = |n: &Option<f64>| n.map_or("—".to_string(), |n| format!("{n:.1}°"));
+    let said: Vec<String> = best
+        .iter()
+        .map(|(k, x, m, n)| format!("{k} = {x}: {m:.1} m (nutation up to {})", nut(n)))
+        .collect();
+    let published = as_published.map_or(String::new(), |(m, n)| {
+        format!("as published it passes {m:.1} m from the thrower with its spin axis up to {} off its angular momentum; ", nut(&n))
+    });
+    o.findings.push(format!(
+        "Why {name} does not come back on its published launch ({model}, one launch value changed at a time): {published}the closest pass with each value alone: {}.",
+        said.join("; ")
+    ));
     Ok(())
 }
