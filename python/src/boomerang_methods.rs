@@ -121,15 +121,10 @@ impl PyBoomerang {
         let (l, warnings) = launch_from(launch, launch_values, aero)?;
         let out = PyList::empty(py);
         for m in &models {
-            let rapier = m == "rapier";
-            let mut cfg = config_from(
-                m,
-                inflow,
-                reversed_load,
-                if rapier { None } else { rtol },
-                aero,
-            )?;
-            if rapier {
+            let mut cfg = config_from(m, inflow, reversed_load, rtol, aero)?;
+            if cfg.model == Model::Rapier {
+                // As `compare`: Rapier's step is fixed (no rtol) and it stops at first contact.
+                cfg.rtol = None;
                 cfg = cfg.stopping_at_landing();
             }
             let c = &self.compiled;
