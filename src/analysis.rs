@@ -12,12 +12,7 @@ use crate::vassberg::VassbergBlades;
 use crate::{Boomerang, Error, InputError};
 
 fn flag(field: &str, expected: &str, got: impl std::fmt::Display) -> Error {
-    Error::Input(InputError::Flag {
-        source_name: "command line".into(),
-        field: field.into(),
-        expected: expected.into(),
-        got: got.to_string(),
-    })
+    Error::Input(InputError::flag(field, expected, got))
 }
 
 /// A mesh axis: at least one strictly increasing finite value (all > 0 if `positive`).
@@ -82,6 +77,8 @@ pub fn tables(
 /// A profile as the models evaluate it, every degree over ±180°.
 pub struct PolarRows {
     pub profile: String,
+    /// Its index in the boomerang's profiles.
+    pub index: usize,
     /// The Reynolds number shown (section data); 1 for the others.
     pub reynolds: f64,
     /// Section data at several Reynolds numbers: the note saying which one is shown.
@@ -148,6 +145,7 @@ pub fn polar(
         .collect();
     Ok(PolarRows {
         profile: name,
+        index,
         reynolds: re,
         note,
         rows,

@@ -57,6 +57,17 @@ pub fn number_short(x: f64) -> String {
 }
 
 impl InputError {
+    /// A command-line flag (or the argument of the same name in the Python bindings) that is
+    /// out of its range.
+    pub fn flag(field: &str, expected: &str, got: impl std::fmt::Display) -> Self {
+        InputError::Flag {
+            source_name: "command line".into(),
+            field: field.into(),
+            expected: expected.into(),
+            got: got.to_string(),
+        }
+    }
+
     pub fn field(
         file: &std::path::Path,
         field: impl Into<String>,

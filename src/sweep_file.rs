@@ -2,7 +2,7 @@
 //! progress bar; one CSV row per run, appended as runs finish so that a killed sweep loses
 //! nothing and a re-run skips the rows already there; `--shard i/N` for job arrays.
 
-use boomerang::sweep_grid::{axis_label, Grid, Job, SUMMARY};
+use boomerang::sweep_grid::{axis_label, Grid, Job};
 use boomerang::{Boomerang, Error, InputError};
 use indicatif::ProgressBar;
 use std::collections::BTreeSet;
@@ -22,12 +22,7 @@ pub struct SweepArgs {
 }
 
 fn flag(field: &str, expected: &str, got: impl std::fmt::Display) -> Error {
-    Error::Input(InputError::Flag {
-        source_name: "command line".into(),
-        field: field.into(),
-        expected: expected.into(),
-        got: got.to_string(),
-    })
+    Error::Input(InputError::flag(field, expected, got))
 }
 
 pub fn run(a: &SweepArgs) -> Result<(), Error> {
@@ -451,23 +446,17 @@ fn check_manifest(out: &Path, manifest: &[(String, String)]) -> Result<(), Error
 }
 
 fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
-    use boomerang::plot::{self, Series};
+    use boomerang::output::{csv_columns, CsvColumn};
     let text = std::fs::read_to_string(&a.out).map_err(|e| Error::Io(e.to_string()))?;
-    let mut rows: Vec<Vec<String>> = text
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(str::to_string).collect())
-        .collect();
-    rows.sort_by_key(|r| r[0].parse::<usize>().unwrap_or(0));
-    let nv = a.grid.vary.len();
-    let col = |r: &Vec<String>, name: &str| -> f64 {
-        let idx = 1
-            + nv
-            + SUMMARY
-                .split(',')
-                .position(|c| c == name)
-                .expect("summary column");
-        r.get(idx).and_then(|x| x.parse().ok()).unwrap_or(f64::NAN)
+    let columns = csv_columns(&text, &["stop", "error"])
+        .map_err(|e| Error::Io(format!("{}: {e}", a.out.display())))?;
+    let n_rows = text.lines().count().saturating_sub(1);
+    // A numeric column by its header (NaN-filled if absent, which a sweep file never is).
+    let col = |name: &str| -> Vec<f64> {
+        match columns.iter().find(|(n, _)| n == name) {
+            Some((_, CsvColumn::Numbers(v))) => v.clone(),
+            _ => vec![f64::NAN; n_rows],
+        }
     };
     let note = vec![format!(
         "boomerang {}; model {}; base launch {}",
@@ -475,95 +464,112 @@ fn plot_sweep(path: &Path, a: &SweepArgs, b: &Boomerang) -> Result<(), Error> {
         a.grid.config.model.name(),
         a.grid.base_source.display()
     )];
-    match nv {
-        1 => {
-            let pts = |name: &str| -> Vec<(f64, f64)> {
-                rows.iter()
-                    .map(|r| (r[1].parse().unwrap_or(f64::NAN), col(r, name)))
-                    .collect()
-            };
-            // Metres and seconds on separate panels; the flight time keeps its own look.
-            let none = || Series {
-                name: String::new(),
-                points: Vec::new(),
-            };
-            plot::sheet(
-                path,
-                &format!("Sweep over {}", axis_label(&a.grid.vary[0].name)),
-                &note,
-                &axis_label(&a.grid.vary[0].name),
-                &[
-                    (
-                        "distance (m)".into(),
-                        vec![
-                            Series {
-                                name: "distance from the thrower at landing".into(),
-                                points: pts("distance_from_thrower_m"),
-                            },
-                            Series {
-                                name: "largest range".into(),
-                                points: pts("max_range_m"),
-                            },
-                        ],
-                    ),
-                    (
-                        "flight time (s)".into(),
-                        vec![
-                            none(),
-                            none(),
-                            Series {
-                                name: "flight time".into(),
-                                points: pts("flight_time_s"),
-                            },
-                        ],
-                    ),
-                ],
-            )
-            .map_err(Error::from)
-        }
-        2 => {
-            let (xs, ys) = (&a.grid.vary[1].values, &a.grid.vary[0].values);
-            let mut grid = vec![vec![f64::NAN; xs.len()]; ys.len()];
-            for r in &rows {
-                let k: usize = r[0].parse().unwrap_or(0);
-                let (iy, ix) = (k / xs.len(), k % xs.len());
-                if iy < ys.len() {
-                    grid[iy][ix] = col(r, "distance_from_thrower_m");
-                }
-            }
-            let title = format!(
-                "Distance from the thrower at landing over {} and {}",
-                axis_label(&a.grid.vary[0].name),
-                axis_label(&a.grid.vary[1].name)
-            );
-            let (xl, yl) = (
-                axis_label(&a.grid.vary[1].name),
-                axis_label(&a.grid.vary[0].name),
-            );
-            plot::heatmap(
-                path,
-                &plot::Heatmap {
-                    title: &title,
-                    notes: &note,
-                    x_label: &xl,
-                    y_label: &yl,
-                    xs,
-                    ys,
-                    values: &grid,
-                    level: 2.0,
-                    value_label: "distance from the thrower (m)",
-                    y_names: &[],
-                    contour_rows: usize::MAX,
-                    log_colour: false,
-                    cell_notes: None,
-                },
-            )
-            .map_err(Error::from)
-        }
-        _ => Err(flag(
+    let runs: Vec<usize> = col("run").iter().map(|k| *k as usize).collect();
+    match a.grid.vary.len() {
+        1 => plot_sweep_lines(path, a, &note, &runs, &col),
+        2 => plot_sweep_heatmap(path, a, &note, &runs, &col("distance_from_thrower_m")),
+        nv => Err(flag(
             "--plot",
             "a sweep over one or two variables",
             format!("{nv} variables"),
         )),
     }
+}
+
+/// One variable: distances and flight time against it, in run order.
+fn plot_sweep_lines(
+    path: &Path,
+    a: &SweepArgs,
+    note: &[String],
+    runs: &[usize],
+    col: &dyn Fn(&str) -> Vec<f64>,
+) -> Result<(), Error> {
+    use boomerang::plot::{self, Series};
+    let mut order: Vec<usize> = (0..runs.len()).collect();
+    order.sort_by_key(|&i| runs[i]);
+    let x = col(&a.grid.vary[0].name.replace('.', "_"));
+    let pts = |name: &str| -> Vec<(f64, f64)> {
+        let y = col(name);
+        order.iter().map(|&i| (x[i], y[i])).collect()
+    };
+    // Metres and seconds on separate panels; the flight time keeps its own look.
+    let none = || Series {
+        name: String::new(),
+        points: Vec::new(),
+    };
+    let series = |name: &str, column: &str| Series {
+        name: name.into(),
+        points: pts(column),
+    };
+    plot::sheet(
+        path,
+        &format!("Sweep over {}", axis_label(&a.grid.vary[0].name)),
+        note,
+        &axis_label(&a.grid.vary[0].name),
+        &[
+            (
+                "distance (m)".into(),
+                vec![
+                    series(
+                        "distance from the thrower at landing",
+                        "distance_from_thrower_m",
+                    ),
+                    series("largest range", "max_range_m"),
+                ],
+            ),
+            (
+                "flight time (s)".into(),
+                vec![none(), none(), series("flight time", "flight_time_s")],
+            ),
+        ],
+    )
+    .map_err(Error::from)
+}
+
+/// Two variables: the distance from the thrower at landing as a heat map (the first
+/// variable up, the second across; run k is row k / n2, column k mod n2).
+fn plot_sweep_heatmap(
+    path: &Path,
+    a: &SweepArgs,
+    note: &[String],
+    runs: &[usize],
+    distance: &[f64],
+) -> Result<(), Error> {
+    use boomerang::plot;
+    let (xs, ys) = (&a.grid.vary[1].values, &a.grid.vary[0].values);
+    let mut grid = vec![vec![f64::NAN; xs.len()]; ys.len()];
+    for (&k, &d) in runs.iter().zip(distance) {
+        let (iy, ix) = (k / xs.len(), k % xs.len());
+        if iy < ys.len() {
+            grid[iy][ix] = d;
+        }
+    }
+    let title = format!(
+        "Distance from the thrower at landing over {} and {}",
+        axis_label(&a.grid.vary[0].name),
+        axis_label(&a.grid.vary[1].name)
+    );
+    let (xl, yl) = (
+        axis_label(&a.grid.vary[1].name),
+        axis_label(&a.grid.vary[0].name),
+    );
+    plot::heatmap(
+        path,
+        &plot::Heatmap {
+            title: &title,
+            notes: note,
+            x_label: &xl,
+            y_label: &yl,
+            xs,
+            ys,
+            values: &grid,
+            level: 2.0,
+            value_label: "distance from the thrower (m)",
+            y_names: &[],
+            contour_rows: usize::MAX,
+            log_colour: false,
+            cell_notes: None,
+        },
+    )
+    .map_err(Error::from)
 }

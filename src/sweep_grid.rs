@@ -34,12 +34,7 @@ pub struct Vary {
 }
 
 fn flag(field: &str, expected: &str, got: impl std::fmt::Display) -> Error {
-    Error::Input(InputError::Flag {
-        source_name: "command line".into(),
-        field: field.into(),
-        expected: expected.into(),
-        got: got.to_string(),
-    })
+    Error::Input(InputError::flag(field, expected, got))
 }
 
 /// A sweep key as an axis name with its unit (the key itself if unknown).

@@ -96,7 +96,7 @@ impl PyBoomerang {
         let cfg = config_from(model, inflow, reversed_load, rtol, aero)?;
         let (l, warnings) = launch_from(launch, launch_values, aero)?;
         let c = &self.compiled;
-        let f = released(py, || fly_one(c, &l, &cfg)).map_err(py_err)?;
+        let f = released(py, || models::fly(c, &l, &cfg)).map_err(py_err)?;
         flight_dict(py, &f, &warnings)
     }
 
@@ -128,7 +128,7 @@ impl PyBoomerang {
                 cfg = cfg.stopping_at_landing();
             }
             let c = &self.compiled;
-            let f = released(py, || fly_one(c, &l, &cfg)).map_err(py_err)?;
+            let f = released(py, || models::fly(c, &l, &cfg)).map_err(py_err)?;
             out.append(flight_dict(py, &f, &warnings)?)?;
         }
         Ok(out)
@@ -228,12 +228,14 @@ impl PyBoomerang {
         let cfg = config_from(model, inflow, reversed_load, None, true)?;
         let c = &self.compiled;
         let rows = released(py, || -> PyResult<_> {
-            let src = trim_source(c, &cfg)?;
+            let src =
+                analysis::coefficient_source(c, cfg.model, None, cfg.inflow, cfg.reversed_load)
+                    .map_err(py_err)?;
             let vassberg = match &src {
                 CoefficientSource::Vassberg(v) => Some(*v),
                 _ => None,
             };
-            let m = smoothed_model(c, src);
+            let m = SmoothedModel::new(&c.boomerang, src);
             Ok(analysis::trims(
                 &c.boomerang,
                 &m,

@@ -342,15 +342,3 @@ fn trims_list<'py>(py: Python<'py>, rows: &[analysis::TrimRow]) -> PyResult<Boun
     }
     Ok(out)
 }
-
-fn trim_source(c: &Compiled, cfg: &ModelConfig) -> PyResult<CoefficientSource> {
-    analysis::coefficient_source(c, cfg.model, None, cfg.inflow, cfg.reversed_load).map_err(py_err)
-}
-
-fn smoothed_model(c: &Compiled, src: CoefficientSource) -> SmoothedModel {
-    SmoothedModel::new(&c.boomerang, src)
-}
-
-fn fly_one(c: &Compiled, launch: &Launch, cfg: &ModelConfig) -> Result<Flight, Error> {
-    models::fly(c, launch, cfg)
-}

@@ -646,12 +646,7 @@ impl LaunchFlags {
 }
 
 pub(super) fn flag_error(field: &str, expected: &str, got: impl std::fmt::Display) -> Error {
-    Error::Input(InputError::Flag {
-        source_name: "command line".into(),
-        field: field.into(),
-        expected: expected.into(),
-        got: got.to_string(),
-    })
+    Error::Input(InputError::flag(field, expected, got))
 }
 
 #[cfg(test)]

@@ -878,12 +878,7 @@ pub(super) fn polar(
         eprintln!("{n}");
     }
     let (profile, re) = (&polar.profile, polar.reynolds);
-    let index = b
-        .profile_names
-        .iter()
-        .position(|n| n == profile)
-        .expect("found");
-    let p = &b.aero.profiles[index];
+    let p = &b.aero.profiles[polar.index];
     let rows: Vec<(f64, (f64, f64, f64))> = polar
         .rows
         .iter()
