@@ -125,9 +125,9 @@ pub fn polar(
     let p = &b.aero.profiles[index];
     let (re, note) = match p {
         Profile::Section(s) => {
-            let re = reynolds.unwrap_or(s.reynolds[0]);
-            let note = (s.reynolds.len() > 1).then(|| {
-                let all: Vec<String> = s.reynolds.iter().map(|r| format!("{r:e}")).collect();
+            let re = reynolds.unwrap_or(s.reynolds()[0]);
+            let note = (s.reynolds().len() > 1).then(|| {
+                let all: Vec<String> = s.reynolds().iter().map(|r| format!("{r:e}")).collect();
                 format!(
                     "profile {name}: data at Re = {}; shown at Re = {re:e} (--reynolds to choose)",
                     all.join(", ")

@@ -194,7 +194,7 @@ impl VassbergBlades {
             Profile::Polar(_) => (2.0 * PI, 0.02),
             // Section data: the slope over ±2° and the drag at zero incidence.
             Profile::Section(p) => {
-                let re = p.reynolds[0];
+                let re = p.reynolds()[0];
                 let d = 2f64.to_radians();
                 let slope = (p.at(d, re).0 - p.at(-d, re).0) / (2.0 * d);
                 (slope, p.at(0.0, re).1)

@@ -5,6 +5,7 @@ mod common;
 use common::shipped;
 
 use boomerang::aero::{blade_element_wrench_in, Conditions, ReversedLoad};
+use boomerang::model::section::SectionPolar;
 use boomerang::model::Profile;
 use boomerang::tables::{phase_average, phase_average_brute};
 use nalgebra::Vector3;
@@ -215,16 +216,17 @@ fn bad_polar_files_are_refused_with_file_and_line() {
 fn pitching_moment_is_applied_about_the_quarter_chord() {
     let b = shipped("naca4410-xfoil.toml");
     let mut without = b.aero.clone();
-    let Profile::Section(s) = &mut without.profiles[0] else {
+    let Profile::Section(s) = &without.profiles[0] else {
         panic!("section data")
     };
-    for g in &mut s.polars {
+    let mut polars = s.polars().to_vec();
+    for g in &mut polars {
         for n in &mut g.nodes {
             n[4] = 0.0;
             n[5] = 0.0;
         }
     }
-    s.has_cm = false;
+    without.profiles[0] = Profile::Section(SectionPolar::new(s.reynolds().to_vec(), polars, false));
     let (v, w) = (Vector3::new(-20.0, 3.0, -2.0), Vector3::new(0.0, 0.0, 70.0));
     let (rho, c) = (1.2, &Conditions::PLAIN);
     let with = blade_element_wrench_in(&b.aero, &v, &w, rho, c);

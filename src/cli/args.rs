@@ -98,6 +98,10 @@ pub(super) enum Command {
         /// With --speed-goals: the launch flown (default: Hess's θ = 90°, ψ = −20° case).
         #[arg(long, requires = "speed_goals")]
         launch: Option<PathBuf>,
+        /// Instead: `fly --model smoothed` timed as whole processes, cold (empty table
+        /// cache) and warm, for every boomerang in FILE's folder.
+        #[arg(long, conflicts_with = "speed_goals")]
+        whole_process: bool,
     },
     /// Run the validation experiments (validation/experiments/*.toml) and write REPORT.md.
     Validate {

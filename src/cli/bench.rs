@@ -157,7 +157,8 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
     let allocs = || crate::ALLOCATIONS.load(Relaxed);
     let eval_s = time_kernels(c, launch);
     let repeats = 5;
-    let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| -> Result<(), Error> {
+    // Returns µs per step and allocations per step (Rapier's steps, or DOPRI5 attempts).
+    let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| -> Result<(f64, f64), Error> {
         let mut times = Vec::new();
         let mut last = None;
         let mut alloc_count = 0;
@@ -197,7 +198,7 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
             alloc_count,
             f.rows.len()
         );
-        Ok(())
+        Ok((1e6 * t / per, alloc_count as f64 / per))
     };
     let o = RapierOptions {
         after_landing_s: 0.0,
@@ -214,6 +215,7 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
         inflow: Some(InflowModel::PittPeters),
         ..ModelConfig::new(Model::Rigid)
     };
+    let mut rapier_step = (0.0, 0.0);
     run(
         "rigid (reference, DOPRI5 rtol 1e-9), quasi-steady Pitt–Peters balanced at every evaluation",
         &|| models::fly(c, launch, &quasi_steady),
@@ -233,14 +235,42 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
                 rapier: opts,
                 ..base.clone()
             };
-            run(
+            let figures = run(
                 &format!("rapier (dt {:e} s, to first contact), {label}", opts.dt_s),
                 &|| models::fly(c, launch, &cfg),
             )?;
+            if opts.dt_s == coarse.dt_s && std::ptr::eq(base, &with_default) {
+                rapier_step = figures;
+            }
         }
     }
-    time_rapier_step(c, launch, &o);
+    let own = time_rapier_step(c, launch, &coarse);
+    rapier_goal(rapier_step, own, eval_s);
     Ok(())
+}
+
+/// Rapier's own step alone (µs with and without the contact shapes, allocations per step).
+struct OwnStep {
+    with_shapes_us: f64,
+    without_us: f64,
+    allocations_per_step: f64,
+}
+
+/// Issue 25's goal for `rapier`: a step in flight (dt 1e-3 s, default aerodynamics)
+/// within 1.5× Rapier's own step at the same dt, in the air (contact shapes culled).
+fn rapier_goal((step_us, allocs_per_step): (f64, f64), own: OwnStep, eval_s: f64) {
+    let ratio = step_us / own.without_us;
+    let aero_us = 4.0 * 1e6 * eval_s;
+    println!(
+        "rapier goal (a step in flight ≤ 1.5× Rapier's own step in the air, dt 1e-3 s): {step_us:.2} µs against {:.2} µs, {ratio:.1}×, {}; the aerodynamics alone (4 RK4 stages × the kernel) take {aero_us:.2} µs = {:.1}× Rapier's step",
+        own.without_us,
+        if ratio <= 1.5 { "met" } else { "missed" },
+        aero_us / own.without_us,
+    );
+    println!(
+        "allocations: rapier {allocs_per_step:.2} per step in flight, Rapier's own step alone {:.2} per step (with contact shapes {:.2} µs per step)",
+        own.allocations_per_step, own.with_shapes_us
+    );
 }
 
 /// One blade-element evaluation (all elements) at the launch state: the packed kernel the
@@ -264,6 +294,7 @@ fn time_kernels(c: &Compiled, launch: &Launch) -> f64 {
         rb.packed_aero
             .wrench(&s0.vel_m_s, w, 1.2, &boomerang::aero::Conditions::PLAIN)
     });
+    let n_el = rb.aero.elements.len() as f64;
     println!(
         "blade-element wrench ({} elements): {:.2} µs per evaluation packed four wide ({:.2} µs scalar, {:.1}x)",
         rb.aero.elements.len(),
@@ -271,32 +302,66 @@ fn time_kernels(c: &Compiled, launch: &Launch) -> f64 {
         1e6 * scalar_s,
         scalar_s / eval_s
     );
+    let atan_ns = 1e9 * time_lane_atan2();
+    println!(
+        "kernel goal (≤ 15 ns per element, packed four wide): {:.1} ns per element, {}; of it atan2 alone takes {atan_ns:.1} ns per lane (`wide`'s, three divisions, on SSE2)",
+        1e9 * eval_s / n_el,
+        if 1e9 * eval_s / n_el <= 15.0 { "met" } else { "missed" },
+    );
     eval_s
+}
+
+/// The kernel's atan2 (`wide`'s, the Cephes rational) per lane, over independent arguments.
+fn time_lane_atan2() -> f64 {
+    use wide::f64x4;
+    let args: Vec<(f64x4, f64x4)> = (0..256)
+        .map(|i| {
+            let a = 0.0245 * i as f64 - 3.1;
+            (f64x4::splat(a.sin()), f64x4::splat(a.cos() + 1e-3))
+        })
+        .collect();
+    let rounds = 2000;
+    let t0 = std::time::Instant::now();
+    let mut acc = f64x4::ZERO;
+    for _ in 0..rounds {
+        for (y, x) in &args {
+            acc += std::hint::black_box(*y).atan2(*x);
+        }
+    }
+    std::hint::black_box(acc);
+    t0.elapsed().as_secs_f64() / (4 * rounds * args.len()) as f64
 }
 
 /// Rapier's own step, high above the ground with no forces: the floor under any `rapier`
 /// flight at a given dt.
-fn time_rapier_step(c: &Compiled, launch: &Launch, o: &RapierOptions) {
+fn time_rapier_step(c: &Compiled, launch: &Launch, o: &RapierOptions) -> OwnStep {
     use std::time::Instant;
     let (b, rb) = (&c.boomerang, &c.rigid);
     let mut high = rigid::initial_state(rb, launch);
     high.pos_m.z = 1000.0;
     let steps = 20_000;
+    let allocs = || crate::ALLOCATIONS.load(std::sync::atomic::Ordering::Relaxed);
     let step_us = |shapes: bool| {
         let mut w = rapier_model::RapierWorld::new(b, &high, launch.gravity_m_s2, o);
         w.set_contact_shapes(shapes);
-        let t0 = Instant::now();
+        let (t0, a0) = (Instant::now(), allocs());
         for _ in 0..steps {
             w.step();
         }
-        1e6 * t0.elapsed().as_secs_f64() / steps as f64
+        let per_step = (allocs() - a0) as f64 / steps as f64;
+        (1e6 * t0.elapsed().as_secs_f64() / steps as f64, per_step)
     };
-    let (with, without) = (step_us(true), step_us(false));
+    let ((with, _), (without, allocations_per_step)) = (step_us(true), step_us(false));
     println!(
         "Rapier's own step in flight: {with:.2} µs with the contact shapes, {without:.2} µs without; at dt {:e} s Rapier alone takes {:.0} ms per 10 s of flight",
         o.dt_s,
         1e-3 * without * 10.0 / o.dt_s
     );
+    OwnStep {
+        with_shapes_us: with,
+        without_us: without,
+        allocations_per_step,
+    }
 }
 
 /// The full body's speed goals on continuous-force boomerangs (issue: `rapier` within 1 cm
@@ -368,13 +433,25 @@ pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(),
         base.boomerang.aero.elements.len(),
         reference.touchdown().0
     );
+    let mut within_mm = None;
     for rtol in [1e-5, 1e-6, 3e-7, 1e-7, 1e-8] {
         let (f, per10) = timed(&base, &rigid_at(rtol))?;
+        let error_m = apart(land(&f), land(&reference));
         println!(
-            "  rigid rtol {rtol:e}: {:.4} m from its rtol-1e-12 landing, {:.1} ms per 10 s of flight (goal ≤ 1 mm, ≤ 30 ms)",
-            apart(land(&f), land(&reference)),
+            "  rigid rtol {rtol:e}: {error_m:.4} m from its rtol-1e-12 landing, {:.1} ms per 10 s of flight (goal ≤ 1 mm, ≤ 30 ms)",
             1e3 * per10
         );
+        if error_m <= 1e-3 && within_mm.is_none() {
+            within_mm = Some((rtol, per10, f.rhs_evals_total));
+        }
+    }
+    match within_mm {
+        Some((rtol, per10, evals)) => println!(
+            "  rigid goal (≤ 30 ms per 10 s within 1 mm): rtol {rtol:e} is the loosest within 1 mm, at {:.1} ms per 10 s, {} ({evals} evaluations of the kernel and inflow)",
+            1e3 * per10,
+            if per10 <= 30e-3 { "met" } else { "missed" }
+        ),
+        None => println!("  rigid goal (≤ 30 ms per 10 s within 1 mm): no tolerance tried lands within 1 mm"),
     }
     for (dt, rk4) in [
         (1e-3, false),

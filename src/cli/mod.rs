@@ -4,6 +4,7 @@
 
 mod args;
 mod bench;
+mod bench_process;
 mod commands;
 mod ensembles;
 mod stability;
@@ -57,8 +58,11 @@ pub fn run() -> i32 {
             repeats,
             speed_goals,
             launch,
+            whole_process,
         } => {
-            if speed_goals {
+            if whole_process {
+                bench_process::whole_process(file.parent().unwrap_or(std::path::Path::new(".")))
+            } else if speed_goals {
                 bench::speed_goals(&file, launch.as_deref())
             } else {
                 bench::bench(&file, repeats)

@@ -6,6 +6,7 @@ pub mod file;
 pub mod geometry;
 pub mod profile;
 pub mod section;
+pub mod section_lookup;
 
 pub use boomerang::{BladeElement, Boomerang, Handedness};
 pub use profile::Profile;

@@ -79,7 +79,7 @@ impl Profile {
             Profile::Hess(p) => p.coefficients(alpha_e_rad),
             Profile::Polar(p) => p.coefficients(alpha_e_rad),
             Profile::Section(p) => {
-                let (cl, cd, _) = p.at(alpha_e_rad, p.reynolds[0]);
+                let (cl, cd, _) = p.at(alpha_e_rad, p.reynolds()[0]);
                 (cl, cd)
             }
         }

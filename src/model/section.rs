@@ -3,6 +3,7 @@
 //! Reynolds number. Parsing and building are pure (text in, tables out); `compile` reads
 //! the files.
 
+use super::section_lookup::SectionLookup;
 use std::f64::consts::PI;
 
 /// Data must span at least this many degrees of α (a narrower file cannot anchor the
@@ -10,7 +11,7 @@ use std::f64::consts::PI;
 pub const MIN_SPAN_DEG: f64 = 10.0;
 /// Grid of the interpolated polar (degrees between nodes).
 pub const GRID_STEP_DEG: f64 = 0.25;
-const GRID_NODES: usize = (360.0 / GRID_STEP_DEG) as usize + 1;
+pub(super) const GRID_NODES: usize = (360.0 / GRID_STEP_DEG) as usize + 1;
 
 /// One polar as read: angles in degrees, strictly increasing after sorting.
 #[derive(Debug, Clone, PartialEq)]
@@ -466,7 +467,7 @@ fn periodic_spline_slopes(y: &[f64], h: f64) -> Vec<f64> {
 
 /// The cubic Hermite basis at t ∈ [0, 1]: weights of y0, h m0, y1, h m1.
 #[inline]
-fn hermite_basis(t: f64) -> [f64; 4] {
+pub(super) fn hermite_basis(t: f64) -> [f64; 4] {
     let (t2, t3) = (t * t, t * t * t);
     [
         2.0 * t3 - 3.0 * t2 + 1.0,
@@ -568,12 +569,14 @@ impl GridCell {
 /// interpolated in ln Re between them and held beyond the first and last.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SectionPolar {
-    pub reynolds: Vec<f64>,
-    pub polars: Vec<GridPolar>,
+    /// Private with the polars: the lookup is laid out from them once.
+    reynolds: Vec<f64>,
+    polars: Vec<GridPolar>,
     /// The files give C_m (then the load stays at the quarter chord in reversed flow).
     pub has_cm: bool,
     /// ln of `reynolds`, kept so that a lookup takes one logarithm, not seven.
     ln_reynolds: Vec<f64>,
+    lookup: SectionLookup,
 }
 
 impl SectionPolar {
@@ -581,36 +584,59 @@ impl SectionPolar {
     pub fn new(reynolds: Vec<f64>, polars: Vec<GridPolar>, has_cm: bool) -> Self {
         SectionPolar {
             ln_reynolds: reynolds.iter().map(|r| r.ln()).collect(),
+            lookup: SectionLookup::new(&reynolds, &polars),
             reynolds,
             polars,
             has_cm,
         }
     }
 
+    /// The files' Reynolds numbers, increasing.
+    pub fn reynolds(&self) -> &[f64] {
+        &self.reynolds
+    }
+
+    /// The files' polars on the grid, one per Reynolds number.
+    pub fn polars(&self) -> &[GridPolar] {
+        &self.polars
+    }
+
     /// (CL, CD, CM) at α and the element's Reynolds number: a monotone cubic in ln Re
     /// through the files' polars (C¹, flat at the first and last file and held beyond
     /// them), so that an element's coefficients have no kink where its Re crosses a file's.
+    /// The definition is `reference_at` in the tests; this is its fast layout.
     #[inline]
     pub fn at(&self, alpha_rad: f64, reynolds: f64) -> (f64, f64, f64) {
-        let n = self.reynolds.len();
+        let [cl, cd, cm, _] = self.lookup.at(alpha_rad, reynolds).to_array();
+        (cl, cd, cm)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The lookup's definition, written plainly (the code the fast layout replaced).
+    fn reference_at(s: &SectionPolar, alpha_rad: f64, reynolds: f64) -> (f64, f64, f64) {
+        let n = s.reynolds.len();
         let cell = GridCell::of(alpha_rad);
         let held = |i: usize| {
-            let v = self.polars[i].at_cell(&cell);
+            let v = s.polars[i].at_cell(&cell);
             (v[0], v[1], v[2])
         };
-        if n == 1 || !(reynolds > self.reynolds[0]) {
+        if n == 1 || !(reynolds > s.reynolds[0]) {
             return held(0);
         }
-        if reynolds >= self.reynolds[n - 1] {
+        if reynolds >= s.reynolds[n - 1] {
             return held(n - 1);
         }
-        let k = self
+        let k = s
             .reynolds
             .partition_point(|r| *r <= reynolds)
             .clamp(1, n - 1)
             - 1;
-        let ln = &self.ln_reynolds;
-        let value = |i: usize| self.polars[i].at_cell(&cell);
+        let ln = &s.ln_reynolds;
+        let value = |i: usize| s.polars[i].at_cell(&cell);
         let (y0, y1) = (value(k), value(k + 1));
         let before = (k > 0).then(|| value(k - 1));
         let after = (k + 2 < n).then(|| value(k + 2));
@@ -640,11 +666,6 @@ impl SectionPolar {
         }
         (out[0], out[1], out[2])
     }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
 
     const XFOIL: &str = "
  
@@ -746,6 +767,50 @@ mod tests {
                 a.to_degrees()
             );
         }
+    }
+
+    /// The fast layout is the definition: three and four files (inner slopes on both
+    /// sides, of either sign), one file, α round the circle and beyond, Re below, between
+    /// and above the files.
+    #[test]
+    fn lookup_equals_its_definition_within_1e_12() {
+        let d = parse_xfoil(XFOIL).unwrap();
+        let grid = |dcl: f64, dcd: f64| {
+            let mut e = d.clone();
+            e.cl.iter_mut().for_each(|c| *c += dcl);
+            e.cd.iter_mut().for_each(|c| *c *= dcd);
+            GridPolar::from_points(&extend(&e, 2.0).unwrap())
+        };
+        let sections = [
+            SectionPolar::new(vec![1e5], vec![grid(0.0, 1.0)], true),
+            SectionPolar::new(
+                vec![5e4, 1e5, 2e5],
+                vec![grid(-0.1, 1.3), grid(0.0, 1.0), grid(0.05, 0.8)],
+                true,
+            ),
+            SectionPolar::new(
+                vec![3e4, 6e4, 1.5e5, 4e5],
+                vec![
+                    grid(0.1, 1.2),
+                    grid(0.0, 1.0),
+                    grid(0.08, 0.9),
+                    grid(0.2, 0.7),
+                ],
+                false,
+            ),
+        ];
+        let mut worst: f64 = 0.0;
+        for s in &sections {
+            for i in 0..4000 {
+                let alpha = -4.0 + 8.0 * (i as f64 * 0.618_033_988_749_895).fract();
+                let re = 1e4 * 100f64.powf((i as f64 * 0.414_213_562_373_095).fract());
+                let (a, b) = (s.at(alpha, re), reference_at(s, alpha, re));
+                for (x, y) in [(a.0, b.0), (a.1, b.1), (a.2, b.2)] {
+                    worst = worst.max((x - y).abs());
+                }
+            }
+        }
+        assert!(worst <= 1e-12, "worst difference {worst:e}");
     }
 
     #[test]
