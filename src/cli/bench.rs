@@ -433,26 +433,7 @@ pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(),
         base.boomerang.aero.elements.len(),
         reference.touchdown().0
     );
-    let mut within_mm = None;
-    for rtol in [1e-5, 1e-6, 3e-7, 1e-7, 1e-8] {
-        let (f, per10) = timed(&base, &rigid_at(rtol))?;
-        let error_m = apart(land(&f), land(&reference));
-        println!(
-            "  rigid rtol {rtol:e}: {error_m:.4} m from its rtol-1e-12 landing, {:.1} ms per 10 s of flight (goal ≤ 1 mm, ≤ 30 ms)",
-            1e3 * per10
-        );
-        if error_m <= 1e-3 && within_mm.is_none() {
-            within_mm = Some((rtol, per10, f.rhs_evals_total));
-        }
-    }
-    match within_mm {
-        Some((rtol, per10, evals)) => println!(
-            "  rigid goal (≤ 30 ms per 10 s within 1 mm): rtol {rtol:e} is the loosest within 1 mm, at {:.1} ms per 10 s, {} ({evals} evaluations of the kernel and inflow)",
-            1e3 * per10,
-            if per10 <= 30e-3 { "met" } else { "missed" }
-        ),
-        None => println!("  rigid goal (≤ 30 ms per 10 s within 1 mm): no tolerance tried lands within 1 mm"),
-    }
+    rigid_tolerances(&|rtol| timed(&base, &rigid_at(rtol)), &reference)?;
     for (dt, rk4) in [
         (1e-3, false),
         (2e-3, false),
@@ -498,6 +479,37 @@ pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(),
             apart(land(&rk), land(&r)),
             1e3 * rk4_per10
         );
+    }
+    Ok(())
+}
+
+/// The rigid tolerances against the rtol-1e-12 `reference`, and the rigid goal's verdict:
+/// the loosest tolerance within 1 mm at ≤ 30 ms per 10 s of flight.
+fn rigid_tolerances(
+    timed: &dyn Fn(f64) -> Result<(Flight, f64), Error>,
+    reference: &Flight,
+) -> Result<(), Error> {
+    let land = |f: &Flight| f.touchdown().1;
+    let apart = |a: [f64; 3], b: [f64; 3]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    let mut within_mm = None;
+    for rtol in [1e-5, 1e-6, 3e-7, 1e-7, 1e-8] {
+        let (f, per10) = timed(rtol)?;
+        let error_m = apart(land(&f), land(reference));
+        println!(
+            "  rigid rtol {rtol:e}: {error_m:.4} m from its rtol-1e-12 landing, {:.1} ms per 10 s of flight (goal ≤ 1 mm, ≤ 30 ms)",
+            1e3 * per10
+        );
+        if error_m <= 1e-3 && within_mm.is_none() {
+            within_mm = Some((rtol, per10, f.rhs_evals_total));
+        }
+    }
+    match within_mm {
+        Some((rtol, per10, evals)) => println!(
+            "  rigid goal (≤ 30 ms per 10 s within 1 mm): rtol {rtol:e} is the loosest within 1 mm, at {:.1} ms per 10 s, {} ({evals} evaluations of the kernel and inflow)",
+            1e3 * per10,
+            if per10 <= 30e-3 { "met" } else { "missed" }
+        ),
+        None => println!("  rigid goal (≤ 30 ms per 10 s within 1 mm): no tolerance tried lands within 1 mm"),
     }
     Ok(())
 }

@@ -2,6 +2,8 @@
 //! errors to exit codes: 2 for bad input, 1 for a failed simulation or I/O.
 //! `args`: the clap types and their checks; `commands`: one function a command; `bench`.
 
+use std::path::Path;
+
 mod args;
 mod bench;
 mod bench_process;
@@ -59,15 +61,11 @@ pub fn run() -> i32 {
             speed_goals,
             launch,
             whole_process,
-        } => {
-            if whole_process {
-                bench_process::whole_process(file.parent().unwrap_or(std::path::Path::new(".")))
-            } else if speed_goals {
-                bench::speed_goals(&file, launch.as_deref())
-            } else {
-                bench::bench(&file, repeats)
-            }
-        }
+        } => match (whole_process, speed_goals) {
+            (true, _) => bench_process::whole_process(file.parent().unwrap_or(Path::new("."))),
+            (_, true) => bench::speed_goals(&file, launch.as_deref()),
+            _ => bench::bench(&file, repeats),
+        },
         Command::Validate {
             quick,
             only,
