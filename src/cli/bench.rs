@@ -157,8 +157,9 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
     let allocs = || crate::ALLOCATIONS.load(Relaxed);
     let eval_s = time_kernels(c, launch);
     let repeats = 5;
-    // Returns µs per step and allocations per step (Rapier's steps, or DOPRI5 attempts).
-    let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| -> Result<(f64, f64), Error> {
+    // Returns µs, allocations and kernel evaluations per step (Rapier's steps, or DOPRI5
+    // attempts).
+    let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| -> Result<[f64; 3], Error> {
         let mut times = Vec::new();
         let mut last = None;
         let mut alloc_count = 0;
@@ -198,7 +199,11 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
             alloc_count,
             f.rows.len()
         );
-        Ok((1e6 * t / per, alloc_count as f64 / per))
+        Ok([
+            1e6 * t / per,
+            alloc_count as f64 / per,
+            f.rhs_evals_total as f64 / per,
+        ])
     };
     let o = RapierOptions {
         after_landing_s: 0.0,
@@ -215,7 +220,7 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
         inflow: Some(InflowModel::PittPeters),
         ..ModelConfig::new(Model::Rigid)
     };
-    let mut rapier_step = (0.0, 0.0);
+    let mut rapier_step = [0.0; 3];
     run(
         "rigid (reference, DOPRI5 rtol 1e-9), quasi-steady Pitt–Peters balanced at every evaluation",
         &|| models::fly(c, launch, &quasi_steady),
@@ -258,11 +263,11 @@ struct OwnStep {
 
 /// Issue 25's goal for `rapier`: a step in flight (dt 1e-3 s, default aerodynamics)
 /// within 1.5× Rapier's own step at the same dt, in the air (contact shapes culled).
-fn rapier_goal((step_us, allocs_per_step): (f64, f64), own: OwnStep, eval_s: f64) {
+fn rapier_goal([step_us, allocs_per_step, evals_per_step]: [f64; 3], own: OwnStep, eval_s: f64) {
     let ratio = step_us / own.without_us;
-    let aero_us = 4.0 * 1e6 * eval_s;
+    let aero_us = evals_per_step * 1e6 * eval_s;
     println!(
-        "rapier goal (a step in flight ≤ 1.5× Rapier's own step in the air, dt 1e-3 s): {step_us:.2} µs against {:.2} µs, {ratio:.1}×, {}; the aerodynamics alone (4 RK4 stages × the kernel) take {aero_us:.2} µs = {:.1}× Rapier's step",
+        "rapier goal (a step in flight ≤ 1.5× Rapier's own step in the air, dt 1e-3 s): {step_us:.2} µs against {:.2} µs, {ratio:.1}×, {}; the aerodynamics alone ({evals_per_step:.1} kernel evaluations per step, each as timed alone) take {aero_us:.2} µs = {:.1}× Rapier's step",
         own.without_us,
         if ratio <= 1.5 { "met" } else { "missed" },
         aero_us / own.without_us,
