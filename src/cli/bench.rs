@@ -152,59 +152,8 @@ fn step_split(total_us: f64, aero_us: f64) -> String {
 /// Full-model figures: time per flight of the default launch for `rigid` and `rapier`,
 /// steps, µs per step split into aerodynamics and the rest, heap allocations.
 pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
-    use std::sync::atomic::Ordering::Relaxed;
-    use std::time::Instant;
-    let allocs = || crate::ALLOCATIONS.load(Relaxed);
     let eval_s = time_kernels(c, launch);
-    let repeats = 5;
-    // Returns µs, allocations and kernel evaluations per step (Rapier's steps, or DOPRI5
-    // attempts).
-    let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| -> Result<[f64; 3], Error> {
-        let mut times = Vec::new();
-        let mut last = None;
-        let mut alloc_count = 0;
-        for _ in 0..repeats {
-            let a0 = allocs();
-            let t0 = Instant::now();
-            let f = fly()?;
-            times.push(t0.elapsed().as_secs_f64());
-            alloc_count = allocs() - a0;
-            last = Some(f);
-        }
-        let f = last.expect("repeats > 0");
-        let t = median(times);
-        let flight_s = f.landing().t_s;
-        let steps = f.impact.as_ref().map(|i| i.steps);
-        let aero_s = f.rhs_evals_total as f64 * eval_s;
-        println!(
-            "{name}: {:.1} ms per flight of {:.2} s ({:.2} flights/s; {:.1} ms per 10 s of flight), {} RHS/wrench evaluations{}",
-            1e3 * t,
-            flight_s,
-            1.0 / t,
-            1e3 * t * 10.0 / flight_s,
-            f.rhs_evals_total,
-            steps.map(|n| format!(", {n} steps")).unwrap_or_default()
-        );
-        // The adaptive integrator's steps include rejected and cut ones: count per six
-        // evaluations (one DOPRI5 attempt).
-        let per = steps.unwrap_or(f.rhs_evals_total / 6).max(1) as f64;
-        println!(
-            "    per {}: {}; {} heap allocations in the flight ({} output rows)",
-            if steps.is_some() {
-                "step"
-            } else {
-                "6 evaluations (a DOPRI5 step)"
-            },
-            step_split(1e6 * t / per, 1e6 * aero_s / per),
-            alloc_count,
-            f.rows.len()
-        );
-        Ok([
-            1e6 * t / per,
-            alloc_count as f64 / per,
-            f.rhs_evals_total as f64 / per,
-        ])
-    };
+    let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| time_flight(name, fly, eval_s);
     let o = RapierOptions {
         after_landing_s: 0.0,
         ..RapierOptions::default()
@@ -252,6 +201,63 @@ pub(super) fn bench_rigid(c: &Compiled, launch: &Launch) -> Result<(), Error> {
     let own = time_rapier_step(c, launch, &coarse);
     rapier_goal(rapier_step, own, eval_s);
     Ok(())
+}
+
+/// One flight timed `repeats` times and printed: µs, allocations and kernel evaluations
+/// per step (Rapier's steps, or DOPRI5 attempts) returned.
+fn time_flight(
+    name: &str,
+    fly: &dyn Fn() -> Result<Flight, Error>,
+    eval_s: f64,
+) -> Result<[f64; 3], Error> {
+    use std::sync::atomic::Ordering::Relaxed;
+    use std::time::Instant;
+    let allocs = || crate::ALLOCATIONS.load(Relaxed);
+    let repeats = 5;
+    let mut times = Vec::new();
+    let mut last = None;
+    let mut alloc_count = 0;
+    for _ in 0..repeats {
+        let a0 = allocs();
+        let t0 = Instant::now();
+        let f = fly()?;
+        times.push(t0.elapsed().as_secs_f64());
+        alloc_count = allocs() - a0;
+        last = Some(f);
+    }
+    let f = last.expect("repeats > 0");
+    let t = median(times);
+    let flight_s = f.landing().t_s;
+    let steps = f.impact.as_ref().map(|i| i.steps);
+    let aero_s = f.rhs_evals_total as f64 * eval_s;
+    println!(
+        "{name}: {:.1} ms per flight of {:.2} s ({:.2} flights/s; {:.1} ms per 10 s of flight), {} RHS/wrench evaluations{}",
+        1e3 * t,
+        flight_s,
+        1.0 / t,
+        1e3 * t * 10.0 / flight_s,
+        f.rhs_evals_total,
+        steps.map(|n| format!(", {n} steps")).unwrap_or_default()
+    );
+    // The adaptive integrator's steps include rejected and cut ones: count per six
+    // evaluations (one DOPRI5 attempt).
+    let per = steps.unwrap_or(f.rhs_evals_total / 6).max(1) as f64;
+    println!(
+        "    per {}: {}; {} heap allocations in the flight ({} output rows)",
+        if steps.is_some() {
+            "step"
+        } else {
+            "6 evaluations (a DOPRI5 step)"
+        },
+        step_split(1e6 * t / per, 1e6 * aero_s / per),
+        alloc_count,
+        f.rows.len()
+    );
+    Ok([
+        1e6 * t / per,
+        alloc_count as f64 / per,
+        f.rhs_evals_total as f64 / per,
+    ])
 }
 
 /// Rapier's own step alone (µs with and without the contact shapes, allocations per step).
