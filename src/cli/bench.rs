@@ -412,7 +412,6 @@ pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(),
         },
         ..ModelConfig::new(Model::Rapier)
     };
-    let rapier_at = |dt: f64| rapier_with(dt, false);
     // Median of 3 timings, one core; the flight and its per-10-s cost.
     let timed = |c: &Compiled, cfg: &ModelConfig| -> Result<(Flight, f64), Error> {
         let mut times = Vec::new();
@@ -427,8 +426,6 @@ pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(),
         let per10 = median(times) * 10.0 / f.touchdown().0;
         Ok((f, per10))
     };
-    let land = |f: &Flight| f.touchdown().1;
-    let apart = |a: [f64; 3], b: [f64; 3]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
     println!(
         "speed goals on {} (default aerodynamics, {}, one core); landing errors horizontal",
         file.display(),
@@ -461,6 +458,27 @@ pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(),
             1e3 * per10
         );
     }
+    element_layouts(&layout, &timed, &rigid_at, &rapier_with)
+}
+
+/// A landing's position.
+fn land(f: &Flight) -> [f64; 3] {
+    f.touchdown().1
+}
+
+/// Horizontal distance between two landings (m).
+fn apart(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+}
+
+/// The landing's convergence in the blade-element layout, and each layout's cost in the
+/// rigid body and Rapier.
+fn element_layouts(
+    layout: &dyn Fn(&str, usize) -> Result<Compiled, Error>,
+    timed: &dyn Fn(&Compiled, &ModelConfig) -> Result<(Flight, f64), Error>,
+    rigid_at: &dyn Fn(f64) -> ModelConfig,
+    rapier_with: &dyn Fn(f64, bool) -> ModelConfig,
+) -> Result<(), Error> {
     // The landing's convergence in the element layout, against 32 Gauss–Legendre
     // stations per arm (which land within 2 mm of 24 on both shipped section files).
     let fine = layout("gauss-legendre", 32)?;
@@ -478,7 +496,7 @@ pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(),
         let c = layout(stations, n)?;
         let (r, _) = timed(&c, &rigid_at(1e-10))?;
         let (fast, rigid_per10) = timed(&c, &rigid_at(1e-7))?;
-        let (rp, rapier_per10) = timed(&c, &rapier_at(1e-3))?;
+        let (rp, rapier_per10) = timed(&c, &rapier_with(1e-3, false))?;
         let (rk, rk4_per10) = timed(&c, &rapier_with(2e-3, true))?;
         println!(
             "    {stations:>14} × {n:>2} per arm: landing {:.4} m from the converged one; rigid rtol 1e-7 {:.4} m off, {:.1} ms / 10 s; rapier dt 1e-3 {:.4} m off, {:.1} ms / 10 s; rapier dt 2e-3 rk4 {:.4} m off, {:.1} ms / 10 s",
@@ -500,8 +518,6 @@ fn rigid_tolerances(
     timed: &dyn Fn(f64) -> Result<(Flight, f64), Error>,
     reference: &Flight,
 ) -> Result<(), Error> {
-    let land = |f: &Flight| f.touchdown().1;
-    let apart = |a: [f64; 3], b: [f64; 3]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
     let mut within_mm = None;
     for rtol in [1e-5, 1e-6, 3e-7, 1e-7, 1e-8] {
         let (f, per10) = timed(rtol)?;

@@ -574,8 +574,6 @@ pub struct SectionPolar {
     polars: Vec<GridPolar>,
     /// The files give C_m (then the load stays at the quarter chord in reversed flow).
     pub has_cm: bool,
-    /// ln of `reynolds`, kept so that a lookup takes one logarithm, not seven.
-    ln_reynolds: Vec<f64>,
     lookup: SectionLookup,
 }
 
@@ -583,7 +581,6 @@ impl SectionPolar {
     /// `reynolds` increasing, one polar each.
     pub fn new(reynolds: Vec<f64>, polars: Vec<GridPolar>, has_cm: bool) -> Self {
         SectionPolar {
-            ln_reynolds: reynolds.iter().map(|r| r.ln()).collect(),
             lookup: SectionLookup::new(&reynolds, &polars),
             reynolds,
             polars,
@@ -635,7 +632,7 @@ mod tests {
             .partition_point(|r| *r <= reynolds)
             .clamp(1, n - 1)
             - 1;
-        let ln = &s.ln_reynolds;
+        let ln: Vec<f64> = s.reynolds.iter().map(|r| r.ln()).collect();
         let value = |i: usize| s.polars[i].at_cell(&cell);
         let (y0, y1) = (value(k), value(k + 1));
         let before = (k > 0).then(|| value(k - 1));
@@ -769,7 +766,7 @@ mod tests {
         }
     }
 
-    /// The fast layout is the definition: three and four files (inner slopes on both
+    /// The fast layout equals the definition: three and four files (inner slopes on both
     /// sides, of either sign), one file, α round the circle and beyond, Re below, between
     /// and above the files.
     #[test]
