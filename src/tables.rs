@@ -6,6 +6,7 @@
 
 use crate::aero::flow::PhaseFlow;
 use crate::aero::inflow::{solve_quasi_steady, Disk, InflowNotConverged, InflowState, RotorLoads};
+use crate::aero::packed::ElementAtFour;
 use crate::aero::{
     element_wrench_in, AeroSettings, Conditions, InflowField, InflowModel, ReversedLoad, Wrench,
 };
@@ -18,6 +19,7 @@ use crate::spline::DoublyCubicSpline;
 use nalgebra::{Rotation3, Vector3};
 use std::f64::consts::PI;
 use std::path::Path;
+use wide::f64x4;
 
 pub const CSV_HEADER: &str = "alpha_deg,reduced_spin,f_xi,f_eta,f_zeta,t_xi,t_eta,t_zeta";
 /// Written after `CSV_HEADER` by tables with inflow (ignored when a table is read back).
@@ -224,6 +226,7 @@ fn phase_average_parts(
     let mut total = [0.0; 8];
     let mut kinks = Vec::new();
     let mut cuts = Vec::new();
+    let mut nodes = Vec::new();
     // The disk in the frame: downstream is +ξ; the inflow field turns with the body.
     let disk_frame = Disk::new(&Vector3::new(v_xi, 0.0, v_zeta), spin_sign, radius_m);
     let (p, q) = (rate_hat[0] * v / radius_m, rate_hat[1] * v / radius_m);
@@ -264,7 +267,17 @@ fn phase_average_parts(
             field: field_frame,
             reversed_load,
         };
-        integrate_element(el, &aero.profiles, &cuts, &frame, quadrature, &mut total);
+        let four = ElementAtFour::new(el, &aero.profiles);
+        integrate_element(
+            el,
+            &aero.profiles,
+            four.as_ref(),
+            &cuts,
+            &frame,
+            quadrature,
+            &mut nodes,
+            &mut total,
+        );
     }
     let scale_f = 1.0 / (2.0 * PI * v * v * radius_m * radius_m);
     let scale_t = scale_f / radius_m;
@@ -380,17 +393,68 @@ struct Frame {
     reversed_load: ReversedLoad,
 }
 
+impl Frame {
+    /// The kernel's conditions without the inflow (which turns with the phase).
+    fn conditions(&self) -> Conditions {
+        Conditions {
+            inflow: None,
+            reversed_load: self.reversed_load,
+            reynolds_scale: crate::TABLE_REYNOLDS_SPEED_M_S * crate::RHO_AIR_KG_M3,
+        }
+    }
+}
+
 /// Adds ∫ (element force, torque in the frame) dφ to `total`, Gauss–Legendre on the
-/// smooth pieces between `cuts`.
+/// smooth pieces between `cuts`: the nodes four at a time where the element packs
+/// (`four`), else one by one with the scalar kernel.
+#[allow(clippy::too_many_arguments)]
 fn integrate_element(
     el: &BladeElement,
     profiles: &[Profile],
+    four: Option<&ElementAtFour>,
     cuts: &[f64],
     frame: &Frame,
     quadrature: &Quadrature,
+    nodes: &mut Vec<(f64, f64)>,
     total: &mut [f64; 8],
 ) {
+    quadrature_nodes(cuts, quadrature, nodes);
+    if let Some(four) = four {
+        return integrate_four(four, profiles, nodes, frame, total);
+    }
     let (v_xi, v_zeta) = (frame.v_xi, frame.v_zeta);
+    for &(phase, s) in nodes.iter() {
+        let (sin_p, cos_p) = phase.sin_cos();
+        // Frame → body is a rotation by −φ1 about ζ.
+        let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
+        let conditions = Conditions {
+            // Frame → body: the gradient turned by −φ1 about ζ.
+            inflow: frame.field.map(|f| InflowField {
+                v0_m_s: f.v0_m_s,
+                gradient_per_s: Vector3::new(
+                    f.gradient_per_s.x * cos_p + f.gradient_per_s.y * sin_p,
+                    -f.gradient_per_s.x * sin_p + f.gradient_per_s.y * cos_p,
+                    f.gradient_per_s.z,
+                ),
+            }),
+            ..frame.conditions()
+        };
+        let wr = element_wrench_in(el, profiles, &vel_body, &frame.omega_body, 1.0, &conditions);
+        let (f, t, p) = (wr.force_n, wr.torque_nm, wr.section_torque_nm);
+        total[0] += s * (cos_p * f.x - sin_p * f.y);
+        total[1] += s * (sin_p * f.x + cos_p * f.y);
+        total[2] += s * f.z;
+        total[3] += s * (cos_p * t.x - sin_p * t.y);
+        total[4] += s * (sin_p * t.x + cos_p * t.y);
+        total[5] += s * t.z;
+        total[6] += s * (cos_p * p.x - sin_p * p.y);
+        total[7] += s * (sin_p * p.x + cos_p * p.y);
+    }
+}
+
+/// The (phase, weight) nodes of Gauss–Legendre on the pieces between `cuts`.
+fn quadrature_nodes(cuts: &[f64], quadrature: &Quadrature, nodes: &mut Vec<(f64, f64)>) {
+    nodes.clear();
     for w in cuts.windows(2) {
         let (lo, hi) = (w[0], w[1]);
         if hi - lo < 1e-15 {
@@ -400,47 +464,73 @@ fn integrate_element(
         // most `max_piece_rad` (Gauss–Legendre's error falls geometrically with it).
         let n_sub = ((hi - lo) / quadrature.max_piece_rad).ceil().max(1.0) as usize;
         let width = (hi - lo) / n_sub as f64;
+        // Narrow pieces (between close kinks) need fewer nodes for the same error.
+        let rule: &[(f64, f64)] = if width < quadrature.narrow_piece_rad {
+            &GL5
+        } else {
+            &GL10
+        };
+        let half = 0.5 * width;
         for sub in 0..n_sub {
             let mid = lo + width * (sub as f64 + 0.5);
-            let half = 0.5 * width;
-            // Narrow pieces (between close kinks) need fewer nodes for the same error.
-            let rule: &[(f64, f64)] = if width < quadrature.narrow_piece_rad {
-                &GL5
-            } else {
-                &GL10
-            };
-            for &(x, wt) in rule {
-                let (sin_p, cos_p) = (mid + half * x).sin_cos();
-                // Frame → body is a rotation by −φ1 about ζ.
-                let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
-                let conditions = Conditions {
-                    // Frame → body: the gradient turned by −φ1 about ζ.
-                    inflow: frame.field.map(|f| InflowField {
-                        v0_m_s: f.v0_m_s,
-                        gradient_per_s: Vector3::new(
-                            f.gradient_per_s.x * cos_p + f.gradient_per_s.y * sin_p,
-                            -f.gradient_per_s.x * sin_p + f.gradient_per_s.y * cos_p,
-                            f.gradient_per_s.z,
-                        ),
-                    }),
-                    reversed_load: frame.reversed_load,
-                    reynolds_scale: crate::TABLE_REYNOLDS_SPEED_M_S * crate::RHO_AIR_KG_M3,
-                };
-                let wr =
-                    element_wrench_in(el, profiles, &vel_body, &frame.omega_body, 1.0, &conditions);
-                let s = wt * half;
-                let (f, t) = (wr.force_n, wr.torque_nm);
-                total[0] += s * (cos_p * f.x - sin_p * f.y);
-                total[1] += s * (sin_p * f.x + cos_p * f.y);
-                total[2] += s * f.z;
-                total[3] += s * (cos_p * t.x - sin_p * t.y);
-                total[4] += s * (sin_p * t.x + cos_p * t.y);
-                total[5] += s * t.z;
-                let p = wr.section_torque_nm;
-                total[6] += s * (cos_p * p.x - sin_p * p.y);
-                total[7] += s * (sin_p * p.x + cos_p * p.y);
-            }
+            nodes.extend(rule.iter().map(|&(x, wt)| (mid + half * x, wt * half)));
         }
+    }
+}
+
+/// [`integrate_element`]'s sum four nodes at a time (padding nodes weigh nothing).
+fn integrate_four(
+    four: &ElementAtFour,
+    profiles: &[Profile],
+    nodes: &[(f64, f64)],
+    frame: &Frame,
+    total: &mut [f64; 8],
+) {
+    let conditions = frame.conditions();
+    let (v_xi, v_zeta) = (f64x4::splat(frame.v_xi), f64x4::splat(frame.v_zeta));
+    let mut sums = [f64x4::ZERO; 8];
+    for chunk in nodes.chunks(4) {
+        let (mut phase, mut weight) = ([0.0; 4], [0.0; 4]);
+        for (k, &(p, s)) in chunk.iter().enumerate() {
+            (phase[k], weight[k]) = (p, s);
+        }
+        let (sin_p, cos_p) = f64x4::new(phase).sin_cos();
+        let s = f64x4::new(weight);
+        // Frame → body is a rotation by −φ1 about ζ; so is the inflow's gradient.
+        let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
+        let inflow = frame.field.map(|f| {
+            let g = f.gradient_per_s.map(f64x4::splat);
+            (
+                f64x4::splat(f.v0_m_s),
+                Vector3::new(g.x * cos_p + g.y * sin_p, -g.x * sin_p + g.y * cos_p, g.z),
+            )
+        });
+        let l = four.loads(
+            profiles,
+            &vel_body,
+            &frame.omega_body,
+            1.0,
+            &conditions,
+            inflow.as_ref(),
+        );
+        let [f, t, p] = [l.force, l.torque, [l.section[0], l.section[1], f64x4::ZERO]];
+        let to_frame = |a: [f64x4; 3]| {
+            [
+                s * (cos_p * a[0] - sin_p * a[1]),
+                s * (sin_p * a[0] + cos_p * a[1]),
+                s * a[2],
+            ]
+        };
+        let [f, t, p] = [to_frame(f), to_frame(t), to_frame(p)];
+        for (k, x) in [f[0], f[1], f[2], t[0], t[1], t[2], p[0], p[1]]
+            .into_iter()
+            .enumerate()
+        {
+            sums[k] += x;
+        }
+    }
+    for (t, s) in total.iter_mut().zip(sums) {
+        *t += s.reduce_add();
     }
 }
 

@@ -105,84 +105,10 @@ impl PackedAero {
         if !all_hess && !all_polar {
             return PackedAero(Packing::Scalar(aero.clone()));
         }
-        let lanes = |f: &dyn Fn(&BladeElement) -> f64, chunk: &[BladeElement], pad: f64| {
-            let mut a = [pad; 4];
-            for (k, e) in chunk.iter().enumerate() {
-                a[k] = f(e);
-            }
-            f64x4::new(a)
-        };
-        let profile_lanes = |chunk: &[BladeElement], reversed: bool| {
-            // Polar elements get placeholder Hess lanes (only zero_lift_rad is read).
-            let p = |e: &BladeElement| {
-                hess(if reversed {
-                    e.reversed_profile
-                } else {
-                    e.profile
-                })
-                .unwrap_or(HessProfile {
-                    lift_slope_per_rad: 1.0,
-                    cl1: -1.0,
-                    cl2: 1.0,
-                    cl3: 0.0,
-                    cl4: 0.0,
-                    cd_min: 0.0,
-                    drag_slope_per_rad: 0.0,
-                })
-            };
-            // Padding lanes get a harmless profile (slope 1); their area is 0.
-            HessLanes {
-                zero_lift_rad: lanes(
-                    &|e| {
-                        if reversed {
-                            e.reversed_zero_lift_rad
-                        } else {
-                            e.zero_lift_rad
-                        }
-                    },
-                    chunk,
-                    0.0,
-                ),
-                lift_slope_per_rad: lanes(&|e| p(e).lift_slope_per_rad, chunk, 1.0),
-                cl1: lanes(&|e| p(e).cl1, chunk, -1.0),
-                cl2: lanes(&|e| p(e).cl2, chunk, 1.0),
-                alpha3_rad: lanes(&|e| p(e).cl3 / p(e).lift_slope_per_rad, chunk, 0.0),
-                alpha4_rad: lanes(&|e| p(e).cl4 / p(e).lift_slope_per_rad, chunk, 0.0),
-                cd_min: lanes(&|e| p(e).cd_min, chunk, 0.0),
-                drag_slope_per_rad: lanes(&|e| p(e).drag_slope_per_rad, chunk, 0.0),
-            }
-        };
         let blocks = aero
             .elements
             .chunks(4)
-            .map(|c| ElementLanes {
-                pos: [
-                    lanes(&|e| e.pos_body_m.x, c, 0.0),
-                    lanes(&|e| e.pos_body_m.y, c, 0.0),
-                    lanes(&|e| e.pos_body_m.z, c, 0.0),
-                ],
-                chord_dir: [
-                    lanes(&|e| e.chord_dir_body.x, c, 1.0),
-                    lanes(&|e| e.chord_dir_body.y, c, 0.0),
-                    lanes(&|e| e.chord_dir_body.z, c, 0.0),
-                ],
-                half_area_m2: lanes(&|e| 0.5 * e.chord_m * e.span_m, c, 0.0),
-                half_chord_m: lanes(
-                    &|e| {
-                        if aero.profiles[e.profile].carries_moment() {
-                            0.0
-                        } else {
-                            0.5 * e.chord_m
-                        }
-                    },
-                    c,
-                    0.0,
-                ),
-                chord_m: lanes(&|e| e.chord_m, c, 0.0),
-                real_lane: lanes(&|_| f64::from_bits(u64::MAX), c, 0.0),
-                normal: profile_lanes(c, false),
-                reversed: profile_lanes(c, true),
-            })
+            .map(|c| element_lanes(&aero.profiles, c))
             .collect();
         if all_hess {
             return PackedAero(Packing::Hess(blocks));
@@ -382,17 +308,196 @@ impl PackedAero {
                     conditions,
                     side,
                     |i, b, _, u_c, u_n, q| {
-                        // The polar covers the whole circle: α from the signed u_c.
-                        let alpha_e = (-u_n).atan2(u_c + f64x4::ZERO) + b.normal.zero_lift_rad;
-                        let re = q * b.chord_m * f64x4::splat(reynolds_per_speed);
-                        let (a, re) = (alpha_e.to_array(), re.to_array());
-                        let (mut cl, mut cd, mut cm) = ([0.0; 4], [0.0; 4], [0.0; 4]);
-                        for (k, t) in tables[i].iter().enumerate() {
-                            if let Some(t) = t {
-                                (cl[k], cd[k], cm[k]) = profiles[*t].coefficients_at(a[k], re[k]);
-                            }
-                        }
-                        (f64x4::new(cl), f64x4::new(cd), f64x4::new(cm))
+                        polar_coefficients(b, &tables[i], profiles, reynolds_per_speed, u_c, u_n, q)
+                    },
+                )
+            }
+        }
+    }
+}
+
+/// Up to four elements as lanes (padding lanes: no area, a harmless profile).
+fn element_lanes(profiles: &[Profile], c: &[BladeElement]) -> ElementLanes {
+    let hess = |i: usize| match &profiles[i] {
+        Profile::Hess(p) => Some(p.clone()),
+        Profile::Polar(_) | Profile::Section(_) => None,
+    };
+    let lanes = |f: &dyn Fn(&BladeElement) -> f64, chunk: &[BladeElement], pad: f64| {
+        let mut a = [pad; 4];
+        for (k, e) in chunk.iter().enumerate() {
+            a[k] = f(e);
+        }
+        f64x4::new(a)
+    };
+    let profile_lanes = |chunk: &[BladeElement], reversed: bool| {
+        // Polar elements get placeholder Hess lanes (only zero_lift_rad is read).
+        let p = |e: &BladeElement| {
+            hess(if reversed {
+                e.reversed_profile
+            } else {
+                e.profile
+            })
+            .unwrap_or(HessProfile {
+                lift_slope_per_rad: 1.0,
+                cl1: -1.0,
+                cl2: 1.0,
+                cl3: 0.0,
+                cl4: 0.0,
+                cd_min: 0.0,
+                drag_slope_per_rad: 0.0,
+            })
+        };
+        // Padding lanes get a harmless profile (slope 1); their area is 0.
+        HessLanes {
+            zero_lift_rad: lanes(
+                &|e| {
+                    if reversed {
+                        e.reversed_zero_lift_rad
+                    } else {
+                        e.zero_lift_rad
+                    }
+                },
+                chunk,
+                0.0,
+            ),
+            lift_slope_per_rad: lanes(&|e| p(e).lift_slope_per_rad, chunk, 1.0),
+            cl1: lanes(&|e| p(e).cl1, chunk, -1.0),
+            cl2: lanes(&|e| p(e).cl2, chunk, 1.0),
+            alpha3_rad: lanes(&|e| p(e).cl3 / p(e).lift_slope_per_rad, chunk, 0.0),
+            alpha4_rad: lanes(&|e| p(e).cl4 / p(e).lift_slope_per_rad, chunk, 0.0),
+            cd_min: lanes(&|e| p(e).cd_min, chunk, 0.0),
+            drag_slope_per_rad: lanes(&|e| p(e).drag_slope_per_rad, chunk, 0.0),
+        }
+    };
+    ElementLanes {
+        pos: [
+            lanes(&|e| e.pos_body_m.x, c, 0.0),
+            lanes(&|e| e.pos_body_m.y, c, 0.0),
+            lanes(&|e| e.pos_body_m.z, c, 0.0),
+        ],
+        chord_dir: [
+            lanes(&|e| e.chord_dir_body.x, c, 1.0),
+            lanes(&|e| e.chord_dir_body.y, c, 0.0),
+            lanes(&|e| e.chord_dir_body.z, c, 0.0),
+        ],
+        half_area_m2: lanes(&|e| 0.5 * e.chord_m * e.span_m, c, 0.0),
+        half_chord_m: lanes(
+            &|e| {
+                if profiles[e.profile].carries_moment() {
+                    0.0
+                } else {
+                    0.5 * e.chord_m
+                }
+            },
+            c,
+            0.0,
+        ),
+        chord_m: lanes(&|e| e.chord_m, c, 0.0),
+        real_lane: lanes(&|_| f64::from_bits(u64::MAX), c, 0.0),
+        normal: profile_lanes(c, false),
+        reversed: profile_lanes(c, true),
+    }
+}
+
+/// Polar-table coefficients (C_L, C_D, C_m) for four lanes, lane k on `tables[k]`
+/// (none: zeros). The polar covers the whole circle: α from the signed u_c.
+#[inline(always)]
+fn polar_coefficients(
+    b: &ElementLanes,
+    tables: &[Option<usize>; 4],
+    profiles: &[Profile],
+    reynolds_per_speed: f64,
+    u_c: f64x4,
+    u_n: f64x4,
+    q: f64x4,
+) -> (f64x4, f64x4, f64x4) {
+    let alpha_e = (-u_n).atan2(u_c + f64x4::ZERO) + b.normal.zero_lift_rad;
+    let re = q * b.chord_m * f64x4::splat(reynolds_per_speed);
+    let (a, re) = (alpha_e.to_array(), re.to_array());
+    let (mut cl, mut cd, mut cm) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+    for (k, t) in tables.iter().enumerate() {
+        if let Some(t) = t {
+            (cl[k], cd[k], cm[k]) = profiles[*t].coefficients_at(a[k], re[k]);
+        }
+    }
+    (f64x4::new(cl), f64x4::new(cd), f64x4::new(cm))
+}
+
+/// One blade element in all four lanes: the element at four motions at once (the tables'
+/// phase average evaluates four phases of a revolution together). The same physics as
+/// [`element_wrench_in`](super::element_wrench_in) (tested equal in the module tests).
+#[derive(Debug, Clone)]
+pub struct ElementAtFour {
+    block: ElementLanes,
+    /// The element's polar table (None: Hess profiles on both sides of flow reversal).
+    polar: Option<usize>,
+}
+
+impl ElementAtFour {
+    /// `None` for an element on a Hess profile with a polar for reversed flow (the scalar
+    /// kernel's case).
+    pub fn new(el: &BladeElement, profiles: &[Profile]) -> Option<Self> {
+        let polar = profiles[el.profile].is_polar();
+        if !polar && profiles[el.reversed_profile].is_polar() {
+            return None;
+        }
+        let four = [el.clone(), el.clone(), el.clone(), el.clone()];
+        Some(ElementAtFour {
+            block: element_lanes(profiles, &four),
+            polar: polar.then_some(el.profile),
+        })
+    }
+
+    /// The element's loads at four motions (lane velocities `vel_air_body_m_s`, one spin
+    /// `omega_body_rad_s`) under `conditions`, with the inflow (v0, gradient) of each lane
+    /// in place of `conditions.inflow`.
+    pub fn loads(
+        &self,
+        profiles: &[Profile],
+        vel_air_body_m_s: &Vector3<f64x4>,
+        omega_body_rad_s: &Vector3<f64>,
+        rho_kg_m3: f64,
+        conditions: &Conditions,
+        inflow: Option<&(f64x4, Vector3<f64x4>)>,
+    ) -> LaneLoads {
+        let w = omega_body_rad_s.map(f64x4::splat);
+        let upstream = conditions.reversed_load == ReversedLoad::Upstream;
+        let side = |u_c: f64x4| u_c.simd_lt(f64x4::ZERO);
+        let b = &self.block;
+        match self.polar {
+            None => block_loads(
+                b,
+                vel_air_body_m_s,
+                &w,
+                rho_kg_m3,
+                upstream,
+                inflow,
+                side,
+                |b, rev, u_c, u_n, _| {
+                    let (cl, cd) = hess_coefficients(b, rev, u_c, u_n);
+                    (cl, cd, f64x4::ZERO)
+                },
+            ),
+            Some(t) => {
+                let reynolds_per_speed = conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S;
+                block_loads(
+                    b,
+                    vel_air_body_m_s,
+                    &w,
+                    rho_kg_m3,
+                    upstream,
+                    inflow,
+                    side,
+                    |b, _, u_c, u_n, q| {
+                        polar_coefficients(
+                            b,
+                            &[Some(t); 4],
+                            profiles,
+                            reynolds_per_speed,
+                            u_c,
+                            u_n,
+                            q,
+                        )
                     },
                 )
             }
@@ -422,6 +527,71 @@ fn hess_coefficients(b: &ElementLanes, reversed: f64x4, u_c: f64x4, u_n: f64x4) 
     (pick(cl, -cl), cd)
 }
 
+/// Four elements' force, torque and section torque, each lane on its own: lanes are four
+/// elements at one motion (`sum_blocks`) or one element at four phases (the tables).
+#[derive(Debug, Clone, Copy)]
+pub struct LaneLoads {
+    pub force: [f64x4; 3],
+    pub torque: [f64x4; 3],
+    pub section: [f64x4; 2],
+}
+
+/// The loads of one block at lane velocities `v`, `w` with an inflow (v0, gradient) per
+/// lane: its reversed lanes from `reversed_of(u_c)`, its coefficients from
+/// `coefficients(block, reversed, u_c, u_n, q)`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn block_loads(
+    b: &ElementLanes,
+    v: &Vector3<f64x4>,
+    w: &Vector3<f64x4>,
+    rho_kg_m3: f64,
+    upstream: bool,
+    inflow: Option<&(f64x4, Vector3<f64x4>)>,
+    reversed_of: impl Fn(f64x4) -> f64x4,
+    coefficients: impl Fn(&ElementLanes, f64x4, f64x4, f64x4, f64x4) -> (f64x4, f64x4, f64x4),
+) -> LaneLoads {
+    let zero = f64x4::ZERO;
+    let [mut rx, mut ry, mut rz] = b.pos;
+    let [cx, cy, cz] = b.chord_dir;
+    let (u_c, mut u_n) = lane_flow(b, v, w);
+    if let Some((v0, g)) = inflow {
+        u_n += *v0 + g.x * rx + g.y * ry + g.z * rz;
+    }
+    let q2 = u_c * u_c + u_n * u_n;
+    let q = q2.sqrt();
+    let reversed = reversed_of(u_c);
+    let (signed_cl, cd, cm) = coefficients(b, reversed, u_c, u_n, q);
+    // Lift ⟂ the flow in the chord-normal plane, drag along it:
+    // f = ½ρ c s q (±cl (−u_n, u_c) − cd (u_c, u_n)).
+    let k = b.half_area_m2 * f64x4::splat(rho_kg_m3) * q;
+    // q = 0: keep the scalar kernel's exact zero (atan2(0, 0) is 0 here).
+    let k = q2.simd_eq(zero).select(zero, k);
+    let f_c = k * (-(signed_cl * u_n) - cd * u_c);
+    let f_n = k * (signed_cl * u_c - cd * u_n);
+    let fx = cx * f_c;
+    let fy = cy * f_c;
+    let fz = cz * f_c + f_n;
+    if upstream {
+        // Reversed flow: the load half a chord behind the element point.
+        let back = reversed.select(b.half_chord_m, zero);
+        rx -= back * cx;
+        ry -= back * cy;
+        rz -= back * cz;
+    }
+    // Pitching moment ½ρ q² c² s C_m about chord × normal = (c_y, −c_x, 0).
+    let pitch = k * q * b.chord_m * cm;
+    LaneLoads {
+        force: [fx, fy, fz],
+        torque: [
+            ry * fz - rz * fy + cy * pitch,
+            rz * fx - rx * fz - cx * pitch,
+            rx * fy - ry * fx,
+        ],
+        section: [cy * pitch, -(cx * pitch)],
+    }
+}
+
 /// Σ over the blocks of the element forces and their torques under `conditions`: block i's
 /// reversed lanes from `side(i, u_c)`, its coefficients from
 /// `coefficients(i, block, reversed, u_c, u_n)`.
@@ -445,43 +615,24 @@ fn sum_blocks(
     let mut t_sum = [zero; 3];
     let mut p_sum = [zero; 2];
     for (i, b) in blocks.iter().enumerate() {
-        let [mut rx, mut ry, mut rz] = b.pos;
-        let [cx, cy, cz] = b.chord_dir;
-        let (u_c, mut u_n) = lane_flow(b, &v, &w);
-        if let Some((v0, g)) = &inflow {
-            u_n += *v0 + g.x * rx + g.y * ry + g.z * rz;
+        let l = block_loads(
+            b,
+            &v,
+            &w,
+            rho_kg_m3,
+            upstream,
+            inflow.as_ref(),
+            |u_c| side(i, u_c),
+            |b, rev, u_c, u_n, q| coefficients(i, b, rev, u_c, u_n, q),
+        );
+        for k in 0..3 {
+            f_sum[k] += l.force[k];
         }
-        let q2 = u_c * u_c + u_n * u_n;
-        let q = q2.sqrt();
-        let reversed = side(i, u_c);
-        let (signed_cl, cd, cm) = coefficients(i, b, reversed, u_c, u_n, q);
-        // Lift ⟂ the flow in the chord-normal plane, drag along it:
-        // f = ½ρ c s q (±cl (−u_n, u_c) − cd (u_c, u_n)).
-        let k = b.half_area_m2 * f64x4::splat(rho_kg_m3) * q;
-        // q = 0: keep the scalar kernel's exact zero (atan2(0, 0) is 0 here).
-        let k = q2.simd_eq(zero).select(zero, k);
-        let f_c = k * (-(signed_cl * u_n) - cd * u_c);
-        let f_n = k * (signed_cl * u_c - cd * u_n);
-        let fx = cx * f_c;
-        let fy = cy * f_c;
-        let fz = cz * f_c + f_n;
-        f_sum[0] += fx;
-        f_sum[1] += fy;
-        f_sum[2] += fz;
-        if upstream {
-            // Reversed flow: the load half a chord behind the element point.
-            let back = reversed.select(b.half_chord_m, zero);
-            rx -= back * cx;
-            ry -= back * cy;
-            rz -= back * cz;
-        }
-        // Pitching moment ½ρ q² c² s C_m about chord × normal = (c_y, −c_x, 0).
-        let pitch = k * q * b.chord_m * cm;
-        t_sum[0] += ry * fz - rz * fy + cy * pitch;
-        t_sum[1] += rz * fx - rx * fz - cx * pitch;
-        p_sum[0] += cy * pitch;
-        p_sum[1] -= cx * pitch;
-        t_sum[2] += rx * fy - ry * fx;
+        t_sum[0] += l.torque[0];
+        t_sum[1] += l.torque[1];
+        p_sum[0] += l.section[0];
+        p_sum[1] += l.section[1];
+        t_sum[2] += l.torque[2];
     }
     let sum = |a: [f64x4; 3]| Vector3::new(a[0].reduce_add(), a[1].reduce_add(), a[2].reduce_add());
     Wrench {
@@ -580,6 +731,72 @@ mod tests {
                 );
                 if v == Vector3::zeros() && w == Vector3::zeros() && c.inflow.is_none() {
                     assert_eq!(fast, Wrench::default());
+                }
+            }
+        }
+    }
+
+    /// One element at four motions is the scalar kernel at each: every element of a Hess
+    /// and a section-data boomerang, lanes with their own velocity and inflow gradient.
+    #[test]
+    fn an_element_at_four_motions_is_the_scalar_kernel_at_each() {
+        let mut seed = 0x2545_F491_4F6C_DD1D;
+        for name in ["hess-6402", "naca4410-xfoil"] {
+            let b = Boomerang::load(
+                &Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("boomerangs/{name}.toml")),
+            )
+            .unwrap();
+            let c = Conditions {
+                inflow: None,
+                reversed_load: ReversedLoad::Upstream,
+                reynolds_scale: 1.0,
+            };
+            for el in &b.aero.elements {
+                let four = ElementAtFour::new(el, &b.aero.profiles).unwrap();
+                let mut r = || uniform(&mut seed);
+                let w = Vector3::new(3.0 * r(), 3.0 * r(), 80.0 * r());
+                let vel: [Vector3<f64>; 4] =
+                    std::array::from_fn(|_| Vector3::new(25.0 * r(), 25.0 * r(), 8.0 * r()));
+                let grad: [Vector3<f64>; 4] =
+                    std::array::from_fn(|_| Vector3::new(4.0 * r(), 4.0 * r(), 0.0));
+                let lane = |f: &dyn Fn(&Vector3<f64>) -> f64, a: &[Vector3<f64>; 4]| {
+                    f64x4::new([f(&a[0]), f(&a[1]), f(&a[2]), f(&a[3])])
+                };
+                let v4 = Vector3::new(
+                    lane(&|v| v.x, &vel),
+                    lane(&|v| v.y, &vel),
+                    lane(&|v| v.z, &vel),
+                );
+                let g4 = Vector3::new(lane(&|g| g.x, &grad), lane(&|g| g.y, &grad), f64x4::ZERO);
+                let got = four.loads(
+                    &b.aero.profiles,
+                    &v4,
+                    &w,
+                    1.2,
+                    &c,
+                    Some(&(f64x4::splat(0.7), g4)),
+                );
+                for k in 0..4 {
+                    let with = Conditions {
+                        inflow: Some(InflowField {
+                            v0_m_s: 0.7,
+                            gradient_per_s: grad[k],
+                        }),
+                        ..c
+                    };
+                    let want = element_wrench_in(el, &b.aero.profiles, &vel[k], &w, 1.2, &with);
+                    let at = |a: &[f64x4]| {
+                        Vector3::new(
+                            a[0].to_array()[k],
+                            a[1].to_array()[k],
+                            a.get(2).map_or(0.0, |x| x.to_array()[k]),
+                        )
+                    };
+                    let scale = want.force_n.norm() + want.torque_nm.norm() + 1e-300;
+                    let d = (at(&got.force) - want.force_n).norm()
+                        + (at(&got.torque) - want.torque_nm).norm()
+                        + (at(&got.section) - want.section_torque_nm).norm();
+                    assert!(d <= 1e-13 * scale, "{name}: lane {k}: {d:e} of {scale:e}");
                 }
             }
         }
