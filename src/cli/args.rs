@@ -102,6 +102,14 @@ pub(super) enum Command {
         /// cache) and warm, for every boomerang in FILE's folder.
         #[arg(long, conflicts_with = "speed_goals")]
         whole_process: bool,
+        /// Instead: only FILE's default smoothed flight against the SciPy peer (also the
+        /// end of --whole-process): solver times and how far apart the two flights end.
+        #[arg(long, conflicts_with_all = ["speed_goals", "whole_process"])]
+        scipy_peer: bool,
+        /// The Python (with numpy and scipy) that runs the SciPy peer
+        /// (validation/peers/smoothed_scipy.py).
+        #[arg(long, default_value = "python3")]
+        peer_python: PathBuf,
     },
     /// Run the validation experiments (validation/experiments/*.toml) and write REPORT.md.
     Validate {

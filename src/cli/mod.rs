@@ -2,8 +2,6 @@
 //! errors to exit codes: 2 for bad input, 1 for a failed simulation or I/O.
 //! `args`: the clap types and their checks; `commands`: one function a command; `bench`.
 
-use std::path::Path;
-
 mod args;
 mod bench;
 mod bench_process;
@@ -61,9 +59,12 @@ pub fn run() -> i32 {
             speed_goals,
             launch,
             whole_process,
-        } => match (whole_process, speed_goals) {
-            (true, _) => bench_process::whole_process(file.parent().unwrap_or(Path::new("."))),
-            (_, true) => bench::speed_goals(&file, launch.as_deref()),
+            scipy_peer,
+            peer_python,
+        } => match (whole_process, speed_goals, scipy_peer) {
+            (true, _, _) => bench_process::whole_process(&file, &peer_python),
+            (_, true, _) => bench::speed_goals(&file, launch.as_deref()),
+            (_, _, true) => bench_process::scipy_peer(&file, &peer_python),
             _ => bench::bench(&file, repeats),
         },
         Command::Validate {
