@@ -5,7 +5,10 @@
 //! Edge policy (JSBSim habit): outside the mesh the splines extrapolate linearly (Hess §8).
 
 use crate::aero::flow::PhaseFlow;
-use crate::aero::inflow::{solve_quasi_steady, Disk, InflowNotConverged, InflowState, RotorLoads};
+use crate::aero::inflow::{
+    solve_quasi_steady_with_derivatives, Disk, InflowNotConverged, InflowState,
+    LoadsWithDerivatives, RotorLoads,
+};
 use crate::aero::packed::ElementAtFour;
 use crate::aero::{
     element_wrench_in, AeroSettings, Conditions, InflowField, InflowModel, ReversedLoad, Wrench,
@@ -201,12 +204,14 @@ pub fn phase_average_rated(
         reversed_load,
         inflow,
         rate_hat,
+        false,
     )
-    .0
+    .coefficients()
 }
 
 /// [`phase_average_rated`] and the in-plane torque coefficients of the sections' own
-/// pitching moments (ξ, η), which Pitt–Peters' forcing leaves out.
+/// pitching moments (ξ, η), which Pitt–Peters' forcing leaves out; with `derivatives`,
+/// their derivatives in the inflow state too.
 #[allow(clippy::too_many_arguments)]
 fn phase_average_parts(
     aero: &AeroModel,
@@ -218,12 +223,14 @@ fn phase_average_parts(
     reversed_load: ReversedLoad,
     inflow: Option<&InflowState>,
     rate_hat: [f64; 2],
-) -> (Coeffs, [f64; 2]) {
+    derivatives: bool,
+) -> PhaseSums {
     let v = 1.0;
     let omega = spin_sign * reduced_spin * v / radius_m;
     let (v_xi, v_zeta) = (-v * alpha_rad.cos(), -v * alpha_rad.sin());
     let omega_body = Vector3::new(0.0, 0.0, omega);
     let mut total = [0.0; 8];
+    let mut d_total = [[0.0; 8]; 3];
     let mut kinks = Vec::new();
     let mut cuts = Vec::new();
     let mut nodes = Vec::new();
@@ -266,8 +273,20 @@ fn phase_average_parts(
             omega_body,
             field: field_frame,
             reversed_load,
+            // The fields of a unit change in v0, vs, vc (the inflow is linear in them).
+            d_fields: derivatives.then(|| {
+                [0, 1, 2].map(|i| {
+                    let mut e = [0.0; 3];
+                    e[i] = 1.0;
+                    InflowState::from_array(e).field(&disk_frame)
+                })
+            }),
         };
         let four = ElementAtFour::new(el, &aero.profiles);
+        let sums = Sums {
+            total: &mut total,
+            d_state: &mut d_total,
+        };
         integrate_element(
             el,
             &aero.profiles,
@@ -276,23 +295,43 @@ fn phase_average_parts(
             &frame,
             quadrature,
             &mut nodes,
-            &mut total,
+            sums,
         );
     }
     let scale_f = 1.0 / (2.0 * PI * v * v * radius_m * radius_m);
     let scale_t = scale_f / radius_m;
-    (
-        [
-            total[0] * scale_f,
-            total[1] * scale_f,
-            total[2] * scale_f,
-            total[3] * scale_t,
-            total[4] * scale_t,
-            total[5] * scale_t,
-        ],
-        [total[6] * scale_t, total[7] * scale_t],
-    )
+    let scaled = |t: [f64; 8]| {
+        [0, 1, 2, 3, 4, 5, 6, 7].map(|k| t[k] * if k < 3 { scale_f } else { scale_t })
+    };
+    PhaseSums {
+        coeffs: scaled(total),
+        d_state: derivatives.then(|| d_total.map(scaled)),
+    }
 }
+
+/// A phase average's six coefficients and the two in-plane torque coefficients of the
+/// sections' own pitching moments (ξ, η), and optionally their derivatives in the inflow
+/// state's components (v0, vs, vc) at v = 1.
+struct PhaseSums {
+    coeffs: [f64; 8],
+    d_state: Option<[[f64; 8]; 3]>,
+}
+
+impl PhaseSums {
+    fn coefficients(&self) -> Coeffs {
+        [0, 1, 2, 3, 4, 5].map(|k| self.coeffs[k])
+    }
+}
+
+/// Where an element's integrals are added up.
+struct Sums<'a> {
+    total: &'a mut [f64; 8],
+    d_state: &'a mut [[f64; 8]; 3],
+}
+
+/// The step in u_n (m/s at v = 1) of the derivatives' one-sided differences: the
+/// Jacobian they give only steers Newton's steps, so 1e-7 of accuracy is plenty.
+const NORMAL_FLOW_STEP: f64 = 1e-7;
 
 /// The cut points in φ ∈ [0, 2π] of one element: where a coefficient has a kink
 /// (α* = κ − α0 for each kink κ of either profile) and flow reversal (u_c = 0), with graded
@@ -391,6 +430,8 @@ struct Frame {
     /// The inflow field in the frame (it turns under the body).
     field: Option<InflowField>,
     reversed_load: ReversedLoad,
+    /// With derivatives: the fields of unit v0, vs, vc in the frame.
+    d_fields: Option<[InflowField; 3]>,
 }
 
 impl Frame {
@@ -404,9 +445,11 @@ impl Frame {
     }
 }
 
-/// Adds ∫ (element force, torque in the frame) dφ to `total`, Gauss–Legendre on the
+/// Adds ∫ (element force, torque in the frame) dφ to `sums`, Gauss–Legendre on the
 /// smooth pieces between `cuts`: the nodes four at a time where the element packs
-/// (`four`), else one by one with the scalar kernel.
+/// (`four`), else one by one with the scalar kernel. With the frame's `d_fields`, also
+/// the integrals' derivatives in the inflow state: the kernel's ∂/∂u_n at each node
+/// (a one-sided difference) times the node's ∂u_n/∂state (the inflow is linear).
 #[allow(clippy::too_many_arguments)]
 fn integrate_element(
     el: &BladeElement,
@@ -416,39 +459,62 @@ fn integrate_element(
     frame: &Frame,
     quadrature: &Quadrature,
     nodes: &mut Vec<(f64, f64)>,
-    total: &mut [f64; 8],
+    sums: Sums,
 ) {
     quadrature_nodes(cuts, quadrature, nodes);
     if let Some(four) = four {
-        return integrate_four(four, profiles, nodes, frame, total);
+        return integrate_four(four, el, profiles, nodes, frame, sums);
     }
     let (v_xi, v_zeta) = (frame.v_xi, frame.v_zeta);
+    let turned = |f: &InflowField, cos_p: f64, sin_p: f64| InflowField {
+        v0_m_s: f.v0_m_s,
+        // Frame → body: the gradient turned by −φ1 about ζ.
+        gradient_per_s: Vector3::new(
+            f.gradient_per_s.x * cos_p + f.gradient_per_s.y * sin_p,
+            -f.gradient_per_s.x * sin_p + f.gradient_per_s.y * cos_p,
+            f.gradient_per_s.z,
+        ),
+    };
     for &(phase, s) in nodes.iter() {
         let (sin_p, cos_p) = phase.sin_cos();
         // Frame → body is a rotation by −φ1 about ζ.
         let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
-        let conditions = Conditions {
-            // Frame → body: the gradient turned by −φ1 about ζ.
-            inflow: frame.field.map(|f| InflowField {
-                v0_m_s: f.v0_m_s,
-                gradient_per_s: Vector3::new(
-                    f.gradient_per_s.x * cos_p + f.gradient_per_s.y * sin_p,
-                    -f.gradient_per_s.x * sin_p + f.gradient_per_s.y * cos_p,
-                    f.gradient_per_s.z,
-                ),
-            }),
-            ..frame.conditions()
+        let inflow = frame.field.map(|f| turned(&f, cos_p, sin_p));
+        let wrench_at = |inflow: Option<InflowField>| {
+            let conditions = Conditions {
+                inflow,
+                ..frame.conditions()
+            };
+            let wr =
+                element_wrench_in(el, profiles, &vel_body, &frame.omega_body, 1.0, &conditions);
+            let (f, t, p) = (wr.force_n, wr.torque_nm, wr.section_torque_nm);
+            [
+                s * (cos_p * f.x - sin_p * f.y),
+                s * (sin_p * f.x + cos_p * f.y),
+                s * f.z,
+                s * (cos_p * t.x - sin_p * t.y),
+                s * (sin_p * t.x + cos_p * t.y),
+                s * t.z,
+                s * (cos_p * p.x - sin_p * p.y),
+                s * (sin_p * p.x + cos_p * p.y),
+            ]
         };
-        let wr = element_wrench_in(el, profiles, &vel_body, &frame.omega_body, 1.0, &conditions);
-        let (f, t, p) = (wr.force_n, wr.torque_nm, wr.section_torque_nm);
-        total[0] += s * (cos_p * f.x - sin_p * f.y);
-        total[1] += s * (sin_p * f.x + cos_p * f.y);
-        total[2] += s * f.z;
-        total[3] += s * (cos_p * t.x - sin_p * t.y);
-        total[4] += s * (sin_p * t.x + cos_p * t.y);
-        total[5] += s * t.z;
-        total[6] += s * (cos_p * p.x - sin_p * p.y);
-        total[7] += s * (sin_p * p.x + cos_p * p.y);
+        let w = wrench_at(inflow);
+        for (t, x) in sums.total.iter_mut().zip(w) {
+            *t += x;
+        }
+        let Some(d_fields) = &frame.d_fields else {
+            continue;
+        };
+        let mut up = inflow.unwrap_or_default();
+        up.v0_m_s += NORMAL_FLOW_STEP;
+        let w_up = wrench_at(Some(up));
+        for (i, f) in d_fields.iter().enumerate() {
+            let du_n = turned(f, cos_p, sin_p).at(&el.pos_body_m);
+            for k in 0..8 {
+                sums.d_state[i][k] += du_n * (w_up[k] - w[k]) / NORMAL_FLOW_STEP;
+            }
+        }
     }
 }
 
@@ -478,17 +544,20 @@ fn quadrature_nodes(cuts: &[f64], quadrature: &Quadrature, nodes: &mut Vec<(f64,
     }
 }
 
-/// [`integrate_element`]'s sum four nodes at a time (padding nodes weigh nothing).
+/// [`integrate_element`]'s sums four nodes at a time (padding nodes weigh nothing).
 fn integrate_four(
     four: &ElementAtFour,
+    el: &BladeElement,
     profiles: &[Profile],
     nodes: &[(f64, f64)],
     frame: &Frame,
-    total: &mut [f64; 8],
+    sums: Sums,
 ) {
     let conditions = frame.conditions();
     let (v_xi, v_zeta) = (f64x4::splat(frame.v_xi), f64x4::splat(frame.v_zeta));
-    let mut sums = [f64x4::ZERO; 8];
+    let pos = el.pos_body_m.map(f64x4::splat);
+    let mut total = [f64x4::ZERO; 8];
+    let mut d_state = [[f64x4::ZERO; 8]; 3];
     for chunk in nodes.chunks(4) {
         let (mut phase, mut weight) = ([0.0; 4], [0.0; 4]);
         for (k, &(p, s)) in chunk.iter().enumerate() {
@@ -498,39 +567,61 @@ fn integrate_four(
         let s = f64x4::new(weight);
         // Frame → body is a rotation by −φ1 about ζ; so is the inflow's gradient.
         let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
-        let inflow = frame.field.map(|f| {
+        let turned = |f: &InflowField| {
             let g = f.gradient_per_s.map(f64x4::splat);
             (
                 f64x4::splat(f.v0_m_s),
                 Vector3::new(g.x * cos_p + g.y * sin_p, -g.x * sin_p + g.y * cos_p, g.z),
             )
-        });
-        let l = four.loads(
-            profiles,
-            &vel_body,
-            &frame.omega_body,
-            1.0,
-            &conditions,
-            inflow.as_ref(),
-        );
-        let [f, t, p] = [l.force, l.torque, [l.section[0], l.section[1], f64x4::ZERO]];
-        let to_frame = |a: [f64x4; 3]| {
-            [
-                s * (cos_p * a[0] - sin_p * a[1]),
-                s * (sin_p * a[0] + cos_p * a[1]),
-                s * a[2],
-            ]
         };
-        let [f, t, p] = [to_frame(f), to_frame(t), to_frame(p)];
-        for (k, x) in [f[0], f[1], f[2], t[0], t[1], t[2], p[0], p[1]]
-            .into_iter()
-            .enumerate()
-        {
-            sums[k] += x;
+        let inflow = frame.field.as_ref().map(turned);
+        let in_frame = |inflow: Option<&(f64x4, Vector3<f64x4>)>| {
+            let l = four.loads(
+                profiles,
+                &vel_body,
+                &frame.omega_body,
+                1.0,
+                &conditions,
+                inflow,
+            );
+            let to_frame = |a: [f64x4; 3]| {
+                [
+                    s * (cos_p * a[0] - sin_p * a[1]),
+                    s * (sin_p * a[0] + cos_p * a[1]),
+                    s * a[2],
+                ]
+            };
+            let [f, t, p] = [
+                to_frame(l.force),
+                to_frame(l.torque),
+                to_frame([l.section[0], l.section[1], f64x4::ZERO]),
+            ];
+            [f[0], f[1], f[2], t[0], t[1], t[2], p[0], p[1]]
+        };
+        let w = in_frame(inflow.as_ref());
+        for (t, x) in total.iter_mut().zip(w) {
+            *t += x;
+        }
+        let Some(d_fields) = &frame.d_fields else {
+            continue;
+        };
+        let (v0, g) = inflow.unwrap_or((f64x4::ZERO, Vector3::repeat(f64x4::ZERO)));
+        let w_up = in_frame(Some(&(v0 + f64x4::splat(NORMAL_FLOW_STEP), g)));
+        for (i, f) in d_fields.iter().enumerate() {
+            let (dv0, dg) = turned(f);
+            let du_n = dv0 + dg.x * pos.x + dg.y * pos.y + dg.z * pos.z;
+            for k in 0..8 {
+                d_state[i][k] += du_n * (w_up[k] - w[k]) / f64x4::splat(NORMAL_FLOW_STEP);
+            }
         }
     }
-    for (t, s) in total.iter_mut().zip(sums) {
-        *t += s.reduce_add();
+    for (t, x) in sums.total.iter_mut().zip(total) {
+        *t += x.reduce_add();
+    }
+    for (d, x) in sums.d_state.iter_mut().zip(d_state) {
+        for (t, y) in d.iter_mut().zip(x) {
+            *t += y.reduce_add();
+        }
     }
 }
 
@@ -607,7 +698,7 @@ pub fn phase_average_balanced_rated(
     settings: &AeroSettings,
     rate_hat: [f64; 2],
 ) -> Result<(Coeffs, InflowState), InflowNotConverged> {
-    let average = |inflow: Option<&InflowState>| {
+    let average = |inflow: Option<&InflowState>, derivatives: bool| {
         phase_average_parts(
             aero,
             radius_m,
@@ -618,11 +709,12 @@ pub fn phase_average_balanced_rated(
             settings.reversed_load,
             inflow,
             rate_hat,
+            derivatives,
         )
     };
     let model = settings.inflow.averaged();
     if model == InflowModel::None {
-        return Ok((average(None).0, InflowState::default()));
+        return Ok((average(None, false).coefficients(), InflowState::default()));
     }
     let disk = Disk::new(
         &Vector3::new(-alpha_rad.cos(), 0.0, -alpha_rad.sin()),
@@ -630,24 +722,31 @@ pub fn phase_average_balanced_rated(
         radius_m,
     );
     let (a2, a3) = (radius_m * radius_m, radius_m * radius_m * radius_m);
-    // The solver's last evaluation is at the state it returns: kept, not averaged again.
-    let mut last: Option<(InflowState, Coeffs)> = None;
-    // Averages are at ρ = 1, v = 1: F = F0 a², T = T0 a³.
-    let state = solve_quasi_steady(model, &disk, 1.0, |s| {
-        let (c, section) = average(Some(s));
-        last = Some((*s, c));
+    // Averages are at ρ = 1, v = 1: F = F0 a², T = T0 a³. `from_wrench` is linear, so it
+    // maps the coefficients' derivatives to the loads'.
+    let loads = |c: &[f64; 8]| {
         RotorLoads::from_wrench(
             &Wrench {
                 force_n: Vector3::new(c[0], c[1], c[2]) * a2,
                 torque_nm: Vector3::new(c[3], c[4], c[5]) * a3,
-                section_torque_nm: Vector3::new(section[0], section[1], 0.0) * a3,
+                section_torque_nm: Vector3::new(c[6], c[7], 0.0) * a3,
             },
             &disk,
         )
+    };
+    // The solver's last evaluation is at the state it returns: kept, not averaged again.
+    let mut last: Option<(InflowState, Coeffs)> = None;
+    let state = solve_quasi_steady_with_derivatives(model, &disk, 1.0, |s, derivatives| {
+        let sums = average(Some(s), derivatives);
+        last = Some((*s, sums.coefficients()));
+        LoadsWithDerivatives {
+            loads: loads(&sums.coeffs),
+            d_state: sums.d_state.map(|d| d.map(|c| loads(&c))),
+        }
     })?;
     match last {
         Some((s, c)) if s == state => Ok((c, state)),
-        _ => Ok((average(Some(&state)).0, state)),
+        _ => Ok((average(Some(&state), false).coefficients(), state)),
     }
 }
 
@@ -1036,5 +1135,73 @@ impl AeroTables {
             spins,
             values,
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The phase average's derivatives in the inflow state (the kernel differentiated at
+    /// the nodes) are the central differences of the average itself: Hess profiles packed
+    /// four wide, section data, and a model that mixes them (the scalar loop).
+    #[test]
+    fn the_averages_derivatives_in_the_inflow_are_its_differences() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("boomerangs");
+        let hess = Boomerang::load(&root.join("hess-6402.toml")).unwrap();
+        let section = Boomerang::load(&root.join("naca4410-xfoil.toml")).unwrap();
+        let mut mixed = hess.clone();
+        mixed.aero.profiles.push(section.aero.profiles[0].clone());
+        let polar = mixed.aero.profiles.len() - 1;
+        for e in mixed.aero.elements.iter_mut().filter(|e| e.arm == 0) {
+            e.reversed_profile = polar;
+        }
+        assert!(ElementAtFour::new(&mixed.aero.elements[0], &mixed.aero.profiles).is_none());
+        let state = InflowState::from_array([0.05, 0.01, -0.02]);
+        // Measured worst, relative to the largest derivative: 1.2e-7 on Hess's profiles,
+        // 8.9e-5 with section data, whose C¹ interpolant differentiates into a C⁰
+        // integrand that the nodes integrate less well (the Jacobian only steers Newton).
+        for (name, b, bound) in [
+            ("hess", &hess, 1e-6),
+            ("section", &section, 3e-4),
+            ("mixed", &mixed, 3e-4),
+        ] {
+            let q = Quadrature::for_profiles(&b.aero.profiles);
+            for (alpha_deg, spin) in [(5.0, 1.5), (20.0, 0.6), (-3.0, 3.0)] {
+                let at = |s: &InflowState, derivatives: bool| {
+                    phase_average_parts(
+                        &b.aero,
+                        b.radius_m,
+                        1.0,
+                        spin,
+                        f64::to_radians(alpha_deg),
+                        q,
+                        ReversedLoad::Upstream,
+                        Some(s),
+                        [0.0; 2],
+                        derivatives,
+                    )
+                };
+                let d = at(&state, true).d_state.unwrap();
+                let h = 1e-5;
+                for i in 0..3 {
+                    let moved = |sign: f64| {
+                        let mut a = state.to_array();
+                        a[i] += sign * h;
+                        at(&InflowState::from_array(a), false).coeffs
+                    };
+                    let (up, down) = (moved(1.0), moved(-1.0));
+                    let scale = d[i].iter().map(|x| x.abs()).fold(1e-6, f64::max);
+                    for k in 0..8 {
+                        let diff = (up[k] - down[k]) / (2.0 * h);
+                        assert!(
+                            (d[i][k] - diff).abs() <= bound * scale,
+                            "{name} α {alpha_deg}° Ω {spin}: ∂c{k}/∂state{i} {} against {diff}",
+                            d[i][k]
+                        );
+                    }
+                }
+            }
+        }
     }
 }

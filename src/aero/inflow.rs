@@ -479,6 +479,168 @@ pub fn solve_quasi_steady_bracketed(
     solve_in(model, disk, rho_kg_m3, loads_at, true)
 }
 
+/// The loads at an inflow state and, when asked for, their derivatives with respect to the
+/// state's three components (v0, vs, vc): `d_state[i]` = ∂loads/∂state_i.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LoadsWithDerivatives {
+    pub loads: RotorLoads,
+    pub d_state: Option<[RotorLoads; 3]>,
+}
+
+/// [`solve_quasi_steady`] for loads that come with their derivatives in the inflow
+/// (`loads_at(state, want_derivatives)`; the tables' phase average differentiates the
+/// kernel at its nodes): Newton's method with that Jacobian, which converges in two or
+/// three evaluations where Broyden's updates converge linearly. The same stop, so the two
+/// agree to it; where Newton does not converge, Broyden's solve from the cold start.
+pub fn solve_quasi_steady_with_derivatives(
+    model: InflowModel,
+    disk: &Disk,
+    rho_kg_m3: f64,
+    mut loads_at: impl FnMut(&InflowState, bool) -> LoadsWithDerivatives,
+) -> Result<InflowState, InflowNotConverged> {
+    if model == InflowModel::None {
+        return Ok(InflowState::default());
+    }
+    let warm = WARM.with(|w| match &*w.borrow() {
+        Some(Some(x)) if x.model == model => Some(*x),
+        _ => None,
+    });
+    let found = match newton(model, disk, rho_kg_m3, &mut loads_at, warm) {
+        Some(x) => Ok(x),
+        None => balance(
+            model,
+            disk,
+            rho_kg_m3,
+            &mut |s| loads_at(s, false).loads,
+            None,
+        ),
+    };
+    WARM.with(|w| {
+        let mut w = w.borrow_mut();
+        if let (Some(slot), Ok(x)) = (w.as_mut(), &found) {
+            *slot = Some(*x);
+        }
+    });
+    found.map(|x| expand(model, disk, &x.unknowns))
+}
+
+/// Newton iterations on the unknowns, the Jacobian of the residual from the loads' own
+/// derivatives (the residual's direct dependence on the state by differences, which cost
+/// no loads) at the start, then carried by Broyden's updates while they converge fast
+/// (each step at least a factor `FAST` down); a slower step asks for derivatives again.
+/// `None` if they do not reach the stop within the bounds.
+fn newton(
+    model: InflowModel,
+    disk: &Disk,
+    rho_kg_m3: f64,
+    loads_at: &mut dyn FnMut(&InflowState, bool) -> LoadsWithDerivatives,
+    warm: Option<Balance>,
+) -> Option<Balance> {
+    let n = unknowns(model);
+    let (mut x, f0) = match warm {
+        Some(w) => (w.unknowns, None),
+        None => {
+            let f0 = forcing(
+                disk,
+                &loads_at(&InflowState::default(), false).loads,
+                rho_kg_m3,
+            );
+            (cold_start(disk, &f0, n).0, Some(f0))
+        }
+    };
+    let norm = |r: &Vector3<f64>| r.rows(0, n).norm();
+    let mut evaluate = |x: &[f64; 3], derivatives: bool| {
+        let s = expand(model, disk, x);
+        let l = loads_at(&s, derivatives);
+        (s, l, residual(model, disk, &l.loads, &s, rho_kg_m3))
+    };
+    let (s, l, mut r) = evaluate(&x, true);
+    let f0 = f0.unwrap_or_else(|| forcing(disk, &l.loads, rho_kg_m3));
+    let (speed, h) = speed_and_step(disk, x[0]);
+    let scale = speed * speed + f0.norm() + 1e-300;
+    let mut jacobian = residual_jacobian(model, disk, rho_kg_m3, &x, &s, &l, &r, h, n)?;
+    let mut want = false;
+    for _ in 0..MAX_NEWTON {
+        let rn = norm(&r);
+        if rn <= 1e-13 * scale {
+            return Some(Balance {
+                model,
+                unknowns: x,
+                jacobian,
+            });
+        }
+        let dx = jacobian.lu().solve(&r)?;
+        // Backtracking as in `balance`; a step back asks for derivatives too.
+        let mut t = 1.0;
+        loop {
+            let mut x_try = x;
+            for i in 0..n {
+                x_try[i] -= t * dx[i];
+            }
+            let (s_try, l_try, r_try) = evaluate(&x_try, want || t < 1.0);
+            if norm(&r_try) < rn {
+                let step = Vector3::from(x_try) - Vector3::from(x);
+                let exact =
+                    residual_jacobian(model, disk, rho_kg_m3, &x_try, &s_try, &l_try, &r_try, h, n);
+                jacobian = exact.unwrap_or_else(|| {
+                    jacobian
+                        + (r_try - r - jacobian * step) / step.norm_squared() * step.transpose()
+                });
+                want = norm(&r_try) > FAST * rn;
+                (x, r) = (x_try, r_try);
+                break;
+            }
+            t *= 0.5;
+            if t < 1e-3 {
+                return None;
+            }
+        }
+    }
+    None
+}
+
+/// The reduction per step below which [`newton`] keeps Broyden's Jacobian.
+const FAST: f64 = 0.1;
+
+/// Bound on [`newton`]'s iterations (it needs two or three from a neighbour's balance).
+const MAX_NEWTON: usize = 12;
+
+/// ∂residual/∂unknowns at `x` (state `s`, loads `l`, residual `r`): each unknown moved by
+/// `h`, the loads carried along their derivatives. `None` without derivatives.
+#[allow(clippy::too_many_arguments)]
+fn residual_jacobian(
+    model: InflowModel,
+    disk: &Disk,
+    rho_kg_m3: f64,
+    x: &[f64; 3],
+    s: &InflowState,
+    l: &LoadsWithDerivatives,
+    r: &Vector3<f64>,
+    h: f64,
+    n: usize,
+) -> Option<Matrix3<f64>> {
+    let d = l.d_state?;
+    let mut jacobian = Matrix3::identity();
+    for j in 0..n {
+        let mut xp = *x;
+        xp[j] += h;
+        let sp = expand(model, disk, &xp);
+        let ds = sp.vec() - s.vec();
+        let moved =
+            |f: fn(&RotorLoads) -> f64| f(&l.loads) + (0..3).map(|i| f(&d[i]) * ds[i]).sum::<f64>();
+        let lp = RotorLoads {
+            thrust_n: moved(|x| x.thrust_n),
+            moment_s_nm: moved(|x| x.moment_s_nm),
+            moment_c_nm: moved(|x| x.moment_c_nm),
+        };
+        let rp = residual(model, disk, &lp, &sp, rho_kg_m3);
+        for i in 0..n {
+            jacobian[(i, j)] = (rp[i] - r[i]) / h;
+        }
+    }
+    Some(jacobian)
+}
+
 fn solve_in(
     model: InflowModel,
     disk: &Disk,
@@ -997,6 +1159,69 @@ mod tests {
         assert!(warm_n < cold_n, "warm {warm_n} vs cold {cold_n} loads");
         // Out of the scope the next balance starts cold again.
         assert_eq!(count(&b), (cold_b, cold_n));
+    }
+
+    /// Loads that fall with the inflow, nonlinearly (so that Newton has work to do), with
+    /// their exact derivatives.
+    fn curved_loads(s: &InflowState, derivatives: bool) -> LoadsWithDerivatives {
+        let (v0, vs, vc) = (s.v0_m_s, s.vs_m_s, s.vc_m_s);
+        LoadsWithDerivatives {
+            loads: RotorLoads {
+                thrust_n: 2.0 - 0.3 * v0 - 0.05 * v0 * v0 + 0.01 * vs * vc,
+                moment_s_nm: 0.05 - 0.02 * vs + 0.01 * v0 * vs,
+                moment_c_nm: -0.03 - 0.02 * vc - 0.004 * vc * vc * v0,
+            },
+            d_state: derivatives.then(|| {
+                let l = |t: f64, s: f64, c: f64| RotorLoads {
+                    thrust_n: t,
+                    moment_s_nm: s,
+                    moment_c_nm: c,
+                };
+                [
+                    l(-0.3 - 0.1 * v0, 0.01 * vs, -0.004 * vc * vc),
+                    l(0.01 * vc, -0.02 + 0.01 * v0, 0.0),
+                    l(0.01 * vs, 0.0, -0.02 - 0.008 * vc * v0),
+                ]
+            }),
+        }
+    }
+
+    /// Newton with the loads' own derivatives finds Broyden's balance, for every model
+    /// and from both starts, in fewer loads than Broyden needs.
+    #[test]
+    fn the_balance_with_derivatives_is_broydens_balance_in_fewer_loads() {
+        for model in [
+            InflowModel::Uniform,
+            InflowModel::Linear,
+            InflowModel::PittPeters,
+        ] {
+            for d in [disk(25.0, -1.0), disk(8.0, -2.0), disk(0.5, -0.2)] {
+                let mut broyden_n = 0;
+                let broyden = solve_quasi_steady(model, &d, 1.2, |s| {
+                    broyden_n += 1;
+                    curved_loads(s, false).loads
+                })
+                .unwrap();
+                let mut newton_n = 0;
+                let newton = solve_quasi_steady_with_derivatives(model, &d, 1.2, |s, want| {
+                    newton_n += 1;
+                    curved_loads(s, want)
+                })
+                .unwrap();
+                for (a, b) in newton.to_array().iter().zip(broyden.to_array()) {
+                    assert!(
+                        (a - b).abs() <= 1e-11 * (1.0 + b.abs()),
+                        "{model}: {newton:?} vs {broyden:?}"
+                    );
+                }
+                let r = residual(model, &d, &curved_loads(&newton, false).loads, &newton, 1.2);
+                assert!(r.norm() < 1e-10, "{model}: residual {r:?}");
+                assert!(
+                    newton_n < broyden_n,
+                    "{model}: {newton_n} loads against Broyden's {broyden_n}"
+                );
+            }
+        }
     }
 
     /// A scope opened inside another (a table built during a flight) hands the outer one
