@@ -415,6 +415,19 @@ fn check_air(source: &Path, rho: f64, g: f64) -> Result<(), InputError> {
     Ok(())
 }
 
+/// A vector's first non-finite entry, as an error naming `key[k]`.
+fn finite_entries(source: &Path, key: &str, v: &[f64]) -> Result<(), InputError> {
+    match v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        Some((k, x)) => Err(InputError::field(
+            source,
+            format!("{key}[{k}]"),
+            "a finite number",
+            crate::error::number(*x),
+        )),
+        None => Ok(()),
+    }
+}
+
 impl Launch {
     /// Validate and resolve. `source` names the file (or "flags") in errors.
     pub fn resolve(f: &LaunchFile, source: &Path) -> Result<Launch, InputError> {
@@ -424,11 +437,9 @@ impl Launch {
         };
         let get = |k: &str, v: Option<f64>, dv: Option<f64>| -> Result<f64, InputError> {
             let x = v.or(dv).unwrap_or(0.0);
-            if x.is_finite() {
-                Ok(x)
-            } else {
-                Err(err(k, "a finite number", x))
-            }
+            x.is_finite()
+                .then_some(x)
+                .ok_or_else(|| err(k, "a finite number", x))
         };
         let spin = get("spin_rev_s", f.spin_rev_s, d.spin_rev_s)?;
         if spin <= 0.0 {
@@ -457,11 +468,7 @@ impl Launch {
         let phi = get("phi_deg", f.phi_deg, d.phi_deg)?;
         let psi = get("psi_deg", f.psi_deg, d.psi_deg)?;
         let p = f.position_m.or(d.position_m).unwrap();
-        for (k, x) in p.iter().enumerate() {
-            if !x.is_finite() {
-                return Err(err(&format!("position_m[{k}]"), "a finite number", *x));
-            }
-        }
+        finite_entries(source, "position_m", &p)?;
         if p[2] < 0.0 {
             return Err(err("position_m[2]", "a height z ≥ 0 m", p[2]));
         }
@@ -473,10 +480,10 @@ impl Launch {
                 t_max,
             ));
         }
-        let dt_out = match f.output_interval_s {
-            Some(d) => Some(get("output_interval_s", Some(d), None)?),
-            None => None,
-        };
+        let dt_out = f
+            .output_interval_s
+            .map(|d| get("output_interval_s", Some(d), None))
+            .transpose()?;
         if let Some(dt_out) = dt_out.filter(|d| !(*d > 0.0 && t_max / *d <= MAX_ROWS)) {
             return Err(err(
                 "output_interval_s",
@@ -487,21 +494,10 @@ impl Launch {
                 dt_out,
             ));
         }
-        let omega_body = match f.omega_body_rad_s {
-            Some(w) => {
-                for (k, x) in w.iter().enumerate() {
-                    if !x.is_finite() {
-                        return Err(err(
-                            &format!("omega_body_rad_s[{k}]"),
-                            "a finite number",
-                            *x,
-                        ));
-                    }
-                }
-                Some(w)
-            }
-            None => None,
-        };
+        let omega_body = f.omega_body_rad_s;
+        if let Some(w) = &omega_body {
+            finite_entries(source, "omega_body_rad_s", w)?;
+        }
         let spin_phase = get("spin_phase_deg", f.spin_phase_deg, Some(0.0))?;
         let w = f.wind.clone().unwrap_or_default();
         let a = f.air.clone().unwrap_or_default();

@@ -80,22 +80,8 @@ pub struct SearchProgress {
     pub best_miss_m: f64,
 }
 
-/// Search `free` keys of `base` (a complete launch file; `source` names it in errors) for a
-/// launch that goes out at least `min_range_m` and lands back at the thrower in the model
-/// `config`, within `max_flights`. The objective is the miss distance plus the range short
-/// of `min_range_m` (both in metres). `progress` hears of every flight flown (the start is
-/// the first; `max_flights` in all).
-#[allow(clippy::too_many_arguments)]
-pub fn find_return(
-    c: &Compiled,
-    base: &LaunchFile,
-    source: &Path,
-    free: &[String],
-    config: &ModelConfig,
-    max_flights: usize,
-    min_range_m: f64,
-    progress: &mut dyn FnMut(SearchProgress),
-) -> Result<ReturnFound, Error> {
+/// The search's flags: free keys that are launch keys, at least one flight, a range ≥ 0.
+fn check_search(free: &[String], max_flights: usize, min_range_m: f64) -> Result<(), Error> {
     let flag = |expected: String, got: String| {
         Error::Input(InputError::Flag {
             source_name: "command line".into(),
@@ -129,6 +115,26 @@ pub fn find_return(
             f.clone(),
         ));
     }
+    Ok(())
+}
+
+/// Search `free` keys of `base` (a complete launch file; `source` names it in errors) for a
+/// launch that goes out at least `min_range_m` and lands back at the thrower in the model
+/// `config`, within `max_flights`. The objective is the miss distance plus the range short
+/// of `min_range_m` (both in metres). `progress` hears of every flight flown (the start is
+/// the first; `max_flights` in all).
+#[allow(clippy::too_many_arguments)]
+pub fn find_return(
+    c: &Compiled,
+    base: &LaunchFile,
+    source: &Path,
+    free: &[String],
+    config: &ModelConfig,
+    max_flights: usize,
+    min_range_m: f64,
+    progress: &mut dyn FnMut(SearchProgress),
+) -> Result<ReturnFound, Error> {
+    check_search(free, max_flights, min_range_m)?;
     let start = Launch::resolve(base, source)?;
     let x0: Vec<f64> = free.iter().map(|n| current(&start, n)).collect();
     let steps: Vec<f64> = free.iter().map(|n| step(n)).collect();

@@ -117,6 +117,50 @@ pub fn fly_reference_with(
     }
 }
 
+/// Each element's side of flow reversal at the start. Flow reversal makes the blade force
+/// jump (Hess's profile keeps C_L up to ±90°): each side is held over a step and the step
+/// is cut where its u_c changes sign, so that every step sees a smooth right-hand side (no
+/// rejected-step storms, full order). `None` without air or with polar profiles (nothing
+/// jumps), or when not cutting.
+fn initial_modes(
+    b: &RigidBoomerang,
+    env: &Environment,
+    s0: &BodyState,
+    cut_at_reversal: bool,
+) -> Option<FlowModes> {
+    (env.aero && cut_at_reversal)
+        .then(|| {
+            b.packed_aero.flow_modes(
+                &air_velocity_body(s0, env),
+                &s0.omega_body_rad_s,
+                env.settings.reversed_load,
+            )
+        })
+        .flatten()
+}
+
+/// The dynamic inflow's starting states on 16 states; none on 13.
+fn initial_inflow_n<const N: usize>(
+    b: &RigidBoomerang,
+    s0: &BodyState,
+    env: &Environment,
+) -> InflowState {
+    if N == 16 {
+        initial_inflow(b, s0, env)
+    } else {
+        InflowState::default()
+    }
+}
+
+/// The reference integrator ran out of evaluations.
+fn budget_error(t_s: f64, evals: u64) -> SimError {
+    SimError::Budget {
+        t_s,
+        evals,
+        what: "the launch is far outside what the models were validated for, or --t-max-s is far beyond a flight".into(),
+    }
+}
+
 /// The reference integration on 13 states, or 16 with the dynamic inflow states.
 fn fly_reference_n<const N: usize>(
     b: &RigidBoomerang,
@@ -128,28 +172,11 @@ fn fly_reference_n<const N: usize>(
     let _warm = crate::aero::inflow::WarmScope::open();
     let l = physical_launch(b, launch);
     let s0 = initial_state(b, &l);
-    let inflow0 = if N == 16 {
-        initial_inflow(b, &s0, env)
-    } else {
-        InflowState::default()
-    };
-    let y0 = pack_n::<N>(&s0, &inflow0);
+    let y0 = pack_n::<N>(&s0, &initial_inflow_n::<N>(b, &s0, env));
     // The first non-finite derivative (its time and component), so that a failing step
     // reports why rather than a step-size underflow.
     let bad = std::cell::Cell::new(None::<(f64, usize)>);
-    // Flow reversal makes the blade force jump (Hess's profile keeps C_L up to ±90°).
-    // Each element's side is held fixed over a step and the step is cut where its u_c
-    // changes sign, so that every step sees a smooth right-hand side (no rejected-step
-    // storms, full order). `None` without air or with polar profiles (nothing jumps).
-    let mut modes = if env.aero && cut_at_reversal {
-        b.packed_aero.flow_modes(
-            &air_velocity_body(&s0, env),
-            &s0.omega_body_rad_s,
-            env.settings.reversed_load,
-        )
-    } else {
-        None
-    };
+    let mut modes = initial_modes(b, env, &s0, cut_at_reversal);
     let rhs_at = |modes: &Option<FlowModes>, t: f64, y: &[f64; N]| {
         let d = rhs_in_modes(b, y, env, modes.as_ref());
         if bad.get().is_none() {
@@ -172,16 +199,9 @@ fn fly_reference_n<const N: usize>(
     loop {
         let mut step = ode
             .step(&mut |t, y| rhs_at(&modes, t, y), l.t_max_s)
-            .map_err(|h| {
-                if ode.exhausted() {
-                    SimError::Budget {
-                        t_s: ode.t,
-                        evals: ode.rhs_evals,
-                        what: "the launch is far outside what the models were validated for, or --t-max-s is far beyond a flight".into(),
-                    }
-                } else {
-                    step_error(env, bad.get(), ode.t, h)
-                }
+            .map_err(|h| match ode.exhausted() {
+                true => budget_error(ode.t, ode.rhs_evals),
+                false => step_error(env, bad.get(), ode.t, h),
             })?;
         if let Some(i) = step.y1.iter().position(|x| !x.is_finite()) {
             return Err(SimError::NonFinite {

@@ -625,8 +625,8 @@ fn sum_blocks(
             |u_c| side(i, u_c),
             |b, rev, u_c, u_n, q| coefficients(i, b, rev, u_c, u_n, q),
         );
-        for k in 0..3 {
-            f_sum[k] += l.force[k];
+        for (sum, f) in f_sum.iter_mut().zip(l.force) {
+            *sum += f;
         }
         t_sum[0] += l.torque[0];
         t_sum[1] += l.torque[1];

@@ -83,34 +83,7 @@ pub(super) enum Command {
     Return(ReturnArgs),
     /// Benchmark figures: the smoothed model's table build and flights (time, RHS
     /// evaluations), then the full models' cost per flight and per step.
-    Bench {
-        /// Boomerang description file to time.
-        #[arg(default_value = "boomerangs/hess-6402.toml")]
-        file: PathBuf,
-        /// Smoothed flights per timing (more: steadier figures, longer run).
-        #[arg(long, default_value_t = 200)]
-        repeats: usize,
-        /// Instead: the full body's speed goals where the force is continuous (section
-        /// data): landing error against cost for rigid tolerances, Rapier steps and blade
-        /// element layouts, on one core.
-        #[arg(long)]
-        speed_goals: bool,
-        /// With --speed-goals: the launch flown (default: Hess's θ = 90°, ψ = −20° case).
-        #[arg(long, requires = "speed_goals")]
-        launch: Option<PathBuf>,
-        /// Instead: `fly --model smoothed` timed as whole processes, cold (empty table
-        /// cache) and warm, for every boomerang in FILE's folder.
-        #[arg(long, conflicts_with = "speed_goals")]
-        whole_process: bool,
-        /// Instead: only FILE's default smoothed flight against the SciPy peer (also the
-        /// end of --whole-process): solver times and how far apart the two flights end.
-        #[arg(long, conflicts_with_all = ["speed_goals", "whole_process"])]
-        scipy_peer: bool,
-        /// The Python (with numpy and scipy) that runs the SciPy peer
-        /// (validation/peers/smoothed_scipy.py).
-        #[arg(long, default_value = "python3")]
-        peer_python: PathBuf,
-    },
+    Bench(BenchArgs),
     /// Run the validation experiments (validation/experiments/*.toml) and write REPORT.md.
     Validate {
         /// The quick subset (smaller grids; what `cargo test` runs).
@@ -693,4 +666,35 @@ mod tests {
     fn the_command_line_definition_is_consistent() {
         Cli::command().debug_assert();
     }
+}
+
+/// `boomerang bench`'s arguments.
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Boomerang description file to time.
+    #[arg(default_value = "boomerangs/hess-6402.toml")]
+    pub file: PathBuf,
+    /// Smoothed flights per timing (more: steadier figures, longer run).
+    #[arg(long, default_value_t = 200)]
+    pub repeats: usize,
+    /// Instead: the full body's speed goals where the force is continuous (section
+    /// data): landing error against cost for rigid tolerances, Rapier steps and blade
+    /// element layouts, on one core.
+    #[arg(long)]
+    pub speed_goals: bool,
+    /// With --speed-goals: the launch flown (default: Hess's θ = 90°, ψ = −20° case).
+    #[arg(long, requires = "speed_goals")]
+    pub launch: Option<PathBuf>,
+    /// Instead: `fly --model smoothed` timed as whole processes, cold (empty table
+    /// cache) and warm, for every boomerang in FILE's folder.
+    #[arg(long, conflicts_with = "speed_goals")]
+    pub whole_process: bool,
+    /// Instead: only FILE's default smoothed flight against the SciPy peer (also the
+    /// end of --whole-process): solver times and how far apart the two flights end.
+    #[arg(long, conflicts_with_all = ["speed_goals", "whole_process"])]
+    pub scipy_peer: bool,
+    /// The Python (with numpy and scipy) that runs the SciPy peer
+    /// (validation/peers/smoothed_scipy.py).
+    #[arg(long, default_value = "python3")]
+    pub peer_python: PathBuf,
 }

@@ -53,20 +53,7 @@ pub fn run() -> i32 {
         Command::Compare(args) => compare(&args),
         Command::Sweep(args) => sweep(&args),
         Command::Return(args) => return_search(&args),
-        Command::Bench {
-            file,
-            repeats,
-            speed_goals,
-            launch,
-            whole_process,
-            scipy_peer,
-            peer_python,
-        } => match (whole_process, speed_goals, scipy_peer) {
-            (true, _, _) => bench_process::whole_process(&file, &peer_python),
-            (_, true, _) => bench::speed_goals(&file, launch.as_deref()),
-            (_, _, true) => bench_process::scipy_peer(&file, &peer_python),
-            _ => bench::bench(&file, repeats),
-        },
+        Command::Bench(args) => bench_command(&args),
         Command::Validate {
             quick,
             only,
@@ -120,6 +107,16 @@ pub fn run() -> i32 {
             eprintln!("error: {e}");
             exit_code(&e)
         }
+    }
+}
+
+/// `bench` in the mode its flags choose.
+fn bench_command(a: &args::BenchArgs) -> Result<(), Error> {
+    match (a.whole_process, a.speed_goals, a.scipy_peer) {
+        (true, _, _) => bench_process::whole_process(&a.file, &a.peer_python),
+        (_, true, _) => bench::speed_goals(&a.file, a.launch.as_deref()),
+        (_, _, true) => bench_process::scipy_peer(&a.file, &a.peer_python),
+        _ => bench::bench(&a.file, a.repeats),
     }
 }
 

@@ -281,6 +281,39 @@ fn extendable(lo: f64, hi: f64) -> Result<(), PolarFileError> {
     Ok(())
 }
 
+/// AirfoilPrep's C_m outside the data at α (rad) with C_L, C_D there: its centre-of-pressure
+/// model (`cm0`, `cm_coef`), and its table near ±180°. None without C_m in the data (the
+/// load point carries reversal then).
+fn airfoilprep_cm(has_cm: bool, cm0: f64, cm_coef: f64, a: f64, cl: f64, cd: f64) -> f64 {
+    if !has_cm {
+        return 0.0;
+    }
+    let deg = a.to_degrees();
+    if deg.abs() >= 165.0 {
+        // AirfoilPrep's table near ±180°, interpolated; the negative side: −165 → 0.35,
+        // −170 → 0.4, −175 → 0.2.
+        let table = if deg < 0.0 {
+            [(165.0, 0.35), (170.0, 0.4), (175.0, 0.2), (180.0, 0.0)]
+        } else {
+            [(165.0, -0.4), (170.0, -0.5), (175.0, -0.25), (180.0, 0.0)]
+        };
+        let x = deg.abs();
+        let mut v = 0.0;
+        for w in table.windows(2) {
+            if x >= w[0].0 && x <= w[1].0 {
+                v = w[0].1 + (x - w[0].0) / (w[1].0 - w[0].0) * (w[1].1 - w[0].1);
+            }
+        }
+        v
+    } else if a > 0.0 {
+        let x = cm_coef * (a - PI / 2.0).tan() + 0.25;
+        cm0 - x * (cl * a.cos() + cd * a.sin())
+    } else {
+        let x = cm_coef * (-a - PI / 2.0).tan() + 0.25;
+        -(cm0 - x * (-cl * (-a).cos() + cd * (-a).sin()))
+    }
+}
+
 pub fn extend(d: &PolarData, cd_max_given: f64) -> Result<Vec<[f64; 4]>, PolarFileError> {
     let n = d.alpha_deg.len();
     let (lo, hi) = (d.alpha_deg[0], d.alpha_deg[n - 1]);
@@ -293,9 +326,9 @@ pub fn extend(d: &PolarData, cd_max_given: f64) -> Result<Vec<[f64; 4]>, PolarFi
     let (a_hi, cl_hi, cd_hi, cm_hi) = (hi.to_radians(), d.cl[n - 1], d.cd[n - 1], d.cm[n - 1]);
     let (a_lo, cl_lo, cd_lo) = (lo.to_radians(), d.cl[0], d.cd[0]);
     let v = Viterna::anchored(a_hi, cl_hi, cd_hi, cd_max);
-    let mut pts: Vec<(f64, f64, f64)> = Vec::new(); // (α rad, CL, CD), outside the data
-                                                    // Samples about every degree (AirfoilPrep takes 15 per region; the formulas are smooth,
-                                                    // so more samples only follow them better).
+    // (α rad, CL, CD), outside the data. Samples about every degree (AirfoilPrep takes 15
+    // per region; the formulas are smooth, so more samples only follow them better).
+    let mut pts: Vec<(f64, f64, f64)> = Vec::new();
     let span = |a: f64, b: f64, _: usize| {
         let n = ((b - a).abs().to_degrees().ceil() as usize + 1).max(15);
         (1..n).map(move |k| a + (b - a) * k as f64 / (n - 1) as f64)
@@ -352,40 +385,7 @@ pub fn extend(d: &PolarData, cd_max_given: f64) -> Result<Vec<[f64; 4]>, PolarFi
         let xm = (-cm_hi + cm0) / (cl_hi * a_hi.cos() + cd_hi * a_hi.sin());
         (xm - 0.25) / (a_hi - PI / 2.0).tan()
     };
-    let cm_at = |a: f64, cl: f64, cd: f64| -> f64 {
-        // No C_m in the data: none outside it either (the load point carries reversal).
-        if !d.has_cm {
-            return 0.0;
-        }
-        let deg = a.to_degrees();
-        if deg.abs() >= 165.0 {
-            // AirfoilPrep's table near ±180°, interpolated.
-            let table = [(165.0, -0.4), (170.0, -0.5), (175.0, -0.25), (180.0, 0.0)];
-            let x = deg.abs();
-            let mut v = 0.0;
-            for w in table.windows(2) {
-                if x >= w[0].0 && x <= w[1].0 {
-                    v = w[0].1 + (x - w[0].0) / (w[1].0 - w[0].0) * (w[1].1 - w[0].1);
-                }
-            }
-            // The negative side: −165 → 0.35, −170 → 0.4, −175 → 0.2 (AirfoilPrep).
-            if deg < 0.0 {
-                let table = [(165.0, 0.35), (170.0, 0.4), (175.0, 0.2), (180.0, 0.0)];
-                for w in table.windows(2) {
-                    if x >= w[0].0 && x <= w[1].0 {
-                        v = w[0].1 + (x - w[0].0) / (w[1].0 - w[0].0) * (w[1].1 - w[0].1);
-                    }
-                }
-            }
-            v
-        } else if a > 0.0 {
-            let x = cm_coef * (a - PI / 2.0).tan() + 0.25;
-            cm0 - x * (cl * a.cos() + cd * a.sin())
-        } else {
-            let x = cm_coef * (-a - PI / 2.0).tan() + 0.25;
-            -(cm0 - x * (-cl * (-a).cos() + cd * (-a).sin()))
-        }
-    };
+    let cm_at = |a: f64, cl: f64, cd: f64| airfoilprep_cm(d.has_cm, cm0, cm_coef, a, cl, cd);
     // The blend: AirfoilPrep's C_m model does not meet the data at their edges (C_L and
     // C_D do, by construction); its offset there fades out over BLEND_DEG.
     let (off_lo, off_hi) = (

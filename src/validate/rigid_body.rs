@@ -228,6 +228,48 @@ pub(super) fn top_torque(s: &BodyState) -> Vector3<f64> {
     TOP_TORQUE_NM * Vector3::z().cross(&(s.attitude * Vector3::z()))
 }
 
+/// The convergence runs: the reference at `tight` to landing and to `t_check`, then Rapier
+/// at each dt to both.
+fn convergence_specs(
+    b: &Arc<Compiled>,
+    l: &Launch,
+    dts: &[f64],
+    t_check: f64,
+    tight: Tolerance,
+) -> Vec<RunSpec> {
+    // The landing reference at the tight tolerance too: at REFERENCE_TOLERANCE (1e-9) its
+    // own landing error is 0.4 mm (rtol 1e-12 against 1e-11: 0.4 µm), as large as the
+    // finest dt's error, and round-off moved it by 0.3 mm.
+    let mut specs = vec![
+        RunSpec::new(b.clone(), l.clone(), rigid(tight)),
+        RunSpec::new(
+            b.clone(),
+            Launch {
+                t_max_s: t_check,
+                ..l.clone()
+            },
+            rigid(tight),
+        ),
+    ];
+    for &dt in dts {
+        let ro = RapierOptions {
+            dt_s: dt,
+            after_landing_s: 0.0,
+            ..RapierOptions::default()
+        };
+        specs.push(RunSpec::new(b.clone(), l.clone(), rapier(ro)));
+        specs.push(RunSpec::new(
+            b.clone(),
+            Launch {
+                t_max_s: t_check,
+                ..l.clone()
+            },
+            rapier(ro),
+        ));
+    }
+    specs
+}
+
 /// Rapier model against the reference as dt shrinks.
 pub(super) fn convergence(
     r: &Runner,
@@ -245,36 +287,7 @@ pub(super) fn convergence(
         h_max: 0.01,
         h_init: 1e-5,
     };
-    // The landing reference at the tight tolerance too: at REFERENCE_TOLERANCE (1e-9) its
-    // own landing error is 0.4 mm (rtol 1e-12 against 1e-11: 0.4 µm), as large as the
-    // finest dt's error, and round-off moved it by 0.3 mm.
-    let mut specs = vec![
-        RunSpec::new(b.clone(), l.clone(), rigid(tight)),
-        RunSpec::new(
-            b.clone(),
-            Launch {
-                t_max_s: t_check,
-                ..l.clone()
-            },
-            rigid(tight),
-        ),
-    ];
-    for &dt in &dts {
-        let ro = RapierOptions {
-            dt_s: dt,
-            after_landing_s: 0.0,
-            ..RapierOptions::default()
-        };
-        specs.push(RunSpec::new(b.clone(), l.clone(), rapier(ro)));
-        specs.push(RunSpec::new(
-            b.clone(),
-            Launch {
-                t_max_s: t_check,
-                ..l.clone()
-            },
-            rapier(ro),
-        ));
-    }
+    let specs = convergence_specs(&b, &l, &dts, t_check, tight);
     let timed = r.run_timed(&specs);
     let times: Vec<f64> = timed.iter().map(|t| t.1).collect();
     let flights: Vec<Result<Flight, String>> = timed.into_iter().map(|t| t.0).collect();
