@@ -709,7 +709,15 @@ fn projections_on<DB: DrawingBackend>(
         }
     }
     // The free quarter holds the legend and the key.
-    let key = &panels[1];
+    projections_key(&panels[1], span, series)
+}
+
+/// The projections' key and legend, in the sheet's free quarter.
+fn projections_key<DB: DrawingBackend>(
+    key: &DrawingArea<DB, plotters::coord::Shift>,
+    span: f64,
+    series: &[Path3],
+) -> DrawResult {
     let mut y = 30;
     for line in [
         format!("one scale on all axes: {span:.1} m across each panel"),
@@ -794,6 +802,70 @@ fn cell_edges(xs: &[f64]) -> Vec<f64> {
     e
 }
 
+/// The heat map's cells: each filled with its colour (grey where the run failed) and
+/// labelled with its value (white on `dark` cells) and its note.
+fn draw_cells<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    h: &Heatmap,
+    edges: &[f64],
+    colour: &dyn Fn(f64) -> RGBColor,
+    dark: &dyn Fn(f64) -> bool,
+) -> DrawResult {
+    for (iy, row) in h.values.iter().enumerate() {
+        for (ix, v) in row.iter().enumerate() {
+            let (x0, x1, cy) = (edges[ix], edges[ix + 1], iy as f64);
+            let c = if v.is_finite() {
+                colour(*v)
+            } else {
+                RGBColor(200, 200, 200)
+            };
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x0, cy - 0.5), (x1, cy + 0.5)],
+                    c.filled(),
+                )))
+                .map_err(err)?;
+            let dark = dark(*v);
+            let style = ("sans-serif", 12)
+                .into_font()
+                .color(if dark { &WHITE } else { &BLACK });
+            let text = if v.is_finite() {
+                significant(*v, 3)
+            } else {
+                "failed".into()
+            };
+            let note = h.cell_notes.and_then(|n| n.get(iy)).and_then(|r| r.get(ix));
+            let dy = if note.is_some() { 0.12 } else { 0.0 };
+            let left = x0 + 0.08 * (x1 - x0);
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    text,
+                    (left, cy + dy + 0.1),
+                    style.clone(),
+                )))
+                .map_err(err)?;
+            if let Some(n) = note {
+                let small =
+                    ("sans-serif", 10)
+                        .into_font()
+                        .color(if dark { &WHITE } else { &BLACK });
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        n.clone(),
+                        (left, cy - 0.12 + 0.1),
+                        small,
+                    )))
+                    .map_err(err)?;
+            }
+        }
+    }
+    Ok(())
+}
+
 fn heatmap_on<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     h: &Heatmap,
@@ -873,54 +945,8 @@ fn heatmap_on<DB: DrawingBackend>(
         .label_style(("sans-serif", 14))
         .draw()
         .map_err(err)?;
-    for (iy, row) in values.iter().enumerate() {
-        for (ix, v) in row.iter().enumerate() {
-            let (x0, x1, cy) = (edges[ix], edges[ix + 1], iy as f64);
-            let c = if v.is_finite() {
-                colour(*v)
-            } else {
-                RGBColor(200, 200, 200)
-            };
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(x0, cy - 0.5), (x1, cy + 0.5)],
-                    c.filled(),
-                )))
-                .map_err(err)?;
-            let dark = v.is_finite() && (scale(*v) - scale(lo)) / (scale(hi) - scale(lo)) > 0.6;
-            let style = ("sans-serif", 12)
-                .into_font()
-                .color(if dark { &WHITE } else { &BLACK });
-            let text = if v.is_finite() {
-                significant(*v, 3)
-            } else {
-                "failed".into()
-            };
-            let note = h.cell_notes.and_then(|n| n.get(iy)).and_then(|r| r.get(ix));
-            let dy = if note.is_some() { 0.12 } else { 0.0 };
-            let left = x0 + 0.08 * (x1 - x0);
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    text,
-                    (left, cy + dy + 0.1),
-                    style.clone(),
-                )))
-                .map_err(err)?;
-            if let Some(n) = note {
-                let small =
-                    ("sans-serif", 10)
-                        .into_font()
-                        .color(if dark { &WHITE } else { &BLACK });
-                chart
-                    .draw_series(std::iter::once(Text::new(
-                        n.clone(),
-                        (left, cy - 0.12 + 0.1),
-                        small,
-                    )))
-                    .map_err(err)?;
-            }
-        }
-    }
+    let dark = |v: f64| v.is_finite() && (scale(v) - scale(lo)) / (scale(hi) - scale(lo)) > 0.6;
+    draw_cells(&mut chart, h, &edges, &colour, &dark)?;
     for s in segs {
         chart
             .draw_series(std::iter::once(PathElement::new(s, BLACK.stroke_width(3))))

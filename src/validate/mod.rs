@@ -492,45 +492,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     let mut results = Vec::new();
     for e in exps {
         pb.set_message(e.id.clone());
-        let out = out_root.join(&e.id);
-        // Start clean so that no stale figure survives a changed experiment.
-        let _ = std::fs::remove_dir_all(&out);
-        std::fs::create_dir_all(&out)
-            .map_err(|err| Error::Io(format!("{}: {err}", out.display())))?;
-        let mut params = e.params.clone();
-        if args.quick {
-            for (k, v) in &e.quick_params {
-                params.insert(k.clone(), v.clone());
-            }
-        }
-        *runner.aero.lock().expect("aero") = aero_keys(&e).expect("checked when read");
-        let t0 = std::time::Instant::now();
-        let mut o = Outcome::default();
-        let outcome =
-            kind(&e.kind).expect("checked")(&runner, &Params(params), &out, &mut o).map(|_| o);
-        let seconds = t0.elapsed().as_secs_f64();
-        let mut checks = Vec::new();
-        let mut golden = Vec::new();
-        if let Ok(o) = &outcome {
-            checks = evaluate_checks(&e, o);
-            for (file, content) in &o.csvs {
-                boomerang::output::write_atomic(out.join(file), content)
-                    .map_err(|err| Error::Io(format!("{}: {err}", out.join(file).display())))?;
-            }
-            golden = compare_goldens(args, mode, &e, o)?;
-            boomerang::output::write_atomic(
-                out.join("summary.md"),
-                experiment_md(&e, o, &checks, &golden, seconds, ""),
-            )
-            .map_err(|err| Error::Io(format!("{}: {err}", out.join("summary.md").display())))?;
-        }
-        results.push(Result1 {
-            e,
-            outcome,
-            checks,
-            golden,
-            seconds,
-        });
+        results.push(run_one(&runner, args, mode, e, &out_root)?);
     }
     pb.finish_and_clear();
     let all_pass = results
@@ -548,24 +510,7 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
         &out_root,
         report_path.parent().unwrap_or(Path::new(".")),
     );
-    let mut timings = format!(
-        "# Wall times of the last `boomerang validate{}` run\n\n{:.1} s on {} threads.\n\n| experiment | what | s |\n|---|---|---|\n",
-        if args.quick { " --quick" } else { "" },
-        started.elapsed().as_secs_f64(),
-        rayon::current_num_threads()
-    );
-    for r in &results {
-        let _ = writeln!(
-            timings,
-            "| {} | whole experiment | {:.2} |",
-            r.e.id, r.seconds
-        );
-        if let Ok(o) = &r.outcome {
-            for (what, t) in &o.timings {
-                let _ = writeln!(timings, "| {} | {what} | {t:.3} |", r.e.id);
-            }
-        }
-    }
+    let timings = timings_md(args.quick, &results, started.elapsed().as_secs_f64());
     let timings_path = out_root.join("timings.md");
     boomerang::output::write_atomic(&timings_path, timings)
         .map_err(|e| Error::Io(format!("{}: {e}", timings_path.display())))?;
@@ -585,6 +530,77 @@ pub fn run(args: &ValidateArgs) -> Result<bool, Error> {
     print_results(&results);
     println!("report: {}", report_path.display());
     Ok(all_pass)
+}
+
+/// One experiment: run into `out_root`/its id (cleaned first), its checks and goldens
+/// evaluated, its CSVs and summary written.
+fn run_one(
+    runner: &Runner,
+    args: &ValidateArgs,
+    mode: &str,
+    e: ExperimentFile,
+    out_root: &Path,
+) -> Result<Result1, Error> {
+    let out = out_root.join(&e.id);
+    // Start clean so that no stale figure survives a changed experiment.
+    let _ = std::fs::remove_dir_all(&out);
+    std::fs::create_dir_all(&out).map_err(|err| Error::Io(format!("{}: {err}", out.display())))?;
+    let mut params = e.params.clone();
+    if args.quick {
+        for (k, v) in &e.quick_params {
+            params.insert(k.clone(), v.clone());
+        }
+    }
+    *runner.aero.lock().expect("aero") = aero_keys(&e).expect("checked when read");
+    let t0 = std::time::Instant::now();
+    let mut o = Outcome::default();
+    let outcome = kind(&e.kind).expect("checked")(runner, &Params(params), &out, &mut o).map(|_| o);
+    let seconds = t0.elapsed().as_secs_f64();
+    let mut checks = Vec::new();
+    let mut golden = Vec::new();
+    if let Ok(o) = &outcome {
+        checks = evaluate_checks(&e, o);
+        for (file, content) in &o.csvs {
+            boomerang::output::write_atomic(out.join(file), content)
+                .map_err(|err| Error::Io(format!("{}: {err}", out.join(file).display())))?;
+        }
+        golden = compare_goldens(args, mode, &e, o)?;
+        boomerang::output::write_atomic(
+            out.join("summary.md"),
+            experiment_md(&e, o, &checks, &golden, seconds, ""),
+        )
+        .map_err(|err| Error::Io(format!("{}: {err}", out.join("summary.md").display())))?;
+    }
+    Ok(Result1 {
+        e,
+        outcome,
+        checks,
+        golden,
+        seconds,
+    })
+}
+
+/// timings.md: each experiment's wall time and the timings it measured.
+fn timings_md(quick: bool, results: &[Result1], elapsed_s: f64) -> String {
+    let mut timings = format!(
+        "# Wall times of the last `boomerang validate{}` run\n\n{:.1} s on {} threads.\n\n| experiment | what | s |\n|---|---|---|\n",
+        if quick { " --quick" } else { "" },
+        elapsed_s,
+        rayon::current_num_threads()
+    );
+    for r in results {
+        let _ = writeln!(
+            timings,
+            "| {} | whole experiment | {:.2} |",
+            r.e.id, r.seconds
+        );
+        if let Ok(o) = &r.outcome {
+            for (what, t) in &o.timings {
+                let _ = writeln!(timings, "| {} | {what} | {t:.3} |", r.e.id);
+            }
+        }
+    }
+    timings
 }
 
 /// Every experiment file (checked: syntax, kind, [aero]), or the one `--only` names.
