@@ -184,16 +184,13 @@ pub(super) fn hess_launch(
     Ok(())
 }
 
-/// Nutation against elbow angle and spin, rigid and rapier.
-pub(super) fn instability(
+/// The instability runs: each boomerang at each spin, rigid then Rapier, `t_obs` long.
+fn instability_specs(
     r: &Runner,
-    p: &Params,
-    out: &Path,
-    o: &mut Outcome,
-) -> Result<(), String> {
-    let names = p.ss("boomerangs")?;
-    let spins = p.fs("spin_rev_s")?;
-    let t_obs = p.f("t_observe_s")?;
+    names: &[String],
+    spins: &[f64],
+    t_obs: f64,
+) -> Result<([ModelConfig; 2], Vec<RunSpec>), String> {
     let models = [
         rigid(REFERENCE_TOLERANCE),
         rapier(RapierOptions {
@@ -202,9 +199,9 @@ pub(super) fn instability(
         }),
     ];
     let mut specs = Vec::new();
-    for n in &names {
+    for n in names {
         let b = r.boomerang(n)?;
-        for &s in &spins {
+        for &s in spins {
             let l = r.launch(LaunchFile {
                 spin_rev_s: Some(s),
                 t_max_s: Some(t_obs),
@@ -216,6 +213,59 @@ pub(super) fn instability(
             }
         }
     }
+    Ok((models, specs))
+}
+
+/// A page of the wildest case: the largest peak nutation (a tumble when over 90°).
+#[allow(clippy::too_many_arguments)]
+fn wildest_page(
+    r: &Runner,
+    out: &Path,
+    o: &mut Outcome,
+    (names, spins): (&[String], &[f64]),
+    series: &[Series],
+    flights: &[Result<Flight, String>],
+    specs: &[RunSpec],
+    t_obs: f64,
+) -> Result<(), String> {
+    let wildest = (0..names.len() * spins.len())
+        .max_by(|a, b| {
+            let peak = |k: usize| series[k % spins.len()].points[k / spins.len()].1;
+            peak(*a).total_cmp(&peak(*b))
+        })
+        .unwrap_or(0);
+    let (ni, si) = (wildest / spins.len(), wildest % spins.len());
+    let pair = [ok(&flights[2 * wildest])?, ok(&flights[2 * wildest + 1])?];
+    let b = r.boomerang(&names[ni])?;
+    o.page(
+        out,
+        "tumble.html",
+        &b.boomerang,
+        &format!(
+            "{} at {} rev/s: the obtuse-angle wobble",
+            names[ni], spins[si]
+        ),
+        &specs[2 * wildest].launch,
+        &pair,
+        format!(
+            "{} at {} rev/s, rigid and Rapier, the first {t_obs} s (peak nutation {:.0}°)",
+            names[ni], spins[si], series[si].points[ni].1
+        ),
+    )?;
+    Ok(())
+}
+
+/// Nutation against elbow angle and spin, rigid and rapier.
+pub(super) fn instability(
+    r: &Runner,
+    p: &Params,
+    out: &Path,
+    o: &mut Outcome,
+) -> Result<(), String> {
+    let names = p.ss("boomerangs")?;
+    let spins = p.fs("spin_rev_s")?;
+    let t_obs = p.f("t_observe_s")?;
+    let (models, specs) = instability_specs(r, &names, &spins, t_obs)?;
     let flights = r.run(&specs);
     let mut rows = Vec::new();
     let mut series: Vec<Series> = spins
@@ -264,30 +314,15 @@ pub(super) fn instability(
         "deg",
     );
     first_tumbling(r, &names, &spins, &series, t_obs, o);
-    // A page of the wildest case: the largest peak nutation (a tumble when over 90°).
-    let wildest = (0..names.len() * spins.len())
-        .max_by(|a, b| {
-            let peak = |k: usize| series[k % spins.len()].points[k / spins.len()].1;
-            peak(*a).total_cmp(&peak(*b))
-        })
-        .unwrap_or(0);
-    let (ni, si) = (wildest / spins.len(), wildest % spins.len());
-    let pair = [ok(&flights[2 * wildest])?, ok(&flights[2 * wildest + 1])?];
-    let b = r.boomerang(&names[ni])?;
-    o.page(
+    wildest_page(
+        r,
         out,
-        "tumble.html",
-        &b.boomerang,
-        &format!(
-            "{} at {} rev/s: the obtuse-angle wobble",
-            names[ni], spins[si]
-        ),
-        &specs[2 * wildest].launch,
-        &pair,
-        format!(
-            "{} at {} rev/s, rigid and Rapier, the first {t_obs} s (peak nutation {:.0}°)",
-            names[ni], spins[si], series[si].points[ni].1
-        ),
+        o,
+        (&names, &spins),
+        &series,
+        &flights,
+        &specs,
+        t_obs,
     )?;
     o.tables.push((
         format!("Nutation in the first {t_obs} s of Hess's default launch (growth rate: ln(peak in the last 30 % / peak in the first 10 %) / (0.8 t))"),
