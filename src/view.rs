@@ -298,7 +298,57 @@ pub fn glb(b: &Boomerang, t: &Track) -> Result<Vec<u8>, String> {
     if t.t_s.len() < 2 {
         return Err("a glTF animation needs at least two rows".into());
     }
-    let m = mesh(b);
+    let parts = glb_parts(&mesh(b), t);
+    let mut root = json::Root::default();
+    let (views, bin) = push_buffer(&mut root, &parts);
+    use json::accessor::Type::{Scalar, Vec3, Vec4};
+    let mut accessor = |k: usize, type_, dim, with_bounds| {
+        push_accessor(&mut root, views[k], &parts[k].0, type_, dim, with_bounds)
+    };
+    let positions = accessor(0, Vec3, 3, true);
+    let normals = accessor(1, Vec3, 3, false);
+    let colours = accessor(2, Vec3, 3, false);
+    let input = accessor(3, Scalar, 1, true);
+    let translation = accessor(4, Vec3, 3, false);
+    let rotation = accessor(5, Vec4, 4, false);
+    let mesh_index = push_mesh(&mut root, &b.name, positions, normals, colours);
+    let body = root.push(json::Node {
+        mesh: Some(mesh_index),
+        name: Some(format!("{} ({})", b.name, t.name)),
+        ..Default::default()
+    });
+    let half = std::f32::consts::FRAC_1_SQRT_2;
+    let world = root.push(json::Node {
+        children: Some(vec![body]),
+        name: Some("world (z up)".into()),
+        rotation: Some(json::scene::UnitQuaternion([-half, 0.0, 0.0, half])),
+        ..Default::default()
+    });
+    push_animation(&mut root, body, input, [translation, rotation]);
+    let scene = root.push(json::Scene {
+        extensions: Default::default(),
+        extras: Default::default(),
+        name: Some("flight".into()),
+        nodes: vec![world],
+    });
+    root.scene = Some(scene);
+    root.asset.generator = Some(format!("boomerang {}", env!("CARGO_PKG_VERSION")));
+    let json_string = json::serialize::to_string(&root).map_err(|e| e.to_string())?;
+    let glb = gltf::binary::Glb {
+        header: gltf::binary::Header {
+            magic: *b"glTF",
+            version: 2,
+            length: 0, // to_writer computes it
+        },
+        bin: Some(std::borrow::Cow::Owned(bin)),
+        json: std::borrow::Cow::Owned(json_string.into_bytes()),
+    };
+    glb.to_vec().map_err(|e| e.to_string())
+}
+
+/// The glTF's data, each with whether it is a vertex attribute: positions, normals,
+/// colours, then the keyframes' times, translations and rotations.
+fn glb_parts(m: &Mesh, t: &Track) -> [(Vec<f32>, bool); 6] {
     let flat3 = |v: &[[f32; 3]]| -> Vec<f32> { v.iter().flatten().copied().collect() };
     let t0 = t.t_s[0];
     let times: Vec<f32> = t.t_s.iter().map(|x| (x - t0) as f32).collect();
@@ -313,18 +363,24 @@ pub fn glb(b: &Boomerang, t: &Track) -> Result<Vec<u8>, String> {
             [u.i as f32, u.j as f32, u.k as f32, u.w as f32]
         })
         .collect();
-    let parts: [(Vec<f32>, bool); 6] = [
+    [
         (flat3(&m.positions_m), true),
         (flat3(&m.normals), true),
         (flat3(&m.colours), true),
-        (times.clone(), false),
+        (times, false),
         (translations, false),
         (rotations, false),
-    ];
-    let mut root = json::Root::default();
+    ]
+}
+
+/// One buffer of all the parts, a view of each; returns the views and the bytes.
+fn push_buffer(
+    root: &mut json::Root,
+    parts: &[(Vec<f32>, bool)],
+) -> (Vec<json::Index<json::buffer::View>>, Vec<u8>) {
     let mut bin = Vec::new();
     let mut views = Vec::new();
-    for (data, vertex) in &parts {
+    for (data, vertex) in parts {
         let bytes = bytes_of(data);
         views.push(json::buffer::View {
             buffer: json::Index::new(0),
@@ -345,8 +401,20 @@ pub fn glb(b: &Boomerang, t: &Track) -> Result<Vec<u8>, String> {
         name: None,
         uri: None,
     });
-    let views: Vec<_> = views.into_iter().map(|v| root.push(v)).collect();
-    let bounds = |data: &[f32], dim: usize| -> (json::Value, json::Value) {
+    (views.into_iter().map(|v| root.push(v)).collect(), bin)
+}
+
+/// An f32 accessor of `data` through `view`, `dim` components per element, with its
+/// bounds when glTF requires them (positions, animation inputs).
+fn push_accessor(
+    root: &mut json::Root,
+    view: json::Index<json::buffer::View>,
+    data: &[f32],
+    type_: json::accessor::Type,
+    dim: usize,
+    with_bounds: bool,
+) -> json::Index<json::Accessor> {
+    let (min, max) = if with_bounds {
         let mut lo = vec![f32::MAX; dim];
         let mut hi = vec![f32::MIN; dim];
         for c in data.chunks(dim) {
@@ -355,39 +423,36 @@ pub fn glb(b: &Boomerang, t: &Track) -> Result<Vec<u8>, String> {
                 hi[k] = hi[k].max(c[k]);
             }
         }
-        (json::Value::from(lo), json::Value::from(hi))
+        (Some(json::Value::from(lo)), Some(json::Value::from(hi)))
+    } else {
+        (None, None)
     };
-    let mut accessor = |k: usize, type_: json::accessor::Type, dim: usize, with_bounds: bool| {
-        let (min, max) = if with_bounds {
-            let (a, b) = bounds(&parts[k].0, dim);
-            (Some(a), Some(b))
-        } else {
-            (None, None)
-        };
-        root.push(json::Accessor {
-            buffer_view: Some(views[k]),
-            byte_offset: Some(USize64(0)),
-            count: USize64::from(parts[k].0.len() / dim),
-            component_type: Valid(json::accessor::GenericComponentType(
-                json::accessor::ComponentType::F32,
-            )),
-            extensions: Default::default(),
-            extras: Default::default(),
-            type_: Valid(type_),
-            min,
-            max,
-            name: None,
-            normalized: false,
-            sparse: None,
-        })
-    };
-    use json::accessor::Type::{Scalar, Vec3, Vec4};
-    let positions = accessor(0, Vec3, 3, true);
-    let normals = accessor(1, Vec3, 3, false);
-    let colours = accessor(2, Vec3, 3, false);
-    let input = accessor(3, Scalar, 1, true);
-    let translation = accessor(4, Vec3, 3, false);
-    let rotation = accessor(5, Vec4, 4, false);
+    root.push(json::Accessor {
+        buffer_view: Some(view),
+        byte_offset: Some(USize64(0)),
+        count: USize64::from(data.len() / dim),
+        component_type: Valid(json::accessor::GenericComponentType(
+            json::accessor::ComponentType::F32,
+        )),
+        extensions: Default::default(),
+        extras: Default::default(),
+        type_: Valid(type_),
+        min,
+        max,
+        name: None,
+        normalized: false,
+        sparse: None,
+    })
+}
+
+/// The boomerang's mesh: one triangle list in a matt wood material.
+fn push_mesh(
+    root: &mut json::Root,
+    name: &str,
+    positions: json::Index<json::Accessor>,
+    normals: json::Index<json::Accessor>,
+    colours: json::Index<json::Accessor>,
+) -> json::Index<json::Mesh> {
     let material = root.push(json::Material {
         double_sided: true,
         name: Some("wood".into()),
@@ -398,10 +463,10 @@ pub fn glb(b: &Boomerang, t: &Track) -> Result<Vec<u8>, String> {
         },
         ..Default::default()
     });
-    let mesh_index = root.push(json::Mesh {
+    root.push(json::Mesh {
         extensions: Default::default(),
         extras: Default::default(),
-        name: Some(b.name.clone()),
+        name: Some(name.to_string()),
         primitives: vec![json::mesh::Primitive {
             attributes: [
                 (Valid(json::mesh::Semantic::Positions), positions),
@@ -418,19 +483,17 @@ pub fn glb(b: &Boomerang, t: &Track) -> Result<Vec<u8>, String> {
             targets: None,
         }],
         weights: None,
-    });
-    let body = root.push(json::Node {
-        mesh: Some(mesh_index),
-        name: Some(format!("{} ({})", b.name, t.name)),
-        ..Default::default()
-    });
-    let half = std::f32::consts::FRAC_1_SQRT_2;
-    let world = root.push(json::Node {
-        children: Some(vec![body]),
-        name: Some("world (z up)".into()),
-        rotation: Some(json::scene::UnitQuaternion([-half, 0.0, 0.0, half])),
-        ..Default::default()
-    });
+    })
+}
+
+/// The flight's animation of `body`: translation and rotation, linear between the
+/// keyframes at `input`'s times.
+fn push_animation(
+    root: &mut json::Root,
+    body: json::Index<json::Node>,
+    input: json::Index<json::Accessor>,
+    [translation, rotation]: [json::Index<json::Accessor>; 2],
+) {
     let sampler = |output| json::animation::Sampler {
         extensions: Default::default(),
         extras: Default::default(),
@@ -459,23 +522,4 @@ pub fn glb(b: &Boomerang, t: &Track) -> Result<Vec<u8>, String> {
         name: Some("flight".into()),
         samplers: vec![sampler(translation), sampler(rotation)],
     });
-    let scene = root.push(json::Scene {
-        extensions: Default::default(),
-        extras: Default::default(),
-        name: Some("flight".into()),
-        nodes: vec![world],
-    });
-    root.scene = Some(scene);
-    root.asset.generator = Some(format!("boomerang {}", env!("CARGO_PKG_VERSION")));
-    let json_string = json::serialize::to_string(&root).map_err(|e| e.to_string())?;
-    let glb = gltf::binary::Glb {
-        header: gltf::binary::Header {
-            magic: *b"glTF",
-            version: 2,
-            length: 0, // to_writer computes it
-        },
-        bin: Some(std::borrow::Cow::Owned(bin)),
-        json: std::borrow::Cow::Owned(json_string.into_bytes()),
-    };
-    glb.to_vec().map_err(|e| e.to_string())
 }
