@@ -408,86 +408,45 @@ pub fn fly_compiled(
 ) -> Result<Flight, SimError> {
     let _warm = crate::aero::inflow::WarmScope::open();
     let l = physical_launch(model, launch);
-    let h = opts.dt_s;
-    let start = l.position_m;
-    let gravity = Vector3::new(0.0, 0.0, -env.gravity_m_s2);
-    let mut evals: u64 = 1;
+    let (h, mut evals) = (opts.dt_s, 1u64);
     // State at step start. In accurate mode `s.vel_m_s` is the full-step velocity estimate
     // and Rapier holds the half-step one.
     let (mut rw, mut s, mut inflow, e0) = start_flight(model, b, &l, env, opts)?;
-
-    let mut rows = vec![row(model, 0.0, &s, env, &start, None, false)];
-    let mut clock = OutputClock::new(l.output_interval_for(true));
-    let mut extremes = StepExtremes::default();
+    let mut rec = Recorder::new(model, env, &l, &s);
     let mut impact = Impact::default();
-    let mut was_in_contact = false;
-    let mut rest_since: Option<f64> = None;
-    let mut step: u64 = 0;
-    let mut step_end_t: Option<f64> = None;
-    let mut in_free_flight = false;
-    let mut handed_over = false;
+    let (mut rest_since, mut step_end_t): (Option<f64>, Option<f64>) = (None, None);
+    let (mut step, mut was_in_contact, mut in_free_flight, mut handed_over) =
+        (0u64, false, false, false);
     let stop;
     loop {
-        let t = step as f64 * h;
+        let (t, t1) = (step as f64 * h, (step + 1) as f64 * h);
         let s_before = s;
         // Wrench at the step start (the first RK4 stage).
-        let e1 = if step == 0 {
-            e0
-        } else {
-            evals += 1;
-            aero_eval(model, &s, env, None, Some(&inflow))
+        let e1 = match step {
+            0 => e0,
+            _ => eval_counted(&mut evals, model, &s, env, &inflow),
         };
         check_loads(t, env, &e1.wrench)?;
-        let acc = s.attitude.transform_vector(&e1.wrench.force_n) / model.mass_kg + gravity;
+        let acc = s.attitude.transform_vector(&e1.wrench.force_n) / model.mass_kg
+            + Vector3::new(0.0, 0.0, -env.gravity_m_s2);
         // Free flight by RK4 until a step would end within CONTACT_SHAPES_MARGIN_M of the
         // ground; from that step on (a step or two before the first contact) Rapier's
         // leapfrog steps the body, so its second-order error acts over those steps only.
         let candidate = (opts.free_flight_rk4 && !handed_over)
             .then(|| free_flight_rk4(model, env, &s, &inflow, &e1, h, &mut evals))
-            .filter(|(s1, _)| {
-                model.lowest_point(&s1.pos_m, &s1.attitude).z > CONTACT_SHAPES_MARGIN_M
-            });
-        if opts.free_flight_rk4 && candidate.is_none() {
-            handed_over = true;
-        }
+            .filter(|(s1, _)| clear_of_ground(model, s1));
+        handed_over |= opts.free_flight_rk4 && candidate.is_none();
         if let Some((s1, inflow1)) = candidate {
-            // Nothing can touch within this step: Rapier's body takes the RK4 result (its
-            // own step would only move it).
-            (s, inflow) = (s1, inflow1);
-            check_finite(t + h, "the position", &s.pos_m)?;
-            check_omega(t + h, env, &s.omega_body_rad_s)?;
-            rw.place(&s);
-            in_free_flight = true;
+            // Nothing can touch within the step: Rapier's body takes RK4's result.
+            (s, inflow, in_free_flight) = (s1, inflow1, true);
             step += 1;
-            let t1 = step as f64 * h;
-            extremes.see(&s.pos_m.into(), &start);
-            extremes.see_nutation(nutation_rad(model, &s.omega_body_rad_s).to_degrees());
-            if clock.step_due(t1, h) {
-                let r = row(model, t1, &s, env, &start, rows.last(), false);
-                rows.push(r);
-            }
-            if t1 >= l.t_max_s - 0.5 * h {
+            if rec.free_step(&mut rw, &s, t1, h)? >= l.t_max_s - 0.5 * h {
                 stop = StopReason::TimeLimit;
                 break;
             }
             continue;
         }
-        if in_free_flight {
-            // Back to Rapier's leapfrog: it holds the velocity half a step behind.
-            in_free_flight = false;
-            let rb = &mut rw.world.bodies[rw.body];
-            rb.set_linvel(to_glam(&(s.vel_m_s - 0.5 * h * acc)), true);
-        }
-        let angvel_set = rw.apply_wrench(model, env, opts, &s, &e1.wrench, &inflow);
-        rw.set_contact_shapes(
-            !opts.cull_contact_shapes
-                || impact.first_contact_t_s.is_some()
-                || near_ground(model, &s, h),
-        );
-        let linvel_expected = from_glam(&rw.world.bodies[rw.body].linvel()) + acc * h;
-        rw.world.step();
         step += 1;
-        let t1 = step as f64 * h;
         let mut rotation = Rotation {
             model,
             env,
@@ -499,20 +458,25 @@ pub fn fly_compiled(
             h,
             evals: &mut evals,
         };
-        let (linvel, omega_after_impulse) = rw.advance_rotation(&mut rotation, t1, angvel_set)?;
+        let (linvel, linvel_expected, omega_after_impulse) =
+            rw.step_from(&mut rotation, opts, &mut in_free_flight, &impact, t1)?;
 
         // In contact = a contact impulse acted in this step (the velocity is not the free
         // kick). Rapier's narrow-phase pairs alone would say so up to its prediction
         // distance (2 cm) before touching.
         let contact = (linvel - linvel_expected).norm() > 1e-9 * (1.0 + linvel.norm());
         let touched = touchdown(&mut impact, model, &s, &s_before, &acc, (t, h), contact);
-        extremes.see(&s.pos_m.into(), &start);
-        if impact.first_contact_t_s.is_none() {
-            extremes.see_nutation(nutation_rad(model, &s.omega_body_rad_s).to_degrees());
-        }
+        let motion = StepMotion {
+            s: &s,
+            s_before: &s_before,
+            linvel: &linvel,
+            linvel_expected: &linvel_expected,
+            omega_after_impulse: &omega_after_impulse,
+            h,
+        };
+        rec.see(&s, impact.first_contact_t_s.is_none());
         if let Some((t_land, s_land)) = touched {
-            let r = row(model, t_land, &s_land, env, &start, rows.last(), true);
-            rows.push(r);
+            rec.push(t_land, &s_land, true);
             if opts.after_landing_s == 0.0 {
                 stop = StopReason::Landed;
                 s = s_land;
@@ -520,52 +484,129 @@ pub fn fly_compiled(
                 break;
             }
         }
-        book_contact(
-            &mut impact,
-            model,
-            env,
-            &StepMotion {
-                s: &s,
-                s_before: &s_before,
-                linvel: &linvel,
-                linvel_expected: &linvel_expected,
-                omega_after_impulse: &omega_after_impulse,
-                h,
-            },
-            contact,
-            was_in_contact,
-        );
+        book_contact(&mut impact, model, env, &motion, contact, was_in_contact);
         was_in_contact = contact;
 
-        if clock.step_due(t1, h) {
-            let r = row(model, t1, &s, env, &start, rows.last(), contact);
-            rows.push(r);
-        }
-        if let Some(why) = after_landing(&mut impact, &mut rest_since, &s, t1, opts) {
+        rec.row_if_due(t1, h, &s, contact);
+        let time_limit = (t1 >= l.t_max_s - 0.5 * h).then_some(StopReason::TimeLimit);
+        if let Some(why) = after_landing(&mut impact, &mut rest_since, &s, t1, opts).or(time_limit)
+        {
             stop = why;
             break;
         }
-        if t1 >= l.t_max_s - 0.5 * h {
-            stop = StopReason::TimeLimit;
-            break;
+    }
+    rec.end_at(step_end_t.unwrap_or(step as f64 * h), &s, was_in_contact);
+    impact.steps = step;
+    Ok(rec.flight(opts, stop, evals, impact))
+}
+
+/// The loads at a step's start, counted as one more evaluation.
+fn eval_counted(
+    evals: &mut u64,
+    model: &RigidBoomerang,
+    s: &BodyState,
+    env: &Environment,
+    inflow: &InflowState,
+) -> AeroEval {
+    *evals += 1;
+    aero_eval(model, s, env, None, Some(inflow))
+}
+
+/// Whether a state is far enough from the ground for RK4's free flight (no contact shape
+/// can touch within the step).
+fn clear_of_ground(model: &RigidBoomerang, s: &BodyState) -> bool {
+    model.lowest_point(&s.pos_m, &s.attitude).z > CONTACT_SHAPES_MARGIN_M
+}
+
+/// What a Rapier flight records as it steps: its rows (on the output clock) and extremes.
+struct Recorder<'a> {
+    model: &'a RigidBoomerang,
+    env: &'a Environment,
+    start: [f64; 3],
+    rows: Vec<crate::flight::Row>,
+    clock: OutputClock,
+    extremes: StepExtremes,
+}
+
+impl<'a> Recorder<'a> {
+    fn new(model: &'a RigidBoomerang, env: &'a Environment, l: &Launch, s0: &BodyState) -> Self {
+        let start = l.position_m;
+        Recorder {
+            model,
+            env,
+            start,
+            rows: vec![row(model, 0.0, s0, env, &start, None, false)],
+            clock: OutputClock::new(l.output_interval_for(true)),
+            extremes: StepExtremes::default(),
         }
     }
-    let t_end = step_end_t.unwrap_or(step as f64 * h);
-    if rows.last().map(|r| r.t_s) != Some(t_end) {
-        let r = row(model, t_end, &s, env, &start, rows.last(), was_in_contact);
-        rows.push(r);
+
+    /// The flight recorded.
+    fn flight(self, opts: &RapierOptions, stop: StopReason, evals: u64, impact: Impact) -> Flight {
+        Flight {
+            model: flight_name(opts).into(),
+            rows: self.rows,
+            stop,
+            rhs_evals_total: evals,
+            start_m: self.start,
+            impact: Some(impact),
+            step_extremes: self.extremes,
+            landing_rule: Default::default(),
+        }
     }
-    impact.steps = step;
-    Ok(Flight {
-        model: flight_name(opts).into(),
-        rows,
-        stop,
-        rhs_evals_total: evals,
-        start_m: start,
-        impact: Some(impact),
-        step_extremes: extremes,
-        landing_rule: Default::default(),
-    })
+
+    /// The state's height and range, and with `nutation` its nutation, into the extremes.
+    fn see(&mut self, s: &BodyState, nutation: bool) {
+        self.extremes.see(&s.pos_m.into(), &self.start);
+        if nutation {
+            let n = nutation_rad(self.model, &s.omega_body_rad_s);
+            self.extremes.see_nutation(n.to_degrees());
+        }
+    }
+
+    fn push(&mut self, t_s: f64, s: &BodyState, contact: bool) {
+        let r = row(
+            self.model,
+            t_s,
+            s,
+            self.env,
+            &self.start,
+            self.rows.last(),
+            contact,
+        );
+        self.rows.push(r);
+    }
+
+    /// A step of RK4's free flight ending at `t1`: checked, handed to Rapier's body and
+    /// recorded. Returns `t1`.
+    fn free_step(
+        &mut self,
+        rw: &mut RapierWorld,
+        s: &BodyState,
+        t1: f64,
+        h: f64,
+    ) -> Result<f64, SimError> {
+        check_finite(t1, "the position", &s.pos_m)?;
+        check_omega(t1, self.env, &s.omega_body_rad_s)?;
+        rw.place(s);
+        self.see(s, true);
+        self.row_if_due(t1, h, s, false);
+        Ok(t1)
+    }
+
+    /// The last row at `t_end`, unless the clock already wrote it.
+    fn end_at(&mut self, t_end: f64, s: &BodyState, contact: bool) {
+        if self.rows.last().map(|r| r.t_s) != Some(t_end) {
+            self.push(t_end, s, contact);
+        }
+    }
+
+    /// A row at the step's end `t1` if the output clock is due.
+    fn row_if_due(&mut self, t1: f64, h: f64, s: &BodyState, contact: bool) {
+        if self.clock.step_due(t1, h) {
+            self.push(t1, s, contact);
+        }
+    }
 }
 
 fn flight_name(opts: &RapierOptions) -> &'static str {
@@ -859,6 +900,36 @@ impl RapierWorld {
             }
             GyroMode::Native => None,
         }
+    }
+
+    /// One step of Rapier's from `st.s` under the step-start wrench `st.e1` (Rapier's
+    /// velocity first put half a step behind if the step before was RK4's free flight),
+    /// then the rotation. Returns Rapier's linear velocity, the one expected without a
+    /// contact (the free kick), and the angular velocity after any contact impulse.
+    fn step_from(
+        &mut self,
+        st: &mut Rotation,
+        opts: &RapierOptions,
+        in_free_flight: &mut bool,
+        impact: &Impact,
+        t1: f64,
+    ) -> Result<(Vector3<f64>, Vector3<f64>, Vector3<f64>), SimError> {
+        let (model, env, h, acc) = (st.model, st.env, st.h, *st.acc);
+        let from_free_flight = std::mem::take(in_free_flight);
+        let touched_before = impact.first_contact_t_s.is_some();
+        if from_free_flight {
+            // Back to Rapier's leapfrog: it holds the velocity half a step behind.
+            let rb = &mut self.world.bodies[self.body];
+            rb.set_linvel(to_glam(&(st.s.vel_m_s - 0.5 * h * acc)), true);
+        }
+        let angvel_set = self.apply_wrench(model, env, opts, st.s, &st.e1.wrench, st.inflow);
+        self.set_contact_shapes(
+            !opts.cull_contact_shapes || touched_before || near_ground(model, st.s, h),
+        );
+        let linvel_expected = from_glam(&self.world.bodies[self.body].linvel()) + acc * h;
+        self.world.step();
+        let (linvel, omega_after_impulse) = self.advance_rotation(st, t1, angvel_set)?;
+        Ok((linvel, linvel_expected, omega_after_impulse))
     }
 
     /// After Rapier's step: the pose from Rapier and, in accurate mode, the rotation by
