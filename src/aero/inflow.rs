@@ -489,9 +489,11 @@ pub struct LoadsWithDerivatives {
 
 /// [`solve_quasi_steady`] for loads that come with their derivatives in the inflow
 /// (`loads_at(state, want_derivatives)`; the tables' phase average differentiates the
-/// kernel at its nodes): Newton's method with that Jacobian, which converges in two or
-/// three evaluations where Broyden's updates converge linearly. The same stop, so the two
-/// agree to it; where Newton does not converge, Broyden's solve from the cold start.
+/// kernel at its nodes): Newton's method started with that Jacobian, which Broyden's
+/// updates then carry (derivatives cost a second kernel evaluation per node; on the
+/// tables a balance takes one average with them and about five without, where Broyden
+/// from a neighbour's Jacobian took 8.75). The same stop, so the two agree to it; where
+/// Newton does not converge, Broyden's solve from the cold start.
 pub fn solve_quasi_steady_with_derivatives(
     model: InflowModel,
     disk: &Disk,
@@ -602,7 +604,7 @@ fn newton(
 /// The reduction per step below which [`newton`] keeps Broyden's Jacobian.
 const FAST: f64 = 0.1;
 
-/// Bound on [`newton`]'s iterations (it needs two or three from a neighbour's balance).
+/// Bound on [`newton`]'s iterations (about five from a neighbour's balance on the tables).
 const MAX_NEWTON: usize = 12;
 
 /// ∂residual/∂unknowns at `x` (state `s`, loads `l`, residual `r`): each unknown moved by

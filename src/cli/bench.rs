@@ -118,7 +118,7 @@ fn tables_goal(
         1e3 * computed_s,
         verdict(computed_s),
         if computed_s > GOAL_S {
-            " (the inflow balance is solved by Newton–Broyden at each of the 48 mesh points around a numerical phase average)"
+            " (at each of the 48 mesh points the inflow balance takes several phase averages, one with its derivatives for Newton, each a Gauss–Legendre sum over every element's revolution)"
         } else {
             ""
         },
