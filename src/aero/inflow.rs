@@ -503,10 +503,7 @@ pub fn solve_quasi_steady_with_derivatives(
     if model == InflowModel::None {
         return Ok(InflowState::default());
     }
-    let warm = WARM.with(|w| match &*w.borrow() {
-        Some(Some(x)) if x.model == model => Some(*x),
-        _ => None,
-    });
+    let warm = warm_start(model);
     let found = match newton(model, disk, rho_kg_m3, &mut loads_at, warm) {
         Some(x) => Ok(x),
         None => balance(
@@ -517,13 +514,7 @@ pub fn solve_quasi_steady_with_derivatives(
             None,
         ),
     };
-    WARM.with(|w| {
-        let mut w = w.borrow_mut();
-        if let (Some(slot), Ok(x)) = (w.as_mut(), &found) {
-            *slot = Some(*x);
-        }
-    });
-    found.map(|x| expand(model, disk, &x.unknowns))
+    remembered(model, disk, found)
 }
 
 /// Newton iterations on the unknowns, the Jacobian of the residual from the loads' own
@@ -653,10 +644,7 @@ fn solve_in(
     if model == InflowModel::None {
         return Ok(InflowState::default());
     }
-    let warm = WARM.with(|w| match &*w.borrow() {
-        Some(Some(x)) if x.model == model => Some(*x),
-        _ => None,
-    });
+    let warm = warm_start(model);
     let found = match warm.map(|x| balance(model, disk, rho_kg_m3, &mut loads_at, Some(x))) {
         Some(Ok(x)) => Ok(x),
         _ => balance(model, disk, rho_kg_m3, &mut loads_at, None),
@@ -665,6 +653,24 @@ fn solve_in(
         true => bracketed(model, disk, rho_kg_m3, &mut loads_at).ok_or(e),
         false => Err(e),
     });
+    remembered(model, disk, found)
+}
+
+/// Inside a [`WarmScope`], the last balance found on this thread for `model`.
+fn warm_start(model: InflowModel) -> Option<Balance> {
+    WARM.with(|w| match &*w.borrow() {
+        Some(Some(x)) if x.model == model => Some(*x),
+        _ => None,
+    })
+}
+
+/// A solve's result, kept for the next warm start (inside a [`WarmScope`]) and expanded
+/// to the state it stands for.
+fn remembered(
+    model: InflowModel,
+    disk: &Disk,
+    found: Result<Balance, InflowNotConverged>,
+) -> Result<InflowState, InflowNotConverged> {
     WARM.with(|w| {
         let mut w = w.borrow_mut();
         if let (Some(slot), Ok(x)) = (w.as_mut(), &found) {

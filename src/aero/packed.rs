@@ -463,45 +463,26 @@ impl ElementAtFour {
         let w = omega_body_rad_s.map(f64x4::splat);
         let upstream = conditions.reversed_load == ReversedLoad::Upstream;
         let side = |u_c: f64x4| u_c.simd_lt(f64x4::ZERO);
-        let b = &self.block;
-        match self.polar {
-            None => block_loads(
-                b,
-                vel_air_body_m_s,
-                &w,
-                rho_kg_m3,
-                upstream,
-                inflow,
-                side,
-                |b, rev, u_c, u_n, _| {
-                    let (cl, cd) = hess_coefficients(b, rev, u_c, u_n);
-                    (cl, cd, f64x4::ZERO)
-                },
-            ),
-            Some(t) => {
-                let reynolds_per_speed = conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S;
-                block_loads(
-                    b,
-                    vel_air_body_m_s,
-                    &w,
-                    rho_kg_m3,
-                    upstream,
-                    inflow,
-                    side,
-                    |b, _, u_c, u_n, q| {
-                        polar_coefficients(
-                            b,
-                            &[Some(t); 4],
-                            profiles,
-                            reynolds_per_speed,
-                            u_c,
-                            u_n,
-                            q,
-                        )
-                    },
-                )
+        let reynolds_per_speed = conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S;
+        let coefficients = |b: &ElementLanes, rev, u_c, u_n, q| match self.polar {
+            None => {
+                let (cl, cd) = hess_coefficients(b, rev, u_c, u_n);
+                (cl, cd, f64x4::ZERO)
             }
-        }
+            Some(t) => {
+                polar_coefficients(b, &[Some(t); 4], profiles, reynolds_per_speed, u_c, u_n, q)
+            }
+        };
+        block_loads(
+            &self.block,
+            vel_air_body_m_s,
+            &w,
+            rho_kg_m3,
+            upstream,
+            inflow,
+            side,
+            coefficients,
+        )
     }
 }
 
