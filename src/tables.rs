@@ -563,7 +563,7 @@ fn integrate_four(
         for (k, &(p, s)) in chunk.iter().enumerate() {
             (phase[k], weight[k]) = (p, s);
         }
-        let (sin_p, cos_p) = f64x4::new(phase).sin_cos();
+        let (sin_p, cos_p) = crate::aero::lane_trig::sin_cos(f64x4::new(phase));
         let s = f64x4::new(weight);
         // Frame → body is a rotation by −φ1 about ζ; so is the inflow's gradient.
         let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);

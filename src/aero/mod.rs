@@ -8,6 +8,7 @@
 pub mod flow;
 pub mod inflow;
 pub mod kernel;
+pub mod lane_trig;
 pub mod packed;
 
 pub use inflow::{InflowField, InflowModel, ReversedLoad};
