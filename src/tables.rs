@@ -94,10 +94,11 @@ pub struct Quadrature {
 }
 
 impl Quadrature {
-    /// Measured on the shipped boomerangs over α −5…80°, Ω 0.3…6: within 1e-10 of `FINE`
-    /// (tests/smoothed.rs holds it to 1e-9); `boomerang bench` prints its cost.
+    /// Measured on hess-6402, tri-110 and classic-110 over α −5…80°, Ω 0.3…6, with no
+    /// inflow and three inflow states: within 5e-11 of `FINE` (pieces of 1.6 rad: 4.2e-10;
+    /// tests/smoothed.rs holds it to 1e-9); `boomerang bench` prints its cost.
     pub const DEFAULT: Quadrature = Quadrature {
-        max_piece_rad: 1.6,
+        max_piece_rad: 1.0,
         grade_start: 1.0,
         grade_ratio: 4.0,
         narrow_piece_rad: 0.3,
@@ -334,8 +335,8 @@ struct Sums<'a> {
 const NORMAL_FLOW_STEP: f64 = 1e-7;
 
 /// The cut points in φ ∈ [0, 2π] of one element: where a coefficient has a kink
-/// (α* = κ − α0 for each kink κ of either profile) and flow reversal (u_c = 0), with graded
-/// cuts toward the reversals. Spurious extra cuts are harmless.
+/// (α* = κ − α0 for each kink κ of a profile, on that profile's side of flow reversal) and
+/// flow reversal (u_c = 0), with graded cuts toward the reversals.
 fn element_cuts(
     el: &BladeElement,
     profiles: &[Profile],
@@ -394,29 +395,30 @@ fn element_cuts(
             }
         }
     }
+    // A profile is read at the angle atan2(−u_n, own·u_c) (own = −1 for the reversed
+    // profile): a polar over the whole circle, a Hess profile on its own side of reversal
+    // only. Its kink at θ = κ − α0 is where that angle is θ: on the line u_n = −t·own·u_c
+    // (t = tan θ, a sinusoid's roots) with own·u_c of cos θ's sign. Only those are cut.
+    let polar = profiles[el.profile].is_polar();
     for (k, kappa) in kinks.iter().enumerate() {
-        let twist = if k < n_normal {
-            el.zero_lift_rad
+        let normal_profile = k < n_normal;
+        if polar && !normal_profile {
+            continue; // a polar covers reversed flow itself
+        }
+        let (twist, own) = if normal_profile {
+            (el.zero_lift_rad, 1.0)
         } else {
-            el.reversed_zero_lift_rad
+            (el.reversed_zero_lift_rad, -1.0)
         };
-        let t = (kappa - twist).tan();
-        if t != 0.0 && t.is_finite() {
-            if constant_normal {
-                let m = (u_n0 / t).abs();
-                for uc in [m, -m] {
-                    if let Some(rs) = roots(uc) {
-                        cuts.extend_from_slice(&rs);
-                    }
-                }
-            } else {
-                // u_n = ∓t u_c on either side: each a sinusoid.
-                for k in [t, -t] {
-                    if let Some(rs) = normal.plus(chordwise, k).roots() {
-                        cuts.extend_from_slice(&rs);
-                    }
-                }
-            }
+        let theta = kappa - twist;
+        let (t, cos_theta) = (theta.tan(), theta.cos());
+        // θ = ±90° is the reversal itself (cut above); a Hess profile never reads |θ| > 90°.
+        if !t.is_finite() || (!polar && cos_theta <= 0.0) {
+            continue;
+        }
+        if let Some(rs) = normal.plus(chordwise, own * t).roots() {
+            let reached = |r: &f64| own * chordwise.at(*r) * cos_theta > 0.0;
+            cuts.extend(rs.into_iter().filter(reached));
         }
     }
     cuts.sort_by(f64::total_cmp);
