@@ -10,6 +10,9 @@
 //! check every bit over the phases' range and beyond); the overflow branch `wide` keeps
 //! for |x| ≥ 2⁵⁵ is outside this domain.
 
+// The constants as `wide` and Cephes print them (they round to the same f64s).
+#![allow(clippy::excessive_precision)]
+
 use wide::bytemuck::cast;
 use wide::{f64x4, u64x4};
 
