@@ -10,7 +10,8 @@ use boomerang::ode::Tolerance;
 use boomerang::smoothed::{CoefficientSource, SmoothedModel};
 use boomerang::spline::DoublyCubicSpline;
 use boomerang::tables::{
-    phase_average, phase_average_brute, phase_average_with, AeroTables, Quadrature,
+    phase_average, phase_average_brute, phase_average_in, phase_average_with, AeroTables,
+    Quadrature,
 };
 use boomerang::vassberg::{cl_bar, cm_bar};
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -165,6 +166,36 @@ fn default_phase_quadrature_has_converged() {
         }
         assert!(worst < 1e-9, "default vs fine quadrature: {worst:e}");
     }
+}
+
+/// With an inflow, whose fore–aft gradient makes the normal flow a sinusoid in the phase
+/// (the kinks then lie on sinusoids' roots, one profile's side each): the default pieces
+/// against `FINE`. Measured worst 5.0e-11 on hess-6402 over a wider grid; pieces of 1.6
+/// rad fail here at 2.6e-10.
+#[test]
+fn default_phase_quadrature_has_converged_with_inflow() {
+    let b = shipped("hess-6402.toml");
+    let mut worst = 0.0f64;
+    for state in [[0.02, 0.03, 0.01], [0.05, 0.02, 0.05], [0.01, -0.03, 0.02]] {
+        let inflow = boomerang::aero::inflow::InflowState::from_array(state);
+        for alpha_deg in [-5.0, 0.0, 2.0, 10.0, 45.0] {
+            for spin in [0.3, 1.0, 2.0, 4.0] {
+                let at = |q: &Quadrature| {
+                    let a = f64::to_radians(alpha_deg);
+                    let load = boomerang::aero::ReversedLoad::Upstream;
+                    phase_average_in(&b.aero, b.radius_m, 1.0, spin, a, q, load, Some(&inflow))
+                };
+                let (d, f) = (at(&Quadrature::DEFAULT), at(&Quadrature::FINE));
+                for k in 0..6 {
+                    worst = worst.max((d[k] - f[k]).abs());
+                }
+            }
+        }
+    }
+    assert!(
+        worst < 1e-10,
+        "default vs fine quadrature with inflow: {worst:e}"
+    );
 }
 
 #[test]
