@@ -94,9 +94,10 @@ pub struct Quadrature {
 }
 
 impl Quadrature {
-    /// Measured on hess-6402, tri-110 and classic-110 over α −5…80°, Ω 0.3…6, with no
-    /// inflow and three inflow states: within 5e-11 of `FINE` (pieces of 1.6 rad: 4.2e-10;
-    /// tests/smoothed.rs holds it to 1e-9); `boomerang bench` prints its cost.
+    /// Measured on five shipped Hess-profile boomerangs over α −5…80°, Ω 0.3…6, with no
+    /// inflow and three inflow states: within 9.4e-11 of `FINE` (5.0e-11 on hess-6402;
+    /// pieces of 1.6 rad: 4.2e-10). tests/smoothed.rs holds it to 1e-9 without inflow,
+    /// 1e-10 with; `boomerang bench` prints its cost.
     pub const DEFAULT: Quadrature = Quadrature {
         max_piece_rad: 1.0,
         grade_start: 1.0,
