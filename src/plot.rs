@@ -587,14 +587,17 @@ fn time_labels(
     placed
 }
 
+/// A plotters chart on two f64 axes.
+type Chart2d<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
 /// Each second's label beside its dot on `s` in the plane of axes (a, b), where
 /// [`time_labels`] places them.
 fn draw_time_labels<DB: DrawingBackend>(
-    chart: &mut ChartContext<
-        '_,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+    chart: &mut Chart2d<'_, DB>,
     s: &Path3,
     (a, b): (usize, usize),
     marks: &[(usize, u32)],
@@ -805,11 +808,7 @@ fn cell_edges(xs: &[f64]) -> Vec<f64> {
 /// The heat map's cells: each filled with its colour (grey where the run failed) and
 /// labelled with its value (white on `dark` cells) and its note.
 fn draw_cells<DB: DrawingBackend>(
-    chart: &mut ChartContext<
-        '_,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+    chart: &mut Chart2d<'_, DB>,
     h: &Heatmap,
     edges: &[f64],
     colour: &dyn Fn(f64) -> RGBColor,

@@ -550,12 +550,12 @@ fn newton(
     let (s, l, mut r) = evaluate(&x, true);
     let f0 = f0.unwrap_or_else(|| forcing(disk, &l.loads, rho_kg_m3));
     let (speed, h) = speed_and_step(disk, x[0]);
-    let scale = speed * speed + f0.norm() + 1e-300;
+    let stop = balance_stop(speed, &f0);
     let mut jacobian = residual_jacobian(model, disk, rho_kg_m3, &x, &s, &l, &r, h, n)?;
     let mut want = false;
     for _ in 0..MAX_NEWTON {
         let rn = norm(&r);
-        if rn <= 1e-13 * scale {
+        if rn <= stop {
             return Some(Balance {
                 model,
                 unknowns: x,
@@ -743,6 +743,12 @@ fn speed_and_step(disk: &Disk, v0: f64) -> (f64, f64) {
     (speed, 1e-7 * (speed + 1e-3))
 }
 
+/// The residual at which a balance stops: 1e-13 of the flow's scale (speed² and the
+/// forcing). Broyden's and Newton's solves share it, so their balances agree to it.
+fn balance_stop(speed: f64, forcing: &Vector3<f64>) -> f64 {
+    1e-13 * (speed * speed + forcing.norm() + 1e-300)
+}
+
 /// Bounds on a balance's Newton iterations and load evaluations.
 const MAX_ITERATIONS: usize = 60;
 const MAX_EVALUATIONS: usize = 150;
@@ -780,14 +786,14 @@ fn balance(
         }
     };
     let (speed, h) = speed_and_step(disk, v0);
-    let scale = speed * speed + f0.norm() + 1e-300;
+    let stop = balance_stop(speed, &f0);
     if warm.is_none() {
         fd_jacobian(&mut jac, &x, &r, h, n, &mut |x| res(x).0);
     }
     let norm = |r: &Vector3<f64>| r.rows(0, n).norm();
     for it in 0..MAX_ITERATIONS {
         let rn = norm(&r);
-        if rn <= 1e-13 * scale {
+        if rn <= stop {
             return Ok(Balance {
                 model,
                 unknowns: x,
