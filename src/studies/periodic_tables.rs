@@ -52,6 +52,7 @@ fn point(
     b: &RigidBoomerang,
     env: &Environment,
     c: &Condition,
+    hold: Hold,
     guess: Option<&Floquet>,
 ) -> (PeriodicPoint, Option<Floquet>) {
     let mut out = PeriodicPoint {
@@ -67,7 +68,7 @@ fn point(
         out.reason = Some("a stop was requested (Ctrl-C)".into());
         return (out, None);
     }
-    match stability::analyse_from(b, env, c, HOLD, guess) {
+    match stability::analyse_from(b, env, c, hold, guess) {
         Ok(f) => {
             out.coeffs = stability::periodic_mean_coefficients(b, env, &f);
             out.wobble_deg = f.periodic_wobble_deg;
@@ -90,6 +91,17 @@ pub fn survey(
     env: &Environment,
     ordinary: &AeroTables,
 ) -> Vec<PeriodicPoint> {
+    survey_under(rigid, env, ordinary, HOLD)
+}
+
+/// [`survey`] under `hold` (the tables' is [`HOLD`]; the body-axis hold is the frame-rate
+/// theory's, which tests compare with).
+pub fn survey_under(
+    rigid: &RigidBoomerang,
+    env: &Environment,
+    ordinary: &AeroTables,
+    hold: Hold,
+) -> Vec<PeriodicPoint> {
     use rayon::prelude::*;
     let rows: Vec<Vec<PeriodicPoint>> = ordinary
         .alpha_rad
@@ -106,7 +118,7 @@ pub fn survey(
                         alpha_rad,
                         reduced_spin,
                     };
-                    let (p, f) = point(rigid, env, &c, guess.as_ref());
+                    let (p, f) = point(rigid, env, &c, hold, guess.as_ref());
                     if f.is_some() {
                         guess = f;
                     }
@@ -311,6 +323,81 @@ mod tests {
         (vs_hess, vs_rated)
     }
 
+    /// A symmetric top (I1 = I2, spin moment `i3_kg_m2`) in steady precession at incidence
+    /// `alpha_b_rad` to its axis, no inflow: the frame rates x = (p̂, q̂) its own mean torque
+    /// gives and Hess's coefficients at them, in the axis's frame. For I1 = I2 the balance
+    /// is exact: L = I1 ω⊥ + I3 ω3 e3 is steady in the frame turning at ω⊥, so
+    /// T⊥ = ω⊥ × L = I3 ω3 ω⊥ × e3 (the relation `precession_rates` solves, linearised
+    /// about each iterate here). A second route to the periodic tables, by the phase average.
+    fn steady_top(
+        b: &Boomerang,
+        i3_kg_m2: f64,
+        alpha_b_rad: f64,
+        reduced: f64,
+    ) -> ([f64; 2], Coeffs) {
+        use crate::smoothed::phase_average::{Balanced, MeshPoint, Quadrature, Rotor};
+        let rotor = Rotor::of(b);
+        let at = MeshPoint {
+            reduced_spin: reduced,
+            alpha_rad: alpha_b_rad,
+        };
+        let balanced = |rate_hat| Balanced {
+            quadrature: Quadrature::for_profiles(&b.aero.profiles),
+            settings: AeroSettings::PLAIN,
+            rate_hat,
+        };
+        let g = crate::RHO_AIR_KG_M3 * b.radius_m.powi(5) / (i3_kg_m2 * reduced);
+        let mut x = [0.0; 2];
+        for _ in 0..30 {
+            let c = balanced(x).at(&rotor, at).unwrap().0;
+            let [dp, dq] = balanced(x).rate_derivatives(&rotor, at).unwrap();
+            let about_zero = [0, 1, 2, 3, 4, 5].map(|k| c[k] - dp[k] * x[0] - dq[k] * x[1]);
+            let next = precession_rates(&about_zero, &dp, &dq, g);
+            let step = (next[0] - x[0]).hypot(next[1] - x[1]);
+            x = next;
+            if step < 1e-14 {
+                break;
+            }
+        }
+        (x, balanced(x).at(&rotor, at).unwrap().0)
+    }
+
+    /// The same top held at incidence `alpha_l_rad` to its angular momentum (tilted from
+    /// the axis by (I1/I3) x/Ω) and its coefficients in L's frame (ζ along L, ξ the air's
+    /// direction in L's plane), as the periodic tables hold them.
+    fn top_about_l(
+        b: &Boomerang,
+        inertia: &nalgebra::Vector3<f64>,
+        alpha_l_rad: f64,
+        reduced: f64,
+    ) -> Coeffs {
+        use nalgebra::Vector3;
+        let mut alpha_b = alpha_l_rad;
+        for _ in 0..30 {
+            let (x, c) = steady_top(b, inertia.z, alpha_b, reduced);
+            let zeta =
+                Vector3::new(inertia.x * x[0], inertia.y * x[1], inertia.z * reduced).normalize();
+            // The body moves along −(ξ cos α + ζ sin α) v in either frame.
+            let air = Vector3::new(alpha_b.cos(), 0.0, alpha_b.sin());
+            let alpha_now = air.dot(&zeta).asin();
+            if (alpha_now - alpha_l_rad).abs() < 1e-13 {
+                let xi = (air - zeta * air.dot(&zeta)).normalize();
+                let frame = [xi, zeta.cross(&xi), zeta];
+                let force = Vector3::new(c[0], c[1], c[2]);
+                let torque = Vector3::new(c[3], c[4], c[5]);
+                return [0, 1, 2, 3, 4, 5].map(|k| {
+                    if k < 3 {
+                        force.dot(&frame[k])
+                    } else {
+                        torque.dot(&frame[k - 3])
+                    }
+                });
+            }
+            alpha_b += alpha_l_rad - alpha_now;
+        }
+        panic!("no body-axis incidence gives {alpha_l_rad} rad to L");
+    }
+
     /// In the stiff limit (moments × 1000, × 10 000) the wobble and the frame rates vanish
     /// and the tables tend to Hess's, the difference falling as 1/moments: measured, for
     /// hess-6402 3.7e-2 and 3.9e-3, for tri-blade 5.1e-5 and 5.1e-6 (its floor, 4e-6 at
@@ -331,26 +418,86 @@ mod tests {
         }
     }
 
-    /// A three-armed body (I1 = I2) is a symmetric top: its periodic motion is close to the
-    /// steady precession `smoothed-rates` solves, so its tables are nearer the frame-rate
-    /// tables than Hess's. Not equal: the rest is a fixed fraction of the frame-rate effect
-    /// itself (measured 0.39 of the difference from Hess's at moments × 1, 10 and 100), so
-    /// first order in the precession, as the tilt of L from the body's axis is
-    /// ((I1/I3) q̂/Ω, 0.57° at Ω = 1), which Hess's top, L along its axis, has not. The
-    /// two-armed body's wobble is far from both. Measured: tri-blade 1.9e-2 from the
-    /// frame-rate tables and 4.8e-2 from Hess's; hess-6402 7.9e-2 and 9.9e-2.
+    /// The largest, over the small mesh, of the periodic tables' distance from the steady
+    /// top's (under `hold`, each as a fraction of that top's own distance from Hess's, the
+    /// frame rates' effect): `rigid` the body flown, `b` its blades.
+    fn fraction_from_the_top(b: &Boomerang, rigid: &RigidBoomerang, hold: Hold) -> Vec<f64> {
+        let hess = small_mesh(b);
+        let env = stability::held_environment(AeroSettings::PLAIN);
+        let points = survey_under(rigid, &env, &hess, hold);
+        points
+            .iter()
+            .zip(&hess.values)
+            .map(|(p, h)| {
+                let (alpha, reduced) = (p.alpha_rad, p.reduced_spin);
+                let top = if hold == Hold::BodyAxis {
+                    steady_top(b, rigid.inertia_kg_m2.z, alpha, reduced).1
+                } else {
+                    top_about_l(b, &rigid.inertia_kg_m2, alpha, reduced)
+                };
+                relative(&p.coeffs.expect("a periodic motion"), &top) / relative(&top, h)
+            })
+            .collect()
+    }
+
+    /// A four-armed body (I1 = I2) is a symmetric top in steady precession: its periodic
+    /// tables are the frame-rate tables (the rates solved exactly, and under the tables'
+    /// hold turned into L's frame, tilted (I1/I3) x/Ω from the axis) to within 1 % of the
+    /// frame rates' effect (measured: at most 0.0096 under the body-axis hold, 0.0063 under
+    /// L's; the rest is its 4/rev loads' forced wobble, see the three-armed body). Without
+    /// the turn into L's frame they are 0.7 of the effect apart. The two-armed body's
+    /// wobble is far from its top.
     #[test]
-    fn three_arms_give_nearly_the_frame_rate_tables() {
-        let tri = load("tri-blade.toml");
-        for stiffness in [1.0, 10.0] {
-            let (vs_hess, vs_rated) = differences(&tri, stiffness);
-            println!("tri-blade ×{stiffness}: {vs_hess:.2e} from Hess's, {vs_rated:.2e} from the frame-rate tables");
-            assert!(vs_rated < 2.5e-2 / stiffness);
-            assert!((0.3..0.5).contains(&(vs_rated / vs_hess)));
+    fn four_arms_give_the_frame_rate_tables() {
+        let quad = load("quad-blade.toml");
+        let rigid = RigidBoomerang::new(&quad);
+        assert!((rigid.inertia_kg_m2.x / rigid.inertia_kg_m2.y - 1.0).abs() < 1e-12);
+        for hold in [Hold::BodyAxis, HOLD] {
+            let fractions = fraction_from_the_top(&quad, &rigid, hold);
+            println!("quad-blade {hold}: {fractions:.4?} of the frame rates' effect");
+            assert!(
+                fractions.iter().all(|f| *f < 0.015),
+                "{hold}: {fractions:?}"
+            );
         }
-        let (vs_hess, vs_rated) = differences(&load("hess-6402.toml"), 1.0);
-        println!("hess-6402: {vs_hess:.2e} from Hess's, {vs_rated:.2e} from the frame-rate tables");
-        assert!(vs_rated > 5e-2, "the two-armed body's wobble counts");
+        let hess = load("hess-6402.toml");
+        let fractions = fraction_from_the_top(&hess, &RigidBoomerang::new(&hess), HOLD);
+        println!("hess-6402: {fractions:.3?} of the frame rates' effect");
+        assert!(fractions.iter().any(|f| *f > 0.5), "{fractions:?}");
+    }
+
+    /// A three-armed body's periodic tables are not its top's: its loads have a 3/rev part
+    /// (each arm's second and fourth harmonics), which forces a wobble near the flat top's
+    /// nutation (I3/I1 = 2 per revolution in space), a mean-load change first order in
+    /// 1/moments like the frame rates' own (0.36–0.42 of it at Ω = 1, 0.08–0.12 at Ω = 2
+    /// on the real body). It is that forced response: with the moments × 10 and I1 = I3/n,
+    /// the change times 3/n − 1 (the resonance's distance) is the same for n = 1.5, 2 and
+    /// 2.5 within 1 % (measured 0.2043, 0.2042, 0.2036 at α = 0, Ω = 1).
+    #[test]
+    fn three_arms_resonate_with_their_three_per_rev_loads() {
+        let tri = load("tri-blade.toml");
+        let real = fraction_from_the_top(&tri, &RigidBoomerang::new(&tri), HOLD);
+        println!("tri-blade: {real:.4?} of the frame rates' effect");
+        // Mesh order: (α 0: Ω 1, 2), (α 10°: Ω 1, 2); the advance ratio 1/Ω falls.
+        assert!(real[0] > 0.3 && real[2] > 0.3, "{real:?}");
+        assert!(
+            real[1] < 0.5 * real[0] && real[3] < 0.5 * real[2],
+            "{real:?}"
+        );
+        let mut scaled: Vec<Vec<f64>> = Vec::new();
+        for n in [1.5, 2.0, 2.5] {
+            let mut rigid = RigidBoomerang::new(&tri);
+            rigid.inertia_kg_m2 *= 10.0;
+            rigid.inertia_kg_m2.x = rigid.inertia_kg_m2.z / n;
+            rigid.inertia_kg_m2.y = rigid.inertia_kg_m2.z / n;
+            let f = fraction_from_the_top(&tri, &rigid, Hold::BodyAxis);
+            scaled.push(f.iter().map(|f| f * (3.0 / n - 1.0)).collect());
+        }
+        println!("tri-blade ×10, fraction × (3/n − 1) for n = 1.5, 2, 2.5: {scaled:.4?}");
+        for k in 0..4 {
+            let spread = scaled.iter().map(|s| s[k] / scaled[1][k] - 1.0);
+            assert!(spread.clone().all(|d| d.abs() < 0.03), "{scaled:?}");
+        }
     }
 
     /// Without air the periodic motion is the steady spin and there is nothing to average.
