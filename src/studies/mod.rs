@@ -7,6 +7,7 @@ pub mod contact_cases;
 pub mod divergence;
 pub mod ensemble;
 pub mod ladder;
+pub mod periodic_premise;
 pub mod periodic_tables;
 pub mod returning;
 pub mod stability;

@@ -467,12 +467,13 @@ mod tests {
     }
 
     /// A three-armed body's periodic tables are not its top's: its loads have a 3/rev part
-    /// (each arm's second and fourth harmonics), which forces a wobble near the flat top's
+    /// (almost all from each arm's second harmonic), which forces a wobble near the flat top's
     /// nutation (I3/I1 = 2 per revolution in space), a mean-load change first order in
     /// 1/moments like the frame rates' own (0.36–0.42 of it at Ω = 1, 0.08–0.12 at Ω = 2
     /// on the real body). It is that forced response: with the moments × 10 and I1 = I3/n,
     /// the change times 3/n − 1 (the resonance's distance) is the same for n = 1.5, 2 and
-    /// 2.5 within 1 % (measured 0.2043, 0.2042, 0.2036 at α = 0, Ω = 1).
+    /// 2.5 within 1 % (measured 0.2043, 0.2042, 0.2036 at α = 0, Ω = 1; n > 2 is no flat body,
+    /// only a probe of the resonance).
     #[test]
     fn three_arms_resonate_with_their_three_per_rev_loads() {
         let tri = load("tri-blade.toml");

@@ -77,7 +77,7 @@ impl AlongFlight {
 
 /// The spin side of L and the c.m. velocity of a full-body row, world frame. The velocity
 /// comes back from Hess's variables (ξ opposite its in-plane part, α from its normal part).
-fn momentum_and_velocity(b: &RigidBoomerang, r: &Row) -> Option<(Vector3<f64>, Vector3<f64>)> {
+pub fn momentum_and_velocity(b: &RigidBoomerang, r: &Row) -> Option<(Vector3<f64>, Vector3<f64>)> {
     let x = r.rigid?;
     let [w, i, j, k] = x.attitude_wxyz;
     let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, i, j, k));

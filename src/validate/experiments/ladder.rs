@@ -228,16 +228,17 @@ fn corrected_section(
         .iter()
         .zip(runs)
         .zip(flown)
-        .filter_map(|((c, (_, _, s)), cells)| {
+        .filter_map(|((c, run), cells)| {
             let cells = cells.as_ref().ok()?;
             Some(Flown {
-                label: label(c, s),
+                label: label(c, &run.2),
+                run,
                 full: &cells[FACTORIAL.len() - 1],
                 hess: &cells[0],
             })
         })
         .collect();
-    corrected_theory(runs, &corrected, spread, members, o)
+    corrected_theory(&corrected, spread, members, o)
 }
 
 /// The ladder's figure: each cell's median path distance in the full body's path spread.
