@@ -186,6 +186,49 @@ fn contact_errors_shrink_with_the_step() {
     }
 }
 
+/// The same strike with friction enough to stop the slip within the impact (Routh: the
+/// corner sticks), e 0.5: Poisson's restitution then keeps the corner stuck, where adding
+/// e times the whole compression impulse (friction included) would drive it backwards at
+/// e times its first slip. The impulses and the spin after within 2 % of Routh's at the
+/// default step.
+#[test]
+fn a_corner_whose_slip_stops_stays_stuck_through_the_restitution() {
+    use boomerang::body::contact_closed_form::Slip;
+    let b = body("plate");
+    let plate = Plate {
+        body: &b,
+        side_m: 0.2,
+        thickness_m: 0.008,
+    };
+    let corner = contact_cases::CornerImpact {
+        corner_deg: 10.0,
+        gap_m: 1e-3,
+        velocity_m_s: [0.0, -2.0],
+        spin_rad_s: 20.0,
+    };
+    let o = RapierOptions {
+        friction: 0.8,
+        restitution: 0.5,
+        ..Default::default()
+    };
+    let routh = contact_cases::corner_routh(&plate, &corner, &o).unwrap();
+    assert!(matches!(routh.slip, Slip::Sticks(_)), "{:?}", routh.slip);
+    let ms = contact_cases::corner_impact(&plate, &corner, &o).unwrap();
+    for m in &ms {
+        println!(
+            "{} {}: {} against {} ({:+.2} %)",
+            m.case,
+            m.quantity,
+            m.measured,
+            m.closed_form,
+            100.0 * m.relative_error()
+        );
+    }
+    for m in &ms[..3] {
+        within(m, 0.02);
+    }
+}
+
 /// A plate in its own vertical plane, spinning at 20 rad/s and falling at 2 m/s onto a
 /// corner 10° from straight below its c.m., μ 0.3, e 0.5 (the corner slides throughout):
 /// the normal and friction impulses and the spin after the impact within 2 % of Routh's

@@ -250,12 +250,10 @@ pub const FACE_ON_GROUND_M: f64 = 1e-3;
 /// adds bounce with the number of points (measured: a plate dropped flat on one box
 /// rebounds at 0.34 of its impact speed with e = 0.5, on two pieces at 0.60). With the
 /// patch friction and located touchdowns Rapier solves the impact inelastically from the
-/// touching pose and the adapter adds Poisson's restitution: e times the compression
-/// impulse, friction included. That is Routh's and Keller's Poisson hypothesis (and
-/// Newton's) while the contact point's slip keeps its direction through the impact, and
-/// at e = 0; once the slip stops it would reverse the stopped slip at e times its start,
-/// where Routh's point sticks (`contact_closed_form::routh_impact`, the contact experiment's
-/// corner impact, chosen sliding).
+/// touching pose and the adapter adds Poisson's restitution (`add_restitution`): e times
+/// the compression's normal impulse with Coulomb friction acting on through it, Routh's and
+/// Keller's Poisson hypothesis (`contact_closed_form::routh_impact`; the contact
+/// experiment's corner impacts, sliding and sticking).
 fn poisson_restitution(opts: &RapierOptions) -> Option<f64> {
     (opts.ground_friction == GroundFriction::Patch
         && opts.locate_touchdown
@@ -547,20 +545,56 @@ impl RapierWorld {
         self.impact_pending = true;
     }
 
-    /// Poisson's restitution after an impact step solved inelastically: the contact's
-    /// change of Rapier's velocities (against `linvel_expected` and the angular velocity
-    /// `angvel_set` it was given) once more, times e.
+    /// Poisson's restitution after an impact step solved inelastically (the compression):
+    /// a normal impulse e P_n at the compression impulse's point, with Coulomb friction of
+    /// budget μ e P_n that stops the contact point's slip if it can and else slides against
+    /// it (an implicit step: Routh's end state when the slip keeps its direction or stops,
+    /// not when it reverses). The compression impulse P and its point come from the change
+    /// of Rapier's velocities (against `linvel_expected` and the angular velocity
+    /// `angvel_set` it was given): P = m Δv, r × P = I Δω with r on the ground.
     fn add_restitution(
         &mut self,
         e: f64,
         linvel_expected: &Vector3<f64>,
         angvel_set: &Vector3<f64>,
     ) {
+        self.normal_impulse_scale = 1.0 + e;
+        let (pos, att) = self.pose();
         let rb = &mut self.world.bodies[self.body];
         let (v, w) = (from_glam(&rb.linvel()), from_glam(&rb.angvel()));
-        rb.set_linvel(to_glam(&(v + (v - linvel_expected) * e)), true);
-        rb.set_angvel(to_glam(&(w + (w - angvel_set) * e)), true);
-        self.normal_impulse_scale = 1.0 + e;
+        let rot = att.to_rotation_matrix();
+        let inertia = rot.matrix()
+            * Matrix3::from_diagonal(&self.inertia_body_kg_m2)
+            * rot.matrix().transpose();
+        let inv_i = rot.matrix()
+            * Matrix3::from_diagonal(&self.inertia_body_kg_m2.map(|i| 1.0 / i))
+            * rot.matrix().transpose();
+        let p = (v - linvel_expected) * self.mass_kg;
+        let a = inertia * (w - angvel_set);
+        if !(p.z > 0.0) || e == 0.0 {
+            return;
+        }
+        // The point on the ground (z = 0) of the line through which P acts.
+        let foot = p.cross(&a) / p.norm_squared();
+        let r = foot + p * ((-pos.z - foot.z) / p.z);
+        let cross = r.cross_matrix();
+        let mobility = Matrix3::identity() / self.mass_kg - cross * inv_i * cross;
+        let normal = e * p.z;
+        let slip = v + w.cross(&r) + mobility.column(2) * normal;
+        let k_tt = mobility.fixed_view::<2, 2>(0, 0).into_owned();
+        let Some(k_inv) = k_tt.try_inverse() else {
+            return;
+        };
+        let stick = -(k_inv * slip.xy());
+        let budget = self.friction * normal;
+        let friction = if stick.norm() <= budget {
+            stick
+        } else {
+            stick * (budget / stick.norm())
+        };
+        let j = Vector3::new(friction.x, friction.y, normal);
+        rb.set_linvel(to_glam(&(v + j / self.mass_kg)), true);
+        rb.set_angvel(to_glam(&(w + inv_i * r.cross(&j))), true);
     }
 
     /// The friction impulse of the faces `faces` (Rapier's `colliders`) at the step's

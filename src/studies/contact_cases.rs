@@ -6,7 +6,8 @@
 //! closed form (`body::contact_closed_form`).
 
 use crate::body::contact_closed_form::{
-    routh_impact, slide_spin_stop, square_mean_lever_m, PlanarImpact, SlideSpin, Slip,
+    routh_impact, slide_spin_stop, square_mean_lever_m, ImpactOutcome, PlanarImpact, SlideSpin,
+    Slip,
 };
 use crate::body::rapier::RapierOptions;
 use crate::flight::launch::{hess_default, Launch, LaunchFile};
@@ -394,30 +395,36 @@ fn corner_launch(c: &CornerImpact, distance_m: f64, corner_angle: f64) -> Launch
     }
 }
 
-/// Routh's impact (`routh_impact`) against the plate flown onto its corner: the normal and
-/// the friction impulse (m times the c.m.'s velocity change), the spin just after and the
-/// c.m.'s vertical velocity just after (the rebound, a small difference of two large
-/// velocities), read from the free flight 1–5 ms after the touch (the spin constant, x
-/// linear in t, z + g t²/2 linear) and taken back to the touch. The case must
-/// slide throughout: only then is the adapter's restitution (1 + e times the plastic
-/// impulse, friction included) Poisson's in Routh's sense.
-pub fn corner_impact(
+/// The corner impact's case refused: what it needs and what it got.
+fn corner_case_error(expected: &str, got: String) -> Error {
+    Error::Input(crate::InputError::Field {
+        file: "contact case".into(),
+        field: "corner impact".into(),
+        expected: expected.into(),
+        got,
+    })
+}
+
+/// Routh's impact for the corner case (`corner_impact`'s closed form).
+pub fn corner_routh(
     plate: &Plate,
     c: &CornerImpact,
     opts: &RapierOptions,
-) -> Result<[Measured; 4], Error> {
+) -> Result<ImpactOutcome, Error> {
+    Ok(corner_strike(plate, c, opts)?.0)
+}
+
+/// Routh's impact where the free flight brings the corner down, with the touch's time, the
+/// c.m.'s velocity there, the corner's distance and its planform angle.
+#[allow(clippy::type_complexity)]
+fn corner_strike(
+    plate: &Plate,
+    c: &CornerImpact,
+    opts: &RapierOptions,
+) -> Result<(ImpactOutcome, (f64, [f64; 2], f64, f64)), Error> {
     let g = crate::G_M_S2;
-    // The case's parameters decide whether it measures what it claims.
-    let bad = |expected: &str, got: String| {
-        Error::Input(crate::InputError::Field {
-            file: "contact case".into(),
-            field: "corner impact".into(),
-            expected: expected.into(),
-            got,
-        })
-    };
     if plate.body.rigid.spin_sign < 0.0 {
-        return Err(bad(
+        return Err(corner_case_error(
             "a right-handed body",
             "a left-handed one (flown mirrored)".into(),
         ));
@@ -436,22 +443,41 @@ pub fn corner_impact(
         restitution: opts.restitution,
     })
     .ok_or_else(|| {
-        bad(
+        corner_case_error(
             "an impact whose compression ends",
             "a normal velocity that never stops falling (Painlevé's jam)".into(),
         )
     })?;
-    if out.slip != Slip::Throughout {
-        return Err(bad(
-            "a slip keeping its direction through the impact",
+    Ok((out, (t_touch, before, distance_m, corner_angle)))
+}
+
+/// Routh's impact (`routh_impact`) against the plate flown onto its corner: the normal and
+/// the friction impulse (m times the c.m.'s velocity change), the spin just after and the
+/// c.m.'s vertical velocity just after (the rebound, a small difference of two large
+/// velocities), read from the free flight 1–5 ms after the touch (the spin constant, x
+/// linear in t, z + g t²/2 linear) and taken back to the touch. The slip may keep its
+/// direction or stop (the adapter's restitution phase is an implicit Coulomb step, Routh's
+/// end state in both), not reverse.
+pub fn corner_impact(
+    plate: &Plate,
+    c: &CornerImpact,
+    opts: &RapierOptions,
+) -> Result<[Measured; 4], Error> {
+    let g = crate::G_M_S2;
+    let (out, struck) = corner_strike(plate, c, opts)?;
+    let (t_touch, before, distance_m, corner_angle) = struck;
+    if matches!(out.slip, Slip::Reverses(_)) {
+        return Err(corner_case_error(
+            "a slip that keeps its direction or stops (the adapter's restitution is an implicit Coulomb step)",
             format!("{:?} (Routh's method)", out.slip),
         ));
     }
+    let b = &plate.body.boomerang;
     let f = fly(plate.body, corner_launch(c, distance_m, corner_angle), opts)?;
     let from = t_touch + opts.dt_s.max(5e-4) * 2.0;
     let after: Vec<&Row> = rows_between(&f, from, from + 4e-3).collect();
     if after.len() < 3 || after.iter().any(|r| r.rigid.is_none_or(|x| x.contact)) {
-        return Err(bad(
+        return Err(corner_case_error(
             "the plate flying free for 4 ms after the impact",
             format!("a contact or too few rows from {from} s"),
         ));

@@ -74,6 +74,16 @@ fn cases_at(p: &Params, b: &Bodies, dt_s: f64, disk_s: &mut f64) -> Result<Run, 
     let [normal, friction, spin, rebound] =
         contact_cases::corner_impact(&b.plate, &corner, &striking).map_err(e)?;
     out.extend([normal, friction, spin]);
+    // Friction enough that the corner's slip stops within the impact and it sticks.
+    let sticking = RapierOptions {
+        friction: p.f("corner_stick_friction")?,
+        ..striking
+    };
+    let [n, f, s, _] = contact_cases::corner_impact(&b.plate, &corner, &sticking).map_err(e)?;
+    out.extend([n, f, s].map(|mut m| {
+        m.case = "plate striking on a spinning corner that sticks";
+        m
+    }));
     let rapier_default = RapierOptions {
         ground_friction: GroundFriction::RapierSimplified,
         ..base
