@@ -13,6 +13,7 @@ pub(crate) mod published_readings;
 pub(crate) mod rigid_body;
 pub(crate) mod smoothed_theory;
 pub(crate) mod smoothing_map;
+pub(crate) mod smoothing_map_corrected;
 pub(crate) mod stability;
 pub(crate) mod stability_boundary;
 pub(crate) mod stability_mechanism;

@@ -294,6 +294,18 @@ pub(crate) fn smoothing_map(
         findings(o, rows, n_family, &chis, inflow, &cells);
         if n == 0 {
             spread_sensitivity(r, p, o, &rows[..n_family], &launches, inflow, &cells)?;
+            let named: Vec<(String, Arc<Compiled>)> = rows
+                .iter()
+                .map(|m| (m.label.clone(), m.b.clone()))
+                .collect();
+            let back = super::smoothing_map_corrected::returning(&named, &chis, &launches, &cells);
+            super::smoothing_map_corrected::corrected_on_map(
+                &back,
+                inflow,
+                &LaunchSpread::DEFAULT,
+                members,
+                o,
+            )?;
         }
     }
     o.csvs.push(("map.csv".into(), csv));
@@ -301,7 +313,7 @@ pub(crate) fn smoothing_map(
     Ok(())
 }
 
-type Cells = Vec<Vec<Result<ThrowerCell, String>>>;
+pub(crate) type Cells = Vec<Vec<Result<ThrowerCell, String>>>;
 
 fn fly_cells(
     r: &Runner,
