@@ -1,5 +1,6 @@
 //! Sine and cosine of four phases at once, bit for bit `wide`'s `f64x4::sin_cos` on the
-//! phases the tables' average uses, and cheaper on SSE2.
+//! phases the tables' average uses, and cheaper on SSE2; and `wide`'s atan2, bit for bit,
+//! always inlined (so that the kernel's AVX build compiles it with AVX too).
 //!
 //! `wide`'s version (Agner Fog's vector class library) converts the quadrant to a 64-bit
 //! integer lane by lane and compares 64-bit integers, neither of which SSE2 has (with it
@@ -13,6 +14,7 @@
 // The constants as `wide` and Cephes print them (they round to the same f64s).
 #![allow(clippy::excessive_precision)]
 
+use super::lanes::Lanes;
 use wide::bytemuck::cast;
 use wide::{f64x4, u64x4};
 
@@ -75,6 +77,83 @@ fn polynomial_5(x: f64x4, c: &[f64; 6]) -> f64x4 {
         .mul_add(x2, c(5).mul_add(x, c(4)).mul_add(x4, c(1).mul_add(x, c(0))))
 }
 
+/// atan2(y, x) of each lane: `wide`'s `f64x4::atan2` (Agner Fog's, the Cephes rational)
+/// operation for operation, over either build's lanes (the kernel's AVX build too).
+#[inline(always)]
+pub fn atan2<L: Lanes>(y: L, x: L) -> L {
+    use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+    const MORE_BITS: f64 = 6.123233995736765886130E-17;
+    const P: [f64; 5] = [
+        -6.485021904942025371773E1,
+        -1.228866684490136173410E2,
+        -7.500855792314704667340E1,
+        -1.615753718733365076637E1,
+        -8.750608600031904122785E-1,
+    ];
+    const Q: [f64; 5] = [
+        1.945506571482613964425E2,
+        4.853903996359136964868E2,
+        4.328810604912902668951E2,
+        1.650270098316988542046E2,
+        2.485846490142306297962E1,
+    ];
+    let c = L::splat;
+    let one = c(1.0);
+    // Into the first octant.
+    let (x1, y1) = (x.abs(), y.abs());
+    let swapxy = y1.simd_gt(x1);
+    let mut x2 = swapxy.select(y1, x1);
+    let mut y2 = swapxy.select(x1, y1);
+    let both_infinite = x.is_inf() & y.is_inf();
+    if both_infinite.any() {
+        let minus_one = -one;
+        x2 = both_infinite.select(x2 & minus_one, x2);
+        y2 = both_infinite.select(y2 & minus_one, y2);
+    }
+    let t = y2 / x2;
+    let notbig = t.simd_le(c(core::f64::consts::SQRT_2 + 1.0));
+    let notsmal = t.simd_ge(c(0.66));
+    let s = notsmal & notbig.select(c(FRAC_PI_4), c(FRAC_PI_2));
+    let fac = notsmal & notbig.select(c(MORE_BITS * 0.5), c(MORE_BITS));
+    // small: z = t / 1; medium: (t − 1) / (t + 1); big: −1 / t.
+    let a = notbig & t;
+    let a = notsmal.select(a - one, a);
+    let b = notbig & one;
+    let b = notsmal.select(b + t, b);
+    let z = a / b;
+    let zz = z * z;
+    let px = polynomial_4(zz, &P);
+    let qx = polynomial_5n(zz, &Q);
+    let mut re = (px / qx).mul_add(z * zz, z);
+    re += s + fac;
+    // Back into place.
+    re = swapxy.select(c(FRAC_PI_2) - re, re);
+    re = ((x | y).simd_eq(L::zero())).select(L::zero(), re);
+    re = (x.is_sign_negative()).select(c(PI) - re, re);
+    (y.is_sign_negative()).select(-re, re)
+}
+
+/// `wide`'s `polynomial_4!` in its order.
+#[inline(always)]
+fn polynomial_4<L: Lanes>(x: L, c: &[f64; 5]) -> L {
+    let c = |k: usize| L::splat(c[k]);
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    c(3).mul_add(x, c(2)).mul_add(x2, c(1).mul_add(x, c(0))) + c(4) * x4
+}
+
+/// `wide`'s `polynomial_5n!` (monic: c0 + … + c4 x⁴ + x⁵) in its order.
+#[inline(always)]
+fn polynomial_5n<L: Lanes>(x: L, c: &[f64; 5]) -> L {
+    let c = |k: usize| L::splat(c[k]);
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    x2.mul_add(
+        x.mul_add(c(3), c(2)),
+        x4.mul_add(c(4) + x, x.mul_add(c(1), c(0))),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -84,6 +163,40 @@ mod tests {
             .iter()
             .zip(b.to_array())
             .all(|(p, q)| p.to_bits() == q.to_bits())
+    }
+
+    #[test]
+    fn it_is_wides_atan2_bit_for_bit() {
+        // A dense circle of directions at many radii, the axes, ± zeros and infinities.
+        let mut pts: Vec<(f64, f64)> = Vec::new();
+        for k in 0..100_000 {
+            let a = -4.0 + 8.0 * k as f64 / 100_000.0;
+            let r = 10f64.powi(k % 13 - 6);
+            pts.push((r * a.sin(), r * a.cos()));
+        }
+        let special = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for y in special {
+            for x in special {
+                pts.push((y, x));
+            }
+        }
+        for c in pts.chunks_exact(4) {
+            let y = f64x4::new([c[0].0, c[1].0, c[2].0, c[3].0]);
+            let x = f64x4::new([c[0].1, c[1].1, c[2].1, c[3].1]);
+            let (ours, theirs) = (atan2(y, x), y.atan2(x));
+            assert!(
+                same_bits(ours, theirs),
+                "{y:?}, {x:?}: {ours:?} against {theirs:?}"
+            );
+        }
     }
 
     #[test]

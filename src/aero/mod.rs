@@ -4,13 +4,17 @@
 //! * `kernel`: the scalar sum, the reference definition, with its `Conditions`.
 //! * `packed`: the same sum four elements at a time (what the step loops evaluate), and one
 //!   element at four phases (the tables' phase average).
+//! * `kernel_path`: which build of the four-wide kernel runs (portable or AVX, the same bits);
+//!   `lanes`: the four lanes both builds compute on.
 //! * `inflow`: the induced velocity through the disk and its momentum balance.
 //! * `wrench`: the kernel's result.
 
 pub mod flow;
 pub mod inflow;
 pub mod kernel;
+pub mod kernel_path;
 mod lane_trig;
+pub mod lanes;
 pub mod packed;
 pub mod wrench;
 

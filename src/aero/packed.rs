@@ -6,6 +6,11 @@
 use super::flow::chord_normal;
 use super::kernel::blade_element_wrench_in;
 use super::kernel::Conditions;
+use super::kernel_path::{self, KernelPath};
+use super::lane_trig;
+#[cfg(target_arch = "x86_64")]
+use super::lanes::Avx4;
+use super::lanes::{lane_sum, Lanes};
 use super::wrench::Wrench;
 use crate::model::boomerang::{AeroModel, BladeElement};
 use crate::model::profile::HessProfile;
@@ -77,21 +82,32 @@ enum Packing {
 pub struct FlowModes(Vec<f64x4>);
 
 #[inline(always)]
-fn splat3(v: &Vector3<f64>, w: &Vector3<f64>) -> (Vector3<f64x4>, Vector3<f64x4>) {
-    (v.map(f64x4::splat), w.map(f64x4::splat))
+fn splat3<L: Lanes>(v: &Vector3<f64>, w: &Vector3<f64>) -> (Vector3<L>, Vector3<L>) {
+    (v.map(L::splat), w.map(L::splat))
+}
+
+/// Three stored lanes in the kernel's lane type.
+#[inline(always)]
+fn load3<L: Lanes>(a: &[f64x4; 3]) -> [L; 3] {
+    a.map(L::from_wide)
 }
 
 /// (u_c, u_n) for four elements (without inflow).
 #[inline(always)]
-fn lane_flow(b: &ElementLanes, v: &Vector3<f64x4>, w: &Vector3<f64x4>) -> (f64x4, f64x4) {
-    chord_normal(&b.pos, &b.chord_dir, &[v.x, v.y, v.z], &[w.x, w.y, w.z])
+fn lane_flow<L: Lanes>(b: &ElementLanes, v: &Vector3<L>, w: &Vector3<L>) -> (L, L) {
+    chord_normal(
+        &load3(&b.pos),
+        &load3(&b.chord_dir),
+        &[v.x, v.y, v.z],
+        &[w.x, w.y, w.z],
+    )
 }
 
 /// (v + ω × r)·ŝ for four elements where the dynamic pressure takes it, else 0.
 #[inline(always)]
-fn spanwise_flow(b: &ElementLanes, v: &Vector3<f64x4>, w: &Vector3<f64x4>) -> f64x4 {
-    let [rx, ry, rz] = b.pos;
-    let [sx, sy, sz] = b.span_in_q;
+fn spanwise_flow<L: Lanes>(b: &ElementLanes, v: &Vector3<L>, w: &Vector3<L>) -> L {
+    let [rx, ry, rz] = load3::<L>(&b.pos);
+    let [sx, sy, sz] = load3::<L>(&b.span_in_q);
     let ux = v.x + w.y * rz - w.z * ry;
     let uy = v.y + w.z * rx - w.x * rz;
     let uz = v.z + w.x * ry - w.y * rx;
@@ -162,7 +178,8 @@ impl PackedAero {
         rho_kg_m3: f64,
         conditions: &Conditions,
     ) -> Wrench {
-        self.kernel(
+        kernel(
+            self,
             vel_air_body_m_s,
             omega_body_rad_s,
             rho_kg_m3,
@@ -185,7 +202,8 @@ impl PackedAero {
         conditions: &Conditions,
         modes: &FlowModes,
     ) -> Wrench {
-        self.kernel(
+        kernel(
+            self,
             vel_air_body_m_s,
             omega_body_rad_s,
             rho_kg_m3,
@@ -280,56 +298,91 @@ impl PackedAero {
         a[element % 4] = f64::from_bits(!a[element % 4].to_bits());
         *m = f64x4::new(a);
     }
+}
 
-    #[inline(always)]
-    fn kernel(
-        &self,
-        vel_air_body_m_s: &Vector3<f64>,
-        omega_body_rad_s: &Vector3<f64>,
-        rho_kg_m3: f64,
-        conditions: &Conditions,
-        modes: Option<&FlowModes>,
-    ) -> Wrench {
-        let (v, w) = (vel_air_body_m_s, omega_body_rad_s);
-        let side = |i: usize, u_c: f64x4| match modes {
-            Some(m) => m.0[i],
-            None => u_c.simd_lt(f64x4::ZERO),
-        };
-        match &self.0 {
-            Packing::Scalar(aero) => blade_element_wrench_in(aero, v, w, rho_kg_m3, conditions),
-            Packing::Hess(blocks) => sum_blocks(
+/// The four-wide sum (see [`PackedAero::wrench_in_modes`]), or the scalar loop for a mix.
+#[inline(always)]
+fn kernel_body<L: Lanes>(
+    p: &PackedAero,
+    vel_air_body_m_s: &Vector3<f64>,
+    omega_body_rad_s: &Vector3<f64>,
+    rho_kg_m3: f64,
+    conditions: &Conditions,
+    modes: Option<&FlowModes>,
+) -> Wrench {
+    let (v, w) = (vel_air_body_m_s, omega_body_rad_s);
+    let side = |i: usize, u_c: L| match modes {
+        Some(m) => L::from_wide(m.0[i]),
+        None => u_c.simd_lt(L::zero()),
+    };
+    match &p.0 {
+        Packing::Scalar(aero) => blade_element_wrench_in(aero, v, w, rho_kg_m3, conditions),
+        Packing::Hess(blocks) => sum_blocks(
+            blocks,
+            v,
+            w,
+            rho_kg_m3,
+            conditions,
+            side,
+            |_, b, rev, u_c, u_n, _| {
+                let (cl, cd) = hess_coefficients(b, rev, u_c, u_n);
+                (cl, cd, L::zero())
+            },
+        ),
+        Packing::Polar {
+            blocks,
+            tables,
+            profiles,
+            ..
+        } => {
+            let reynolds_per_speed = conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S;
+            sum_blocks(
                 blocks,
                 v,
                 w,
                 rho_kg_m3,
                 conditions,
                 side,
-                |_, b, rev, u_c, u_n, _| {
-                    let (cl, cd) = hess_coefficients(b, rev, u_c, u_n);
-                    (cl, cd, f64x4::ZERO)
+                |i, b, _, u_c, u_n, q| {
+                    polar_coefficients(b, &tables[i], profiles, reynolds_per_speed, u_c, u_n, q)
                 },
-            ),
-            Packing::Polar {
-                blocks,
-                tables,
-                profiles,
-                ..
-            } => {
-                let reynolds_per_speed = conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S;
-                sum_blocks(
-                    blocks,
-                    v,
-                    w,
-                    rho_kg_m3,
-                    conditions,
-                    side,
-                    |i, b, _, u_c, u_n, q| {
-                        polar_coefficients(b, &tables[i], profiles, reynolds_per_speed, u_c, u_n, q)
-                    },
-                )
-            }
+            )
         }
     }
+}
+
+/// [`kernel_body`] on the kernel's path: portable, or compiled again for AVX (the same
+/// bits, `kernel_path`).
+#[inline]
+fn kernel(
+    p: &PackedAero,
+    vel_air_body_m_s: &Vector3<f64>,
+    omega_body_rad_s: &Vector3<f64>,
+    rho_kg_m3: f64,
+    conditions: &Conditions,
+    modes: Option<&FlowModes>,
+) -> Wrench {
+    let (v, w, rho) = (vel_air_body_m_s, omega_body_rad_s, rho_kg_m3);
+    #[cfg(target_arch = "x86_64")]
+    if kernel_path::current() == KernelPath::Avx {
+        // SAFETY: `current` is AVX only where the CPU has it (`kernel_path`).
+        return unsafe { kernel_avx(p, v, w, rho, conditions, modes) };
+    }
+    kernel_body::<f64x4>(p, v, w, rho, conditions, modes)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn kernel_avx(
+    p: &PackedAero,
+    vel_air_body_m_s: &Vector3<f64>,
+    omega_body_rad_s: &Vector3<f64>,
+    rho_kg_m3: f64,
+    conditions: &Conditions,
+    modes: Option<&FlowModes>,
+) -> Wrench {
+    let (v, w, rho) = (vel_air_body_m_s, omega_body_rad_s, rho_kg_m3);
+    kernel_body::<Avx4>(p, v, w, rho, conditions, modes)
 }
 
 /// Up to four elements as lanes (padding lanes: no area, a harmless profile).
@@ -431,17 +484,17 @@ fn element_lanes(profiles: &[Profile], c: &[BladeElement]) -> ElementLanes {
 /// Polar-table coefficients (C_L, C_D, C_m) for four lanes, lane k on `tables[k]`
 /// (none: zeros). The polar covers the whole circle: α from the signed u_c.
 #[inline(always)]
-fn polar_coefficients(
+fn polar_coefficients<L: Lanes>(
     b: &ElementLanes,
     tables: &[Option<usize>; 4],
     profiles: &[Profile],
     reynolds_per_speed: f64,
-    u_c: f64x4,
-    u_n: f64x4,
-    q: f64x4,
-) -> (f64x4, f64x4, f64x4) {
-    let alpha_e = (-u_n).atan2(u_c + f64x4::ZERO) + b.normal.zero_lift_rad;
-    let re = q * b.chord_m * f64x4::splat(reynolds_per_speed);
+    u_c: L,
+    u_n: L,
+    q: L,
+) -> (L, L, L) {
+    let alpha_e = lane_trig::atan2(-u_n, u_c + L::zero()) + L::from_wide(b.normal.zero_lift_rad);
+    let re = q * L::from_wide(b.chord_m) * L::splat(reynolds_per_speed);
     let (a, re) = (alpha_e.to_array(), re.to_array());
     let (mut cl, mut cd, mut cm) = ([0.0; 4], [0.0; 4], [0.0; 4]);
     for (k, t) in tables.iter().enumerate() {
@@ -449,7 +502,8 @@ fn polar_coefficients(
             (cl[k], cd[k], cm[k]) = profiles[*t].coefficients_at(a[k], re[k]);
         }
     }
-    (f64x4::new(cl), f64x4::new(cd), f64x4::new(cm))
+    let lanes = |a: [f64; 4]| L::from_wide(f64x4::new(a));
+    (lanes(cl), lanes(cd), lanes(cm))
 }
 
 /// One blade element in all four lanes: the element at four motions at once (the tables'
@@ -518,32 +572,33 @@ impl ElementAtFour {
 /// Hess's profile (9.4)/(9.5) for four elements, each on its side of flow reversal:
 /// (C_L with the sign of the lift direction, C_D).
 #[inline(always)]
-fn hess_coefficients(b: &ElementLanes, reversed: f64x4, u_c: f64x4, u_n: f64x4) -> (f64x4, f64x4) {
-    let pick = |n: f64x4, r: f64x4| reversed.select(r, n);
+fn hess_coefficients<L: Lanes>(b: &ElementLanes, reversed: L, u_c: L, u_n: L) -> (L, L) {
+    let pick_l = |n: L, r: L| reversed.select(r, n);
+    let pick = |n: f64x4, r: f64x4| pick_l(L::from_wide(n), L::from_wide(r));
     let (nl, rl) = (&b.normal, &b.reversed);
     // |u_c| on the element's own side; + 0 turns −0 into +0 for atan2.
-    let u_c_own = pick(u_c, -u_c) + f64x4::ZERO;
-    let alpha_star = (-u_n).atan2(u_c_own);
+    let u_c_own = pick_l(u_c, -u_c) + L::zero();
+    let alpha_star = lane_trig::atan2(-u_n, u_c_own);
     let alpha_e = alpha_star + pick(nl.zero_lift_rad, rl.zero_lift_rad);
     let cl = (alpha_e * pick(nl.lift_slope_per_rad, rl.lift_slope_per_rad))
         .max(pick(nl.cl1, rl.cl1))
         .min(pick(nl.cl2, rl.cl2));
     let excess = (alpha_e - pick(nl.alpha4_rad, rl.alpha4_rad))
         .max(pick(nl.alpha3_rad, rl.alpha3_rad) - alpha_e)
-        .max(f64x4::ZERO);
+        .max(L::zero());
     let cd =
         pick(nl.cd_min, rl.cd_min) + pick(nl.drag_slope_per_rad, rl.drag_slope_per_rad) * excess;
     // The lift direction turns with the flow: reversed flow lifts the other way round.
-    (pick(cl, -cl), cd)
+    (pick_l(cl, -cl), cd)
 }
 
 /// Four elements' force, torque and section torque, each lane on its own: lanes are four
 /// elements at one motion (`sum_blocks`) or one element at four phases (the tables).
 #[derive(Debug, Clone, Copy)]
-pub struct LaneLoads {
-    pub force: [f64x4; 3],
-    pub torque: [f64x4; 3],
-    pub section: [f64x4; 2],
+pub struct LaneLoads<L = f64x4> {
+    pub force: [L; 3],
+    pub torque: [L; 3],
+    pub section: [L; 2],
 }
 
 /// The loads of one block at lane velocities `v`, `w` with an inflow (v0, gradient) per
@@ -551,19 +606,19 @@ pub struct LaneLoads {
 /// `coefficients(block, reversed, u_c, u_n, q)`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn block_loads(
+fn block_loads<L: Lanes>(
     b: &ElementLanes,
-    v: &Vector3<f64x4>,
-    w: &Vector3<f64x4>,
+    v: &Vector3<L>,
+    w: &Vector3<L>,
     rho_kg_m3: f64,
     upstream: bool,
-    inflow: Option<&(f64x4, Vector3<f64x4>)>,
-    reversed_of: impl Fn(f64x4) -> f64x4,
-    coefficients: impl Fn(&ElementLanes, f64x4, f64x4, f64x4, f64x4) -> (f64x4, f64x4, f64x4),
-) -> LaneLoads {
-    let zero = f64x4::ZERO;
-    let [mut rx, mut ry, mut rz] = b.pos;
-    let [cx, cy, cz] = b.chord_dir;
+    inflow: Option<&(L, Vector3<L>)>,
+    reversed_of: impl Fn(L) -> L,
+    coefficients: impl Fn(&ElementLanes, L, L, L, L) -> (L, L, L),
+) -> LaneLoads<L> {
+    let zero = L::zero();
+    let [mut rx, mut ry, mut rz] = load3::<L>(&b.pos);
+    let [cx, cy, cz] = load3::<L>(&b.chord_dir);
     let (u_c, mut u_n) = lane_flow(b, v, w);
     if let Some((v0, g)) = inflow {
         u_n += *v0 + g.x * rx + g.y * ry + g.z * rz;
@@ -578,7 +633,7 @@ fn block_loads(
     let u_s = spanwise_flow(b, v, w);
     // (As q + u_s²/q, so that without it k is q's bits exactly.)
     let w2_over_q = q + u_s * u_s / q;
-    let k = b.half_area_m2 * f64x4::splat(rho_kg_m3) * w2_over_q;
+    let k = L::from_wide(b.half_area_m2) * L::splat(rho_kg_m3) * w2_over_q;
     // q = 0: keep the scalar kernel's exact zero (atan2(0, 0) is 0 here).
     let k = q2.simd_eq(zero).select(zero, k);
     let f_c = k * (-(signed_cl * u_n) - cd * u_c);
@@ -588,13 +643,13 @@ fn block_loads(
     let fz = cz * f_c + f_n;
     if upstream {
         // Reversed flow: the load half a chord behind the element point.
-        let back = reversed.select(b.half_chord_m, zero);
+        let back = reversed.select(L::from_wide(b.half_chord_m), zero);
         rx -= back * cx;
         ry -= back * cy;
         rz -= back * cz;
     }
     // Pitching moment ½ρ q² c² s C_m about chord × normal = (c_y, −c_x, 0).
-    let pitch = k * q * b.chord_m * cm;
+    let pitch = k * q * L::from_wide(b.chord_m) * cm;
     LaneLoads {
         force: [fx, fy, fz],
         torque: [
@@ -610,21 +665,21 @@ fn block_loads(
 /// reversed lanes from `side(i, u_c)`, its coefficients from
 /// `coefficients(i, block, reversed, u_c, u_n)`.
 #[inline(always)]
-fn sum_blocks(
+fn sum_blocks<L: Lanes>(
     blocks: &[ElementLanes],
     vel_air_body_m_s: &Vector3<f64>,
     omega_body_rad_s: &Vector3<f64>,
     rho_kg_m3: f64,
     conditions: &Conditions,
-    side: impl Fn(usize, f64x4) -> f64x4,
-    coefficients: impl Fn(usize, &ElementLanes, f64x4, f64x4, f64x4, f64x4) -> (f64x4, f64x4, f64x4),
+    side: impl Fn(usize, L) -> L,
+    coefficients: impl Fn(usize, &ElementLanes, L, L, L, L) -> (L, L, L),
 ) -> Wrench {
-    let (v, w) = splat3(vel_air_body_m_s, omega_body_rad_s);
-    let zero = f64x4::ZERO;
+    let (v, w) = splat3::<L>(vel_air_body_m_s, omega_body_rad_s);
+    let zero = L::zero();
     let upstream = conditions.reversed_load == ReversedLoad::Upstream;
     let inflow = conditions
         .inflow
-        .map(|f| (f64x4::splat(f.v0_m_s), f.gradient_per_s.map(f64x4::splat)));
+        .map(|f| (L::splat(f.v0_m_s), f.gradient_per_s.map(L::splat)));
     let mut f_sum = [zero; 3];
     let mut t_sum = [zero; 3];
     let mut p_sum = [zero; 2];
@@ -648,11 +703,11 @@ fn sum_blocks(
         p_sum[1] += l.section[1];
         t_sum[2] += l.torque[2];
     }
-    let sum = |a: [f64x4; 3]| Vector3::new(a[0].reduce_add(), a[1].reduce_add(), a[2].reduce_add());
+    let sum = |a: [L; 3]| Vector3::new(lane_sum(a[0]), lane_sum(a[1]), lane_sum(a[2]));
     Wrench {
         force_n: sum(f_sum),
         torque_nm: sum(t_sum),
-        section_torque_nm: Vector3::new(p_sum[0].reduce_add(), p_sum[1].reduce_add(), 0.0),
+        section_torque_nm: Vector3::new(lane_sum(p_sum[0]), lane_sum(p_sum[1]), 0.0),
     }
 }
 

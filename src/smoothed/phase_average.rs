@@ -14,6 +14,7 @@ use crate::aero::inflow::{
     solve_quasi_steady_with_derivatives, Disk, InflowNotConverged, InflowState,
     LoadsWithDerivatives, RotorLoads,
 };
+use crate::aero::lanes::lane_sum;
 use crate::aero::packed::ElementAtFour;
 use crate::aero::{element_wrench_in, Conditions, InflowField, Wrench};
 use crate::model::boomerang::{AeroModel, BladeElement};
@@ -688,11 +689,11 @@ fn integrate_four(
         }
     }
     for (t, x) in sums.total.iter_mut().zip(total) {
-        *t += x.reduce_add();
+        *t += lane_sum(x);
     }
     for (d, x) in sums.d_state.iter_mut().zip(d_state) {
         for (t, y) in d.iter_mut().zip(x) {
-            *t += y.reduce_add();
+            *t += lane_sum(y);
         }
     }
 }
