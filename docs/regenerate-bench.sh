@@ -21,7 +21,7 @@ run() {
   echo "$(uname -sm); load average at the start $(cut -d' ' -f1-3 /proc/loadavg)."
   echo "docs/modelling.md says what each figure means and how the choices behind it were made."
 } > "$tmp"
-run bench boomerangs/hess-6402.toml
-run bench boomerangs/naca4410-xfoil.toml --speed-goals --launch boomerangs/launches/naca4410-xfoil-return.toml
+run bench boomerangs/hess-6402.toml --speed-goals
+run bench boomerangs/naca4410-xfoil.toml --full-body-levers --launch boomerangs/launches/naca4410-xfoil-return.toml
 mv "$tmp" "$out"
 trap - EXIT

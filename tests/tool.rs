@@ -661,17 +661,17 @@ fn return_search_needs_the_boomerang_to_go_out() {
     assert!(range >= 20.0 || out.contains("no return found"), "{out}");
 }
 
-/// `bench --launch` belongs to `--speed-goals`, and a launch file that cannot be read stops
-/// the benchmark before any flight, naming the file.
+/// `bench --launch` belongs to `--full-body-levers`, and a launch file that cannot be read
+/// stops the benchmark before any flight, naming the file.
 #[test]
-fn bench_launch_needs_speed_goals_and_a_readable_file() {
+fn bench_launch_needs_full_body_levers_and_a_readable_file() {
     let o = bin(&["bench", "--launch", "boomerangs/launches/hess-default.toml"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    assert!(text(&o).contains("--speed-goals"), "{}", text(&o));
+    assert!(text(&o).contains("--full-body-levers"), "{}", text(&o));
     let o = bin(&[
         "bench",
         "boomerangs/naca4410-xfoil.toml",
-        "--speed-goals",
+        "--full-body-levers",
         "--launch",
         "no-such-launch.toml",
     ]);
@@ -857,4 +857,44 @@ fn every_shipped_return_launch_comes_back() {
         "{}",
         text(&o)
     );
+}
+
+/// `bench --speed-goals` ends with every goal of issue 47 as a row: goal, measured, target,
+/// and met, missed (with its ratio and a reason) or not measured (with why). Speeds are
+/// not asserted: they are the bench's to print.
+#[test]
+fn bench_speed_goals_prints_every_goal_with_a_verdict() {
+    let o = bin(&["bench", "--speed-goals", "--repeats", "3"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    let table = out
+        .split("speed goals (issue 47): goal | measured | target | verdict\n")
+        .nth(1)
+        .unwrap_or_else(|| panic!("no goals table: {out}"));
+    let goals = [
+        "kernel per element, AVX path",
+        "tables with inflow, hess-6402, one core",
+        "tables with inflow, naca4410-xfoil, one core",
+        "cold `fly --model smoothed` whole process against SciPy, hess-6402",
+        "cold `fly --model smoothed` whole process against SciPy, naca4410-xfoil",
+        "smoothed, default aerodynamics against its floor",
+        "smoothed-periodic (tables built), default aerodynamics against its floor",
+        "rigid (rtol 1e-9), default aerodynamics against its floor",
+        "rapier (dt 1e-3 s, to first contact), default aerodynamics against its floor",
+        "rapier within its floor (full body)",
+        "rigid per 10 s of flight within 1 mm",
+        "smoothed-periodic flight against rigid's",
+    ];
+    let rows: Vec<&str> = table.lines().collect();
+    assert_eq!(rows.len(), goals.len(), "{table}");
+    for (goal, row) in goals.iter().zip(&rows) {
+        let fields: Vec<&str> = row.trim_start().split(" | ").collect();
+        assert_eq!(fields.len(), 4, "{row}");
+        assert_eq!(fields[0], *goal, "{row}");
+        let verdict = fields[3];
+        let judged = verdict == "met"
+            || (verdict.starts_with("missed, ") && verdict.contains("× the target: "))
+            || (verdict.starts_with("not measured: ") && fields[1] == "—");
+        assert!(judged, "{row}");
+    }
 }

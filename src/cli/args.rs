@@ -773,21 +773,29 @@ pub struct BenchArgs {
     /// Smoothed flights per timing (more: steadier figures, longer run).
     #[arg(long, default_value_t = 200)]
     pub repeats: usize,
-    /// Instead: the full body's speed goals where the force is continuous (section
-    /// data): landing error against cost for rigid tolerances, Rapier steps and blade
-    /// element layouts, on one core.
+    /// Also: after the figures, every goal of issue 47 as a table (goal, measured,
+    /// target, met or missed, and for a missed goal its ratio and why).
     #[arg(long)]
     pub speed_goals: bool,
-    /// With --speed-goals: the launch flown (default: Hess's θ = 90°, ψ = −20° case).
-    #[arg(long, requires = "speed_goals")]
+    /// Instead: the full body where the force is continuous (section data): landing
+    /// error against cost for rigid tolerances, Rapier steps and blade element layouts,
+    /// on one core.
+    #[arg(long, conflicts_with = "speed_goals")]
+    pub full_body_levers: bool,
+    /// With --full-body-levers: the launch flown (default: Hess's θ = 90°, ψ = −20° case).
+    #[arg(long, requires = "full_body_levers")]
     pub launch: Option<PathBuf>,
+    /// Instead: only the packed kernel timed, on each path this CPU has, and which one
+    /// flights use.
+    #[arg(long, conflicts_with_all = ["speed_goals", "full_body_levers"])]
+    pub kernel_only: bool,
     /// Instead: `fly --model smoothed` timed as whole processes, cold (empty table
     /// cache) and warm, for every boomerang in FILE's folder.
-    #[arg(long, conflicts_with = "speed_goals")]
+    #[arg(long, conflicts_with_all = ["speed_goals", "full_body_levers", "kernel_only"])]
     pub whole_process: bool,
     /// Instead: only FILE's default smoothed flight against the SciPy peer (also the
     /// end of --whole-process): solver times and how far apart the two flights end.
-    #[arg(long, conflicts_with_all = ["speed_goals", "whole_process"])]
+    #[arg(long, conflicts_with_all = ["speed_goals", "full_body_levers", "kernel_only", "whole_process"])]
     pub scipy_peer: bool,
     /// The Python (with numpy and scipy) that runs the SciPy peer
     /// (validation/peers/smoothed_scipy.py).

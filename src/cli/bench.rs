@@ -3,6 +3,7 @@
 use super::args::*;
 use super::bench_floor;
 use super::commands::resolve_launch;
+use boomerang::aero::kernel_path::{self, with_path, KernelPath};
 use boomerang::body::rapier::{self, RapierOptions};
 use boomerang::flight::launch::Launch;
 use boomerang::flight::record::Flight;
@@ -18,7 +19,16 @@ pub(super) fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-pub(super) fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
+/// What `bench` measured, for `--speed-goals`.
+pub(super) struct Figures {
+    pub kernel: KernelTimes,
+    /// The default tables (default aerodynamics) built on one core (s).
+    pub tables_one_s: f64,
+    pub floors: Vec<bench_floor::Work>,
+    pub integrator_s: f64,
+}
+
+pub(super) fn bench(file: &Path, repeats: usize) -> Result<Figures, Error> {
     use std::time::Instant;
     let c = Compiled::load(file)?;
     let b = &c.boomerang;
@@ -53,6 +63,7 @@ pub(super) fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
     );
     let launch = resolve_launch(None, &LaunchFlags::default())?;
     let mut floors = Vec::new();
+    let mut tables_one_s = f64::NAN;
     for (label, settings) in [("no inflow, load leading", plain), ("default", defaults)] {
         let build = time_tables(&settings)?;
         let n_timed = build.len();
@@ -69,6 +80,7 @@ pub(super) fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
         let tables = c.tables(&settings)?;
         if settings == defaults {
             tables_goal(b, &settings, &tables, build_one_s, repeats)?;
+            tables_one_s = build_one_s;
         }
         let model = SmoothedModel::new(b, CoefficientSource::Tables((*tables).clone()));
         let mut evals = 0;
@@ -98,7 +110,13 @@ pub(super) fn bench(file: &Path, repeats: usize) -> Result<(), Error> {
         );
     }
     periodic_tables_cost(&c, &one_thread, &launch, &mut floors)?;
-    bench_rigid(&c, &launch, floors)
+    let (kernel, floors, integrator_s) = bench_rigid(&c, &launch, floors)?;
+    Ok(Figures {
+        kernel,
+        tables_one_s,
+        floors,
+        integrator_s,
+    })
 }
 
 /// The corrected smoothed theory's tables (`smoothed-periodic`): one build on the pool and
@@ -218,13 +236,15 @@ fn step_split(total_us: f64, aero_us: f64) -> String {
 }
 
 /// Full-model figures: time per flight of the default launch for `rigid` and `rapier`,
-/// steps, µs per step split into aerodynamics and the rest, heap allocations.
-pub(super) fn bench_rigid(
+/// steps, µs per step split into aerodynamics and the rest, heap allocations; then the
+/// floors. Returns the kernel's times, the floors and the integrator's cost per evaluation.
+fn bench_rigid(
     c: &Compiled,
     launch: &Launch,
     mut floors: Vec<bench_floor::Work>,
-) -> Result<(), Error> {
-    let eval_s = time_kernels(c, launch);
+) -> Result<(KernelTimes, Vec<bench_floor::Work>, f64), Error> {
+    let kernel = time_kernels(c, launch);
+    let eval_s = kernel.used_s();
     let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| time_flight(name, fly, eval_s);
     let o = RapierOptions {
         after_landing_s: 0.0,
@@ -295,8 +315,9 @@ pub(super) fn bench_rigid(
         rapier_steps: rapier_step.steps.map(|n| (n, 1e-6 * own.without_us)),
     });
     rapier_goal(rapier_step.per_step, own, eval_s);
-    bench_floor::print(&floors, bench_floor::integrator_per_eval_s::<16>(1e-9));
-    Ok(())
+    let integrator_s = bench_floor::integrator_per_eval_s::<16>(1e-9);
+    bench_floor::print(&floors, integrator_s);
+    Ok((kernel, floors, integrator_s))
 }
 
 /// A flight's figures from [`time_flight`].
@@ -394,9 +415,32 @@ fn rapier_goal([step_us, allocs_per_step, evals_per_step]: [f64; 3], own: OwnSte
     );
 }
 
+/// One packed-kernel evaluation (all elements) on each path this CPU has.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct KernelTimes {
+    pub portable_s: f64,
+    /// None: the CPU has no AVX.
+    pub avx_s: Option<f64>,
+    pub elements: usize,
+}
+
+impl KernelTimes {
+    /// The time on the path flights use (s).
+    pub fn used_s(&self) -> f64 {
+        match kernel_path::chosen() {
+            KernelPath::Avx => self.avx_s.unwrap_or(self.portable_s),
+            KernelPath::Portable => self.portable_s,
+        }
+    }
+
+    pub fn ns_per_element(&self, s: f64) -> f64 {
+        1e9 * s / self.elements as f64
+    }
+}
+
 /// One blade-element evaluation (all elements) at the launch state: the packed kernel the
-/// flights use, and the scalar one it is checked against. Returns the packed time (s).
-fn time_kernels(c: &Compiled, launch: &Launch) -> f64 {
+/// flights use, on each path, and the scalar one it is checked against.
+pub(super) fn time_kernels(c: &Compiled, launch: &Launch) -> KernelTimes {
     use boomerang::aero::blade_element_wrench;
     use std::time::Instant;
     let rb = &c.rigid;
@@ -411,25 +455,45 @@ fn time_kernels(c: &Compiled, launch: &Launch) -> f64 {
         t0.elapsed().as_secs_f64() / n_eval as f64
     };
     let scalar_s = time_eval(&|w| blade_element_wrench(&rb.aero, &s0.vel_m_s, w, 1.2));
-    let eval_s = time_eval(&|w| {
-        rb.packed_aero
-            .wrench(&s0.vel_m_s, w, 1.2, &boomerang::aero::Conditions::PLAIN)
-    });
-    let n_el = rb.aero.elements.len() as f64;
+    let packed = |path| {
+        with_path(path, || {
+            time_eval(&|w| {
+                rb.packed_aero
+                    .wrench(&s0.vel_m_s, w, 1.2, &boomerang::aero::Conditions::PLAIN)
+            })
+        })
+    };
+    let times = KernelTimes {
+        portable_s: packed(KernelPath::Portable),
+        avx_s: KernelPath::Avx.available().then(|| packed(KernelPath::Avx)),
+        elements: rb.aero.elements.len(),
+    };
+    let (chosen, eval_s) = (kernel_path::chosen(), times.used_s());
     println!(
-        "blade-element wrench ({} elements): {:.2} µs per evaluation packed four wide ({:.2} µs scalar, {:.1}x)",
+        "blade-element wrench ({} elements): {:.2} µs per evaluation packed four wide on the {} path, which flights use ({:.2} µs scalar, {:.1}x)",
         rb.aero.elements.len(),
         1e6 * eval_s,
+        chosen.name(),
         1e6 * scalar_s,
         scalar_s / eval_s
+    );
+    let per_el = |s: f64| times.ns_per_element(s);
+    println!(
+        "kernel paths (the same bits; {}=portable forces the portable one): portable {:.1} ns per element, {}",
+        kernel_path::ENV,
+        per_el(times.portable_s),
+        times.avx_s.map_or("avx: this CPU has no AVX".to_string(), |s| format!(
+            "avx {:.1} ns per element",
+            per_el(s)
+        ))
     );
     let atan_ns = 1e9 * time_lane_atan2();
     println!(
         "kernel goal (≤ 15 ns per element, packed four wide): {:.1} ns per element, {}; of it atan2 alone takes {atan_ns:.1} ns per lane (`wide`'s, three divisions, on SSE2)",
-        1e9 * eval_s / n_el,
-        if 1e9 * eval_s / n_el <= 15.0 { "met" } else { "missed" },
+        per_el(eval_s),
+        if per_el(eval_s) <= 15.0 { "met" } else { "missed" },
     );
-    eval_s
+    times
 }
 
 /// The kernel's atan2 (`wide`'s, the Cephes rational) per lane, over independent arguments.
@@ -485,12 +549,20 @@ fn time_rapier_step(c: &Compiled, launch: &Launch, o: &RapierOptions) -> OwnStep
     }
 }
 
-/// The full body's speed goals on continuous-force boomerangs (issue: `rapier` within 1 cm
+/// `bench --kernel-only`: the packed kernel on each path, and the path flights use.
+pub(super) fn kernel_only(file: &Path) -> Result<(), Error> {
+    let c = Compiled::load(file)?;
+    let launch = resolve_launch(None, &LaunchFlags::default())?;
+    time_kernels(&c, &launch);
+    Ok(())
+}
+
+/// The full body's levers on continuous-force boomerangs (issue: `rapier` within 1 cm
 /// of the reference at dt ≥ 1e-3 s for ≤ 40 ms per 10 s of flight; `rigid` within 1 mm of
-/// its own rtol 1e-12 landing for ≤ 30 ms per 10 s), on one core, with the levers: the
+/// its own rtol 1e-12 landing for ≤ 30 ms per 10 s), on one core: the
 /// rigid tolerance, Rapier's dt, and the blade-element layout (equal strips or
 /// Gauss–Legendre stations, and how many). Landing errors are horizontal distances (m).
-pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(), Error> {
+pub(super) fn full_body_levers(file: &Path, launch_file: Option<&Path>) -> Result<(), Error> {
     use boomerang::model::file::BoomerangFile;
     use std::time::Instant;
     let one = rayon::ThreadPoolBuilder::new()
@@ -552,6 +624,7 @@ pub(super) fn speed_goals(file: &Path, launch_file: Option<&Path>) -> Result<(),
         reference.touchdown().0
     );
     rigid_tolerances(&|rtol| timed(&base, &rigid_at(rtol)), &reference)?;
+
     for (dt, rk4) in [
         (1e-3, false),
         (2e-3, false),
@@ -624,10 +697,11 @@ fn element_layouts(
 
 /// The rigid tolerances against the rtol-1e-12 `reference`, and the rigid goal's verdict:
 /// the loosest tolerance within 1 mm at ≤ 30 ms per 10 s of flight.
-fn rigid_tolerances(
+/// Returns the loosest tolerance within 1 mm and its cost per 10 s (s), if any.
+pub(super) fn rigid_tolerances(
     timed: &dyn Fn(f64) -> Result<(Flight, f64), Error>,
     reference: &Flight,
-) -> Result<(), Error> {
+) -> Result<Option<(f64, f64)>, Error> {
     let mut within_mm = None;
     for rtol in [1e-5, 1e-6, 3e-7, 1e-7, 1e-8] {
         let (f, per10) = timed(rtol)?;
@@ -648,7 +722,7 @@ fn rigid_tolerances(
         ),
         None => println!("  rigid goal (≤ 30 ms per 10 s within 1 mm): no tolerance tried lands within 1 mm"),
     }
-    Ok(())
+    Ok(within_mm.map(|(rtol, per10, _)| (rtol, per10)))
 }
 
 #[cfg(test)]

@@ -72,7 +72,7 @@ pub fn table_eval_s(t: &AeroTables) -> f64 {
 
 /// The floor of `w` (s): its evaluations at their physics' and the integrator's cost, and
 /// Rapier's own steps.
-fn floor_s(w: &Work, integrator_s: f64) -> f64 {
+pub fn floor_s(w: &Work, integrator_s: f64) -> f64 {
     let rapier_s = w.rapier_steps.map_or(0.0, |(n, s)| n as f64 * s);
     w.evals as f64 * (w.eval_cost_s + integrator_s) + rapier_s
 }

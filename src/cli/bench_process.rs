@@ -53,13 +53,19 @@ pub(super) fn whole_process(file: &Path, peer_python: &Path) -> Result<(), Error
     let tmp = std::env::temp_dir().join(format!("boomerang-bench-process-{}", std::process::id()));
     let dir = file.parent().unwrap_or(Path::new("."));
     let result = time_all(&exe, dir, &tmp)
-        .and_then(|()| against_peer(&exe, file, peer_python, &tmp.join("peer")));
+        .and_then(|()| against_peer(&exe, file, peer_python, &tmp.join("peer")).map(|_| ()));
     let _ = std::fs::remove_dir_all(&tmp);
     result
 }
 
 /// `bench FILE --scipy-peer`: only the peer's comparison.
 pub(super) fn scipy_peer(file: &Path, peer_python: &Path) -> Result<(), Error> {
+    peer_ratio(file, peer_python).map(|_| ())
+}
+
+/// FILE against the peer, printed; the cold whole process's ratio to the peer's solver, or
+/// why the peer did not run.
+pub(super) fn peer_ratio(file: &Path, peer_python: &Path) -> Result<Result<f64, String>, Error> {
     let exe = std::env::current_exe().map_err(|e| Error::Io(e.to_string()))?;
     let tmp = std::env::temp_dir().join(format!("boomerang-bench-peer-{}", std::process::id()));
     let result = against_peer(&exe, file, peer_python, &tmp);
@@ -128,7 +134,12 @@ const PEER_GOAL_RATIO: f64 = 20.0;
 /// FILE's default smoothed flight (default aerodynamics, default launch) against the SciPy
 /// peer given the same tables, constants and initial state: the solvers' times, the whole
 /// processes' (ours cold and warm), and how far apart the two flights end.
-fn against_peer(exe: &Path, file: &Path, python: &Path, tmp: &Path) -> Result<(), Error> {
+fn against_peer(
+    exe: &Path,
+    file: &Path,
+    python: &Path,
+    tmp: &Path,
+) -> Result<Result<f64, String>, Error> {
     use boomerang::models::Compiled;
     use boomerang::smoothed::hess::{CoefficientSource, SmoothedModel};
     std::fs::create_dir_all(tmp).map_err(|e| io(tmp, e))?;
@@ -175,10 +186,10 @@ fn against_peer(exe: &Path, file: &Path, python: &Path, tmp: &Path) -> Result<()
         Err(why) => {
             let why = why.lines().last().unwrap_or("").to_string();
             println!("SciPy peer: not run ({} failed: {why}; give a Python with numpy and scipy by --peer-python)", python.display());
-            return Ok(());
+            return Ok(Err(format!("{} failed: {why}", python.display())));
         }
     };
-    print_peer(exe, file, &model, &launch, &runs, tmp)
+    print_peer(exe, file, &model, &launch, &runs, tmp).map(Ok)
 }
 
 /// The peer's figures beside ours (medians of `RUNS`), and the goal's verdict.
@@ -189,7 +200,7 @@ fn print_peer(
     launch: &boomerang::flight::launch::Launch,
     runs: &[(PeerRun, f64)],
     tmp: &Path,
-) -> Result<(), Error> {
+) -> Result<f64, Error> {
     let ours: Vec<(f64, boomerang::flight::record::Flight)> = (0..RUNS)
         .map(|_| {
             let t0 = Instant::now();
@@ -264,5 +275,5 @@ fn print_peer(
         peer_solver_s / warm_s,
         verdict(warm_s)
     );
-    Ok(())
+    Ok(peer_solver_s / cold_s)
 }

@@ -5,6 +5,7 @@
 mod args;
 mod bench;
 mod bench_floor;
+mod bench_goals;
 mod bench_process;
 mod commands;
 mod ensembles;

@@ -4,7 +4,7 @@
 use super::args::{self, Cli, Command};
 use super::commands::*;
 use super::words::message;
-use super::{bench, bench_process, stability};
+use super::{bench, bench_goals, bench_process, stability};
 use boomerang::Error;
 use clap::Parser;
 
@@ -106,11 +106,19 @@ pub fn run() -> i32 {
 
 /// `bench` in the mode its flags choose.
 fn bench_command(a: &args::BenchArgs) -> Result<(), Error> {
-    match (a.whole_process, a.speed_goals, a.scipy_peer) {
-        (true, _, _) => bench_process::whole_process(&a.file, &a.peer_python),
-        (_, true, _) => bench::speed_goals(&a.file, a.launch.as_deref()),
-        (_, _, true) => bench_process::scipy_peer(&a.file, &a.peer_python),
-        _ => bench::bench(&a.file, a.repeats),
+    if a.whole_process {
+        bench_process::whole_process(&a.file, &a.peer_python)
+    } else if a.full_body_levers {
+        bench::full_body_levers(&a.file, a.launch.as_deref())
+    } else if a.scipy_peer {
+        bench_process::scipy_peer(&a.file, &a.peer_python)
+    } else if a.kernel_only {
+        bench::kernel_only(&a.file)
+    } else if a.speed_goals {
+        let figures = bench::bench(&a.file, a.repeats)?;
+        bench_goals::print(&a.file, &figures, &a.peer_python)
+    } else {
+        bench::bench(&a.file, a.repeats).map(|_| ())
     }
 }
 

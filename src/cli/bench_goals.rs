@@ -1,0 +1,268 @@
+//! `boomerang bench --speed-goals`: issue 47's goals as one table, from what `bench` just
+//! measured plus what only they need (section-data tables, the rigid tolerance ladder, the
+//! SciPy peer). Speeds are judged here and only here, never in tests.
+
+use super::args::LaunchFlags;
+use super::bench::{self, median, Figures};
+use super::bench_floor::{self, Work};
+use super::commands::resolve_launch;
+use boomerang::models::{self, Compiled, Model, ModelConfig};
+use boomerang::smoothed::tables::AeroTables;
+use boomerang::Error;
+use std::path::Path;
+
+/// One goal's row.
+struct Row {
+    goal: String,
+    measured: String,
+    target: String,
+    verdict: Verdict,
+}
+
+enum Verdict {
+    Met,
+    /// Measured over target (or target over measured for an at-least goal), and why.
+    Missed(f64, &'static str),
+    NotMeasured(String),
+}
+
+/// A goal `measured ≤ target` (or `≥` with `at_least`), in `unit` scaled by `scale`.
+fn judged(
+    goal: &str,
+    measured: f64,
+    target: f64,
+    at_least: bool,
+    unit: (&str, f64),
+    why: &'static str,
+) -> Row {
+    let (name, scale) = unit;
+    let met = if at_least {
+        measured >= target
+    } else {
+        measured <= target
+    };
+    let ratio = if at_least {
+        target / measured
+    } else {
+        measured / target
+    };
+    Row {
+        goal: goal.to_string(),
+        measured: format!("{:.2} {name}", measured * scale),
+        target: format!(
+            "{} {:.2} {name}",
+            if at_least { "≥" } else { "≤" },
+            target * scale
+        ),
+        verdict: if met {
+            Verdict::Met
+        } else {
+            Verdict::Missed(ratio, why)
+        },
+    }
+}
+
+fn not_measured(goal: &str, target: &str, why: String) -> Row {
+    Row {
+        goal: goal.to_string(),
+        measured: "—".to_string(),
+        target: target.to_string(),
+        verdict: Verdict::NotMeasured(why),
+    }
+}
+
+/// The goals' table after `bench FILE`'s figures.
+pub(super) fn print(file: &Path, f: &Figures, peer_python: &Path) -> Result<(), Error> {
+    let dir = file.parent().unwrap_or(Path::new("."));
+    let mut rows = vec![match f.kernel.avx_s {
+        Some(s) => judged(
+            "kernel per element, AVX path",
+            f.kernel.ns_per_element(s),
+            12.0,
+            false,
+            ("ns", 1.0),
+            "atan2's divisions and the lane selects per element",
+        ),
+        None => not_measured(
+            "kernel per element, AVX path",
+            "≤ 12 ns",
+            "this CPU has no AVX".into(),
+        ),
+    }];
+    for (name, goal_s) in [("hess-6402", 20e-3), ("naca4410-xfoil", 150e-3)] {
+        let path = dir.join(format!("{name}.toml"));
+        let one_core_s = if same_file(&path, file) {
+            f.tables_one_s
+        } else {
+            tables_one_core(&path)?
+        };
+        rows.push(judged(
+            &format!("tables with inflow, {name}, one core"),
+            one_core_s,
+            goal_s,
+            false,
+            ("ms", 1e3),
+            "several inflow balances per mesh point, each a phase average of every element",
+        ));
+    }
+    for name in ["hess-6402", "naca4410-xfoil"] {
+        rows.push(peer_row(
+            &dir.join(format!("{name}.toml")),
+            name,
+            peer_python,
+        )?);
+    }
+    rows.extend(floor_rows(f));
+    rows.push(rigid_row(file)?);
+    rows.push(periodic_row(&f.floors));
+    print_table(&rows);
+    Ok(())
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    matches!((a.canonicalize(), b.canonicalize()), (Ok(x), Ok(y)) if x == y)
+}
+
+/// The default tables (default aerodynamics) built once on one core (s).
+fn tables_one_core(path: &Path) -> Result<f64, Error> {
+    let c = Compiled::load(path)?;
+    let b = &c.boomerang;
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| Error::Io(e.to_string()))?;
+    one.install(|| {
+        let t0 = std::time::Instant::now();
+        std::hint::black_box(AeroTables::default_mesh_with(b, &b.aero_defaults)?);
+        Ok(t0.elapsed().as_secs_f64())
+    })
+}
+
+/// Cold `fly --model smoothed` against the SciPy peer's solver alone.
+fn peer_row(path: &Path, name: &str, python: &Path) -> Result<Row, Error> {
+    let goal = format!("cold `fly --model smoothed` whole process against SciPy, {name}");
+    Ok(match super::bench_process::peer_ratio(path, python)? {
+        Ok(ratio) => judged(
+            &goal,
+            ratio,
+            10.0,
+            true,
+            ("×", 1.0),
+            "the tables are computed in the cold process",
+        ),
+        Err(why) => not_measured(&goal, "≥ 10.00 ×", format!("no SciPy peer: {why}")),
+    })
+}
+
+/// Each model against its floor, and `rapier` as the full body's own goal.
+fn floor_rows(f: &Figures) -> Vec<Row> {
+    let ratio = |w: &Work| w.measured_s / bench_floor::floor_s(w, f.integrator_s);
+    let why = "above the floor: inflow balances, bookkeeping and output rows";
+    let mut rows: Vec<Row> = f
+        .floors
+        .iter()
+        .map(|w| {
+            judged(
+                &format!("{} against its floor", w.label),
+                ratio(w),
+                bench_floor::GOAL_RATIO,
+                false,
+                ("×", 1.0),
+                why,
+            )
+        })
+        .collect();
+    if let Some(w) = f.floors.iter().find(|w| w.label.starts_with("rapier")) {
+        rows.push(judged(
+            "rapier within its floor (full body)",
+            ratio(w),
+            bench_floor::GOAL_RATIO,
+            false,
+            ("×", 1.0),
+            why,
+        ));
+    }
+    rows
+}
+
+/// `rigid`'s loosest tolerance within 1 mm of its rtol-1e-12 landing, per 10 s of flight,
+/// on FILE's default launch, one core.
+fn rigid_row(file: &Path) -> Result<Row, Error> {
+    let c = Compiled::load(file)?;
+    let launch = resolve_launch(None, &LaunchFlags::default())?;
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .map_err(|e| Error::Io(e.to_string()))?;
+    let rigid_at = |rtol: f64| ModelConfig {
+        rtol: Some(rtol),
+        ..ModelConfig::new(Model::Rigid)
+    };
+    let timed = |rtol: f64| {
+        let mut times = Vec::new();
+        let mut last = None;
+        for _ in 0..3 {
+            let t0 = std::time::Instant::now();
+            last = Some(one.install(|| models::fly(&c, &launch, &rigid_at(rtol)))?);
+            times.push(t0.elapsed().as_secs_f64());
+        }
+        let f = last.expect("three runs");
+        let per10 = median(times) * 10.0 / f.touchdown().0;
+        Ok((f, per10))
+    };
+    let reference = models::fly(&c, &launch, &rigid_at(1e-12))?;
+    println!(
+        "rigid tolerances on {} (default launch, one core):",
+        file.display()
+    );
+    let goal = "rigid per 10 s of flight within 1 mm";
+    Ok(match bench::rigid_tolerances(&timed, &reference)? {
+        Some((_, per10)) => judged(
+            goal,
+            per10,
+            30e-3,
+            false,
+            ("ms", 1e3),
+            "DOPRI5's steps: the dynamic inflow's fast mode carries the error estimate",
+        ),
+        None => not_measured(
+            goal,
+            "≤ 30.00 ms",
+            "no tolerance tried lands within 1 mm".into(),
+        ),
+    })
+}
+
+/// The smoothed-periodic flight (tables built) against rigid's.
+fn periodic_row(floors: &[Work]) -> Row {
+    let time_of = |p: &str| {
+        floors
+            .iter()
+            .find(|w| w.label.starts_with(p))
+            .map(|w| w.measured_s)
+    };
+    let goal = "smoothed-periodic flight against rigid's";
+    match (time_of("smoothed-periodic"), time_of("rigid")) {
+        (Some(p), Some(r)) => judged(
+            goal,
+            p / r,
+            0.1,
+            false,
+            ("of rigid", 1.0),
+            "its flight's evaluations",
+        ),
+        _ => not_measured(goal, "≤ 0.10 of rigid", "a flight was not timed".into()),
+    }
+}
+
+fn print_table(rows: &[Row]) {
+    println!("speed goals (issue 47): goal | measured | target | verdict");
+    for r in rows {
+        let verdict = match &r.verdict {
+            Verdict::Met => "met".to_string(),
+            Verdict::Missed(ratio, why) => format!("missed, {ratio:.2}× the target: {why}"),
+            Verdict::NotMeasured(why) => format!("not measured: {why}"),
+        };
+        println!("  {} | {} | {} | {verdict}", r.goal, r.measured, r.target);
+    }
+}
