@@ -609,7 +609,7 @@ pub(super) fn full_body_levers(file: &Path, launch_file: Option<&Path>) -> Resul
         Ok((f, per10))
     };
     println!(
-        "speed goals on {} (default aerodynamics, {}, one core); landing errors horizontal",
+        "full-body levers on {} (default aerodynamics, {}, one core); landing errors horizontal",
         file.display(),
         launch_file.map_or("Hess's default launch".to_string(), |p| format!(
             "launch {}",

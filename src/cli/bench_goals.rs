@@ -21,7 +21,7 @@ struct Row {
 
 enum Verdict {
     Met,
-    /// Measured over target (or target over measured for an at-least goal), and why.
+    /// Measured over target, and why.
     Missed(f64, &'static str),
     NotMeasured(String),
 }
@@ -41,18 +41,14 @@ fn judged(
     } else {
         measured <= target
     };
-    let ratio = if at_least {
-        target / measured
-    } else {
-        measured / target
-    };
+    let ratio = measured / target;
     Row {
         goal: goal.to_string(),
-        measured: format!("{:.2} {name}", measured * scale),
+        measured: format!("{} {name}", significant(measured * scale)),
         target: format!(
-            "{} {:.2} {name}",
+            "{} {} {name}",
             if at_least { "≥" } else { "≤" },
-            target * scale
+            significant(target * scale)
         ),
         verdict: if met {
             Verdict::Met
@@ -60,6 +56,15 @@ fn judged(
             Verdict::Missed(ratio, why)
         },
     }
+}
+
+/// Three significant figures (a ratio of 0.0009 stays readable).
+fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (2 - x.abs().log10().floor().clamp(-10.0, 10.0) as i32).clamp(0, 8) as usize;
+    format!("{x:.digits$}")
 }
 
 fn not_measured(goal: &str, target: &str, why: String) -> Row {
@@ -85,7 +90,7 @@ pub(super) fn print(file: &Path, f: &Figures, peer_python: &Path) -> Result<(), 
         ),
         None => not_measured(
             "kernel per element, AVX path",
-            "≤ 12 ns",
+            "≤ 12.0 ns",
             "this CPU has no AVX".into(),
         ),
     }];
@@ -150,7 +155,7 @@ fn peer_row(path: &Path, name: &str, python: &Path) -> Result<Row, Error> {
             ("×", 1.0),
             "the tables are computed in the cold process",
         ),
-        Err(why) => not_measured(&goal, "≥ 10.00 ×", format!("no SciPy peer: {why}")),
+        Err(why) => not_measured(&goal, "≥ 10.0 ×", format!("no SciPy peer: {why}")),
     })
 }
 
@@ -227,7 +232,7 @@ fn rigid_row(file: &Path) -> Result<Row, Error> {
         ),
         None => not_measured(
             goal,
-            "≤ 30.00 ms",
+            "≤ 30.0 ms",
             "no tolerance tried lands within 1 mm".into(),
         ),
     })
@@ -251,7 +256,7 @@ fn periodic_row(floors: &[Work]) -> Row {
             ("of rigid", 1.0),
             "its flight's evaluations",
         ),
-        _ => not_measured(goal, "≤ 0.10 of rigid", "a flight was not timed".into()),
+        _ => not_measured(goal, "≤ 0.100 of rigid", "a flight was not timed".into()),
     }
 }
 
@@ -260,9 +265,34 @@ fn print_table(rows: &[Row]) {
     for r in rows {
         let verdict = match &r.verdict {
             Verdict::Met => "met".to_string(),
-            Verdict::Missed(ratio, why) => format!("missed, {ratio:.2}× the target: {why}"),
+            Verdict::Missed(ratio, why) => {
+                format!("missed, {}× the target: {why}", significant(*ratio))
+            }
             Verdict::NotMeasured(why) => format!("not measured: {why}"),
         };
         println!("  {} | {} | {} | {verdict}", r.goal, r.measured, r.target);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn figures_keep_three_significant_digits() {
+        assert_eq!(significant(13.97), "14.0");
+        assert_eq!(significant(0.000_876), "0.000876");
+        assert_eq!(significant(481.35), "481");
+        assert_eq!(significant(0.0), "0");
+    }
+
+    #[test]
+    fn an_at_least_goal_is_met_at_or_above_its_target() {
+        let row = |m| judged("g", m, 10.0, true, ("×", 1.0), "why").verdict;
+        assert!(matches!(row(10.0), Verdict::Met));
+        assert!(matches!(row(2.0), Verdict::Missed(r, _) if r == 0.2));
+        let row = |m| judged("g", m, 10.0, false, ("×", 1.0), "why").verdict;
+        assert!(matches!(row(10.0), Verdict::Met));
+        assert!(matches!(row(20.0), Verdict::Missed(r, _) if r == 2.0));
     }
 }
