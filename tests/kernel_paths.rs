@@ -1,5 +1,6 @@
 //! Issue 47: the packed kernel's AVX path gives the portable path's bits, on every shipped
-//! boomerang: its wrench at many states, and short flights of the full-body models.
+//! boomerang: its wrench at many states, short flights of the full-body models, and the
+//! tables' phase averages.
 //! Where the CPU has no AVX there is nothing to compare, and the tests say so.
 
 mod common;
@@ -10,6 +11,7 @@ use boomerang::aero::{Conditions, InflowField, Wrench};
 use boomerang::flight::launch::LaunchFile;
 use boomerang::model::settings::{InflowModel, ReversedLoad};
 use boomerang::models::{self, Compiled, Model, ModelConfig};
+use boomerang::smoothed::tables::AeroTables;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
@@ -147,6 +149,37 @@ fn full_body_flights_are_the_same_bits_on_both_paths() {
                 );
             }
         }
+    }
+}
+
+/// The tables (default aerodynamics: inflow balanced at every mesh point) built on one
+/// thread on each path: the same bits, on a Hess-profile and a section-data boomerang.
+#[test]
+fn tables_are_the_same_bits_on_both_paths() {
+    if !avx_present() {
+        return;
+    }
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    for name in ["hess-6402", "naca4410-xfoil"] {
+        let b = common::shipped(&format!("{name}.toml"));
+        // On the pool's one thread, where the path's override holds for the whole build.
+        let build = |path| {
+            one.install(|| {
+                with_path(path, || {
+                    let t = AeroTables::default_mesh_with(&b, &b.aero_defaults).unwrap();
+                    format!("{t:?}")
+                })
+            })
+        };
+        let (portable, avx) = (build(KernelPath::Portable), build(KernelPath::Avx));
+        assert!(portable.len() > 1000, "{name}");
+        assert!(
+            portable == avx,
+            "{name}: the tables differ between the paths"
+        );
     }
 }
 

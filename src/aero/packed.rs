@@ -311,42 +311,23 @@ fn kernel_body<L: Lanes>(
     modes: Option<&FlowModes>,
 ) -> Wrench {
     let (v, w) = (vel_air_body_m_s, omega_body_rad_s);
-    let side = |i: usize, u_c: L| match modes {
-        Some(m) => L::from_wide(m.0[i]),
-        None => u_c.simd_lt(L::zero()),
-    };
     match &p.0 {
         Packing::Scalar(aero) => blade_element_wrench_in(aero, v, w, rho_kg_m3, conditions),
-        Packing::Hess(blocks) => sum_blocks(
-            blocks,
-            v,
-            w,
-            rho_kg_m3,
-            conditions,
-            side,
-            |_, b, rev, u_c, u_n, _| {
-                let (cl, cd) = hess_coefficients(b, rev, u_c, u_n);
-                (cl, cd, L::zero())
-            },
-        ),
+        Packing::Hess(blocks) => {
+            sum_blocks::<L>(blocks, v, w, rho_kg_m3, conditions, modes, &HessProfiles)
+        }
         Packing::Polar {
             blocks,
             tables,
             profiles,
             ..
         } => {
-            let reynolds_per_speed = conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S;
-            sum_blocks(
-                blocks,
-                v,
-                w,
-                rho_kg_m3,
-                conditions,
-                side,
-                |i, b, _, u_c, u_n, q| {
-                    polar_coefficients(b, &tables[i], profiles, reynolds_per_speed, u_c, u_n, q)
-                },
-            )
+            let polar = PolarTables {
+                tables,
+                profiles,
+                reynolds_per_speed: conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S,
+            };
+            sum_blocks::<L>(blocks, v, w, rho_kg_m3, conditions, modes, &polar)
         }
     }
 }
@@ -534,38 +515,74 @@ impl ElementAtFour {
     /// The element's loads at four motions (lane velocities `vel_air_body_m_s`, one spin
     /// `omega_body_rad_s`) under `conditions`, with the inflow (v0, gradient) of each lane
     /// in place of `conditions.inflow`.
-    pub fn loads(
+    #[inline(always)]
+    pub fn loads<L: Lanes>(
         &self,
         profiles: &[Profile],
-        vel_air_body_m_s: &Vector3<f64x4>,
+        vel_air_body_m_s: &Vector3<L>,
         omega_body_rad_s: &Vector3<f64>,
         rho_kg_m3: f64,
         conditions: &Conditions,
-        inflow: Option<&(f64x4, Vector3<f64x4>)>,
-    ) -> LaneLoads {
-        let w = omega_body_rad_s.map(f64x4::splat);
+        inflow: Option<&(L, Vector3<L>)>,
+    ) -> LaneLoads<L> {
+        let w = omega_body_rad_s.map(L::splat);
         let upstream = conditions.reversed_load == ReversedLoad::Upstream;
-        let side = |u_c: f64x4| u_c.simd_lt(f64x4::ZERO);
-        let reynolds_per_speed = conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S;
-        let coefficients = |b: &ElementLanes, rev, u_c, u_n, q| match self.polar {
-            None => {
-                let (cl, cd) = hess_coefficients(b, rev, u_c, u_n);
-                (cl, cd, f64x4::ZERO)
-            }
+        let (v, block) = (vel_air_body_m_s, &self.block);
+        match self.polar {
+            None => block_loads(
+                block,
+                v,
+                &w,
+                rho_kg_m3,
+                upstream,
+                inflow,
+                None,
+                &HessProfiles,
+                0,
+            ),
             Some(t) => {
-                polar_coefficients(b, &[Some(t); 4], profiles, reynolds_per_speed, u_c, u_n, q)
+                let polar = PolarTables {
+                    tables: &[[Some(t); 4]],
+                    profiles,
+                    reynolds_per_speed: conditions.reynolds_scale * rho_kg_m3 / crate::MU_AIR_PA_S,
+                };
+                block_loads(block, v, &w, rho_kg_m3, upstream, inflow, None, &polar, 0)
             }
-        };
-        block_loads(
-            &self.block,
-            vel_air_body_m_s,
-            &w,
-            rho_kg_m3,
-            upstream,
-            inflow,
-            side,
-            coefficients,
-        )
+        }
+    }
+}
+
+/// Block `i`'s coefficients (C_L with the sign of the lift direction, C_D, C_m) at its
+/// flow. A trait, not a closure, so that it always inlines: a closure left out of line
+/// would run without AVX inside the AVX build, its intrinsics as calls.
+trait Coefficients {
+    #[allow(clippy::too_many_arguments)]
+    fn at<L: Lanes>(&self, i: usize, b: &ElementLanes, rev: L, u_c: L, u_n: L, q: L) -> (L, L, L);
+}
+
+/// Hess's profiles on both sides of flow reversal.
+struct HessProfiles;
+
+impl Coefficients for HessProfiles {
+    #[inline(always)]
+    fn at<L: Lanes>(&self, _: usize, b: &ElementLanes, rev: L, u_c: L, u_n: L, _: L) -> (L, L, L) {
+        let (cl, cd) = hess_coefficients(b, rev, u_c, u_n);
+        (cl, cd, L::zero())
+    }
+}
+
+/// Polar tables, block i's lanes on `tables[i]`.
+struct PolarTables<'a> {
+    tables: &'a [[Option<usize>; 4]],
+    profiles: &'a [Profile],
+    reynolds_per_speed: f64,
+}
+
+impl Coefficients for PolarTables<'_> {
+    #[inline(always)]
+    fn at<L: Lanes>(&self, i: usize, b: &ElementLanes, _: L, u_c: L, u_n: L, q: L) -> (L, L, L) {
+        let t = &self.tables[i];
+        polar_coefficients(b, t, self.profiles, self.reynolds_per_speed, u_c, u_n, q)
     }
 }
 
@@ -602,8 +619,8 @@ pub struct LaneLoads<L = f64x4> {
 }
 
 /// The loads of one block at lane velocities `v`, `w` with an inflow (v0, gradient) per
-/// lane: its reversed lanes from `reversed_of(u_c)`, its coefficients from
-/// `coefficients(block, reversed, u_c, u_n, q)`.
+/// lane: its reversed lanes `held` (flow modes), or where None from the sign of u_c; its
+/// coefficients from `coefficients` as block `i`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn block_loads<L: Lanes>(
@@ -613,8 +630,9 @@ fn block_loads<L: Lanes>(
     rho_kg_m3: f64,
     upstream: bool,
     inflow: Option<&(L, Vector3<L>)>,
-    reversed_of: impl Fn(L) -> L,
-    coefficients: impl Fn(&ElementLanes, L, L, L, L) -> (L, L, L),
+    held: Option<f64x4>,
+    coefficients: &impl Coefficients,
+    i: usize,
 ) -> LaneLoads<L> {
     let zero = L::zero();
     let [mut rx, mut ry, mut rz] = load3::<L>(&b.pos);
@@ -625,8 +643,11 @@ fn block_loads<L: Lanes>(
     }
     let q2 = u_c * u_c + u_n * u_n;
     let q = q2.sqrt();
-    let reversed = reversed_of(u_c);
-    let (signed_cl, cd, cm) = coefficients(b, reversed, u_c, u_n, q);
+    let reversed = match held {
+        Some(m) => L::from_wide(m),
+        None => u_c.simd_lt(zero),
+    };
+    let (signed_cl, cd, cm) = coefficients.at(i, b, reversed, u_c, u_n, q);
     // Lift ⟂ the flow in the chord-normal plane, drag along it:
     // f = ½ρ c s q (±cl (−u_n, u_c) − cd (u_c, u_n)).
     // w²/q: q, or with the spanwise flow in the dynamic pressure (w² = q² + u_s²).
@@ -662,8 +683,8 @@ fn block_loads<L: Lanes>(
 }
 
 /// Σ over the blocks of the element forces and their torques under `conditions`: block i's
-/// reversed lanes from `side(i, u_c)`, its coefficients from
-/// `coefficients(i, block, reversed, u_c, u_n)`.
+/// reversed lanes from `modes` (None: the sign of u_c), its coefficients from
+/// `coefficients`.
 #[inline(always)]
 fn sum_blocks<L: Lanes>(
     blocks: &[ElementLanes],
@@ -671,8 +692,8 @@ fn sum_blocks<L: Lanes>(
     omega_body_rad_s: &Vector3<f64>,
     rho_kg_m3: f64,
     conditions: &Conditions,
-    side: impl Fn(usize, L) -> L,
-    coefficients: impl Fn(usize, &ElementLanes, L, L, L, L) -> (L, L, L),
+    modes: Option<&FlowModes>,
+    coefficients: &impl Coefficients,
 ) -> Wrench {
     let (v, w) = splat3::<L>(vel_air_body_m_s, omega_body_rad_s);
     let zero = L::zero();
@@ -691,8 +712,9 @@ fn sum_blocks<L: Lanes>(
             rho_kg_m3,
             upstream,
             inflow.as_ref(),
-            |u_c| side(i, u_c),
-            |b, rev, u_c, u_n, q| coefficients(i, b, rev, u_c, u_n, q),
+            modes.map(|m| m.0[i]),
+            coefficients,
+            i,
         );
         for (sum, f) in f_sum.iter_mut().zip(l.force) {
             *sum += f;

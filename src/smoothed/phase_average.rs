@@ -14,8 +14,9 @@ use crate::aero::inflow::{
     solve_quasi_steady_with_derivatives, Disk, InflowNotConverged, InflowState,
     LoadsWithDerivatives, RotorLoads,
 };
-use crate::aero::lanes::lane_sum;
-use crate::aero::packed::ElementAtFour;
+use crate::aero::kernel_path::{self, KernelPath};
+use crate::aero::lanes::{lane_sum, Lanes};
+use crate::aero::packed::{ElementAtFour, LaneLoads};
 use crate::aero::{element_wrench_in, Conditions, InflowField, Wrench};
 use crate::model::boomerang::{AeroModel, BladeElement};
 use crate::model::settings::{AeroSettings, InflowModel, ReversedLoad};
@@ -617,7 +618,8 @@ fn quadrature_nodes(cuts: &[f64], quadrature: &Quadrature, nodes: &mut Vec<(f64,
     }
 }
 
-/// [`integrate_element`]'s sums four nodes at a time (padding nodes weigh nothing).
+/// [`integrate_four_on`] on the kernel's path: portable, or compiled again for AVX (the
+/// same bits, `aero::kernel_path`).
 fn integrate_four(
     four: &ElementAtFour,
     el: &BladeElement,
@@ -626,29 +628,62 @@ fn integrate_four(
     frame: &Frame,
     sums: Sums,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if kernel_path::current() == KernelPath::Avx {
+        // SAFETY: `current` is AVX only where the CPU has it (`kernel_path`).
+        return unsafe { integrate_four_avx(four, el, profiles, nodes, frame, sums) };
+    }
+    integrate_four_on::<f64x4>(four, el, profiles, nodes, frame, sums)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn integrate_four_avx(
+    four: &ElementAtFour,
+    el: &BladeElement,
+    profiles: &[Profile],
+    nodes: &[(f64, f64)],
+    frame: &Frame,
+    sums: Sums,
+) {
+    integrate_four_on::<crate::aero::lanes::Avx4>(four, el, profiles, nodes, frame, sums)
+}
+
+/// [`integrate_element`]'s sums four nodes at a time (padding nodes weigh nothing).
+#[inline(always)]
+fn integrate_four_on<L: Lanes>(
+    four: &ElementAtFour,
+    el: &BladeElement,
+    profiles: &[Profile],
+    nodes: &[(f64, f64)],
+    frame: &Frame,
+    sums: Sums,
+) {
     let conditions = frame.conditions();
-    let (v_xi, v_zeta) = (f64x4::splat(frame.v_xi), f64x4::splat(frame.v_zeta));
-    let pos = el.pos_body_m.map(f64x4::splat);
-    let mut total = [f64x4::ZERO; 8];
-    let mut d_state = [[f64x4::ZERO; 8]; 3];
+    let (v_xi, v_zeta) = (L::splat(frame.v_xi), L::splat(frame.v_zeta));
+    let pos = el.pos_body_m.map(L::splat);
+    let mut total = [L::zero(); 8];
+    let mut d_state = [[L::zero(); 8]; 3];
     for chunk in nodes.chunks(4) {
         let (mut phase, mut weight) = ([0.0; 4], [0.0; 4]);
         for (k, &(p, s)) in chunk.iter().enumerate() {
             (phase[k], weight[k]) = (p, s);
         }
+        // `wide`'s sine and cosine on either path (their integer steps need no AVX).
         let (sin_p, cos_p) = crate::aero::sin_cos_four(f64x4::new(phase));
-        let s = f64x4::new(weight);
+        let (sin_p, cos_p) = (L::from_wide(sin_p), L::from_wide(cos_p));
+        let s = L::from_wide(f64x4::new(weight));
         // Frame → body is a rotation by −φ1 about ζ; so is the inflow's gradient.
         let vel_body = Vector3::new(v_xi * cos_p, -v_xi * sin_p, v_zeta);
         let turned = |f: &InflowField| {
-            let g = f.gradient_per_s.map(f64x4::splat);
+            let g = f.gradient_per_s.map(L::splat);
             (
-                f64x4::splat(f.v0_m_s),
+                L::splat(f.v0_m_s),
                 Vector3::new(g.x * cos_p + g.y * sin_p, -g.x * sin_p + g.y * cos_p, g.z),
             )
         };
         let inflow = frame.field.as_ref().map(turned);
-        let in_frame = |inflow: Option<&(f64x4, Vector3<f64x4>)>| {
+        let in_frame = |inflow: Option<&(L, Vector3<L>)>| {
             let l = four.loads(
                 profiles,
                 &vel_body,
@@ -657,19 +692,7 @@ fn integrate_four(
                 &conditions,
                 inflow,
             );
-            let to_frame = |a: [f64x4; 3]| {
-                [
-                    s * (cos_p * a[0] - sin_p * a[1]),
-                    s * (sin_p * a[0] + cos_p * a[1]),
-                    s * a[2],
-                ]
-            };
-            let [f, t, p] = [
-                to_frame(l.force),
-                to_frame(l.torque),
-                to_frame([l.section[0], l.section[1], f64x4::ZERO]),
-            ];
-            [f[0], f[1], f[2], t[0], t[1], t[2], p[0], p[1]]
+            weighted_in_frame(&l, s, cos_p, sin_p)
         };
         let w = in_frame(inflow.as_ref());
         for (t, x) in total.iter_mut().zip(w) {
@@ -678,13 +701,13 @@ fn integrate_four(
         let Some(d_fields) = &frame.d_fields else {
             continue;
         };
-        let (v0, g) = inflow.unwrap_or((f64x4::ZERO, Vector3::repeat(f64x4::ZERO)));
-        let w_up = in_frame(Some(&(v0 + f64x4::splat(NORMAL_FLOW_STEP), g)));
+        let (v0, g) = inflow.unwrap_or((L::zero(), Vector3::repeat(L::zero())));
+        let w_up = in_frame(Some(&(v0 + L::splat(NORMAL_FLOW_STEP), g)));
         for (i, f) in d_fields.iter().enumerate() {
             let (dv0, dg) = turned(f);
             let du_n = dv0 + dg.x * pos.x + dg.y * pos.y + dg.z * pos.z;
             for k in 0..8 {
-                d_state[i][k] += du_n * (w_up[k] - w[k]) / f64x4::splat(NORMAL_FLOW_STEP);
+                d_state[i][k] += du_n * (w_up[k] - w[k]) / L::splat(NORMAL_FLOW_STEP);
             }
         }
     }
@@ -696,6 +719,27 @@ fn integrate_four(
             *t += lane_sum(y);
         }
     }
+}
+
+/// An element's loads at four phases turned into the frame and weighted: force, torque,
+/// section torque (x, y). A function, not a closure, so that it always inlines (the AVX
+/// build's intrinsics would otherwise be calls).
+#[inline(always)]
+fn weighted_in_frame<L: Lanes>(l: &LaneLoads<L>, s: L, cos_p: L, sin_p: L) -> [L; 8] {
+    #[inline(always)]
+    fn to_frame<L: Lanes>(a: [L; 3], s: L, cos_p: L, sin_p: L) -> [L; 3] {
+        [
+            s * (cos_p * a[0] - sin_p * a[1]),
+            s * (sin_p * a[0] + cos_p * a[1]),
+            s * a[2],
+        ]
+    }
+    let [f, t, p] = [
+        to_frame(l.force, s, cos_p, sin_p),
+        to_frame(l.torque, s, cos_p, sin_p),
+        to_frame([l.section[0], l.section[1], L::zero()], s, cos_p, sin_p),
+    ];
+    [f[0], f[1], f[2], t[0], t[1], t[2], p[0], p[1]]
 }
 
 /// Step of the central differences in p̂, q̂ for the rate derivatives (the rates of a
