@@ -1,6 +1,7 @@
-//! Which build of the packed kernel runs: the portable one (`wide::f64x4`, SSE2 on x86_64)
-//! or the same source over 256-bit lanes (`lanes::Avx4`) in a function compiled for AVX,
-//! chosen once per process: AVX where the CPU has it, unless `BOOMERANG_KERNEL=portable`.
+//! Which build of the packed kernel (and of the tables' four-phase sums built on it) runs:
+//! the portable one (`wide::f64x4`, SSE2 on x86_64) or the same source over 256-bit lanes
+//! (`lanes::Avx4`) in a function compiled for AVX, chosen once per process: AVX where the
+//! CPU has it, unless `BOOMERANG_KERNEL=portable`.
 //!
 //! The two give the same bits: IEEE add, mul, div and sqrt are exact per lane, both do the
 //! same operations in the same order (the kernel is written once over `lanes::Lanes`,
