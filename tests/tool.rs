@@ -661,13 +661,24 @@ fn return_search_needs_the_boomerang_to_go_out() {
     assert!(range >= 20.0 || out.contains("no return found"), "{out}");
 }
 
-/// `bench --launch` belongs to `--full-body-levers`, and a launch file that cannot be read
-/// stops the benchmark before any flight, naming the file.
+/// `bench --launch` belongs to `--speed-goals` (as before issue 47) or `--full-body-levers`,
+/// and a launch file that cannot be read stops the benchmark before any flight, naming the
+/// file, under either.
 #[test]
-fn bench_launch_needs_full_body_levers_and_a_readable_file() {
+fn bench_launch_needs_speed_goals_and_a_readable_file() {
     let o = bin(&["bench", "--launch", "boomerangs/launches/hess-default.toml"]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("--speed-goals"), "{}", text(&o));
     assert!(text(&o).contains("--full-body-levers"), "{}", text(&o));
+    let o = bin(&[
+        "bench",
+        "boomerangs/naca4410-xfoil.toml",
+        "--speed-goals",
+        "--launch",
+        "no-such-launch.toml",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("no-such-launch.toml"), "{}", text(&o));
     let o = bin(&[
         "bench",
         "boomerangs/naca4410-xfoil.toml",
@@ -859,9 +870,9 @@ fn every_shipped_return_launch_comes_back() {
     );
 }
 
-/// `bench --speed-goals` ends with every goal of issue 47 as a row: goal, measured, target,
-/// and met, missed (with its ratio and a reason) or not measured (with why). Speeds are
-/// not asserted: they are the bench's to print.
+/// `bench --speed-goals` prints every goal of issue 47 as a row: goal, measured, target,
+/// and met, missed (with its ratio and a reason) or not measured (with why), then the full
+/// body's levers as it did before. Speeds are not asserted: they are the bench's to print.
 #[test]
 fn bench_speed_goals_prints_every_goal_with_a_verdict() {
     let o = bin(&["bench", "--speed-goals", "--repeats", "3"]);
@@ -885,7 +896,9 @@ fn bench_speed_goals_prints_every_goal_with_a_verdict() {
         "rigid per 10 s of flight within 1 mm",
         "smoothed-periodic flight against rigid's",
     ];
-    let rows: Vec<&str> = table.lines().collect();
+    // The full body's levers (what --speed-goals printed before issue 47) follow it.
+    assert!(table.contains("full-body levers on"), "{table}");
+    let rows: Vec<&str> = table.lines().take_while(|l| l.contains(" | ")).collect();
     assert_eq!(rows.len(), goals.len(), "{table}");
     for (goal, row) in goals.iter().zip(&rows) {
         let fields: Vec<&str> = row.trim_start().split(" | ").collect();

@@ -766,6 +766,7 @@ mod tests {
 
 /// `boomerang bench`'s arguments.
 #[derive(Args)]
+#[command(group(clap::ArgGroup::new("full_body_study").args(["speed_goals", "full_body_levers"])))]
 pub struct BenchArgs {
     /// Boomerang description file to time.
     #[arg(default_value = "boomerangs/hess-6402.toml")]
@@ -773,17 +774,20 @@ pub struct BenchArgs {
     /// Smoothed flights per timing (more: steadier figures, longer run).
     #[arg(long, default_value_t = 200)]
     pub repeats: usize,
-    /// Also: after the figures, every goal of issue 47 as a table (goal, measured,
-    /// target, met or missed, and for a missed goal its ratio and why).
+    /// The speed goals: after the figures, every goal of issue 47 as a table (goal,
+    /// measured, target, met or missed, and for a missed goal its ratio and why), then as
+    /// before the full body's speed goals where the force is continuous (the
+    /// --full-body-levers study, on --launch).
     #[arg(long)]
     pub speed_goals: bool,
-    /// Instead: the full body where the force is continuous (section data): landing
+    /// Instead: only the full body where the force is continuous (section data): landing
     /// error against cost for rigid tolerances, Rapier steps and blade element layouts,
     /// on one core.
     #[arg(long, conflicts_with = "speed_goals")]
     pub full_body_levers: bool,
-    /// With --full-body-levers: the launch flown (default: Hess's θ = 90°, ψ = −20° case).
-    #[arg(long, requires = "full_body_levers")]
+    /// With --speed-goals or --full-body-levers: the launch the full body's study flies
+    /// (default: Hess's θ = 90°, ψ = −20° case).
+    #[arg(long, requires = "full_body_study")]
     pub launch: Option<PathBuf>,
     /// Instead: only the packed kernel timed, on each path this CPU has, and which one
     /// flights use.

@@ -115,8 +115,14 @@ fn bench_command(a: &args::BenchArgs) -> Result<(), Error> {
     } else if a.kernel_only {
         bench::kernel_only(&a.file)
     } else if a.speed_goals {
+        // A launch that cannot be read stops the run before any timing.
+        if let Some(l) = &a.launch {
+            resolve_launch(Some(l), &args::LaunchFlags::default())?;
+        }
         let figures = bench::bench(&a.file, a.repeats)?;
-        bench_goals::print(&a.file, &figures, &a.peer_python)
+        bench_goals::print(&a.file, &figures, &a.peer_python)?;
+        // What --speed-goals printed before issue 47: the full body's levers.
+        bench::full_body_levers(&a.file, a.launch.as_deref())
     } else {
         bench::bench(&a.file, a.repeats).map(|_| ())
     }
