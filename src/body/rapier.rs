@@ -571,7 +571,9 @@ impl RapierWorld {
             * rot.matrix().transpose();
         let p = (v - linvel_expected) * self.mass_kg;
         let a = inertia * (w - angvel_set);
-        if !(p.z > 0.0) || e == 0.0 {
+        // (A NaN impulse is no impact either.)
+        let pressed = p.z > 0.0;
+        if !pressed || e == 0.0 {
             return;
         }
         // The point on the ground (z = 0) of the line through which P acts.

@@ -106,13 +106,16 @@ impl Premise {
 
     /// The first condition that fails, in the order of the module's list.
     pub fn verdict(&self) -> Verdict {
+        // Written so that a NaN measure fails its condition.
+        let settled = self.settle_revolutions <= SETTLE_SHARE * self.revolutions as f64;
+        let slow = self.drift_per_settle() <= DRIFT_PER_SETTLE;
         if self.without_periodic > 0 {
             Verdict::FlipBoundary
         } else if self.growing > 0 {
             Verdict::WobbleGrows
-        } else if !(self.settle_revolutions <= SETTLE_SHARE * self.revolutions as f64) {
+        } else if !settled {
             Verdict::NotSettled
-        } else if !(self.drift_per_settle() <= DRIFT_PER_SETTLE) {
+        } else if !slow {
             Verdict::DriftsFasterThanItSettles
         } else {
             Verdict::Holds
