@@ -22,7 +22,7 @@ struct Row {
 enum Verdict {
     Met,
     /// Measured over target, and why.
-    Missed(f64, &'static str),
+    Missed(f64, String),
     NotMeasured(String),
 }
 
@@ -33,7 +33,7 @@ fn judged(
     target: f64,
     at_least: bool,
     unit: (&str, f64),
-    why: &'static str,
+    why: &str,
 ) -> Row {
     let (name, scale) = unit;
     let met = if at_least {
@@ -53,7 +53,7 @@ fn judged(
         verdict: if met {
             Verdict::Met
         } else {
-            Verdict::Missed(ratio, why)
+            Verdict::Missed(ratio, why.to_string())
         },
     }
 }
@@ -222,13 +222,13 @@ fn rigid_row(file: &Path) -> Result<Row, Error> {
     );
     let goal = "rigid per 10 s of flight within 1 mm";
     Ok(match bench::rigid_tolerances(&timed, &reference)? {
-        Some((_, per10)) => judged(
+        Some((rtol, per10)) => judged(
             goal,
             per10,
             30e-3,
             false,
             ("ms", 1e3),
-            "DOPRI5's steps: the dynamic inflow's fast mode carries the error estimate",
+            &steps_with_and_without_inflow(&c, &launch, rtol)?,
         ),
         None => not_measured(
             goal,
@@ -295,4 +295,30 @@ mod tests {
         assert!(matches!(row(10.0), Verdict::Met));
         assert!(matches!(row(20.0), Verdict::Missed(r, _) if r == 2.0));
     }
+}
+
+/// What sets rigid's steps, measured: its evaluations per second of flight at `rtol` with
+/// the file's inflow and without any.
+fn steps_with_and_without_inflow(
+    c: &Compiled,
+    launch: &boomerang::flight::launch::Launch,
+    rtol: f64,
+) -> Result<String, Error> {
+    let rate = |inflow: Option<boomerang::model::settings::InflowModel>| -> Result<f64, Error> {
+        let cfg = ModelConfig {
+            rtol: Some(rtol),
+            inflow,
+            ..ModelConfig::new(Model::Rigid)
+        };
+        let f = models::fly(c, launch, &cfg)?;
+        Ok(f.rhs_evals_total as f64 / f.touchdown().0)
+    };
+    let (with, without) = (
+        rate(None)?,
+        rate(Some(boomerang::model::settings::InflowModel::None))?,
+    );
+    Ok(format!(
+        "DOPRI5's steps at rtol {rtol:e}: {with:.0} evaluations per second of flight with the file's inflow, {without:.0} without any ({:.2}×)",
+        with / without
+    ))
 }
