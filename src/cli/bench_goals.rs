@@ -162,7 +162,8 @@ fn peer_row(path: &Path, name: &str, python: &Path) -> Result<Row, Error> {
 /// Each model against its floor, and `rapier` as the full body's own goal.
 fn floor_rows(f: &Figures) -> Vec<Row> {
     let ratio = |w: &Work| w.measured_s / bench_floor::floor_s(w, f.integrator_s);
-    let why = "above the floor: inflow balances, bookkeeping and output rows";
+    // What the floor counts is measured; the rest is not yet split into its parts.
+    let why = "the time outside the kernel evaluations, table lookups, integrator arithmetic and Rapier steps the floor counts (not yet split further)";
     let mut rows: Vec<Row> = f
         .floors
         .iter()
