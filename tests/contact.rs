@@ -186,6 +186,17 @@ fn contact_errors_shrink_with_the_step() {
     }
 }
 
+/// The corner strike of the contact experiment: a corner 10° from straight below the c.m.,
+/// 1 mm up, the plate falling at 2 m/s and spinning at 20 rad/s.
+fn striking_corner() -> contact_cases::CornerImpact {
+    contact_cases::CornerImpact {
+        corner_deg: 10.0,
+        gap_m: 1e-3,
+        velocity_m_s: [0.0, -2.0],
+        spin_rad_s: 20.0,
+    }
+}
+
 /// The same strike with friction enough to stop the slip within the impact (Routh: the
 /// corner sticks), e 0.5: Poisson's restitution then keeps the corner stuck, where adding
 /// e times the whole compression impulse (friction included) would drive it backwards at
@@ -200,12 +211,7 @@ fn a_corner_whose_slip_stops_stays_stuck_through_the_restitution() {
         side_m: 0.2,
         thickness_m: 0.008,
     };
-    let corner = contact_cases::CornerImpact {
-        corner_deg: 10.0,
-        gap_m: 1e-3,
-        velocity_m_s: [0.0, -2.0],
-        spin_rad_s: 20.0,
-    };
+    let corner = striking_corner();
     let o = RapierOptions {
         friction: 0.8,
         restitution: 0.5,
@@ -242,12 +248,7 @@ fn a_plate_striking_on_a_spinning_corner_leaves_as_routh_says() {
         side_m: 0.2,
         thickness_m: 0.008,
     };
-    let corner = contact_cases::CornerImpact {
-        corner_deg: 10.0,
-        gap_m: 1e-3,
-        velocity_m_s: [0.0, -2.0],
-        spin_rad_s: 20.0,
-    };
+    let corner = striking_corner();
     let errors = |dt_s: f64| {
         let o = RapierOptions {
             dt_s,

@@ -444,9 +444,10 @@ mod tests {
     /// tables are the frame-rate tables (the rates solved exactly, and under the tables'
     /// hold turned into L's frame, tilted (I1/I3) x/Ω from the axis) to within 1 % of the
     /// frame rates' effect (measured: at most 0.0096 under the body-axis hold, 0.0063 under
-    /// L's; the rest is its 4/rev loads' forced wobble, see the three-armed body). Without
-    /// the turn into L's frame they are 0.7 of the effect apart. The two-armed body's
-    /// wobble is far from its top.
+    /// L's; the rest is its 4/rev loads' forced wobble, see the three-armed body). The
+    /// frame-rate tables as `smoothed-rates` flies them (linearised, in the axis's frame)
+    /// are printed against the top seen from L (measured 0.17–0.81 of the effect). The
+    /// two-armed body's wobble is far from its top.
     #[test]
     fn four_arms_give_the_frame_rate_tables() {
         let quad = load("quad-blade.toml");
@@ -460,6 +461,19 @@ mod tests {
                 "{hold}: {fractions:?}"
             );
         }
+        let mesh = small_mesh(&quad);
+        let rated = mesh.clone().with_rate_derivatives(&quad).unwrap();
+        let linear = with_frame_rates(&rated, rigid.inertia_kg_m2.z, quad.radius_m);
+        let mut k = 0;
+        let mut unturned = Vec::new();
+        for &alpha in &mesh.alpha_rad {
+            for &reduced in &mesh.reduced_spin {
+                let top = top_about_l(&quad, &rigid.inertia_kg_m2, alpha, reduced);
+                unturned.push(relative(&linear[k], &top) / relative(&top, &mesh.values[k]));
+                k += 1;
+            }
+        }
+        println!("quad-blade, smoothed-rates' tables from the top seen from L: {unturned:.2?} of the effect");
         let hess = load("hess-6402.toml");
         let fractions = fraction_from_the_top(&hess, &RigidBoomerang::new(&hess), HOLD);
         println!("hess-6402: {fractions:.3?} of the frame rates' effect");

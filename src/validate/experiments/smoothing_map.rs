@@ -18,9 +18,9 @@ use std::sync::Arc;
 /// A row of the map: a boomerang and the V it is a control of (itself for the family).
 /// Every row flies its own launches: every cell must come back in the full body, so a
 /// control gets its own returning launch by the same search.
-struct MapRow {
-    label: String,
-    b: Arc<Compiled>,
+pub(crate) struct MapRow {
+    pub(crate) label: String,
+    pub(crate) b: Arc<Compiled>,
     reference_row: usize,
 }
 
@@ -294,11 +294,7 @@ pub(crate) fn smoothing_map(
         findings(o, rows, n_family, &chis, inflow, &cells);
         if n == 0 {
             spread_sensitivity(r, p, o, &rows[..n_family], &launches, inflow, &cells)?;
-            let named: Vec<(String, Arc<Compiled>)> = rows
-                .iter()
-                .map(|m| (m.label.clone(), m.b.clone()))
-                .collect();
-            let back = super::smoothing_map_corrected::returning(&named, &chis, &launches, &cells);
+            let back = super::smoothing_map_corrected::returning(rows, &chis, &launches, &cells);
             super::smoothing_map_corrected::corrected_on_map(
                 &back,
                 inflow,
@@ -597,23 +593,7 @@ fn findings(
             )
         })
         .collect();
-    let controls: Vec<String> = rows
-        .iter()
-        .enumerate()
-        .skip(n_family)
-        .map(|(i, r)| {
-            let v: Vec<f64> = cells[i]
-                .iter()
-                .filter_map(|c| c.as_ref().ok().filter(|c| c.returns()).map(ratio))
-                .collect();
-            format!(
-                "{} {} ({} returning)",
-                r.label,
-                s3(boomerang::studies::divergence::median(v.clone())),
-                v.len()
-            )
-        })
-        .collect();
+    let controls = control_medians(rows, n_family, cells, &ratio);
     o.fig(
         format!("returning_cells_family_{inflow}"),
         returning.len() as f64,
@@ -657,6 +637,31 @@ fn findings(
         worst.map_or("—".into(), |w| s3(rows[w.0].b.boomerang.inertia_gap())),
         if controls.is_empty() { "not flown in this setting".to_string() } else { controls.join("; ") }
     ));
+}
+
+/// Each control row's median of `ratio` over its returning cells, with their count.
+fn control_medians(
+    rows: &[MapRow],
+    n_family: usize,
+    cells: &Cells,
+    ratio: &dyn Fn(&ThrowerCell) -> f64,
+) -> Vec<String> {
+    rows.iter()
+        .enumerate()
+        .skip(n_family)
+        .map(|(i, r)| {
+            let v: Vec<f64> = cells[i]
+                .iter()
+                .filter_map(|c| c.as_ref().ok().filter(|c| c.returns()).map(ratio))
+                .collect();
+            format!(
+                "{} {} ({} returning)",
+                r.label,
+                s3(boomerang::studies::divergence::median(v.clone())),
+                v.len()
+            )
+        })
+        .collect()
 }
 
 /// How the verdicts on the reference V move when the thrower is half and twice as erratic.

@@ -1,7 +1,7 @@
 //! The corrected smoothed theory (`smoothed-periodic`) on the smoothing map's returning
 //! cells: the same thrower's members as Hess's model, against the same full body.
 
-use super::smoothing_map::Cells;
+use super::smoothing_map::{Cells, MapRow};
 use crate::validate::harness::{cols, g, Outcome};
 use boomerang::flight::launch::Launch;
 use boomerang::models::{Compiled, Model, ModelConfig};
@@ -21,18 +21,16 @@ pub(crate) type Returning<'a> = (
 
 /// The returning cells of `cells` (rows × χ0), with what flew them.
 pub(crate) fn returning<'a>(
-    rows: &'a [(String, Arc<Compiled>)],
+    rows: &'a [MapRow],
     chis: &[f64],
     launches: &'a [Vec<Launch>],
     cells: &'a Cells,
 ) -> Vec<Returning<'a>> {
     let mut out = Vec::new();
-    for (i, (label, b)) in rows.iter().enumerate() {
+    for (i, row) in rows.iter().enumerate() {
         for (k, c) in cells[i].iter().enumerate() {
-            if let Ok(c) = c {
-                if c.returns() {
-                    out.push((label.as_str(), b, chis[k], &launches[i][k], c));
-                }
+            if let Some(c) = c.as_ref().ok().filter(|c| c.returns()) {
+                out.push((row.label.as_str(), &row.b, chis[k], &launches[i][k], c));
             }
         }
     }
