@@ -312,63 +312,7 @@ fn compile_profile(c: &Check, name: &str, p: &ProfileFile) -> Result<Profile, In
                     / DEG,
             }))
         }
-        ProfileFile::Polar { alpha_deg, cl, cd } => {
-            if alpha_deg.len() < 2 {
-                return Err(c.err(&f("alpha_deg"), "at least two angles", alpha_deg.len()));
-            }
-            if cl.len() != alpha_deg.len() || cd.len() != alpha_deg.len() {
-                return Err(c.err(
-                    &f("cl"),
-                    &format!(
-                        "cl and cd with {} values each, like alpha_deg",
-                        alpha_deg.len()
-                    ),
-                    format!("{} and {}", cl.len(), cd.len()),
-                ));
-            }
-            for (i, a) in alpha_deg.iter().enumerate() {
-                c.finite(&format!("{}[{i}]", f("alpha_deg")), *a)?;
-                // As a polar file's coefficients once extended: finite and of a sane size.
-                c.coefficient(&format!("{}[{i}]", f("cl")), cl[i])?;
-                c.coefficient(&format!("{}[{i}]", f("cd")), cd[i])?;
-                c.non_negative(&format!("{}[{i}]", f("cd")), cd[i])?;
-                if i > 0 && *a <= alpha_deg[i - 1] {
-                    return Err(c.err(
-                        &format!("{}[{i}]", f("alpha_deg")),
-                        "strictly increasing angles",
-                        format!("{a} after {}", alpha_deg[i - 1]),
-                    ));
-                }
-            }
-            let (first, last) = (alpha_deg[0], *alpha_deg.last().unwrap());
-            if (first + 180.0).abs() > 1e-9 || (last - 180.0).abs() > 1e-9 {
-                return Err(c.err(
-                    &f("alpha_deg"),
-                    "angles covering −180° … 180° (first −180, last 180)",
-                    format!("{first} … {last}"),
-                ));
-            }
-            // −180° and 180° are the same flow: a table over the whole circle must agree
-            // there (one that jumps cost the reference integrator 18 s of chattering).
-            if !same_flow(cl[0], *cl.last().unwrap()) || !same_flow(cd[0], *cd.last().unwrap()) {
-                return Err(c.err(
-                    &f("cl"),
-                    "the same cl and cd at −180° and 180° (the same flow, from behind)",
-                    format!(
-                        "cl {} and {}, cd {} and {}",
-                        cl[0],
-                        cl.last().unwrap(),
-                        cd[0],
-                        cd.last().unwrap()
-                    ),
-                ));
-            }
-            Ok(Profile::Polar(PolarTable {
-                alpha_rad: alpha_deg.iter().map(|a| a * DEG).collect(),
-                cl: cl.clone(),
-                cd: cd.clone(),
-            }))
-        }
+        ProfileFile::Polar { alpha_deg, cl, cd } => compile_polar_table(c, &f, alpha_deg, cl, cd),
         ProfileFile::PolarFile {
             path,
             reynolds,
@@ -383,6 +327,71 @@ fn compile_profile(c: &Check, name: &str, p: &ProfileFile) -> Result<Profile, In
             *cd_max,
         ),
     }
+}
+
+/// An inline polar table (`kind = "polar"`): checked over the whole circle, in radians.
+fn compile_polar_table(
+    c: &Check,
+    f: &dyn Fn(&str) -> String,
+    alpha_deg: &[f64],
+    cl: &[f64],
+    cd: &[f64],
+) -> Result<Profile, InputError> {
+    if alpha_deg.len() < 2 {
+        return Err(c.err(&f("alpha_deg"), "at least two angles", alpha_deg.len()));
+    }
+    if cl.len() != alpha_deg.len() || cd.len() != alpha_deg.len() {
+        return Err(c.err(
+            &f("cl"),
+            &format!(
+                "cl and cd with {} values each, like alpha_deg",
+                alpha_deg.len()
+            ),
+            format!("{} and {}", cl.len(), cd.len()),
+        ));
+    }
+    for (i, a) in alpha_deg.iter().enumerate() {
+        c.finite(&format!("{}[{i}]", f("alpha_deg")), *a)?;
+        // As a polar file's coefficients once extended: finite and of a sane size.
+        c.coefficient(&format!("{}[{i}]", f("cl")), cl[i])?;
+        c.coefficient(&format!("{}[{i}]", f("cd")), cd[i])?;
+        c.non_negative(&format!("{}[{i}]", f("cd")), cd[i])?;
+        if i > 0 && *a <= alpha_deg[i - 1] {
+            return Err(c.err(
+                &format!("{}[{i}]", f("alpha_deg")),
+                "strictly increasing angles",
+                format!("{a} after {}", alpha_deg[i - 1]),
+            ));
+        }
+    }
+    let (first, last) = (alpha_deg[0], *alpha_deg.last().unwrap());
+    if (first + 180.0).abs() > 1e-9 || (last - 180.0).abs() > 1e-9 {
+        return Err(c.err(
+            &f("alpha_deg"),
+            "angles covering −180° … 180° (first −180, last 180)",
+            format!("{first} … {last}"),
+        ));
+    }
+    // −180° and 180° are the same flow: a table over the whole circle must agree
+    // there (one that jumps cost the reference integrator 18 s of chattering).
+    if !same_flow(cl[0], *cl.last().unwrap()) || !same_flow(cd[0], *cd.last().unwrap()) {
+        return Err(c.err(
+            &f("cl"),
+            "the same cl and cd at −180° and 180° (the same flow, from behind)",
+            format!(
+                "cl {} and {}, cd {} and {}",
+                cl[0],
+                cl.last().unwrap(),
+                cd[0],
+                cd.last().unwrap()
+            ),
+        ));
+    }
+    Ok(Profile::Polar(PolarTable {
+        alpha_rad: alpha_deg.iter().map(|a| a * DEG).collect(),
+        cl: cl.to_vec(),
+        cd: cd.to_vec(),
+    }))
 }
 
 /// Section data from polar files: each read, checked, extended to ±180° and put on the
