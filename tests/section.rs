@@ -320,6 +320,79 @@ fn phase_average_of_section_data_agrees_with_brute_force() {
     }
 }
 
+/// The kinks the tables cut at are the section's: each named angle is one where some
+/// coefficient's slope in α jumps at a Reynolds number between the files (the ln Re
+/// interpolation's limiter), and midway between two named angles in the data's range no
+/// slope jumps.
+#[test]
+fn section_kinks_are_where_the_slopes_jump() {
+    let b = shipped("naca4410-xfoil.toml");
+    let Profile::Section(p) = &b.aero.profiles[0] else {
+        panic!("naca4410-xfoil has section data");
+    };
+    let re = p.reynolds();
+    let between: Vec<f64> = re.windows(2).map(|w| (w[0] * w[1]).sqrt()).collect();
+    // The largest change of one-sided slope across α over δ: a kink's stays as δ shrinks,
+    // a smooth curve's shrinks with δ.
+    let jump = |alpha: f64, delta: f64| {
+        let mut worst = 0.0f64;
+        for &r in &between {
+            let at = |a: f64| {
+                let (l, d, m) = p.at(a, r);
+                [l, d, m]
+            };
+            let (lo, mid, hi) = (at(alpha - delta), at(alpha), at(alpha + delta));
+            for c in 0..3 {
+                let (left, right) = ((mid[c] - lo[c]) / delta, (hi[c] - mid[c]) / delta);
+                worst = worst.max((right - left).abs());
+            }
+        }
+        worst
+    };
+    let range = f64::to_radians(-20.0)..f64::to_radians(20.0);
+    let kinks: Vec<f64> = p
+        .kink_angles()
+        .iter()
+        .copied()
+        .filter(|a| range.contains(a))
+        .collect();
+    assert!(kinks.len() >= 10, "{} kinks in ±20°", kinks.len());
+    for &k in &kinks {
+        let (wide, narrow) = (jump(k, 1e-5), jump(k, 1e-6));
+        assert!(
+            narrow > 1e-3 && narrow > 0.5 * wide,
+            "no kink at {}°: {narrow} over 1e-6 rad, {wide} over 1e-5",
+            k.to_degrees()
+        );
+    }
+    for w in kinks.windows(2) {
+        let mid = 0.5 * (w[0] + w[1]);
+        let (wide, narrow) = (jump(mid, 1e-5), jump(mid, 1e-6));
+        assert!(
+            narrow < 0.2 * wide + 1e-7,
+            "a kink at {}°: {narrow} over 1e-6 rad, {wide} over 1e-5",
+            mid.to_degrees()
+        );
+    }
+}
+
+/// With the kinks cut the section quadrature converges as a C² integrand's: near three
+/// kinks (α −5°, Ω 1.5) within 1e-6 of a 400,000-point rectangle rule, where the cuts
+/// every 0.05 rad without them were 5.6e-7 worst over the mesh at the same cost.
+#[test]
+fn the_section_quadrature_is_exact_to_its_measure_near_kinks() {
+    let b = shipped("naca4410-xfoil.toml");
+    let rotor = Rotor::new(&b.aero, b.radius_m, 1.0);
+    let at = MeshPoint::new(1.5, f64::to_radians(-5.0));
+    let exact = phase_average(&rotor, at);
+    let brute = phase_average_brute(&rotor, at, 400_000);
+    let scale = brute.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = (0..6)
+        .map(|k| (exact[k] - brute[k]).abs() / scale)
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "{worst:e}");
+}
+
 /// Gauss–Legendre stations: exact for spanwise loads polynomial to degree 2n − 1, and a
 /// file asking for them gets elements whose spans add up to the arm's length.
 #[test]

@@ -110,8 +110,8 @@ impl Profile {
         match self {
             Profile::Hess(p) => out.extend_from_slice(&p.kinks()),
             Profile::Polar(p) => out.extend_from_slice(&p.alpha_rad),
-            // C¹ by construction: nothing to cut at.
-            Profile::Section(_) => {}
+            // C² in α on the grid; kinks only where the ln Re interpolation's limiter acts.
+            Profile::Section(p) => out.extend_from_slice(p.kink_angles()),
         }
     }
 

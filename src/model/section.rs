@@ -1,9 +1,9 @@
 //! Real section data: polar files (XFOIL's polar save file, or CSV), extended to ±180° by
-//! Viterna–Corrigan as AirfoilPrep does, interpolated C¹ in α and log-linearly in the
-//! Reynolds number. Parsing and building are pure (text in, tables out); `compile` reads
-//! the files.
+//! Viterna–Corrigan as AirfoilPrep does, interpolated C² in α (a cubic spline on a 0.25°
+//! grid) and by a monotone cubic in ln Re between the files. Parsing and building are
+//! pure (text in, tables out); `compile` reads the files.
 
-use super::section_grid::GridPolar;
+use super::section_grid::{hermite_basis, GridPolar, GRID_STEP_DEG};
 use super::section_lookup::SectionLookup;
 use std::f64::consts::PI;
 
@@ -441,6 +441,8 @@ pub struct SectionPolar {
     /// The files give C_m (then the load stays at the quarter chord in reversed flow).
     pub has_cm: bool,
     lookup: SectionLookup,
+    /// Where the interpolation in ln Re has a kink in α (`limiter_kinks`), sorted.
+    kinks_rad: Vec<f64>,
 }
 
 impl SectionPolar {
@@ -448,10 +450,20 @@ impl SectionPolar {
     pub fn new(reynolds: Vec<f64>, polars: Vec<GridPolar>, has_cm: bool) -> Self {
         SectionPolar {
             lookup: SectionLookup::new(&reynolds, &polars),
+            kinks_rad: limiter_kinks(&polars),
             reynolds,
             polars,
             has_cm,
         }
+    }
+
+    /// The angles of attack (radians, in ±π) where the coefficients have a kink in α at
+    /// some Reynolds number between the files: Fritsch–Butland's slope at an inner file is
+    /// zero where its two secants differ in sign, so it leaves zero with a nonzero
+    /// derivative in α where a secant crosses zero (two files' curves cross). Between these
+    /// the coefficients are C² in α (the grid's spline) and C¹ in ln Re.
+    pub fn kink_angles(&self) -> &[f64] {
+        &self.kinks_rad
     }
 
     /// The files' Reynolds numbers, increasing.
@@ -475,9 +487,89 @@ impl SectionPolar {
     }
 }
 
+/// [`SectionPolar::kink_angles`]: for each inner file and coefficient, the zeros of the
+/// secants to its neighbours, each the difference of two files' cubics on every grid cell
+/// (found on the cell's monotone pieces).
+fn limiter_kinks(polars: &[GridPolar]) -> Vec<f64> {
+    let mut kinks = Vec::new();
+    for i in 1..polars.len().saturating_sub(1) {
+        for (a, b) in [(&polars[i - 1], &polars[i]), (&polars[i], &polars[i + 1])] {
+            for c in 0..3 {
+                secant_zeros(a, b, c, &mut kinks);
+            }
+        }
+    }
+    kinks.sort_by(f64::total_cmp);
+    kinks.dedup_by(|x, y| (*x - *y).abs() < 1e-12);
+    kinks
+}
+
+/// Below this slope (per radian) of a secant's zero its kink is not cut: the jump in the
+/// coefficient's slope it makes is of that order, and round-off's sign changes are far
+/// below it.
+const KINK_SLOPE_PER_RAD: f64 = 1e-4;
+
+/// The zeros (radians) of coefficient `c` of `b` minus `a`, a cubic Hermite on each cell
+/// of the grid, where it changes sign.
+fn secant_zeros(a: &GridPolar, b: &GridPolar, c: usize, out: &mut Vec<f64>) {
+    let h = GRID_STEP_DEG.to_radians();
+    let n = a.nodes.len();
+    let diff = |k: usize| {
+        let (x, y) = (&a.nodes[k], &b.nodes[k]);
+        (y[2 * c] - x[2 * c], (y[2 * c + 1] - x[2 * c + 1]) * h)
+    };
+    for k in 0..n - 1 {
+        let ((y0, m0), (y1, m1)) = (diff(k), diff(k + 1));
+        let g = |t: f64| {
+            let [h00, h10, h01, h11] = hermite_basis(t);
+            h00 * y0 + h10 * m0 + h01 * y1 + h11 * m1
+        };
+        // g' = qa t² + qb t + qc: its zeros in (0, 1) split the cell into monotone pieces.
+        let (qa, qb, qc) = (
+            6.0 * y0 + 3.0 * m0 - 6.0 * y1 + 3.0 * m1,
+            -6.0 * y0 - 4.0 * m0 + 6.0 * y1 - 2.0 * m1,
+            m0,
+        );
+        let mut ends = vec![0.0, 1.0];
+        let disc = qb * qb - 4.0 * qa * qc;
+        if qa.abs() > 1e-300 && disc > 0.0 {
+            let r = disc.sqrt();
+            ends.extend([(-qb - r) / (2.0 * qa), (-qb + r) / (2.0 * qa)]);
+        } else if qa.abs() <= 1e-300 && qb != 0.0 {
+            ends.push(-qc / qb);
+        }
+        ends.retain(|t| (0.0..=1.0).contains(t));
+        ends.sort_by(f64::total_cmp);
+        for w in ends.windows(2) {
+            let (mut lo, mut hi) = (w[0], w[1]);
+            let (glo, ghi) = (g(lo), g(hi));
+            // A zero at a cell's start is counted once, by the cell it starts.
+            if !(glo * ghi < 0.0 || (glo == 0.0 && lo < 1.0 && ghi != 0.0)) {
+                continue;
+            }
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                if (g(mid) < 0.0) == (glo < 0.0) && glo != 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            // Where the two files agree to round-off (the shared extension) a sign change
+            // is noise and the kink it would make is nothing: kept only with a real slope.
+            let t = 0.5 * (lo + hi);
+            let slope_per_rad = (qa * t * t + qb * t + qc) / h;
+            if slope_per_rad.abs() < KINK_SLOPE_PER_RAD {
+                continue;
+            }
+            out.push(crate::math::angles::wrap_pi(-PI + h * (k as f64 + t)));
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::super::section_grid::{hermite_basis, GridCell};
+    use super::super::section_grid::GridCell;
     use super::*;
 
     /// The lookup's definition, written plainly (the code the fast layout replaced).

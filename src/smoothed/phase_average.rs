@@ -123,6 +123,7 @@ impl PhaseAverage<'_> {
         let omega_body = Vector3::new(0.0, 0.0, omega);
         let mut total = [0.0; 8];
         let mut d_total = [[0.0; 8]; 3];
+        let mut element_nodes = 0;
         let mut kinks = Vec::new();
         let mut cuts = Vec::new();
         let mut nodes = Vec::new();
@@ -180,6 +181,7 @@ impl PhaseAverage<'_> {
                 d_state: &mut d_total,
             };
             quadrature_nodes(&cuts, quadrature, &mut nodes);
+            element_nodes += nodes.len();
             integrate_element(el, &aero.profiles, four.as_ref(), &nodes, &frame, sums);
         }
         let scale_f = 1.0 / (2.0 * PI * v * v * radius_m * radius_m);
@@ -190,6 +192,7 @@ impl PhaseAverage<'_> {
         PhaseSums {
             coeffs: scaled(total),
             d_state: derivatives.then(|| d_total.map(scaled)),
+            element_nodes,
         }
     }
 }
@@ -216,20 +219,40 @@ impl Balanced<'_> {
         rotor: &Rotor,
         at: MeshPoint,
     ) -> Result<(Coeffs, InflowState), InflowNotConverged> {
+        self.at_counted(rotor, at).map(|(r, _)| r)
+    }
+
+    /// [`Balanced::at`] and what it cost.
+    pub fn at_counted(
+        &self,
+        rotor: &Rotor,
+        at: MeshPoint,
+    ) -> Result<((Coeffs, InflowState), AverageWork), InflowNotConverged> {
         let (radius_m, spin_sign, alpha_rad) = (rotor.radius_m, rotor.spin_sign, at.alpha_rad);
         let settings = &self.settings;
+        let work = std::cell::Cell::new(AverageWork::default());
         let average = |inflow: Option<&InflowState>, derivatives: bool| {
-            PhaseAverage {
+            let sums = PhaseAverage {
                 quadrature: self.quadrature,
                 reversed_load: settings.reversed_load,
                 inflow,
                 rate_hat: self.rate_hat,
             }
-            .sums(rotor, at, derivatives)
+            .sums(rotor, at, derivatives);
+            let mut w = work.get();
+            w += AverageWork {
+                averages: 1,
+                with_derivatives: usize::from(derivatives),
+                element_nodes: sums.element_nodes,
+                kernel_evaluations: sums.element_nodes * if derivatives { 2 } else { 1 },
+            };
+            work.set(w);
+            sums
         };
         let model = settings.inflow.averaged();
         if model == InflowModel::None {
-            return Ok((average(None, false).coefficients(), InflowState::default()));
+            let c = average(None, false).coefficients();
+            return Ok(((c, InflowState::default()), work.get()));
         }
         let disk = Disk::new(
             &Vector3::new(-alpha_rad.cos(), 0.0, -alpha_rad.sin()),
@@ -259,10 +282,11 @@ impl Balanced<'_> {
                 d_state: sums.d_state.map(|d| d.map(|c| loads(&c))),
             }
         })?;
-        match last {
-            Some((s, c)) if s == state => Ok((c, state)),
-            _ => Ok((average(Some(&state), false).coefficients(), state)),
-        }
+        let result = match last {
+            Some((s, c)) if s == state => (c, state),
+            _ => (average(Some(&state), false).coefficients(), state),
+        };
+        Ok((result, work.get()))
     }
 
     /// ∂C/∂p̂ and ∂C/∂q̂ at a mesh point by central differences of the balanced average
@@ -359,12 +383,18 @@ impl Quadrature {
         grade_ratio: 4.0,
         narrow_piece_rad: 0.3,
     };
-    /// For section data, which are C¹ but not analytic (a cubic between grid nodes every
-    /// 0.25°, and a kink in ln Re at each file's Reynolds number): pieces of 0.05 rad.
-    /// Measured against a 400,000-point rectangle rule on naca4410-xfoil: within 2.5e-8
-    /// (1.6 rad pieces: 2.5e-5), about 4 ms per mesh point.
+    /// For section data, which are C² but not analytic between their kinks (the cuts at
+    /// `SectionPolar::kink_angles`): a cubic between grid nodes every 0.25°, so that the
+    /// error falls as the piece's fourth power, and 10 points on every piece. Measured
+    /// on naca4410-xfoil over Hess's mesh (α −5…45°, Ω 0.5…4) against a 400,000-point
+    /// rectangle rule: within 4.5e-7 of the largest component (0.2-rad pieces 5.3e-6;
+    /// the 0.05-rad, 5-point pieces used before the kinks were cut: 5.6e-7 at the same
+    /// cost, converging only as the square). Cutting at every grid node instead would
+    /// take a mean 805 pieces per element and revolution on that mesh, against about 550
+    /// nodes here.
     pub const SECTION: Quadrature = Quadrature {
-        max_piece_rad: 0.05,
+        max_piece_rad: 0.15,
+        narrow_piece_rad: 0.0,
         ..Quadrature::DEFAULT
     };
 
@@ -392,6 +422,30 @@ impl Quadrature {
 struct PhaseSums {
     coeffs: [f64; 8],
     d_state: Option<[[f64; 8]; 3]>,
+    /// Quadrature nodes summed over the elements (each one kernel evaluation per element,
+    /// two with derivatives).
+    element_nodes: usize,
+}
+
+/// What a balanced average cost: phase averages taken (of them with derivatives, which
+/// evaluate the kernel twice at every node) and their element-nodes (an element at one
+/// node: one kernel evaluation, two with derivatives). Counts, for `boomerang bench`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct AverageWork {
+    pub averages: usize,
+    pub with_derivatives: usize,
+    pub element_nodes: usize,
+    /// Element-nodes times the kernel evaluations at each.
+    pub kernel_evaluations: usize,
+}
+
+impl std::ops::AddAssign for AverageWork {
+    fn add_assign(&mut self, o: Self) {
+        self.averages += o.averages;
+        self.with_derivatives += o.with_derivatives;
+        self.element_nodes += o.element_nodes;
+        self.kernel_evaluations += o.kernel_evaluations;
+    }
 }
 
 impl PhaseSums {
@@ -799,12 +853,15 @@ mod tests {
         assert!(ElementAtFour::new(&mixed.aero.elements[0], &mixed.aero.profiles).is_none());
         let state = InflowState::from_array([0.05, 0.01, -0.02]);
         // Measured worst, relative to the largest derivative: 1.2e-7 on Hess's profiles,
-        // 8.9e-5 with section data, whose C¹ interpolant differentiates into a C⁰
-        // integrand that the nodes integrate less well (the Jacobian only steers Newton).
+        // 3.3e-4 with section data, whose C² interpolant differentiates into a C¹
+        // integrand that the nodes integrate less well: on the 0.15-rad pieces its error
+        // falls as their cube (8.9e-5 on the 0.05-rad pieces before). The Jacobian only
+        // steers Newton (2 of about 4.7 averages per mesh point on naca4410-xfoil's
+        // tables take derivatives, as on Hess's); a wrong term would be off by O(1).
         for (name, b, bound) in [
             ("hess", &hess, 1e-6),
-            ("section", &section, 3e-4),
-            ("mixed", &mixed, 3e-4),
+            ("section", &section, 1e-3),
+            ("mixed", &mixed, 1e-3),
         ] {
             let q = Quadrature::for_profiles(&b.aero.profiles);
             for (alpha_deg, spin) in [(5.0, 1.5), (20.0, 0.6), (-3.0, 3.0)] {

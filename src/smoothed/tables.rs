@@ -10,7 +10,7 @@ use crate::error::SimError;
 use crate::math::spline::DoublyCubicSpline;
 use crate::model::settings::{AeroSettings, InflowModel};
 use crate::model::Boomerang;
-use crate::smoothed::phase_average::{Balanced, Coeffs, MeshPoint, Quadrature, Rotor};
+use crate::smoothed::phase_average::{AverageWork, Balanced, Coeffs, MeshPoint, Quadrature, Rotor};
 use std::path::Path;
 
 pub const CSV_HEADER: &str = "alpha_deg,reduced_spin,f_xi,f_eta,f_zeta,t_xi,t_eta,t_zeta";
@@ -268,6 +268,27 @@ impl AeroTables {
         t.settings = *settings;
         t.inflow = inflow;
         Ok(t)
+    }
+
+    /// What [`AeroTables::compute_with`] costs on this mesh, counted (the same balances in
+    /// the same order, so the same warm starts), for `boomerang bench`.
+    pub fn work_with(
+        b: &Boomerang,
+        alpha_rad: &[f64],
+        reduced_spin: &[f64],
+        settings: &AeroSettings,
+    ) -> Result<AverageWork, SimError> {
+        let results = over_mesh(alpha_rad, reduced_spin, |a, s| {
+            balanced(b, *settings)
+                .at_counted(&Rotor::of(b), mesh_point(a, s))
+                .map(|(_, w)| w)
+                .map_err(|e| balance_failure(b, settings, &e, "in the tables", a, s))
+        })?;
+        let mut total = AverageWork::default();
+        for w in results {
+            total += w;
+        }
+        Ok(total)
     }
 
     pub fn default_mesh(b: &Boomerang) -> Self {
