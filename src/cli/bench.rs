@@ -204,7 +204,7 @@ fn tables_goal(
         1e3 * computed_s,
         verdict(computed_s),
         if computed_s > GOAL_S {
-            " (at each of the 48 mesh points the inflow balance takes several phase averages, one with its derivatives for Newton, each a Gauss–Legendre sum over every element's revolution)"
+            " (its work is counted in `--speed-goals`'s table: phase averages per mesh point, kernel evaluations and their cost)"
         } else {
             ""
         },
@@ -702,15 +702,19 @@ pub(super) fn rigid_tolerances(
     timed: &dyn Fn(f64) -> Result<(Flight, f64), Error>,
     reference: &Flight,
 ) -> Result<Option<(f64, f64)>, Error> {
+    // The loosest tolerance that is within 1 mm with every tighter one (a looser one that
+    // lands close by luck does not count).
     let mut within_mm = None;
-    for rtol in [1e-5, 1e-6, 3e-7, 1e-7, 1e-8] {
+    let mut all_tighter_within = true;
+    for rtol in [1e-8, 1e-7, 3e-7, 1e-6, 1e-5, 3e-5, 1e-4] {
         let (f, per10) = timed(rtol)?;
         let error_m = apart(land(&f), land(reference));
         println!(
             "  rigid rtol {rtol:e}: {error_m:.4} m from its rtol-1e-12 landing, {:.1} ms per 10 s of flight (goal ≤ 1 mm, ≤ 30 ms)",
             1e3 * per10
         );
-        if error_m <= 1e-3 && within_mm.is_none() {
+        all_tighter_within &= error_m <= 1e-3;
+        if all_tighter_within {
             within_mm = Some((rtol, per10, f.rhs_evals_total));
         }
     }

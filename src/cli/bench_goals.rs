@@ -107,7 +107,7 @@ pub(super) fn print(file: &Path, f: &Figures, peer_python: &Path) -> Result<(), 
             goal_s,
             false,
             ("ms", 1e3),
-            "several inflow balances per mesh point, each a phase average of every element",
+            &tables_work(&path, one_core_s)?,
         ));
     }
     for name in ["hess-6402", "naca4410-xfoil"] {
@@ -141,6 +141,24 @@ fn tables_one_core(path: &Path) -> Result<f64, Error> {
         std::hint::black_box(AeroTables::default_mesh_with(b, &b.aero_defaults)?);
         Ok(t0.elapsed().as_secs_f64())
     })
+}
+
+/// What the default tables' build did, counted: its balances' phase averages per mesh
+/// point and their kernel evaluations, and the build's time (`one_core_s`) per evaluation.
+fn tables_work(path: &Path, one_core_s: f64) -> Result<String, Error> {
+    let c = Compiled::load(path)?;
+    let b = &c.boomerang;
+    let (alpha, spin) = boomerang::smoothed::tables::default_mesh_nodes();
+    let w = AeroTables::work_with(b, &alpha, &spin, &b.aero_defaults)?;
+    let points = (alpha.len() * spin.len()) as f64;
+    let per_average = w.element_nodes as f64 / (w.averages * b.aero.elements.len()) as f64;
+    Ok(format!(
+        "{:.2} phase averages per mesh point ({:.2} with derivatives, which evaluate twice), {per_average:.0} nodes per element and average: {} kernel evaluations, {:.1} ns each",
+        w.averages as f64 / points,
+        w.with_derivatives as f64 / points,
+        w.kernel_evaluations,
+        1e9 * one_core_s / w.kernel_evaluations as f64
+    ))
 }
 
 /// Cold `fly --model smoothed` against the SciPy peer's solver alone.
