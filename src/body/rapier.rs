@@ -933,6 +933,7 @@ impl<'a> Recorder<'a> {
             rows: self.rows,
             stop,
             rhs_evals_total: evals,
+            step_cuts: 0,
             start_m: self.start,
             impact: Some(impact),
             step_extremes: self.extremes,

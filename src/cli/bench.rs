@@ -101,6 +101,7 @@ pub(super) fn bench(file: &Path, repeats: usize) -> Result<Figures, Error> {
                 eval_cost_s: bench_floor::table_eval_s(&tables),
                 eval_what: "table lookup",
                 rapier_steps: None,
+                rhs_cost_s: Some(bench_floor::smoothed_rhs_s(&model, &launch)),
             });
         }
         println!(
@@ -163,6 +164,10 @@ fn periodic_tables_cost(
         })
         .collect::<Result<_, Error>>()?;
     let tables = cfg.tables.as_ref().expect("tables");
+    let model = boomerang::smoothed::hess::SmoothedModel::new(
+        &c.boomerang,
+        boomerang::smoothed::hess::CoefficientSource::Tables((**tables).clone()),
+    );
     floors.push(bench_floor::Work {
         label: "smoothed-periodic (tables built), default aerodynamics".into(),
         measured_s: median(times),
@@ -170,6 +175,7 @@ fn periodic_tables_cost(
         eval_cost_s: bench_floor::table_eval_s(tables),
         eval_what: "table lookup",
         rapier_steps: None,
+        rhs_cost_s: Some(bench_floor::smoothed_rhs_s(&model, launch)),
     });
     Ok(())
 }
@@ -288,6 +294,7 @@ fn bench_rigid(
                 eval_cost_s: eval_s,
                 eval_what: "kernel",
                 rapier_steps: None,
+                rhs_cost_s: None,
             });
         }
         for opts in [o, coarse] {
@@ -313,6 +320,7 @@ fn bench_rigid(
         eval_cost_s: eval_s,
         eval_what: "kernel",
         rapier_steps: rapier_step.steps.map(|n| (n, 1e-6 * own.without_us)),
+        rhs_cost_s: None,
     });
     rapier_goal(rapier_step.per_step, own, eval_s);
     let integrator_s = bench_floor::integrator_per_eval_s::<16>(1e-9);

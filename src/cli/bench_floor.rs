@@ -24,6 +24,9 @@ pub struct Work {
     pub eval_what: &'static str,
     /// Rapier's steps and its own step's cost (s), for `rapier`.
     pub rapier_steps: Option<(u64, f64)>,
+    /// One whole right-hand side (the equations around the evaluation), timed alone (s),
+    /// where measured: what splits the time outside the floor.
+    pub rhs_cost_s: Option<f64>,
 }
 
 /// The integrator's own arithmetic per evaluation (s): Dormand–Prince 5(4) on an N-state
@@ -54,6 +57,21 @@ pub fn integrator_per_eval_s<const N: usize>(rtol: f64) -> f64 {
     }
     std::hint::black_box(ode.y);
     t0.elapsed().as_secs_f64() / ode.rhs_evals.max(1) as f64
+}
+
+/// One right-hand side of Hess's equations (`model`'s table lookup, frames, angle of
+/// incidence, quaternion) at `launch`'s release state, timed alone (s).
+pub fn smoothed_rhs_s(
+    model: &boomerang::smoothed::hess::SmoothedModel,
+    launch: &boomerang::flight::launch::Launch,
+) -> f64 {
+    let y = model.vector_initial_state(launch);
+    let n = 20_000;
+    let t0 = Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(model.vector_rhs(std::hint::black_box(&y), launch));
+    }
+    t0.elapsed().as_secs_f64() / n as f64
 }
 
 /// One evaluation of the tables (the six coefficients' splines) at a spread of points (s).
@@ -132,6 +150,7 @@ mod tests {
             eval_cost_s: 2e-6,
             eval_what: "kernel",
             rapier_steps: None,
+            rhs_cost_s: None,
         };
         assert!((floor_s(&w, 1e-7) - 1000.0 * 2.1e-6).abs() < 1e-15);
         w.rapier_steps = Some((250, 1e-6));

@@ -180,8 +180,23 @@ fn peer_row(path: &Path, name: &str, python: &Path) -> Result<Row, Error> {
 /// Each model against its floor, and `rapier` as the full body's own goal.
 fn floor_rows(f: &Figures) -> Vec<Row> {
     let ratio = |w: &Work| w.measured_s / bench_floor::floor_s(w, f.integrator_s);
-    // What the floor counts is measured; the rest is not yet split into its parts.
-    let why = "the time outside the kernel evaluations, table lookups, integrator arithmetic and Rapier steps the floor counts (not yet split further)";
+    // What the floor counts is measured; where a whole right-hand side was timed alone,
+    // the rest splits into the equations' own arithmetic and the driver's.
+    let unsplit = "the time outside the kernel evaluations, table lookups, integrator arithmetic and Rapier steps the floor counts (not split further for this model)";
+    let why = |w: &Work| match w.rhs_cost_s {
+        Some(rhs_s) => {
+            let floor_s = bench_floor::floor_s(w, f.integrator_s);
+            let equations = w.evals as f64 * (rhs_s - w.eval_cost_s).max(0.0) / floor_s;
+            format!(
+                "a right-hand side alone costs {:.3} µs against its {:.3} µs {}: the equations' own arithmetic (frames, angle of incidence, quaternion) makes {equations:.2}× the floor, the driver (steps, dense rows, landing, the model's set-up) the other {:.2}×",
+                1e6 * rhs_s,
+                1e6 * w.eval_cost_s,
+                w.eval_what,
+                (ratio(w) - 1.0 - equations).max(0.0)
+            )
+        }
+        None => unsplit.to_string(),
+    };
     let mut rows: Vec<Row> = f
         .floors
         .iter()
@@ -192,7 +207,7 @@ fn floor_rows(f: &Figures) -> Vec<Row> {
                 bench_floor::GOAL_RATIO,
                 false,
                 ("×", 1.0),
-                why,
+                &why(w),
             )
         })
         .collect();
@@ -203,7 +218,7 @@ fn floor_rows(f: &Figures) -> Vec<Row> {
             bench_floor::GOAL_RATIO,
             false,
             ("×", 1.0),
-            why,
+            &why(w),
         ));
     }
     rows
@@ -247,7 +262,7 @@ fn rigid_row(file: &Path) -> Result<Row, Error> {
             30e-3,
             false,
             ("ms", 1e3),
-            &steps_with_and_without_inflow(&c, &launch, rtol)?,
+            &what_sets_rigid_steps(&c, &launch, rtol, &reference)?,
         ),
         None => not_measured(
             goal,
@@ -316,28 +331,44 @@ mod tests {
     }
 }
 
-/// What sets rigid's steps, measured: its evaluations per second of flight at `rtol` with
-/// the file's inflow and without any.
-fn steps_with_and_without_inflow(
+/// What sets rigid's steps, measured at `rtol`: the steps cut at flow reversal, its
+/// evaluations per second of flight with the file's inflow and without any, and what
+/// stepping across the reversals instead costs and misses (against `reference`).
+fn what_sets_rigid_steps(
     c: &Compiled,
     launch: &boomerang::flight::launch::Launch,
     rtol: f64,
+    reference: &boomerang::flight::record::Flight,
 ) -> Result<String, Error> {
-    let rate = |inflow: Option<boomerang::model::settings::InflowModel>| -> Result<f64, Error> {
-        let cfg = ModelConfig {
-            rtol: Some(rtol),
-            inflow,
-            ..ModelConfig::new(Model::Rigid)
-        };
-        let f = models::fly(c, launch, &cfg)?;
-        Ok(f.rhs_evals_total as f64 / f.touchdown().0)
+    use boomerang::body::reference::{fly_reference_with, REFERENCE_TOLERANCE};
+    let config = |inflow| ModelConfig {
+        rtol: Some(rtol),
+        inflow,
+        ..ModelConfig::new(Model::Rigid)
     };
-    let (with, without) = (
-        rate(None)?,
-        rate(Some(boomerang::model::settings::InflowModel::None))?,
-    );
+    let per_s = |f: &boomerang::flight::record::Flight, n: u64| n as f64 / f.touchdown().0;
+    let with = models::fly(c, launch, &config(None))?;
+    let without = models::fly(
+        c,
+        launch,
+        &config(Some(boomerang::model::settings::InflowModel::None)),
+    )?;
+    let tolerance = boomerang::math::ode::Tolerance {
+        rtol,
+        atol: rtol,
+        ..REFERENCE_TOLERANCE
+    };
+    let env = config(None).environment(&c.boomerang, launch);
+    let across = fly_reference_with(&c.rigid, launch, &env, tolerance, false)?;
+    let (a, r) = (across.touchdown().1, reference.touchdown().1);
+    let across_off_m = ((a[0] - r[0]).powi(2) + (a[1] - r[1]).powi(2)).sqrt();
     Ok(format!(
-        "DOPRI5's steps at rtol {rtol:e}: {with:.0} evaluations per second of flight with the file's inflow, {without:.0} without any ({:.2}×)",
-        with / without
+        "DOPRI5's steps at rtol {rtol:e} are cut at {} flow reversals ({:.0} per second of flight), which set their number: {:.0} evaluations per second of flight with the file's inflow, {:.0} without any; stepping across the reversals takes {:.0} per second but lands {:.1} mm off",
+        with.step_cuts,
+        per_s(&with, with.step_cuts),
+        per_s(&with, with.rhs_evals_total),
+        per_s(&without, without.rhs_evals_total),
+        per_s(&across, across.rhs_evals_total),
+        1e3 * across_off_m
     ))
 }

@@ -269,7 +269,7 @@ fn print_peer(
         }
     };
     println!(
-        "peer goal (our whole process ≥ {PEER_GOAL_RATIO:.0}× the peer's solver): cold {:.1}×, {}; warm {:.1}×, {}",
+        "peer goal of issue 25 (our whole process ≥ {PEER_GOAL_RATIO:.0}× the peer's solver; issue 47 asks 10× cold, in the goals' table): cold {:.1}×, {}; warm {:.1}×, {}",
         peer_solver_s / cold_s,
         verdict(cold_s),
         peer_solver_s / warm_s,

@@ -72,6 +72,7 @@ pub fn fly<const N: usize, E: Equations<N>>(
     let mut clock = OutputClock::new(drive.output_interval_s);
     let mut evals_at_last_row = ode.rhs_evals;
     let mut extremes = StepExtremes::default();
+    let mut step_cuts = 0;
     let stop = loop {
         crate::interrupt::check(ode.t)?;
         let mut step = ode
@@ -131,6 +132,7 @@ pub fn fly<const N: usize, E: Equations<N>>(
             break StopReason::TimeLimit;
         }
         if let Some((t_switch, which)) = switch {
+            step_cuts += 1;
             eq.switch(which);
             ode.restart(t_switch, step.y1, &mut |t, y| eq.rhs(t, y));
         }
@@ -140,6 +142,7 @@ pub fn fly<const N: usize, E: Equations<N>>(
         rows,
         stop,
         rhs_evals_total: ode.rhs_evals,
+        step_cuts,
         start_m: drive.start_m,
         impact: None,
         step_extremes: extremes,

@@ -172,6 +172,9 @@ pub struct Flight {
     pub rows: Vec<Row>,
     pub stop: StopReason,
     pub rhs_evals_total: u64,
+    /// Steps cut short where the right-hand side switched (an element's flow reversing in
+    /// the reference integrator); each restarts the integrator.
+    pub step_cuts: u64,
     pub start_m: [f64; 3],
     /// Ground contact record (Rapier model).
     pub impact: Option<Impact>,

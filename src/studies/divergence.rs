@@ -188,6 +188,7 @@ mod tests {
             rows,
             stop: StopReason::Landed,
             rhs_evals_total: 0,
+            step_cuts: 0,
             start_m: [0.0, 0.0, 1.0],
             impact: None,
             step_extremes: Default::default(),
