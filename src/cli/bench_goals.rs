@@ -107,7 +107,11 @@ pub(super) fn print(file: &Path, f: &Figures, peer_python: &Path) -> Result<(), 
             goal_s,
             false,
             ("ms", 1e3),
-            &tables_work(&path, one_core_s)?,
+            &tables_work(
+                &path,
+                one_core_s,
+                f.kernel.ns_per_element(f.kernel.used_s()),
+            )?,
         ));
     }
     for name in ["hess-6402", "naca4410-xfoil"] {
@@ -144,8 +148,9 @@ fn tables_one_core(path: &Path) -> Result<f64, Error> {
 }
 
 /// What the default tables' build did, counted: its balances' phase averages per mesh
-/// point and their kernel evaluations, and the build's time (`one_core_s`) per evaluation.
-fn tables_work(path: &Path, one_core_s: f64) -> Result<String, Error> {
+/// point and their kernel evaluations, and the build's time (`one_core_s`) per evaluation
+/// against FILE's packed kernel per element in a flight (`flight_kernel_ns`).
+fn tables_work(path: &Path, one_core_s: f64, flight_kernel_ns: f64) -> Result<String, Error> {
     let c = Compiled::load(path)?;
     let b = &c.boomerang;
     let (alpha, spin) = boomerang::smoothed::tables::default_mesh_nodes();
@@ -153,7 +158,7 @@ fn tables_work(path: &Path, one_core_s: f64) -> Result<String, Error> {
     let points = (alpha.len() * spin.len()) as f64;
     let per_average = w.element_nodes as f64 / (w.averages * b.aero.elements.len()) as f64;
     Ok(format!(
-        "{:.2} phase averages per mesh point ({:.2} with derivatives, which evaluate twice), {per_average:.0} nodes per element and average: {} kernel evaluations, {:.1} ns each",
+        "{:.2} phase averages per mesh point ({:.2} with derivatives, which evaluate twice), {per_average:.0} nodes per element and average: {} kernel evaluations, {:.1} ns each (the packed kernel per element in a flight of the bench's file: {flight_kernel_ns:.1} ns; the tables' own include each node's phase, frame turn and section lookup)",
         w.averages as f64 / points,
         w.with_derivatives as f64 / points,
         w.kernel_evaluations,
