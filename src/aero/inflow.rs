@@ -451,11 +451,8 @@ pub fn solve_quasi_steady_with_derivatives(
 
 /// Newton iterations on the unknowns, the Jacobian of the residual from the loads' own
 /// derivatives (the residual's direct dependence on the state by differences, which cost
-/// no loads) at the start and again after the first step (the start is a neighbour's
-/// balance, and the Jacobian there steers only linearly: on hess-6402's tables each step
-/// gained a factor of about 300, against quadratic convergence from the second), then
-/// carried by Broyden's updates while they converge fast (each step at least a factor
-/// `FAST` down); a slower step asks for derivatives again.
+/// no loads) at the start, then carried by Broyden's updates while they converge fast
+/// (each step at least a factor `FAST` down); a slower step asks for derivatives again.
 /// `None` if they do not reach the stop within the bounds.
 fn newton(
     model: InflowModel,
@@ -488,7 +485,7 @@ fn newton(
     let (speed, h) = speed_and_step(disk, x[0]);
     let stop = balance_stop(speed, &f0);
     let mut jacobian = residual_jacobian(model, disk, rho_kg_m3, &x, &s, &l, &r, h, n)?;
-    let mut want = true;
+    let mut want = false;
     for _ in 0..MAX_NEWTON {
         let rn = norm(&r);
         if rn <= stop {

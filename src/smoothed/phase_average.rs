@@ -386,14 +386,14 @@ impl Quadrature {
     /// For section data, which are C² but not analytic between their kinks (the cuts at
     /// `SectionPolar::kink_angles`): a cubic between grid nodes every 0.25°, so that the
     /// error falls as the piece's fourth power, and 10 points on every piece. Measured
-    /// on naca4410-xfoil over Hess's mesh (α −5…45°, Ω 0.5…4) against a 400,000-point
-    /// rectangle rule: within 4.5e-7 of the largest component (0.2-rad pieces 5.3e-6;
-    /// the 0.05-rad, 5-point pieces used before the kinks were cut: 5.6e-7 at the same
-    /// cost, converging only as the square). Cutting at every grid node instead would
-    /// take a mean 805 pieces per element and revolution on that mesh, against about 550
-    /// nodes here.
+    /// over Hess's mesh (α −5…45°, Ω 0.5…4) against a 400,000-point rectangle rule: within
+    /// 5.0e-7 of the largest component on naca4410-xfoil and 1.1e-6 on azuma-2004, where
+    /// the 0.05-rad, 5-point pieces used before the kinks were cut gave 5.6e-7 and 1.3e-6
+    /// at about the same cost (on naca4410-xfoil converging only as the square). Cutting
+    /// at every grid node instead would take a mean 805 pieces per element and revolution
+    /// on that mesh, against about 550 nodes here.
     pub const SECTION: Quadrature = Quadrature {
-        max_piece_rad: 0.15,
+        max_piece_rad: 0.12,
         narrow_piece_rad: 0.0,
         ..Quadrature::DEFAULT
     };
@@ -854,7 +854,7 @@ mod tests {
         let state = InflowState::from_array([0.05, 0.01, -0.02]);
         // Measured worst, relative to the largest derivative: 1.2e-7 on Hess's profiles,
         // 3.3e-4 with section data, whose C² interpolant differentiates into a C¹
-        // integrand that the nodes integrate less well: on the 0.15-rad pieces its error
+        // integrand that the nodes integrate less well: on the 0.12-rad pieces its error
         // falls as their cube (8.9e-5 on the 0.05-rad pieces before). The Jacobian only
         // steers Newton (2 of about 4.7 averages per mesh point on naca4410-xfoil's
         // tables take derivatives, as on Hess's); a wrong term would be off by O(1).
