@@ -853,15 +853,12 @@ mod tests {
         assert!(ElementAtFour::new(&mixed.aero.elements[0], &mixed.aero.profiles).is_none());
         let state = InflowState::from_array([0.05, 0.01, -0.02]);
         // Measured worst, relative to the largest derivative: 1.2e-7 on Hess's profiles,
-        // 3.3e-4 with section data, whose C² interpolant differentiates into a C¹
-        // integrand that the nodes integrate less well: on the 0.12-rad pieces its error
-        // falls as their cube (8.9e-5 on the 0.05-rad pieces before). The Jacobian only
-        // steers Newton (2 of about 4.7 averages per mesh point on naca4410-xfoil's
-        // tables take derivatives, as on Hess's); a wrong term would be off by O(1).
+        // 2.5e-4 with section data, whose C² interpolant differentiates into a C¹
+        // integrand that the nodes integrate less well (the Jacobian only steers Newton).
         for (name, b, bound) in [
             ("hess", &hess, 1e-6),
-            ("section", &section, 1e-3),
-            ("mixed", &mixed, 1e-3),
+            ("section", &section, 3e-4),
+            ("mixed", &mixed, 3e-4),
         ] {
             let q = Quadrature::for_profiles(&b.aero.profiles);
             for (alpha_deg, spin) in [(5.0, 1.5), (20.0, 0.6), (-3.0, 3.0)] {
