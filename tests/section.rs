@@ -320,7 +320,7 @@ fn phase_average_of_section_data_agrees_with_brute_force() {
     }
 }
 
-/// The kinks the tables cut at are the section's: each named angle is one where some
+/// The section's kinks in α are where it says: each named angle is one where some
 /// coefficient's slope in α jumps at a Reynolds number between the files (the ln Re
 /// interpolation's limiter), and midway between two named angles in the data's range no
 /// slope jumps.
@@ -374,23 +374,6 @@ fn section_kinks_are_where_the_slopes_jump() {
             mid.to_degrees()
         );
     }
-}
-
-/// With the kinks cut the section quadrature converges as a C² integrand's: near three
-/// kinks (α −5°, Ω 1.5) within 1e-6 of a 400,000-point rectangle rule, where the cuts
-/// every 0.05 rad without them were 5.6e-7 worst over the mesh at the same cost.
-#[test]
-fn the_section_quadrature_is_exact_to_its_measure_near_kinks() {
-    let b = shipped("naca4410-xfoil.toml");
-    let rotor = Rotor::new(&b.aero, b.radius_m, 1.0);
-    let at = MeshPoint::new(1.5, f64::to_radians(-5.0));
-    let exact = phase_average(&rotor, at);
-    let brute = phase_average_brute(&rotor, at, 400_000);
-    let scale = brute.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let worst = (0..6)
-        .map(|k| (exact[k] - brute[k]).abs() / scale)
-        .fold(0.0, f64::max);
-    assert!(worst < 1e-6, "{worst:e}");
 }
 
 /// Gauss–Legendre stations: exact for spanwise loads polynomial to degree 2n − 1, and a

@@ -110,8 +110,9 @@ impl Profile {
         match self {
             Profile::Hess(p) => out.extend_from_slice(&p.kinks()),
             Profile::Polar(p) => out.extend_from_slice(&p.alpha_rad),
-            // C² in α on the grid; kinks only where the ln Re interpolation's limiter acts.
-            Profile::Section(p) => out.extend_from_slice(p.kink_angles()),
+            // C² in α but at the ln Re limiter's kinks (`SectionPolar::kink_angles`), which
+            // are not cut yet (docs/modelling.md, "Section data's kinks").
+            Profile::Section(_) => {}
         }
     }
 

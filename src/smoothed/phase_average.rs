@@ -383,18 +383,15 @@ impl Quadrature {
         grade_ratio: 4.0,
         narrow_piece_rad: 0.3,
     };
-    /// For section data, which are C² but not analytic between their kinks (the cuts at
-    /// `SectionPolar::kink_angles`): a cubic between grid nodes every 0.25°, so that the
-    /// error falls as the piece's fourth power, and 10 points on every piece. Measured
-    /// over Hess's mesh (α −5…45°, Ω 0.5…4) against a 400,000-point rectangle rule: within
-    /// 5.0e-7 of the largest component on naca4410-xfoil and 1.1e-6 on azuma-2004, where
-    /// the 0.05-rad, 5-point pieces used before the kinks were cut gave 5.6e-7 and 1.3e-6
-    /// at about the same cost (on naca4410-xfoil converging only as the square). Cutting
-    /// at every grid node instead would take a mean 805 pieces per element and revolution
-    /// on that mesh, against about 550 nodes here.
+    /// For section data: pieces of 0.05 rad, 5 points each. Measured over Hess's mesh
+    /// (α −5…45°, Ω 0.5…4) against a 400,000-point rectangle rule: within 5.6e-7 of the
+    /// largest component on naca4410-xfoil and 1.3e-6 on azuma-2004, about 1.1 ms per
+    /// average. The error falls only as the square of the piece width: the interpolation
+    /// in ln Re has kinks in α (`SectionPolar::kink_angles`) that these cuts do not place
+    /// (cut there, 10-point pieces of 0.12 rad give 5.0e-7 and 1.1e-6 at the same cost;
+    /// docs/modelling.md says why that is not the default yet).
     pub const SECTION: Quadrature = Quadrature {
-        max_piece_rad: 0.12,
-        narrow_piece_rad: 0.0,
+        max_piece_rad: 0.05,
         ..Quadrature::DEFAULT
     };
 
@@ -853,7 +850,7 @@ mod tests {
         assert!(ElementAtFour::new(&mixed.aero.elements[0], &mixed.aero.profiles).is_none());
         let state = InflowState::from_array([0.05, 0.01, -0.02]);
         // Measured worst, relative to the largest derivative: 1.2e-7 on Hess's profiles,
-        // 2.5e-4 with section data, whose C² interpolant differentiates into a C¹
+        // 8.9e-5 with section data, whose C¹ interpolant differentiates into a C⁰
         // integrand that the nodes integrate less well (the Jacobian only steers Newton).
         for (name, b, bound) in [
             ("hess", &hess, 1e-6),
