@@ -419,6 +419,16 @@ fn cutting_steps_at_flow_reversal_integrates_the_same_equations() {
             d_tight < 1e-5,
             "{name}: {d_tight} m between the tight integrations"
         );
+        // The cuts are the flight's reversals, not the integrator's: as many at either
+        // tolerance (the same flight), and none when stepping across.
+        assert!(cut.step_cuts > 0, "{name}: no cut");
+        assert!(
+            cut.step_cuts.abs_diff(cut_tight.step_cuts) <= 2,
+            "{name}: {} cuts at the default tolerance, {} tight",
+            cut.step_cuts,
+            cut_tight.step_cuts
+        );
+        assert_eq!(across.step_cuts + across_tight.step_cuts, 0, "{name}");
         assert!(
             d_default < 1e-4,
             "{name}: default tolerance {d_default} m off"
