@@ -158,7 +158,7 @@ fn tables_work(path: &Path, one_core_s: f64, flight_kernel_ns: f64) -> Result<St
     let points = (alpha.len() * spin.len()) as f64;
     let per_average = w.element_nodes as f64 / (w.averages * b.aero.elements.len()) as f64;
     Ok(format!(
-        "{:.2} phase averages per mesh point ({:.2} with derivatives, which evaluate twice), {per_average:.0} nodes per element and average: {} kernel evaluations, {:.1} ns each (the packed kernel per element in a flight of the bench's file: {flight_kernel_ns:.1} ns; the tables' own include each node's phase, frame turn and section lookup)",
+        "{:.2} phase averages per mesh point ({:.2} with derivatives, which evaluate twice), {per_average:.0} nodes per element and average: {} kernel evaluations, {:.1} ns each (the packed kernel per element in a flight of the bench's file: {flight_kernel_ns:.1} ns; the tables' own include each node's phase and frame turn, and for section data the section lookup)",
         w.averages as f64 / points,
         w.with_derivatives as f64 / points,
         w.kernel_evaluations,
