@@ -156,6 +156,36 @@ fn initial_inflow_n<const N: usize>(
     }
 }
 
+/// One evaluation of the reference integrator's right-hand side at `launch`'s release (13
+/// states, or 16 with the dynamic inflow; the flow modes as a flight starts), as a closure
+/// returning the derivatives' sum: what `boomerang bench` times as one evaluation in a
+/// flight, the equations around the kernel included.
+pub fn release_rhs<'a>(
+    b: &'a RigidBoomerang,
+    launch: &Launch,
+    env: &'a Environment,
+) -> Box<dyn Fn() -> f64 + 'a> {
+    fn on<'a, const N: usize>(
+        b: &'a RigidBoomerang,
+        launch: &Launch,
+        env: &'a Environment,
+    ) -> Box<dyn Fn() -> f64 + 'a> {
+        let l = physical_launch(b, launch);
+        let s0 = initial_state(b, &l);
+        let y0 = pack_n::<N>(&s0, &initial_inflow_n::<N>(b, &s0, env));
+        let modes = initial_modes(b, env, &s0, true);
+        Box::new(move || {
+            let y = std::hint::black_box(y0);
+            rhs_in_modes(b, &y, env, modes.as_ref()).iter().sum()
+        })
+    }
+    if env.aero && env.settings.inflow == InflowModel::PittPetersDynamic {
+        on::<16>(b, launch, env)
+    } else {
+        on::<13>(b, launch, env)
+    }
+}
+
 /// The reference integrator ran out of evaluations.
 fn budget_error(t_s: f64, evals: u64) -> SimError {
     SimError::Budget {

@@ -294,7 +294,7 @@ fn bench_rigid(
                 eval_cost_s: eval_s,
                 eval_what: "kernel",
                 rapier_steps: None,
-                rhs_cost_s: None,
+                rhs_cost_s: Some(bench_floor::rigid_rhs_s(c, launch, &rigid_cfg)),
             });
         }
         for opts in [o, coarse] {

@@ -74,6 +74,23 @@ pub fn smoothed_rhs_s(
     t0.elapsed().as_secs_f64() / n as f64
 }
 
+/// One right-hand side of the full body's equations (`rigid`'s, the kernel and the
+/// dynamic inflow's rates included) at the release of `launch` under `cfg`, timed alone (s).
+pub fn rigid_rhs_s(
+    c: &boomerang::models::Compiled,
+    launch: &boomerang::flight::launch::Launch,
+    cfg: &boomerang::models::ModelConfig,
+) -> f64 {
+    let env = cfg.environment(&c.boomerang, launch);
+    let rhs = boomerang::body::reference::release_rhs(&c.rigid, launch, &env);
+    let n = 20_000;
+    let t0 = Instant::now();
+    for _ in 0..n {
+        std::hint::black_box(rhs());
+    }
+    t0.elapsed().as_secs_f64() / n as f64
+}
+
 /// One evaluation of the tables (the six coefficients' splines) at a spread of points (s).
 pub fn table_eval_s(t: &AeroTables) -> f64 {
     let n = 20_000;
