@@ -11,6 +11,16 @@ fn body(name: &str) -> Compiled {
     Compiled::load(&p).unwrap()
 }
 
+/// The plate or the disk of validation/bodies as the closed forms see it: 0.2 m across,
+/// 8 mm thick.
+fn flat(body: &Compiled) -> Plate<'_> {
+    Plate {
+        body,
+        side_m: 0.2,
+        thickness_m: 0.008,
+    }
+}
+
 fn within(m: &contact_cases::Measured, tol: f64) {
     assert!(
         m.relative_error().abs() <= tol,
@@ -27,11 +37,7 @@ fn within(m: &contact_cases::Measured, tol: f64) {
 #[test]
 fn a_sliding_plate_stops_where_coulomb_says() {
     let b = body("plate");
-    let plate = Plate {
-        body: &b,
-        side_m: 0.2,
-        thickness_m: 0.008,
-    };
+    let plate = flat(&b);
     for m in contact_cases::sliding_plate(&plate, 3.0, &RapierOptions::default()).unwrap() {
         within(&m, 0.02);
     }
@@ -41,11 +47,7 @@ fn a_sliding_plate_stops_where_coulomb_says() {
 #[test]
 fn a_dropped_plate_rebounds_e_squared_h() {
     let b = body("plate");
-    let plate = Plate {
-        body: &b,
-        side_m: 0.2,
-        thickness_m: 0.008,
-    };
+    let plate = flat(&b);
     for e in [0.5, 0.3] {
         let opts = RapierOptions {
             restitution: e,
@@ -93,11 +95,7 @@ fn a_falling_rod_keeps_its_angular_momentum_about_the_contact() {
 #[test]
 fn a_spinning_plate_spins_down_as_coulomb_under_uniform_pressure_says() {
     let b = body("plate");
-    let plate = Plate {
-        body: &b,
-        side_m: 0.2,
-        thickness_m: 0.008,
-    };
+    let plate = flat(&b);
     let m = contact_cases::spinning_plate(&plate, 20.0, &RapierOptions::default()).unwrap();
     within(&m, 0.02);
     let rapier = RapierOptions {
@@ -118,11 +116,7 @@ fn a_spinning_plate_spins_down_as_coulomb_under_uniform_pressure_says() {
 #[test]
 fn a_sliding_spinning_disk_stops_sliding_and_spinning_together() {
     let b = body("disk");
-    let disk = Plate {
-        body: &b,
-        side_m: 0.2,
-        thickness_m: 0.008,
-    };
+    let disk = flat(&b);
     let [slide, spin, distance] =
         contact_cases::sliding_spinning_disk(&disk, 2.0, 20.0, &RapierOptions::default()).unwrap();
     for m in [&slide, &spin, &distance] {
@@ -149,11 +143,7 @@ fn a_sliding_spinning_disk_stops_sliding_and_spinning_together() {
 #[test]
 fn contact_errors_shrink_with_the_step() {
     let (plate_body, rod_body) = (body("plate"), body("rod"));
-    let plate = Plate {
-        body: &plate_body,
-        side_m: 0.2,
-        thickness_m: 0.008,
-    };
+    let plate = flat(&plate_body);
     let rod = Rod {
         body: &rod_body,
         length_m: 0.5,
@@ -206,11 +196,7 @@ fn striking_corner() -> contact_cases::CornerImpact {
 fn a_corner_whose_slip_stops_stays_stuck_through_the_restitution() {
     use boomerang::body::contact_closed_form::Slip;
     let b = body("plate");
-    let plate = Plate {
-        body: &b,
-        side_m: 0.2,
-        thickness_m: 0.008,
-    };
+    let plate = flat(&b);
     let corner = striking_corner();
     let o = RapierOptions {
         friction: 0.8,
@@ -243,11 +229,7 @@ fn a_corner_whose_slip_stops_stays_stuck_through_the_restitution() {
 #[test]
 fn a_plate_striking_on_a_spinning_corner_leaves_as_routh_says() {
     let b = body("plate");
-    let plate = Plate {
-        body: &b,
-        side_m: 0.2,
-        thickness_m: 0.008,
-    };
+    let plate = flat(&b);
     let corner = striking_corner();
     let errors = |dt_s: f64| {
         let o = RapierOptions {

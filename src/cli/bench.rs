@@ -653,12 +653,12 @@ pub(super) fn full_body_levers(file: &Path, launch_file: Option<&Path>) -> Resul
 }
 
 /// A landing's position.
-fn land(f: &Flight) -> [f64; 3] {
+pub(super) fn land(f: &Flight) -> [f64; 3] {
     f.touchdown().1
 }
 
 /// Horizontal distance between two landings (m).
-fn apart(a: [f64; 3], b: [f64; 3]) -> f64 {
+pub(super) fn apart(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
 

@@ -66,12 +66,21 @@ pub fn smoothed_rhs_s(
     launch: &boomerang::flight::launch::Launch,
 ) -> f64 {
     let y = model.vector_initial_state(launch);
-    let n = 20_000;
-    let t0 = Instant::now();
-    for _ in 0..n {
+    per_call_s(|_| {
         std::hint::black_box(model.vector_rhs(std::hint::black_box(&y), launch));
+    })
+}
+
+/// Calls per timing of one evaluation alone.
+const CALLS: usize = 20_000;
+
+/// The mean time of `f(k)` over `CALLS` calls, k = 0, 1, … (s).
+fn per_call_s(mut f: impl FnMut(usize)) -> f64 {
+    let t0 = Instant::now();
+    for k in 0..CALLS {
+        f(k);
     }
-    t0.elapsed().as_secs_f64() / n as f64
+    t0.elapsed().as_secs_f64() / CALLS as f64
 }
 
 /// One right-hand side of the full body's equations (`rigid`'s, the kernel and the
@@ -83,26 +92,20 @@ pub fn rigid_rhs_s(
 ) -> f64 {
     let env = cfg.environment(&c.boomerang, launch);
     let rhs = boomerang::body::reference::release_rhs(&c.rigid, launch, &env);
-    let n = 20_000;
-    let t0 = Instant::now();
-    for _ in 0..n {
+    per_call_s(|_| {
         std::hint::black_box(rhs());
-    }
-    t0.elapsed().as_secs_f64() / n as f64
+    })
 }
 
 /// One evaluation of the tables (the six coefficients' splines) at a spread of points (s).
 pub fn table_eval_s(t: &AeroTables) -> f64 {
-    let n = 20_000;
-    let t0 = Instant::now();
-    for k in 0..n {
-        let f = k as f64 / n as f64;
+    per_call_s(|k| {
+        let f = k as f64 / CALLS as f64;
         std::hint::black_box(t.eval(
             std::hint::black_box(0.6 + 1.2 * f),
             std::hint::black_box(-0.1 + 0.4 * f),
         ));
-    }
-    t0.elapsed().as_secs_f64() / n as f64
+    })
 }
 
 /// The floor of `w` (s): its evaluations at their physics' and the integrator's cost, and

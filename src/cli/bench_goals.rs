@@ -365,8 +365,7 @@ fn what_sets_rigid_steps(
     };
     let env = config(None).environment(&c.boomerang, launch);
     let across = fly_reference_with(&c.rigid, launch, &env, tolerance, false)?;
-    let (a, r) = (across.touchdown().1, reference.touchdown().1);
-    let across_off_m = ((a[0] - r[0]).powi(2) + (a[1] - r[1]).powi(2)).sqrt();
+    let across_off_m = bench::apart(bench::land(&across), bench::land(reference));
     Ok(format!(
         "DOPRI5's steps at rtol {rtol:e} are cut at {} flow reversals ({:.0} per second of flight), which set their number: {:.0} evaluations per second of flight with the file's inflow, {:.0} without any; stepping across the reversals takes {:.0} per second but lands {:.1} mm off",
         with.step_cuts,

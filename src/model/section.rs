@@ -312,26 +312,33 @@ fn airfoilprep_cm(has_cm: bool, cm0: f64, cm_coef: f64, a: f64, cl: f64, cd: f64
     }
 }
 
+/// The data's rows (α°, C_L, C_D, C_M), over the whole circle as they are.
+fn whole_circle(d: &PolarData) -> Result<Vec<[f64; 4]>, PolarFileError> {
+    let n = d.alpha_deg.len();
+    let row = |k: usize| [d.alpha_deg[k], d.cl[k], d.cd[k], d.cm[k]];
+    // −180° and 180° are the same flow: data over the whole circle must agree there
+    // (a 3-point polar that jumped cost the reference integrator 18 s of chattering).
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1.0);
+    let (first, last) = (row(0), row(n - 1));
+    if !(1..4).all(|k| same(first[k], last[k])) {
+        return Err(bad(
+            0,
+            "the same C_L, C_D and C_M at −180° and 180° (the same flow, from behind)",
+            format!(
+                "C_L {} and {}, C_D {} and {}, C_M {} and {}",
+                first[1], last[1], first[2], last[2], first[3], last[3]
+            ),
+        ));
+    }
+    Ok((0..n).map(row).collect())
+}
+
 pub fn extend(d: &PolarData, cd_max_given: f64) -> Result<Vec<[f64; 4]>, PolarFileError> {
     let n = d.alpha_deg.len();
     let (lo, hi) = (d.alpha_deg[0], d.alpha_deg[n - 1]);
     let row = |k: usize| [d.alpha_deg[k], d.cl[k], d.cd[k], d.cm[k]];
     if lo <= -180.0 + 1e-9 && hi >= 180.0 - 1e-9 {
-        // −180° and 180° are the same flow: data over the whole circle must agree there
-        // (a 3-point polar that jumped cost the reference integrator 18 s of chattering).
-        let same = |a: f64, b: f64| (a - b).abs() <= 1e-6 * a.abs().max(b.abs()).max(1.0);
-        let (first, last) = (row(0), row(n - 1));
-        if !(1..4).all(|k| same(first[k], last[k])) {
-            return Err(bad(
-                0,
-                "the same C_L, C_D and C_M at −180° and 180° (the same flow, from behind)",
-                format!(
-                    "C_L {} and {}, C_D {} and {}, C_M {} and {}",
-                    first[1], last[1], first[2], last[2], first[3], last[3]
-                ),
-            ));
-        }
-        return Ok((0..n).map(row).collect());
+        return whole_circle(d);
     }
     extendable(lo, hi)?;
     let cd_max = cd_max_given.max(d.cd.iter().copied().fold(0.0, f64::max));

@@ -258,16 +258,7 @@ impl AeroTables {
         reduced_spin: &[f64],
         settings: &AeroSettings,
     ) -> Result<Self, SimError> {
-        let results = over_mesh(alpha_rad, reduced_spin, |a, s| {
-            balanced(b, *settings)
-                .at(&Rotor::of(b), mesh_point(a, s))
-                .map_err(|e| balance_failure(b, settings, &e, "in the tables", a, s))
-        })?;
-        let (values, inflow): (Vec<Coeffs>, Vec<InflowState>) = results.into_iter().unzip();
-        let mut t = Self::new(alpha_rad.to_vec(), reduced_spin.to_vec(), values);
-        t.settings = *settings;
-        t.inflow = inflow;
-        Ok(t)
+        Self::compute_counted(b, alpha_rad, reduced_spin, settings).map(|(t, _)| t)
     }
 
     /// What [`AeroTables::compute_with`] costs on this mesh, counted (the same balances in
@@ -278,17 +269,33 @@ impl AeroTables {
         reduced_spin: &[f64],
         settings: &AeroSettings,
     ) -> Result<AverageWork, SimError> {
+        Self::compute_counted(b, alpha_rad, reduced_spin, settings).map(|(_, w)| w)
+    }
+
+    /// [`AeroTables::compute_with`] and its work, summed over the mesh.
+    fn compute_counted(
+        b: &Boomerang,
+        alpha_rad: &[f64],
+        reduced_spin: &[f64],
+        settings: &AeroSettings,
+    ) -> Result<(Self, AverageWork), SimError> {
         let results = over_mesh(alpha_rad, reduced_spin, |a, s| {
             balanced(b, *settings)
                 .at_counted(&Rotor::of(b), mesh_point(a, s))
-                .map(|(_, w)| w)
                 .map_err(|e| balance_failure(b, settings, &e, "in the tables", a, s))
         })?;
-        let mut total = AverageWork::default();
-        for w in results {
-            total += w;
+        let mut work = AverageWork::default();
+        let mut values = Vec::with_capacity(results.len());
+        let mut inflow = Vec::with_capacity(results.len());
+        for ((c, state), w) in results {
+            values.push(c);
+            inflow.push(state);
+            work += w;
         }
-        Ok(total)
+        let mut t = Self::new(alpha_rad.to_vec(), reduced_spin.to_vec(), values);
+        t.settings = *settings;
+        t.inflow = inflow;
+        Ok((t, work))
     }
 
     pub fn default_mesh(b: &Boomerang) -> Self {
