@@ -51,7 +51,22 @@ impl PhaseFlow {
         omega_body: &Vector3<f64>,
         field_frame: Option<&InflowField>,
     ) -> Self {
-        let beta = chord.y.atan2(chord.x);
+        let angle = ChordAngle::of(chord);
+        Self::of_element_at(pos, chord, &angle, v_xi, v_zeta, omega_body, field_frame)
+    }
+
+    /// [`PhaseFlow::of_element`] with the chord's angle given (it is the element's, whatever
+    /// the motion: a phase average's balance computes it once).
+    pub fn of_element_at(
+        pos: &Vector3<f64>,
+        chord: &Vector3<f64>,
+        angle: &ChordAngle,
+        v_xi: f64,
+        v_zeta: f64,
+        omega_body: &Vector3<f64>,
+        field_frame: Option<&InflowField>,
+    ) -> Self {
+        let beta = angle.rad;
         let b = chord_normal(
             &(*pos).into(),
             &(*chord).into(),
@@ -76,12 +91,31 @@ impl PhaseFlow {
         };
         PhaseFlow {
             chordwise: Sinusoid {
-                a: v_xi * beta.cos(),
-                b: -v_xi * beta.sin(),
+                a: v_xi * angle.cos,
+                b: -v_xi * angle.sin,
                 c: b,
             },
             normal,
             chord_angle_rad: beta,
+        }
+    }
+}
+
+/// β, the chord direction's angle in the body plane, with its cosine and sine.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ChordAngle {
+    pub rad: f64,
+    pub cos: f64,
+    pub sin: f64,
+}
+
+impl ChordAngle {
+    pub fn of(chord: &Vector3<f64>) -> Self {
+        let rad = chord.y.atan2(chord.x);
+        ChordAngle {
+            rad,
+            cos: rad.cos(),
+            sin: rad.sin(),
         }
     }
 }

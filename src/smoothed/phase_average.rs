@@ -9,7 +9,7 @@
 //! profiles (stall, drag bucket, flow reversal) sits at an analytic φ1; Gauss–Legendre on
 //! the smooth pieces between them converges to round-off.
 
-use crate::aero::flow::PhaseFlow;
+use crate::aero::flow::{ChordAngle, PhaseFlow};
 use crate::aero::inflow::{
     solve_quasi_steady_with_derivatives, Disk, InflowNotConverged, InflowState,
     LoadsWithDerivatives, RotorLoads,
@@ -102,13 +102,20 @@ impl PhaseAverage<'_> {
 
     /// The six coefficients at a mesh point.
     pub fn coefficients(&self, rotor: &Rotor, at: MeshPoint) -> Coeffs {
-        self.sums(rotor, at, false).coefficients()
+        self.sums(rotor, &ElementFixed::of(rotor), at, false)
+            .coefficients()
     }
 
     /// The coefficients and the in-plane torque coefficients of the sections' own
     /// pitching moments (ξ, η), which Pitt–Peters' forcing leaves out; with
     /// `derivatives`, their derivatives in the inflow state too.
-    fn sums(&self, rotor: &Rotor, at: MeshPoint, derivatives: bool) -> PhaseSums {
+    fn sums(
+        &self,
+        rotor: &Rotor,
+        fixed: &[ElementFixed],
+        at: MeshPoint,
+        derivatives: bool,
+    ) -> PhaseSums {
         let (aero, radius_m, spin_sign) = (rotor.aero, rotor.radius_m, rotor.spin_sign);
         let (reduced_spin, alpha_rad) = (at.reduced_spin, at.alpha_rad);
         let (quadrature, reversed_load, inflow, rate_hat) = (
@@ -124,7 +131,6 @@ impl PhaseAverage<'_> {
         let mut total = [0.0; 8];
         let mut d_total = [[0.0; 8]; 3];
         let mut element_nodes = 0;
-        let mut kinks = Vec::new();
         let mut cuts = Vec::new();
         let mut nodes = Vec::new();
         // The disk in the frame: downstream is +ξ; the inflow field turns with the body.
@@ -142,47 +148,41 @@ impl PhaseAverage<'_> {
             }),
             f => f,
         };
-        for el in &aero.elements {
-            let flow = PhaseFlow::of_element(
+        // The fields of a unit change in v0, vs, vc (the inflow is linear in them).
+        let d_fields = derivatives.then(|| {
+            [0, 1, 2].map(|i| {
+                let mut e = [0.0; 3];
+                e[i] = 1.0;
+                InflowState::from_array(e).field(&disk_frame)
+            })
+        });
+        for (el, fixed) in aero.elements.iter().zip(fixed) {
+            let flow = PhaseFlow::of_element_at(
                 &el.pos_body_m,
                 &el.chord_dir_body,
+                &fixed.chord_angle,
                 v_xi,
                 v_zeta,
                 &omega_body,
                 field_frame.as_ref(),
             );
-            element_cuts(
-                el,
-                &aero.profiles,
-                &flow,
-                v_xi,
-                quadrature,
-                &mut kinks,
-                &mut cuts,
-            );
+            element_cuts(&fixed.kink_lines, &flow, v_xi, quadrature, &mut cuts);
             let frame = Frame {
                 v_xi,
                 v_zeta,
                 omega_body,
                 field: field_frame,
                 reversed_load,
-                // The fields of a unit change in v0, vs, vc (the inflow is linear in them).
-                d_fields: derivatives.then(|| {
-                    [0, 1, 2].map(|i| {
-                        let mut e = [0.0; 3];
-                        e[i] = 1.0;
-                        InflowState::from_array(e).field(&disk_frame)
-                    })
-                }),
+                d_fields,
             };
-            let four = ElementAtFour::new(el, &aero.profiles);
             let sums = Sums {
                 total: &mut total,
                 d_state: &mut d_total,
             };
             quadrature_nodes(&cuts, quadrature, &mut nodes);
             element_nodes += nodes.len();
-            integrate_element(el, &aero.profiles, four.as_ref(), &nodes, &frame, sums);
+            let four = fixed.four.as_ref();
+            integrate_element(el, &aero.profiles, four, &nodes, &frame, sums);
         }
         let scale_f = 1.0 / (2.0 * PI * v * v * radius_m * radius_m);
         let scale_t = scale_f / radius_m;
@@ -230,6 +230,7 @@ impl Balanced<'_> {
     ) -> Result<((Coeffs, InflowState), AverageWork), InflowNotConverged> {
         let (radius_m, spin_sign, alpha_rad) = (rotor.radius_m, rotor.spin_sign, at.alpha_rad);
         let settings = &self.settings;
+        let fixed = ElementFixed::of(rotor);
         let work = std::cell::Cell::new(AverageWork::default());
         let average = |inflow: Option<&InflowState>, derivatives: bool| {
             let sums = PhaseAverage {
@@ -238,7 +239,7 @@ impl Balanced<'_> {
                 inflow,
                 rate_hat: self.rate_hat,
             }
-            .sums(rotor, at, derivatives);
+            .sums(rotor, &fixed, at, derivatives);
             let mut w = work.get();
             w += AverageWork {
                 averages: 1,
@@ -461,26 +462,88 @@ struct Sums<'a> {
 /// Jacobian they give only steers Newton's steps, so 1e-7 of accuracy is plenty.
 const NORMAL_FLOW_STEP: f64 = 1e-7;
 
-/// The cut points in φ ∈ [0, 2π] of one element: where a coefficient has a kink
-/// (α* = κ − α0 for each kink κ of a profile, on that profile's side of flow reversal) and
-/// flow reversal (u_c = 0), with graded cuts toward the reversals.
+/// What every average needs of an element and neither the mesh point nor the inflow
+/// changes: its four-phase kernel block, its chord angle and its profiles' kink lines.
+/// Built once per balance, not once per average (their bits are the same either way).
+struct ElementFixed {
+    four: Option<ElementAtFour>,
+    chord_angle: ChordAngle,
+    kink_lines: Vec<KinkLine>,
+}
+
+/// A profile's kink at θ = κ − α0 as a line in the flow: u_n = −t·own·u_c (t = tan θ),
+/// reached where own·u_c has cos θ's sign (own = −1 for the reversed profile).
+#[derive(Debug, Clone, Copy)]
+struct KinkLine {
+    own: f64,
+    tan_theta: f64,
+    cos_theta: f64,
+}
+
+impl ElementFixed {
+    fn of(rotor: &Rotor) -> Vec<ElementFixed> {
+        let profiles = &rotor.aero.profiles;
+        let mut kinks = Vec::new();
+        let lines = |el: &BladeElement, kinks: &mut Vec<f64>| {
+            kinks.clear();
+            profiles[el.profile].kink_angles(kinks);
+            let n_normal = kinks.len();
+            profiles[el.reversed_profile].kink_angles(kinks);
+            // A profile is read at the angle atan2(−u_n, own·u_c): a polar over the whole
+            // circle, a Hess profile on its own side of reversal only.
+            let polar = profiles[el.profile].is_polar();
+            let mut out = Vec::new();
+            for (k, kappa) in kinks.iter().enumerate() {
+                let normal_profile = k < n_normal;
+                if polar && !normal_profile {
+                    continue; // a polar covers reversed flow itself
+                }
+                let (twist, own) = if normal_profile {
+                    (el.zero_lift_rad, 1.0)
+                } else {
+                    (el.reversed_zero_lift_rad, -1.0)
+                };
+                let theta = kappa - twist;
+                let (t, cos_theta) = (theta.tan(), theta.cos());
+                // θ = ±90° is the reversal itself (cut apart); a Hess profile never reads
+                // |θ| > 90°.
+                if !t.is_finite() || (!polar && cos_theta <= 0.0) {
+                    continue;
+                }
+                out.push(KinkLine {
+                    own,
+                    tan_theta: t,
+                    cos_theta,
+                });
+            }
+            out
+        };
+        rotor
+            .aero
+            .elements
+            .iter()
+            .map(|el| ElementFixed {
+                four: ElementAtFour::new(el, profiles),
+                chord_angle: ChordAngle::of(&el.chord_dir_body),
+                kink_lines: lines(el, &mut kinks),
+            })
+            .collect()
+    }
+}
+
+/// The cut points in φ ∈ [0, 2π] of one element: where a coefficient has a kink (its
+/// `kink_lines`) and flow reversal (u_c = 0), with graded cuts toward the reversals.
 fn element_cuts(
-    el: &BladeElement,
-    profiles: &[Profile],
+    kink_lines: &[KinkLine],
     flow: &PhaseFlow,
     v_xi: f64,
     quadrature: &Quadrature,
-    kinks: &mut Vec<f64>,
     cuts: &mut Vec<f64>,
 ) {
     let (chordwise, normal) = (&flow.chordwise, &flow.normal);
     let (b, beta) = (chordwise.c, flow.chord_angle_rad);
     let constant_normal = normal.a == 0.0 && normal.b == 0.0;
     let u_n0 = normal.c;
-    kinks.clear();
-    profiles[el.profile].kink_angles(kinks);
-    let n_normal = kinks.len();
-    profiles[el.reversed_profile].kink_angles(kinks);
     cuts.clear();
     cuts.push(0.0);
     cuts.push(2.0 * PI);
@@ -522,27 +585,9 @@ fn element_cuts(
             }
         }
     }
-    // A profile is read at the angle atan2(−u_n, own·u_c) (own = −1 for the reversed
-    // profile): a polar over the whole circle, a Hess profile on its own side of reversal
-    // only. Its kink at θ = κ − α0 is where that angle is θ: on the line u_n = −t·own·u_c
-    // (t = tan θ, a sinusoid's roots) with own·u_c of cos θ's sign. Only those are cut.
-    let polar = profiles[el.profile].is_polar();
-    for (k, kappa) in kinks.iter().enumerate() {
-        let normal_profile = k < n_normal;
-        if polar && !normal_profile {
-            continue; // a polar covers reversed flow itself
-        }
-        let (twist, own) = if normal_profile {
-            (el.zero_lift_rad, 1.0)
-        } else {
-            (el.reversed_zero_lift_rad, -1.0)
-        };
-        let theta = kappa - twist;
-        let (t, cos_theta) = (theta.tan(), theta.cos());
-        // θ = ±90° is the reversal itself (cut above); a Hess profile never reads |θ| > 90°.
-        if !t.is_finite() || (!polar && cos_theta <= 0.0) {
-            continue;
-        }
+    // Each kink line's crossings: the roots of u_n + own·t·u_c, a sinusoid.
+    for line in kink_lines {
+        let (own, t, cos_theta) = (line.own, line.tan_theta, line.cos_theta);
         if let Some(rs) = normal.plus(chordwise, own * t).roots() {
             let reached = |r: &f64| own * chordwise.at(*r) * cos_theta > 0.0;
             cuts.extend(rs.into_iter().filter(reached));
@@ -874,7 +919,12 @@ mod tests {
                         inflow: Some(s),
                         rate_hat: [0.0; 2],
                     }
-                    .sums(&rotor, point, derivatives)
+                    .sums(
+                        &rotor,
+                        &ElementFixed::of(&rotor),
+                        point,
+                        derivatives,
+                    )
                 };
                 let d = at(&state, true).d_state.unwrap();
                 let h = 1e-5;
