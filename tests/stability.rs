@@ -28,7 +28,7 @@ fn condition(reduced_spin: f64, alpha_deg: f64) -> Condition {
 
 /// No air: Euler's equations about a steady spin, under every hold. The nutation pair is
 /// e^{±2πi r} with r = √((I3 − I1)(I3 − I2)/(I1 I2)), to 1e-8; no multiplier moves off the
-/// unit circle; the phase's is 1.
+/// unit circle; the phase's is 1; the right-hand sides counted are the flows' it needs.
 #[test]
 fn torque_free_multipliers_are_eulers() {
     for file in ["hess-6402.toml", "classic-160.toml", "tri-blade.toml"] {
@@ -56,6 +56,16 @@ fn torque_free_multipliers_are_eulers() {
             assert!(
                 (f.phase_multiplier - 1.0).abs() < 1e-8,
                 "{file} {hold}: {f:?}"
+            );
+            // Counted: at least one flow of a period for the residual and a monodromy's
+            // reference and two per coordinate (RK4's four stages a step); beyond whole
+            // flows only the phase rate's few one-step flows forward and back (8 each).
+            let flow = 4 * f.steps_per_revolution;
+            let (whole, rest) = (f.rhs_evaluations / flow, f.rhs_evaluations % flow);
+            assert!(
+                whole >= 2 + 2 * f.monodromy.nrows() && rest % 8 == 0 && rest / 8 <= 4,
+                "{file} {hold}: {} evaluations counted",
+                f.rhs_evaluations
             );
         }
     }

@@ -102,6 +102,7 @@ pub(super) fn bench(file: &Path, repeats: usize) -> Result<Figures, Error> {
                 eval_what: "table lookup",
                 rapier_steps: None,
                 rhs_cost_s: Some(bench_floor::smoothed_rhs_s(&model, &launch)),
+                rest_what: bench_floor::DRIVER,
             });
         }
         println!(
@@ -110,8 +111,8 @@ pub(super) fn bench(file: &Path, repeats: usize) -> Result<Figures, Error> {
             1.0 / t_fly
         );
     }
-    periodic_tables_cost(&c, &one_thread, &launch, &mut floors)?;
-    let (kernel, floors, integrator_s) = bench_rigid(&c, &launch, floors)?;
+    let periodic = periodic_tables_cost(&c, &one_thread, &launch, &mut floors)?;
+    let (kernel, floors, integrator_s) = bench_rigid(&c, &launch, floors, &periodic)?;
     Ok(Figures {
         kernel,
         tables_one_s,
@@ -120,30 +121,68 @@ pub(super) fn bench(file: &Path, repeats: usize) -> Result<Figures, Error> {
     })
 }
 
+/// The periodic-motion tables' one-core build: its time and its counted work.
+struct PeriodicBuild {
+    one_core_s: f64,
+    points: usize,
+    /// Right-hand sides of the held equations (and wrenches) its solves evaluated.
+    evaluations: usize,
+    /// One of those right-hand sides timed alone (s).
+    rhs_s: f64,
+}
+
+impl PeriodicBuild {
+    /// Against its floor: each evaluation one kernel (`kernel_s`) and the integrator's
+    /// arithmetic (DOPRI5's, which is more than the solves' RK4).
+    fn work(&self, kernel_s: f64) -> bench_floor::Work {
+        bench_floor::Work {
+            label: format!(
+                "periodic-motion tables (one build on one core, {} mesh points), default aerodynamics",
+                self.points
+            ),
+            measured_s: self.one_core_s,
+            evals: self.evaluations as u64,
+            eval_cost_s: kernel_s,
+            eval_what: "kernel",
+            rapier_steps: None,
+            rhs_cost_s: Some(self.rhs_s),
+            rest_what: "the solves' own work (RK4's steps, the replayed flow-reversal sides of the monodromy's flows, Newton's linear algebra)",
+        }
+    }
+}
+
 /// The corrected smoothed theory's tables (`smoothed-periodic`): one build on the pool and
-/// one on one thread (each a periodic solve per mesh point, so seconds, not milliseconds).
+/// one on one thread (each a periodic solve per mesh point, so seconds, not milliseconds),
+/// with the right-hand sides they evaluated.
 fn periodic_tables_cost(
     c: &Compiled,
     one_thread: &rayon::ThreadPool,
     launch: &Launch,
     floors: &mut Vec<bench_floor::Work>,
-) -> Result<(), Error> {
+) -> Result<PeriodicBuild, Error> {
     let density_kg_m3 = &launch.density_kg_m3;
     use boomerang::studies::periodic_tables;
     use std::time::Instant;
     let settings = c.boomerang.aero_defaults;
-    let time = || -> Result<(f64, usize, usize), Error> {
+    let time = || -> Result<(f64, usize, usize, usize), Error> {
         let t0 = Instant::now();
-        let t = periodic_tables::build(c, &settings, *density_kg_m3)?;
+        let (t, evaluations) = periodic_tables::build_counted(c, &settings, *density_kg_m3)?;
         let missing = t.missing.iter().filter(|m| m.is_some()).count();
-        Ok((t0.elapsed().as_secs_f64(), t.values.len(), missing))
+        Ok((
+            t0.elapsed().as_secs_f64(),
+            t.values.len(),
+            missing,
+            evaluations,
+        ))
     };
-    let (pool_s, points, missing) = time()?;
-    let (one_s, _, _) = one_thread.install(time)?;
+    let (pool_s, points, missing, evaluations) = time()?;
+    let (one_s, ..) = one_thread.install(time)?;
     println!(
-        "periodic-motion tables (smoothed-periodic, default aerodynamics, the ordinary tables already built; one build each): {pool_s:.2} s on {} threads, {one_s:.2} s on one ({:.0} ms for each of {points} mesh points); {missing} points without a periodic motion",
+        "periodic-motion tables (smoothed-periodic, default aerodynamics, the ordinary tables already built; one build each): {pool_s:.2} s on {} threads, {one_s:.2} s on one ({:.0} ms for each of {points} mesh points); {missing} points without a periodic motion; {evaluations} right-hand sides of the held equations ({:.0} per mesh point, RK4 flows of one period each), {:.2} µs each on one core",
         rayon::current_num_threads(),
         1e3 * one_s / points.max(1) as f64,
+        evaluations as f64 / points.max(1) as f64,
+        1e6 * one_s / evaluations.max(1) as f64,
     );
     // A flight on them, as the smoothed model's is timed (tables built: the cost per flight).
     let cfg = ModelConfig {
@@ -176,8 +215,14 @@ fn periodic_tables_cost(
         eval_what: "table lookup",
         rapier_steps: None,
         rhs_cost_s: Some(bench_floor::smoothed_rhs_s(&model, launch)),
+        rest_what: bench_floor::DRIVER,
     });
-    Ok(())
+    Ok(PeriodicBuild {
+        one_core_s: one_s,
+        points,
+        evaluations,
+        rhs_s: bench_floor::periodic_rhs_s(c, &settings, *density_kg_m3)?,
+    })
 }
 
 /// Issue 25's tables goal (≤ 20 ms on one core) for the tables computed, and for the same
@@ -248,9 +293,11 @@ fn bench_rigid(
     c: &Compiled,
     launch: &Launch,
     mut floors: Vec<bench_floor::Work>,
+    periodic: &PeriodicBuild,
 ) -> Result<(KernelTimes, Vec<bench_floor::Work>, f64), Error> {
     let kernel = time_kernels(c, launch);
     let eval_s = kernel.used_s();
+    floors.push(periodic.work(eval_s));
     let run = |name: &str, fly: &dyn Fn() -> Result<Flight, Error>| time_flight(name, fly, eval_s);
     let o = RapierOptions {
         after_landing_s: 0.0,
@@ -295,6 +342,7 @@ fn bench_rigid(
                 eval_what: "kernel",
                 rapier_steps: None,
                 rhs_cost_s: Some(bench_floor::rigid_rhs_s(c, launch, &rigid_cfg)),
+                rest_what: bench_floor::DRIVER,
             });
         }
         for opts in [o, coarse] {
@@ -321,6 +369,7 @@ fn bench_rigid(
         eval_what: "kernel",
         rapier_steps: rapier_step.steps.map(|n| (n, 1e-6 * own.without_us)),
         rhs_cost_s: None,
+        rest_what: bench_floor::DRIVER,
     });
     rapier_goal(rapier_step.per_step, own, eval_s);
     let integrator_s = bench_floor::integrator_per_eval_s::<16>(1e-9);

@@ -27,7 +27,13 @@ pub struct Work {
     /// One whole right-hand side (the equations around the evaluation), timed alone (s),
     /// where measured: what splits the time outside the floor.
     pub rhs_cost_s: Option<f64>,
+    /// What else the time holds, beyond the right-hand sides, for the printout.
+    pub rest_what: &'static str,
 }
+
+/// What a flight's time holds beyond its right-hand sides.
+pub const DRIVER: &str =
+    "the driver (steps, dense rows, landing, the switch search, the model's set-up)";
 
 /// The integrator's own arithmetic per evaluation (s): Dormand–Prince 5(4) on an N-state
 /// system of undamped oscillators at the spin's frequency (a right-hand side of N
@@ -95,6 +101,29 @@ pub fn rigid_rhs_s(
     per_call_s(|_| {
         std::hint::black_box(rhs());
     })
+}
+
+/// One right-hand side of the periodic-motion tables' held equations (`stability`'s: the
+/// kernel, Euler's equations, the hold's turn of the air, the inflow's rates) at the
+/// periodic motion of a mid-mesh condition (α 10°, Ω 2), timed alone (s).
+pub fn periodic_rhs_s(
+    c: &boomerang::models::Compiled,
+    settings: &boomerang::model::settings::AeroSettings,
+    density_kg_m3: f64,
+) -> Result<f64, boomerang::error::Error> {
+    use boomerang::studies::{periodic_tables, stability};
+    let env = periodic_tables::held_air(c, settings, density_kg_m3)?;
+    let condition = stability::Condition {
+        speed_m_s: boomerang::TABLE_REYNOLDS_SPEED_M_S,
+        alpha_rad: 10f64.to_radians(),
+        reduced_spin: 2.0,
+    };
+    let f = stability::analyse(&c.rigid, &env, &condition, periodic_tables::HOLD)
+        .map_err(|e| boomerang::error::SimError::NoPeriodicMotion(e.to_string()))?;
+    let rhs = stability::held_rhs(&c.rigid, &env, &f);
+    Ok(per_call_s(|_| {
+        std::hint::black_box(rhs());
+    }))
 }
 
 /// One evaluation of the tables (the six coefficients' splines) at a spread of points (s).
@@ -171,6 +200,7 @@ mod tests {
             eval_what: "kernel",
             rapier_steps: None,
             rhs_cost_s: None,
+            rest_what: DRIVER,
         };
         assert!((floor_s(&w, 1e-7) - 1000.0 * 2.1e-6).abs() < 1e-15);
         w.rapier_steps = Some((250, 1e-6));

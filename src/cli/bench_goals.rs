@@ -193,10 +193,11 @@ fn floor_rows(f: &Figures) -> Vec<Row> {
             let floor_s = bench_floor::floor_s(w, f.integrator_s);
             let equations = w.evals as f64 * (rhs_s - w.eval_cost_s).max(0.0) / floor_s;
             format!(
-                "a right-hand side alone costs {:.3} µs against its {:.3} µs {}: the equations' own arithmetic around it makes {equations:.2}× the floor, the driver (steps, dense rows, landing, the switch search, the model's set-up) the other {:.2}×",
+                "a right-hand side alone costs {:.3} µs against its {:.3} µs {}: the equations' own arithmetic around it makes {equations:.2}× the floor, {} the other {:.2}×",
                 1e6 * rhs_s,
                 1e6 * w.eval_cost_s,
                 w.eval_what,
+                w.rest_what,
                 (ratio(w) - 1.0 - equations).max(0.0)
             )
         }

@@ -45,6 +45,8 @@ pub struct PeriodicPoint {
     pub wobble_deg: f64,
     pub growth_per_rev: f64,
     pub periodic_residual: f64,
+    /// Right-hand sides of the held equations (and wrenches) evaluated here, counted.
+    pub rhs_evaluations: usize,
 }
 
 /// The periodic motion and its averaged loads at one condition (Newton from `guess`).
@@ -63,6 +65,7 @@ fn point(
         wobble_deg: f64::NAN,
         growth_per_rev: f64::NAN,
         periodic_residual: f64::NAN,
+        rhs_evaluations: 0,
     };
     if crate::interrupt::requested() {
         out.reason = Some("a stop was requested (Ctrl-C)".into());
@@ -70,7 +73,9 @@ fn point(
     }
     match stability::analyse_from(b, env, c, hold, guess) {
         Ok(f) => {
-            out.coeffs = stability::periodic_mean_coefficients(b, env, &f);
+            let mean = stability::periodic_mean_coefficients_counted(b, env, &f);
+            out.coeffs = mean.map(|(c, _)| c);
+            out.rhs_evaluations = f.rhs_evaluations + mean.map_or(0, |(_, n)| n);
             out.wobble_deg = f.periodic_wobble_deg;
             out.growth_per_rev = f.max_growth_per_rev();
             out.periodic_residual = f.periodic_residual;
@@ -78,6 +83,7 @@ fn point(
         }
         Err(e) => {
             out.reason = Some(e.to_string());
+            out.rhs_evaluations = e.rhs_evaluations;
             (out, None)
         }
     }
@@ -156,7 +162,7 @@ pub fn tables_from(ordinary: &AeroTables, points: &[PeriodicPoint]) -> AeroTable
 
 /// The held air of the tables: `c`'s held environment (its tables' balance with
 /// `pitt-peters-averaged`) at `density_kg_m3`.
-fn held_air(
+pub fn held_air(
     c: &Compiled,
     settings: &AeroSettings,
     density_kg_m3: f64,
@@ -188,16 +194,28 @@ pub fn build(
     settings: &AeroSettings,
     density_kg_m3: f64,
 ) -> Result<AeroTables, SimError> {
+    build_counted(c, settings, density_kg_m3).map(|(t, _)| t)
+}
+
+/// [`build`] and the right-hand sides of the held equations its periodic solves evaluated
+/// (the ordinary tables' build not included), counted.
+pub fn build_counted(
+    c: &Compiled,
+    settings: &AeroSettings,
+    density_kg_m3: f64,
+) -> Result<(AeroTables, usize), SimError> {
     let ordinary = c.tables(settings)?;
     let env = held_air(c, settings, density_kg_m3)?;
-    let mut t = tables_from(&ordinary, &survey(&c.rigid, &env, &ordinary));
+    let points = survey(&c.rigid, &env, &ordinary);
+    let evaluations = points.iter().map(|p| p.rhs_evaluations).sum();
+    let mut t = tables_from(&ordinary, &points);
     // Points skipped on a stop request are not missing: nothing of this build is kept.
     crate::interrupt::check(0.0)?;
     // Stamped with the settings the periodic motion was solved in (the ordinary tables
     // carry the quasi-steady balance's name for the revolution-averaged one), as the
     // cache stamps what it reads back.
     t.settings = *settings;
-    Ok(t)
+    Ok((t, evaluations))
 }
 
 /// The default-mesh periodic tables of `c` under `settings` at `density_kg_m3`: from the

@@ -24,6 +24,8 @@ use crate::aero::packed::FlowModes;
 use crate::body::equations::{self, BodyState, Environment, RigidBoomerang};
 use crate::model::settings::InflowModel;
 use nalgebra::{Complex, DMatrix, DVector, UnitQuaternion, Vector3};
+use std::cell::Cell;
+use std::rc::Rc;
 
 /// RK4 steps per period: the torque-free nutation multiplier to about 1e-9 (1000 steps:
 /// 1e-10, at twice the cost).
@@ -179,6 +181,9 @@ pub struct Floquet {
     /// The forced wobble: the largest angle, over the periodic motion, between the body's
     /// 3-axis and its angular momentum (deg).
     pub periodic_wobble_deg: f64,
+    /// The right-hand sides of the held equations the analysis evaluated, counted (its
+    /// failed starts and continuation included): the work `bench` weighs.
+    pub rhs_evaluations: usize,
 }
 
 /// Growth per revolution below which a counted mode is taken as neutral in a verdict:
@@ -215,6 +220,8 @@ pub struct NoPeriodicMotion {
     pub condition: Condition,
     pub hold: Hold,
     pub reason: String,
+    /// The right-hand sides evaluated before it failed, counted.
+    pub rhs_evaluations: usize,
 }
 
 impl std::fmt::Display for NoPeriodicMotion {
@@ -282,6 +289,9 @@ struct Problem<'a> {
     spin: f64,
     /// RK4 steps per period.
     steps: usize,
+    /// Right-hand sides evaluated so far, shared by the problems made from this one (a
+    /// count for `bench`, which no result reads).
+    evaluations: Rc<Cell<usize>>,
 }
 
 impl Problem<'_> {
@@ -387,10 +397,11 @@ fn renormalise<const N: usize>(p: &Problem, y: &mut [f64; N]) {
 /// an element's flow reverses; the perturbed flows of the finite differences keep the
 /// reference flow's sides stage by stage, so that the map they difference is smooth (a
 /// perturbation moves a jump by O(perturbation), which changes the flow by as much).
-enum Sides {
+enum Sides<'a> {
     Own,
     Record(Vec<Option<FlowModes>>),
-    Replay(Vec<Option<FlowModes>>, usize),
+    /// The recorded sides, read in order (borrowed: a flow's thousands of stages copy none).
+    Replay(&'a [Option<FlowModes>], usize),
 }
 
 /// The flow over `t_s` by `steps` fixed RK4 steps; the largest nutation seen goes to
@@ -403,26 +414,23 @@ fn flow_in<const N: usize>(
     mut wobble_rad: Option<&mut f64>,
 ) -> [f64; N] {
     let h = t_s / steps as f64;
-    let mut f = |y: &[f64; N]| {
-        let modes = match sides {
-            Sides::Own => None,
-            Sides::Record(list) => {
-                let m = p.b.packed_aero.flow_modes(
-                    &p.air(y),
-                    &vec3(y, 3),
-                    p.env.settings.reversed_load,
-                );
-                list.push(m.clone());
-                m
-            }
-            Sides::Replay(list, k) => {
-                *k += 1;
-                list[*k - 1].clone()
-            }
-        };
-        rhs(p, y, modes.as_ref())
+    let mut f = |y: &[f64; N]| match sides {
+        Sides::Own => rhs(p, y, None),
+        Sides::Record(list) => {
+            let m =
+                p.b.packed_aero
+                    .flow_modes(&p.air(y), &vec3(y, 3), p.env.settings.reversed_load);
+            let d = rhs(p, y, m.as_ref());
+            list.push(m);
+            d
+        }
+        Sides::Replay(list, k) => {
+            *k += 1;
+            rhs(p, y, list[*k - 1].as_ref())
+        }
     };
     let mut y = *y0;
+    p.count(4 * steps);
     for _ in 0..steps {
         y = crate::math::ode::rk4_step(&mut f, &y, h);
         renormalise(p, &mut y);
@@ -539,7 +547,7 @@ fn monodromy<const N: usize>(
     let Sides::Record(sides) = recorded else {
         unreachable!()
     };
-    let replayed = |y: &[f64; N]| flow_in(p, y, span, &mut Sides::Replay(sides.clone(), 0), None);
+    let replayed = |y: &[f64; N]| flow_in(p, y, span, &mut Sides::Replay(&sides, 0), None);
     let mut m = DMatrix::zeros(dim, dim);
     for k in 0..dim {
         let h = PERTURBATION * scale[k];
@@ -821,6 +829,10 @@ impl Problem<'_> {
         y
     }
 
+    fn count(&self, evaluations: usize) {
+        self.evaluations.set(self.evaluations.get() + evaluations);
+    }
+
     fn with_density(&self, fraction: f64) -> Self {
         let mut p = self.clone();
         p.env.density_kg_m3 *= fraction;
@@ -869,22 +881,28 @@ pub fn analyse_with(
         hold,
         spin: b.spin_sign * c.reduced_spin * c.speed_m_s / b.radius_m,
         steps: steps.max(16),
+        evaluations: Rc::default(),
     };
     let fail = |reason: String| NoPeriodicMotion {
         condition: *c,
         hold,
         reason,
+        rhs_evaluations: p.evaluations.get(),
     };
     if !(p.spin.is_finite() && p.spin != 0.0 && c.speed_m_s > 0.0) {
         return Err(fail(
             "the spin and speed must be finite and non-zero".into(),
         ));
     }
-    if env.aero && env.settings.inflow == InflowModel::PittPetersDynamic {
+    let mut found = if env.aero && env.settings.inflow == InflowModel::PittPetersDynamic {
         analyse_n::<9>(&p, guess).map_err(fail)
     } else {
         analyse_n::<6>(&p, guess).map_err(fail)
+    };
+    if let Ok(f) = found.as_mut() {
+        f.rhs_evaluations = p.evaluations.get();
     }
+    found
 }
 
 fn analyse_n<const N: usize>(p: &Problem, guess: Option<&Floquet>) -> Result<Floquet, String> {
@@ -1004,6 +1022,7 @@ fn floquet_of<const N: usize>(p: &Problem, found: Found<N>) -> Floquet {
         },
         periodic_residual: found.residual,
         periodic_wobble_deg: found.wobble_rad.to_degrees(),
+        rhs_evaluations: p.evaluations.get(),
     }
 }
 
@@ -1031,6 +1050,7 @@ pub fn flown_deviation(
         hold: f.hold,
         spin: f.periodic.state[5],
         steps: f.steps_per_revolution,
+        evaluations: Rc::default(),
     };
     if f.periodic.state.len() == 9 {
         flown_n::<9>(&p, f, deviation, revolutions)
@@ -1054,6 +1074,35 @@ fn flown_n<const N: usize>(p: &Problem, f: &Floquet, d: &[f64], revolutions: usi
     coordinates(p, &reference, &moved)
 }
 
+/// The held equations' right-hand side at the start of `f`'s periodic motion (each
+/// element on its own side of flow reversal), as a call that sums it: for `bench`, which
+/// times one alone.
+pub fn held_rhs<'a>(
+    b: &'a RigidBoomerang,
+    env: &'a Environment,
+    f: &Floquet,
+) -> Box<dyn Fn() -> f64 + 'a> {
+    fn on<'a, const N: usize>(p: Problem<'a>, state: &[f64]) -> Box<dyn Fn() -> f64 + 'a> {
+        let mut y0 = [0.0; N];
+        y0.copy_from_slice(state);
+        Box::new(move || rhs(&p, &std::hint::black_box(y0), None).iter().sum())
+    }
+    let p = Problem {
+        b,
+        env: env.clone(),
+        c: f.condition,
+        hold: f.hold,
+        spin: f.periodic.state[5],
+        steps: f.steps_per_revolution,
+        evaluations: Rc::default(),
+    };
+    if f.periodic.state.len() == 9 {
+        on::<9>(p, &f.periodic.state)
+    } else {
+        on::<6>(p, &f.periodic.state)
+    }
+}
+
 /// The loads of the periodic motion averaged over its period, as Hess's coefficients
 /// [F/(ρ v² a²) (3), T/(ρ v² a³) (3)] in the frame where the smoothed theory's loads are
 /// steady: ζ the held axis h (the angular momentum's direction under the default hold), ξ
@@ -1066,6 +1115,15 @@ pub fn periodic_mean_coefficients(
     env: &Environment,
     f: &Floquet,
 ) -> Option<[f64; 6]> {
+    periodic_mean_coefficients_counted(b, env, f).map(|(c, _)| c)
+}
+
+/// [`periodic_mean_coefficients`] and the right-hand sides and wrenches it evaluated.
+pub fn periodic_mean_coefficients_counted(
+    b: &RigidBoomerang,
+    env: &Environment,
+    f: &Floquet,
+) -> Option<([f64; 6], usize)> {
     if f.hold == Hold::Translation {
         return None;
     }
@@ -1076,18 +1134,22 @@ pub fn periodic_mean_coefficients(
         hold: f.hold,
         spin: f.periodic.state[5],
         steps: f.steps_per_revolution,
+        evaluations: Rc::default(),
     };
-    Some(if f.periodic.state.len() == 9 {
+    let c = if f.periodic.state.len() == 9 {
         mean_coefficients_n::<9>(&p, &f.periodic)
     } else {
         mean_coefficients_n::<6>(&p, &f.periodic)
-    })
+    };
+    Some((c, p.evaluations.get()))
 }
 
 fn mean_coefficients_n<const N: usize>(p: &Problem, periodic: &Periodic) -> [f64; 6] {
     let mut y = [0.0; N];
     y.copy_from_slice(&periodic.state);
     let h_s = periodic.period_s / p.steps as f64;
+    // Each step: the wrench at its start, then RK4's four right-hand sides.
+    p.count(5 * p.steps);
     let mut sum = [0.0; 6];
     for _ in 0..p.steps {
         let omega = vec3(&y, 3);
@@ -1363,6 +1425,7 @@ pub fn survey(
                     condition: *c,
                     hold,
                     reason: "a stop was requested (Ctrl-C)".into(),
+                    rhs_evaluations: 0,
                 });
             }
             analyse(b, env, c, hold)
