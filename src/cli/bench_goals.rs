@@ -109,7 +109,7 @@ pub(super) fn print(file: &Path, f: &Figures, peer_python: &Path) -> Result<(), 
             ("ms", 1e3),
             &tables_work(
                 &path,
-                one_core_s,
+                (one_core_s, goal_s),
                 f.kernel.ns_per_element(f.kernel.used_s()),
             )?,
         ));
@@ -149,8 +149,13 @@ fn tables_one_core(path: &Path) -> Result<f64, Error> {
 
 /// What the default tables' build did, counted: its balances' phase averages per mesh
 /// point and their kernel evaluations, and the build's time (`one_core_s`) per evaluation
-/// against FILE's packed kernel per element in a flight (`flight_kernel_ns`).
-fn tables_work(path: &Path, one_core_s: f64, flight_kernel_ns: f64) -> Result<String, Error> {
+/// against FILE's packed kernel per element in a flight (`flight_kernel_ns`) and against
+/// what the goal (`goal_s`) leaves each at this count.
+fn tables_work(
+    path: &Path,
+    (one_core_s, goal_s): (f64, f64),
+    flight_kernel_ns: f64,
+) -> Result<String, Error> {
     let c = Compiled::load(path)?;
     let b = &c.boomerang;
     let (alpha, spin) = boomerang::smoothed::tables::default_mesh_nodes();
@@ -158,11 +163,12 @@ fn tables_work(path: &Path, one_core_s: f64, flight_kernel_ns: f64) -> Result<St
     let points = (alpha.len() * spin.len()) as f64;
     let per_average = w.element_nodes as f64 / (w.averages * b.aero.elements.len()) as f64;
     Ok(format!(
-        "{:.2} phase averages per mesh point ({:.2} with derivatives, which evaluate twice), {per_average:.0} nodes per element and average: {} kernel evaluations, {:.1} ns each (the packed kernel per element in a flight of the bench's file: {flight_kernel_ns:.1} ns; the tables' own include each node's phase and frame turn, and for section data the section lookup)",
+        "{:.2} phase averages per mesh point ({:.2} with derivatives, which evaluate twice), {per_average:.0} nodes per element and average: {} kernel evaluations, {:.1} ns each, where the goal leaves {:.1} ns at this count (the packed kernel per element in a flight of the bench's file: {flight_kernel_ns:.1} ns; the tables' own include each node's phase and frame turn, and for section data the section lookup)",
         w.averages as f64 / points,
         w.with_derivatives as f64 / points,
         w.kernel_evaluations,
-        1e9 * one_core_s / w.kernel_evaluations as f64
+        1e9 * one_core_s / w.kernel_evaluations as f64,
+        1e9 * goal_s / w.kernel_evaluations as f64
     ))
 }
 
@@ -268,7 +274,7 @@ fn rigid_row(file: &Path) -> Result<Row, Error> {
             30e-3,
             false,
             ("ms", 1e3),
-            &what_sets_rigid_steps(&c, &launch, rtol, &reference)?,
+            &what_sets_rigid_steps(&c, &launch, (rtol, per10), &reference)?,
         ),
         None => not_measured(
             goal,
@@ -343,7 +349,7 @@ mod tests {
 fn what_sets_rigid_steps(
     c: &Compiled,
     launch: &boomerang::flight::launch::Launch,
-    rtol: f64,
+    (rtol, per10_s): (f64, f64),
     reference: &boomerang::flight::record::Flight,
 ) -> Result<String, Error> {
     use boomerang::body::reference::{fly_reference_with, REFERENCE_TOLERANCE};
@@ -367,12 +373,18 @@ fn what_sets_rigid_steps(
     let env = config(None).environment(&c.boomerang, launch);
     let across = fly_reference_with(&c.rigid, launch, &env, tolerance, false)?;
     let across_off_m = bench::apart(bench::land(&across), bench::land(reference));
+    // Each piece between two cuts takes at least one step of six new evaluations; at
+    // this tolerance's measured cost per evaluation that bounds the time from below.
+    let per_eval_s = per10_s / (10.0 * per_s(&with, with.rhs_evals_total));
+    let least_per10_s = 10.0 * 6.0 * per_s(&with, with.step_cuts) * per_eval_s;
     Ok(format!(
-        "DOPRI5's steps at rtol {rtol:e} are cut at {} flow reversals ({:.0} per second of flight), which set their number: {:.0} evaluations per second of flight with the file's inflow, {:.0} without any; stepping across the reversals takes {:.0} per second but lands {:.1} mm off",
+        "DOPRI5's steps at rtol {rtol:e} are cut at {} flow reversals ({:.0} per second of flight), which set their number: {:.0} evaluations per second of flight with the file's inflow, {:.0} without any; one step of six evaluations per piece between cuts would still take {:.1} ms per 10 s at this run's {:.2} µs per evaluation, so no tolerance meets the goal while the steps are cut there; stepping across the reversals takes {:.0} per second but lands {:.1} mm off",
         with.step_cuts,
         per_s(&with, with.step_cuts),
         per_s(&with, with.rhs_evals_total),
         per_s(&without, without.rhs_evals_total),
+        1e3 * least_per10_s,
+        1e6 * per_eval_s,
         per_s(&across, across.rhs_evals_total),
         1e3 * across_off_m
     ))
