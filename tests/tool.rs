@@ -890,6 +890,7 @@ fn bench_speed_goals_prints_every_goal_with_a_verdict() {
         "cold `fly --model smoothed` whole process against SciPy, naca4410-xfoil",
         "smoothed, default aerodynamics against its floor",
         "smoothed-periodic (tables built), default aerodynamics against its floor",
+        "periodic-motion tables (one build on one core, 48 mesh points), default aerodynamics against its floor",
         "rigid (rtol 1e-9), default aerodynamics against its floor",
         "rapier (dt 1e-3 s, to first contact), default aerodynamics against its floor",
         "rapier within its floor (full body)",
