@@ -127,8 +127,8 @@ struct PeriodicBuild {
     points: usize,
     /// Right-hand sides of the held equations (and wrenches) its solves evaluated.
     evaluations: usize,
-    /// One of those right-hand sides timed alone (s).
-    rhs_s: f64,
+    /// One of those right-hand sides timed alone (s), where one was found to time.
+    rhs_s: Option<f64>,
 }
 
 impl PeriodicBuild {
@@ -145,7 +145,7 @@ impl PeriodicBuild {
             eval_cost_s: kernel_s,
             eval_what: "kernel",
             rapier_steps: None,
-            rhs_cost_s: Some(self.rhs_s),
+            rhs_cost_s: self.rhs_s,
             rest_what: "the solves' own work (RK4's steps, the replayed flow-reversal sides of the monodromy's flows, Newton's linear algebra)",
         }
     }

@@ -105,12 +105,13 @@ pub fn rigid_rhs_s(
 
 /// One right-hand side of the periodic-motion tables' held equations (`stability`'s: the
 /// kernel, Euler's equations, the hold's turn of the air, the inflow's rates) at the
-/// periodic motion of a mid-mesh condition (α 10°, Ω 2), timed alone (s).
+/// periodic motion of a mid-mesh condition (α 10°, Ω 2), timed alone (s); `None` where
+/// that condition has no periodic motion (the floor is then not split).
 pub fn periodic_rhs_s(
     c: &boomerang::models::Compiled,
     settings: &boomerang::model::settings::AeroSettings,
     density_kg_m3: f64,
-) -> Result<f64, boomerang::error::Error> {
+) -> Result<Option<f64>, boomerang::error::Error> {
     use boomerang::studies::{periodic_tables, stability};
     let env = periodic_tables::held_air(c, settings, density_kg_m3)?;
     let condition = stability::Condition {
@@ -118,12 +119,13 @@ pub fn periodic_rhs_s(
         alpha_rad: 10f64.to_radians(),
         reduced_spin: 2.0,
     };
-    let f = stability::analyse(&c.rigid, &env, &condition, periodic_tables::HOLD)
-        .map_err(|e| boomerang::error::SimError::NoPeriodicMotion(e.to_string()))?;
+    let Ok(f) = stability::analyse(&c.rigid, &env, &condition, periodic_tables::HOLD) else {
+        return Ok(None);
+    };
     let rhs = stability::held_rhs(&c.rigid, &env, &f);
-    Ok(per_call_s(|_| {
+    Ok(Some(per_call_s(|_| {
         std::hint::black_box(rhs());
-    }))
+    })))
 }
 
 /// One evaluation of the tables (the six coefficients' splines) at a spread of points (s).
