@@ -829,6 +829,19 @@ impl Problem<'_> {
         y
     }
 
+    /// The problem `f` was solved in, about its periodic motion (a fresh count).
+    fn of_periodic<'a>(b: &'a RigidBoomerang, env: &Environment, f: &Floquet) -> Problem<'a> {
+        Problem {
+            b,
+            env: env.clone(),
+            c: f.condition,
+            hold: f.hold,
+            spin: f.periodic.state[5],
+            steps: f.steps_per_revolution,
+            evaluations: Rc::default(),
+        }
+    }
+
     fn count(&self, evaluations: usize) {
         self.evaluations.set(self.evaluations.get() + evaluations);
     }
@@ -894,15 +907,12 @@ pub fn analyse_with(
             "the spin and speed must be finite and non-zero".into(),
         ));
     }
-    let mut found = if env.aero && env.settings.inflow == InflowModel::PittPetersDynamic {
+    // The count is the Floquet's (`floquet_of`, after every flow) or the failure's.
+    if env.aero && env.settings.inflow == InflowModel::PittPetersDynamic {
         analyse_n::<9>(&p, guess).map_err(fail)
     } else {
         analyse_n::<6>(&p, guess).map_err(fail)
-    };
-    if let Ok(f) = found.as_mut() {
-        f.rhs_evaluations = p.evaluations.get();
     }
-    found
 }
 
 fn analyse_n<const N: usize>(p: &Problem, guess: Option<&Floquet>) -> Result<Floquet, String> {
@@ -1043,15 +1053,7 @@ pub fn flown_deviation(
     deviation: &[f64],
     revolutions: usize,
 ) -> Vec<f64> {
-    let p = Problem {
-        b,
-        env: env.clone(),
-        c: f.condition,
-        hold: f.hold,
-        spin: f.periodic.state[5],
-        steps: f.steps_per_revolution,
-        evaluations: Rc::default(),
-    };
+    let p = Problem::of_periodic(b, env, f);
     if f.periodic.state.len() == 9 {
         flown_n::<9>(&p, f, deviation, revolutions)
     } else {
@@ -1087,15 +1089,7 @@ pub fn held_rhs<'a>(
         y0.copy_from_slice(state);
         Box::new(move || rhs(&p, &std::hint::black_box(y0), None).iter().sum())
     }
-    let p = Problem {
-        b,
-        env: env.clone(),
-        c: f.condition,
-        hold: f.hold,
-        spin: f.periodic.state[5],
-        steps: f.steps_per_revolution,
-        evaluations: Rc::default(),
-    };
+    let p = Problem::of_periodic(b, env, f);
     if f.periodic.state.len() == 9 {
         on::<9>(p, &f.periodic.state)
     } else {
@@ -1127,15 +1121,7 @@ pub fn periodic_mean_coefficients_counted(
     if f.hold == Hold::Translation {
         return None;
     }
-    let p = Problem {
-        b,
-        env: env.clone(),
-        c: f.condition,
-        hold: f.hold,
-        spin: f.periodic.state[5],
-        steps: f.steps_per_revolution,
-        evaluations: Rc::default(),
-    };
+    let p = Problem::of_periodic(b, env, f);
     let c = if f.periodic.state.len() == 9 {
         mean_coefficients_n::<9>(&p, &f.periodic)
     } else {
